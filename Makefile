@@ -1,0 +1,37 @@
+# coevo: set-up, tests, demo and benchmark. Every target builds the venv first if needed.
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+
+.PHONY: install test demo lint format bench clean
+
+install: $(STAMP)
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	touch $(STAMP)
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -q
+
+# A real, small sweep of the four cases (5 seeds, paper-size runs), then the figures.
+demo: $(STAMP)
+	$(BIN)/coevo sweep seeds=0-4 --out outputs/demo
+	$(BIN)/coevo plot outputs/demo
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+
+format: $(STAMP)
+	$(BIN)/ruff format .
+	$(BIN)/ruff check --fix .
+
+bench: $(STAMP)
+	$(BIN)/coevo bench
+
+clean:
+	rm -rf $(VENV) dist build .pytest_cache .ruff_cache

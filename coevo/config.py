@@ -1,0 +1,319 @@
+"""The experiment's configuration: a typed schema, Hydra composition over ``conf/`` and the semantic
+checks that run before any work starts.
+
+The schema (the dataclasses below) is registered in Hydra's ConfigStore as ``coevo_schema`` and is
+the first entry of ``conf/config.yaml``'s defaults list, so an unknown key or a wrong type is caught
+while composing; ranges and cross-field rules are checked by :func:`validate`. Every failure becomes
+a :class:`ConfigError` whose message is one line naming what is wrong and what is allowed."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from enum import StrEnum
+from pathlib import Path
+from typing import Any
+
+from omegaconf import DictConfig, OmegaConf
+
+BEHAVIOURS = ("PushMore", "DontGoFast", "Stop", "HurryUp", "SlowDown")
+HAND_ORDER = ["Stop", "SlowDown", "HurryUp", "DontGoFast", "PushMore"]
+# The paper's four cases (Fig. 3): case -> (behaviours.kind, structure.mode).
+CASES = {
+    "evolve_learn": ("evolved", "learned"),
+    "evolve_fixed": ("evolved", "fixed"),
+    "hand_learn": ("hand", "learned"),
+    "hand_fixed": ("hand", "fixed"),
+}
+
+
+class ConfigError(ValueError):
+    """A configuration that cannot run; the message is one line for the user."""
+
+
+class Kind(StrEnum):
+    evolved = "evolved"
+    hand = "hand"
+
+
+class Mode(StrEnum):
+    learned = "learned"
+    fixed = "fixed"
+
+
+class Search(StrEnum):
+    stochastic = "stochastic"
+    exact = "exact"
+
+
+class Sampling(StrEnum):
+    random = "random"
+    balanced = "balanced"
+
+
+@dataclass
+class SimulatorConf:
+    name: str = "lifting"  # the task (coevo.tasks registry)
+    side: float = 1.0  # side of the contact-point triangle
+    dt: float = 0.005  # z(k) = z(k-1) + v(k) * dt
+    z_goal: float = 3.0  # goal height
+    z_init: list[float] = field(default_factory=lambda: [2.0, 3.0])  # z_i(0) ~ U(low, high)
+    v_max: int = 5  # speed limit (hand behaviours, reward 25)
+    dv: int = 1  # velocity increment
+    tau0: float = 5.0  # tilt threshold, degrees
+    steps: int = 100  # steps per episode
+
+
+@dataclass
+class BehavioursConf:
+    kind: Kind = Kind.evolved  # evolved Q-tables, or the hand-designed Table 2
+
+
+@dataclass
+class StructureConf:
+    mode: Mode = Mode.learned  # learned (Zero-Order, eq 12) or fixed (`order`)
+    search: Search = Search.stochastic  # per-episode structure choice
+    candidates: int = 20  # K for the stochastic search
+    epsilon: float = 0.0  # epsilon-greedy exploration
+    alpha0: float = 0.1  # alpha_e = alpha0 * alpha_decay ** e
+    alpha_decay: float = 0.99
+    order: list[str] = field(default_factory=lambda: list(HAND_ORDER))  # highest first
+
+
+@dataclass
+class AdaptConf:
+    eta: float = 0.95  # decrease factor (eq 27)
+    theta: float = 0.2  # degradation threshold
+    kappa: float = 1.06  # increase factor
+    gamma: float = 0.01  # stagnation threshold
+    l1: int = 5  # filter windows of eq 26
+    l2: int = 9
+
+
+@dataclass
+class GAConf:
+    generations: int = 40
+    population: int = 20  # individuals per pool
+    trials: int = 100  # trials per generation
+    episodes: int = 20  # lifetime of a trial
+    fitness_episodes: int = 6  # fitness window (eq 13)
+    elites: int = 2
+    p_crossover: float = 0.8  # eq 19
+    p_hard: float = 0.2  # eq 17, initial rate
+    p_soft: float = 0.5  # eq 18, initial rate
+    soft_scale: float = 0.1  # sigma = soft_scale * ||Q||_F (eq 18)
+    init_sigma: float = 1.0  # N(0, init_sigma^2) initial and hard-mutation tables
+    sampling: Sampling = Sampling.random  # trial draws
+    mutation_off_after: int = 34  # last generation bred with mutation
+    adapt: AdaptConf = field(default_factory=AdaptConf)
+
+
+@dataclass
+class Config:
+    seed: int = 0
+    case: str = "evolve_learn"
+    simulator: SimulatorConf = field(default_factory=SimulatorConf)
+    behaviours: BehavioursConf = field(default_factory=BehavioursConf)
+    structure: StructureConf = field(default_factory=StructureConf)
+    ga: GAConf = field(default_factory=GAConf)
+
+
+def conf_dir() -> Path:
+    """The ``conf/`` folder: inside the package when installed from a wheel, else the checkout's."""
+    here = Path(__file__).resolve().parent
+    for candidate in (here / "conf", here.parent / "conf"):
+        if (candidate / "config.yaml").is_file():
+            return candidate
+    raise ConfigError(f"coevo's config folder conf/ was not found next to {here}")
+
+
+def groups() -> dict[str, list[str]]:
+    """Config groups and their options, read from ``conf/``."""
+    root = conf_dir()
+    return {
+        d.name: sorted(p.stem for p in d.glob("*.yaml"))
+        for d in sorted(root.iterdir())
+        if d.is_dir() and any(d.glob("*.yaml"))
+    }
+
+
+_registered = False
+
+
+def _register_schema() -> None:
+    global _registered
+    if not _registered:
+        from hydra.core.config_store import ConfigStore
+
+        ConfigStore.instance().store(name="coevo_schema", node=Config)
+        _registered = True
+
+
+def compose(overrides: Sequence[str] = ()) -> DictConfig:
+    """Compose and validate one config from Hydra overrides (``key=value``, ``group=option``)."""
+    return compose_many([overrides])[0]
+
+
+def compose_many(override_lists: Iterable[Sequence[str]]) -> list[DictConfig]:
+    """Compose and validate several configs with one Hydra initialisation."""
+    from hydra import compose as hydra_compose
+    from hydra import initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    _register_schema()
+    GlobalHydra.instance().clear()
+    out = []
+    with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3", job_name="coevo"):
+        for overrides in override_lists:
+            overrides = list(overrides)
+            try:
+                cfg = hydra_compose(config_name="config", overrides=overrides)
+            except Exception as exc:  # Hydra and OmegaConf errors: report the cause in one line
+                raise ConfigError(_explain(exc, overrides)) from None
+            validate(cfg)
+            out.append(cfg)
+    GlobalHydra.instance().clear()
+    return out
+
+
+def _explain(exc: BaseException, overrides: Sequence[str]) -> str:
+    """One line out of a Hydra/OmegaConf composition error."""
+    from hydra.errors import MissingConfigException
+
+    if isinstance(exc, MissingConfigException) and exc.options is not None:
+        group = (exc.missing_cfg_file or "").split("/")[0] or "group"
+        given = next(
+            (o.split("=", 1)[1] for o in overrides if o.lstrip("+~").split("=")[0] == group), "?"
+        )
+        return f"unknown option '{given}' for {group}; choose one of: {', '.join(exc.options)}"
+    cause: BaseException = exc
+    while cause.__cause__ is not None:
+        cause = cause.__cause__
+    text = str(cause).strip()
+    full_key = getattr(cause, "full_key", None)
+    first = text.splitlines()[0] if text else type(cause).__name__
+    if "not in struct" in text or ("Key '" in first and "not in" in first):
+        key = full_key or first
+        return f"unknown key '{key}'; {_known_keys_hint(str(key))}"
+    if full_key:
+        return f"{full_key}: {first}"
+    if text.startswith("Could not override") or "Error parsing override" in text:
+        return " ".join(line.strip() for line in text.splitlines() if line.strip())
+    return " ".join(line.strip() for line in str(exc).splitlines() if line.strip())
+
+
+def _known_keys_hint(key: str) -> str:
+    node: Any = OmegaConf.structured(Config)
+    parts = key.split(".")[:-1]
+    for part in parts:
+        if isinstance(node, DictConfig) and part in node:
+            node = node[part]
+        else:
+            break
+    prefix = ".".join(parts[: len(parts)])
+    keys = ", ".join(str(k) for k in node) if isinstance(node, DictConfig) else ""
+    where = f"keys of {prefix}" if prefix else "top-level keys"
+    return f"{where}: {keys}"
+
+
+def _check(ok: bool, key: str, value: Any, allowed: str) -> None:
+    if not ok:
+        raise ConfigError(f"{key}={value} is out of range: {allowed}")
+
+
+def validate(cfg: DictConfig | Config) -> None:
+    """Ranges and cross-field rules that the schema's types cannot express."""
+    c = cfg if isinstance(cfg, Config) else to_config(cfg, check=False)
+    from coevo.tasks import TASKS
+
+    if c.simulator.name not in TASKS:
+        raise ConfigError(
+            f"simulator.name={c.simulator.name} is unknown; choose one of: {', '.join(TASKS)}"
+        )
+    s, st, g, a = c.simulator, c.structure, c.ga, c.ga.adapt
+    _check(c.seed >= 0, "seed", c.seed, "must be >= 0")
+    if c.case in CASES and CASES[c.case] != (c.behaviours.kind.value, st.mode.value):
+        kind, mode = CASES[c.case]
+        raise ConfigError(
+            f"case={c.case} means behaviours.kind={kind} and structure.mode={mode}, but the config "
+            f"has {c.behaviours.kind.value} and {st.mode.value}; pick the case with case=..."
+        )
+    _check(s.side > 0, "simulator.side", s.side, "must be > 0")
+    _check(s.dt > 0, "simulator.dt", s.dt, "must be > 0")
+    _check(
+        len(s.z_init) == 2 and s.z_init[0] <= s.z_init[1],
+        "simulator.z_init",
+        list(s.z_init),
+        "must be [low, high] with low <= high",
+    )
+    _check(s.v_max >= 1, "simulator.v_max", s.v_max, "must be >= 1")
+    _check(s.dv >= 1, "simulator.dv", s.dv, "must be >= 1")
+    _check(0 < s.tau0 < 90, "simulator.tau0", s.tau0, "must be in (0, 90) degrees")
+    _check(s.steps >= 1, "simulator.steps", s.steps, "must be >= 1")
+    _check(st.candidates >= 1, "structure.candidates", st.candidates, "must be >= 1")
+    _check(0 <= st.epsilon <= 1, "structure.epsilon", st.epsilon, "must be in [0, 1]")
+    _check(0 < st.alpha0 <= 1, "structure.alpha0", st.alpha0, "must be in (0, 1]")
+    _check(0 < st.alpha_decay <= 1, "structure.alpha_decay", st.alpha_decay, "must be in (0, 1]")
+    if sorted(st.order) != sorted(BEHAVIOURS):
+        raise ConfigError(
+            f"structure.order={list(st.order)} must list each behaviour once: "
+            f"{', '.join(BEHAVIOURS)}"
+        )
+    _check(g.generations >= 1, "ga.generations", g.generations, "must be >= 1")
+    _check(g.population >= 2, "ga.population", g.population, "must be >= 2")
+    _check(g.trials >= 1, "ga.trials", g.trials, "must be >= 1")
+    _check(g.episodes >= 1, "ga.episodes", g.episodes, "must be >= 1")
+    _check(
+        1 <= g.fitness_episodes <= g.episodes,
+        "ga.fitness_episodes",
+        g.fitness_episodes,
+        f"must be in [1, ga.episodes={g.episodes}]",
+    )
+    _check(
+        0 <= g.elites < g.population,
+        "ga.elites",
+        g.elites,
+        f"must be in [0, ga.population={g.population})",
+    )
+    for key in ("p_crossover", "p_hard", "p_soft"):
+        value = getattr(g, key)
+        _check(0 <= value <= 1, f"ga.{key}", value, "a probability must be in [0, 1]")
+    _check(g.soft_scale >= 0, "ga.soft_scale", g.soft_scale, "must be >= 0")
+    _check(g.init_sigma > 0, "ga.init_sigma", g.init_sigma, "must be > 0")
+    _check(g.mutation_off_after >= 0, "ga.mutation_off_after", g.mutation_off_after, "must be >= 0")
+    _check(0 < a.eta <= 1, "ga.adapt.eta", a.eta, "must be in (0, 1]")
+    _check(a.kappa >= 1, "ga.adapt.kappa", a.kappa, "must be >= 1")
+    _check(a.theta >= 0, "ga.adapt.theta", a.theta, "must be >= 0")
+    _check(a.gamma >= 0, "ga.adapt.gamma", a.gamma, "must be >= 0")
+    _check(a.l1 >= 1, "ga.adapt.l1", a.l1, "must be >= 1")
+    _check(a.l2 > a.l1, "ga.adapt.l2", a.l2, f"must be > ga.adapt.l1={a.l1}")
+
+
+def to_config(cfg: DictConfig | dict, check: bool = True) -> Config:
+    """A typed :class:`Config` from a composed DictConfig or a plain dict (as workers receive)."""
+    try:
+        merged = OmegaConf.merge(OmegaConf.structured(Config), cfg)
+        out = OmegaConf.to_object(merged)
+    except Exception as exc:
+        raise ConfigError(_explain(exc, [])) from None
+    assert isinstance(out, Config)
+    if check:
+        validate(out)
+    return out
+
+
+def to_dict(cfg: DictConfig | Config) -> dict[str, Any]:
+    """The plain, resolved dict of a config (enums as strings): what is hashed, saved and sent."""
+    node = OmegaConf.structured(cfg) if isinstance(cfg, Config) else cfg
+    out = OmegaConf.to_container(node, resolve=True, enum_to_str=True)
+    assert isinstance(out, dict)
+    return out
+
+
+def config_hash(cfg: DictConfig | Config | dict) -> str:
+    """A stable hash of the resolved config: the identity of a run's results."""
+    data = cfg if isinstance(cfg, dict) else to_dict(cfg)
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]

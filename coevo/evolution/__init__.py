@@ -1,0 +1,2 @@
+"""Behaviour co-evolution (Section III): pools, trial draws, fitness sharing, operators and the
+mutation-rate schedule."""

@@ -1,0 +1,217 @@
+"""One run of the method: the generation loop of the paper's Table 1, wired from the science
+modules.
+
+    initialise one pool per behaviour kind
+    for each generation:
+        draw one individual per pool for every trial
+        every trial's team lives its lifetime, learning its structure (the kernel)
+        trial fitness (13), shared to the behaviours that took part (14)
+        adapt the mutation rates (26, 27) and breed every pool
+
+The hand-designed cases run the same loop with the behaviours of Table 2 and no breeding. The run
+returns its tables; writing them is :mod:`coevo.results`' job.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from coevo.agent.behaviours import greedy_activity, hand_q_tables, percept_masks, stack_activity
+from coevo.agent.structure import N_STRUCTURES, PERMS, alpha_schedule, structure_index
+from coevo.config import Config, Kind, Mode, Search
+from coevo.evolution.fitness import share_fitness, trial_fitness
+from coevo.evolution.pools import breed, draw_trials, init_pools
+from coevo.evolution.schedule import fitness_derivative, mutation_on, mutation_rate_step
+from coevo.lifetime import draw_lifetimes, evaluate, replay, set_threads
+from coevo.streams import generation_streams, stream
+from coevo.tasks.lifting import BEHAVIOURS, N_ROBOTS, N_STATES, LiftingParams
+
+STRUCTURE_NAMES = np.array([">".join(BEHAVIOURS[b] for b in perm) for perm in PERMS])
+CONTROL_NAMES = np.array([*BEHAVIOURS, "none"])  # index -1 -> "none"
+
+
+@dataclass
+class RunResult:
+    """The tables of one run (see the README for every column)."""
+
+    generations: pd.DataFrame
+    trials: pd.DataFrame
+    trajectory: pd.DataFrame
+    champion: dict
+    timings: dict = field(default_factory=dict)
+
+
+ProgressFn = Callable[[dict], None]
+
+
+def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | None = None):
+    """Run one experiment; ``on_generation`` receives a small dict after every generation."""
+    started = time.perf_counter()
+    if threads is not None:
+        set_threads(threads)
+    g, st = cfg.ga, cfg.structure
+    sim = LiftingParams.from_config(cfg.simulator)
+    evolve = cfg.behaviours.kind == Kind.evolved
+    learn = st.mode == Mode.learned
+    fixed = structure_index([BEHAVIOURS.index(name) for name in st.order])
+    alpha = alpha_schedule(st.alpha0, st.alpha_decay, g.episodes)
+    steps_per_generation = g.trials * g.episodes * N_ROBOTS * sim.steps
+
+    pools = init_pools(stream(cfg.seed, "init"), g.population, N_STATES, g.init_sigma)
+    hand = [q[None] for q in hand_q_tables()]
+    rates = [g.p_hard, g.p_soft]  # the adaptive rates p_hard, p_soft (eq 27)
+    fbar: list[float] = []
+    rows: list[dict] = []
+    per_trial: dict[str, list[np.ndarray]] = {k: [] for k in ("members", "fit", "final", "ep")}
+    kernel_seconds = 0.0
+
+    for m in range(1, g.generations + 1):
+        t0 = time.perf_counter()
+        rng = generation_streams(cfg.seed, m)
+        if evolve:  # a trial draws one individual from each pool (ESP-style)
+            members = draw_trials(
+                rng["draws"], g.trials, g.population, len(pools), g.sampling.value
+            )
+            tables = [pool[members[:, b]] for b, pool in enumerate(pools)]
+        else:
+            members = np.full((g.trials, len(BEHAVIOURS)), -1, dtype=np.int64)
+            tables = [np.broadcast_to(q, (g.trials, *q.shape[1:])) for q in hand]
+        masks = percept_masks(stack_activity([greedy_activity(q) for q in tables]))  # eq (16)
+
+        draws = draw_lifetimes(rng, g.trials, g.episodes, st.candidates, sim)
+        k0 = time.perf_counter()
+        life = evaluate(
+            masks, draws, sim, alpha, learn=learn, fixed=fixed, epsilon=st.epsilon,
+            exact=st.search == Search.exact,
+        )  # fmt: skip
+        kernel_seconds += time.perf_counter() - k0
+        fitness = trial_fitness(life.episode_reward, g.fitness_episodes)  # eq (13)
+        fbar.append(float(fitness.mean()))
+
+        final = life.structures[:, -1, :]  # (T, R) structure of each robot's last episode
+        counts = np.bincount(final.ravel(), minlength=N_STRUCTURES)
+        bred_with_mutation = evolve and mutation_on(m, g.mutation_off_after)
+        row = {
+            "generation": m,
+            "fitness_mean": fbar[-1],
+            "fitness_std": float(fitness.std(ddof=1)) if g.trials > 1 else 0.0,
+            "fitness_best": float(fitness.max()),
+            "fitness_min": float(fitness.min()),
+            "fitness_median": float(np.median(fitness)),
+            "p_hard": (rates[0] if bred_with_mutation else 0.0) if evolve else math.nan,
+            "p_soft": (rates[1] if bred_with_mutation else 0.0) if evolve else math.nan,
+            "structure_mode": STRUCTURE_NAMES[int(counts.argmax())],
+            "structure_share": float(counts.max() / final.size),
+        }
+        for key, value in zip(("members", "fit", "final", "ep"), (members, fitness, final,
+                              life.episode_reward), strict=True):  # fmt: skip
+            per_trial[key].append(value)
+
+        if evolve and m < g.generations:
+            if m >= g.adapt.l2 + 1:  # eqs (26), (27)
+                d = fitness_derivative(fbar, m, g.adapt.l1, g.adapt.l2)
+                a = g.adapt
+                rates = [mutation_rate_step(p, d, a.eta, a.theta, a.kappa, a.gamma) for p in rates]
+            mutate = mutation_on(m + 1, g.mutation_off_after)
+            pools = [
+                breed(
+                    pool,
+                    share_fitness(members[:, b], fitness, g.population),
+                    rng["breed"],
+                    elites=g.elites,
+                    p_crossover=g.p_crossover,
+                    p_hard=rates[0] if mutate else 0.0,
+                    p_soft=rates[1] if mutate else 0.0,
+                    soft_scale=g.soft_scale,
+                    init_sigma=g.init_sigma,
+                )
+                for b, pool in enumerate(pools)
+            ]
+        seconds = time.perf_counter() - t0
+        row["seconds"] = seconds
+        row["robot_steps_per_s"] = steps_per_generation / seconds
+        rows.append(row)
+        if on_generation is not None:
+            on_generation({**row, "generations": g.generations})
+
+    champion, trajectory = _champion(cfg, sim, tables, masks, members, fitness, life)
+    generations = _with_keys(cfg, pd.DataFrame(rows))
+    trials = _with_keys(cfg, _trials_frame(per_trial, g.trials))
+    total = time.perf_counter() - started
+    timings = {"seconds": total, "kernel_seconds": kernel_seconds, "robot_steps": len(rows)
+               * steps_per_generation}  # fmt: skip
+    return RunResult(generations, trials, _with_keys(cfg, trajectory), champion, timings)
+
+
+def _with_keys(cfg: Config, frame: pd.DataFrame) -> pd.DataFrame:
+    frame.insert(0, "seed", cfg.seed)
+    frame.insert(0, "case", cfg.case)
+    return frame
+
+
+def _trials_frame(per_trial: dict[str, list[np.ndarray]], trials: int) -> pd.DataFrame:
+    members = np.concatenate(per_trial["members"])
+    final = np.concatenate(per_trial["final"])
+    generations = len(per_trial["fit"])
+    data: dict[str, object] = {
+        "generation": np.repeat(np.arange(1, generations + 1), trials),
+        "trial": np.tile(np.arange(trials), generations),
+    }
+    for b, name in enumerate(BEHAVIOURS):
+        data[f"ind_{name}"] = members[:, b]
+    data["fitness"] = np.concatenate(per_trial["fit"])
+    for i in range(final.shape[1]):
+        data[f"structure_r{i}"] = STRUCTURE_NAMES[final[:, i]]
+    data["episode_reward"] = list(np.concatenate(per_trial["ep"]))
+    return pd.DataFrame(data)
+
+
+def _champion(cfg, sim, tables, masks, members, fitness, life):
+    """The best trial of the final generation, and one replayed episode of it (Fig. 4)."""
+    best = int(np.argmax(fitness))
+    structures = life.structures[best, -1]
+    champion = {
+        "case": cfg.case,
+        "seed": cfg.seed,
+        "generation": cfg.ga.generations,
+        "trial": best,
+        "fitness": float(fitness[best]),
+        "behaviour_order": list(BEHAVIOURS),
+        "behaviours": {
+            name: {
+                "individual": int(members[best, b]),
+                "q": np.asarray(tables[b][best]).tolist(),
+                "activity": greedy_activity(tables[b][best]).tolist(),
+            }
+            for b, name in enumerate(BEHAVIOURS)
+        },
+        "structures": [[BEHAVIOURS[b] for b in PERMS[p]] for p in structures],
+        "values": life.values[best].tolist(),
+    }
+    z0 = stream(cfg.seed, "replay").uniform(sim.z_low, sim.z_high, N_ROBOTS)
+    rec = replay(masks[best], structures, z0, sim)
+    steps = rec["z"].shape[0]
+    layer = rec["ctrl"]  # (steps, R) controlling layer, -1 for none
+    behaviour = PERMS[structures][np.arange(N_ROBOTS), np.maximum(layer, 0)]
+    behaviour = np.where(layer >= 0, behaviour, -1)
+    tilt = np.degrees(np.arctan(rec["slope"]))
+    trajectory = pd.DataFrame(
+        {
+            "step": np.repeat(np.arange(steps), N_ROBOTS),
+            "robot": np.tile(np.arange(N_ROBOTS), steps),
+            "z": rec["z"].ravel(),
+            "v": rec["v"].ravel(),
+            "tilt": np.repeat(tilt, N_ROBOTS),
+            "layer": layer.ravel(),
+            "controlling": CONTROL_NAMES[behaviour.ravel()],
+            "reward": rec["reward"].ravel(),
+        }
+    )
+    champion["replay"] = {"z0": z0.tolist(), "episode_reward": rec["episode_reward"]}
+    return champion, trajectory

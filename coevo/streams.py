@@ -1,0 +1,24 @@
+"""Named, independent random streams derived from the run's seed (SPEC 7).
+
+Every stream is ``SeedSequence(seed, spawn_key=(stream, generation))``: it depends on the seed, its
+name and the generation only, never on which worker runs the job, nor on how much another stream
+consumed. Hence common random numbers: with one seed, all four cases see the same initial heights
+and search candidates in every generation, and the evolving cases start from the same pools.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+STREAMS = ("init", "breed", "draws", "heights", "search", "ties", "explore", "replay")
+
+
+def stream(seed: int, name: str, generation: int = 0) -> np.random.Generator:
+    """The Generator of stream ``name`` at ``generation`` for this seed."""
+    key = (STREAMS.index(name), generation)
+    return np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=key)))
+
+
+def generation_streams(seed: int, generation: int) -> dict[str, np.random.Generator]:
+    """All streams of one generation, by name."""
+    return {name: stream(seed, name, generation) for name in STREAMS}

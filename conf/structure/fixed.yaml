@@ -1,0 +1,8 @@
+# The hand-designed structure of Table 2, fixed: nothing is learned.
+mode: fixed
+search: stochastic
+candidates: 20
+epsilon: 0.0
+alpha0: 0.1
+alpha_decay: 0.99
+order: [Stop, SlowDown, HurryUp, DontGoFast, PushMore]   # highest priority first

@@ -1,0 +1,8 @@
+# Zero-Order structure learning (Section II, eq 12), structure chosen per episode (eq 4, 8).
+mode: learned
+search: stochastic   # stochastic: best of `candidates` random structures (the paper); exact: optimum
+candidates: 20       # K, structures drawn per episode by the stochastic search
+epsilon: 0.0         # probability of a uniformly random structure instead (exploration; off)
+alpha0: 0.1          # learning rate at episode 0: alpha_e = alpha0 * alpha_decay ** e
+alpha_decay: 0.99
+order: [Stop, SlowDown, HurryUp, DontGoFast, PushMore]   # the hand structure (highest first)
