@@ -4,6 +4,7 @@ lives elsewhere. Bad input exits with code 2 and one line on stderr, before anyt
 from __future__ import annotations
 
 import sys
+import time
 from pathlib import Path
 from typing import Annotated
 
@@ -23,19 +24,19 @@ def _groups_help() -> str:
         lines = [f"  {g}: {', '.join(opts)}" for g, opts in groups().items()]
     except Exception:  # the help must render even when conf/ is broken
         return ""
-    return "\n\nConfig groups (group=option):\n\n" + "\n\n".join(lines)
+    return "\n\n\b\nConfig groups (group=option):\n" + "\n".join(lines)
 
 
 RUN_HELP = (
     "Run one experiment and write its folder under --out.\n\n"
     "OVERRIDES use Hydra's grammar: key=value for any config key, group=option for a config "
-    "group."
+    "group. Print the composed config, with every key, using --cfg."
 )
 RUN_EPILOG = (
-    "Examples:\n\n"
-    "  coevo run case=evolve_learn\n\n"
-    "  coevo run case=hand_learn seed=3 ga.generations=10 structure.search=exact\n\n"
-    "  coevo run case=evolve_fixed --cfg      (print the composed config, run nothing)"
+    "\b\nExamples:\n"
+    "  coevo run case=evolve_learn\n"
+    "  coevo run case=hand_learn seed=3 ga.generations=10 structure.search=exact\n"
+    "  coevo run case=evolve_fixed --cfg     (print the composed config, run nothing)"
     + _groups_help()
 )
 
@@ -181,6 +182,188 @@ def _print_summary(job, manifest: dict) -> None:
         f"({t['robot_steps_per_s'] / 1e6:.0f} M/s)"
     )
     out_console.print(f"results: {job.path}")
+
+
+SWEEP_HELP = (
+    "Run a grid of experiments over joblib workers; re-running resumes.\n\n"
+    "OVERRIDES use Hydra's sweep grammar: case=evolve_learn,hand_fixed  seed=range(0,30)  "
+    "ga.population=20,40. seeds=A-B (inclusive) or seeds=A,B,C is a seed axis. With no case= "
+    "the sweep runs all four cases. Every run is composed and checked before any starts; runs "
+    "already complete (same config) are skipped, incomplete or failed ones are redone."
+)
+SWEEP_EPILOG = (
+    "\b\nExamples:\n"
+    "  coevo sweep seeds=0-29                  (the paper: 4 cases x 30 seeds)\n"
+    "  coevo sweep case=evolve_learn seeds=0-9 structure.search=stochastic,exact\n"
+    "  coevo sweep seeds=0-29 --dry-run        (list the runs and their state)\n"
+    "  coevo sweep seeds=0-29 --backend dask --scheduler tcp://10.0.0.5:8786" + _groups_help()
+)
+
+
+@app.command(help=SWEEP_HELP, epilog=SWEEP_EPILOG)
+def sweep(
+    overrides: Annotated[
+        list[str] | None, typer.Argument(help="Hydra sweep overrides, e.g. seeds=0-29")
+    ] = None,
+    out: Annotated[Path, typer.Option("--out", "-o", help="Results folder.")] = Path("outputs"),
+    jobs: Annotated[
+        int, typer.Option("--jobs", "-j", min=0, help="Parallel workers (0: all cores).")
+    ] = 0,
+    backend: Annotated[
+        str, typer.Option("--backend", "-b", help="joblib backend: loky or dask.")
+    ] = "loky",
+    scheduler: Annotated[
+        str | None,
+        typer.Option("--scheduler", help="Dask scheduler address (with --backend dask)."),
+    ] = None,
+    threads: Annotated[
+        int, typer.Option("--threads", "-t", min=0, help="Numba threads per worker (0: auto).")
+    ] = 0,
+    dry_run: Annotated[
+        bool, typer.Option("--dry-run", "-n", help="List the runs and their state; run nothing.")
+    ] = False,
+    force: Annotated[
+        bool, typer.Option("--force", help="Redo every run, complete or not.")
+    ] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+) -> None:
+    import os
+
+    from coevo import results
+    from coevo.config import ConfigError
+    from coevo.sweep import SweepError, plan
+
+    if backend not in ("loky", "dask"):
+        _fail(f"--backend {backend} is unknown; choose one of: loky, dask")
+    if scheduler and backend != "dask":
+        _fail("--scheduler needs --backend dask")
+    jobs = jobs or os.cpu_count() or 1
+    try:
+        planned = plan(list(overrides or []), out)
+    except (ConfigError, SweepError) as exc:
+        _fail(str(exc))
+    states = [results.status(j.path, j.hash) for j in planned]
+    if dry_run:
+        _print_plan(planned, states)
+        return
+    clash = next((j for j, s in zip(planned, states, strict=True) if s == "mismatch"), None)
+    if clash is not None and not force:
+        _fail(f"{clash.path} holds the results of another config; use --force or another --out")
+    try:
+        results.check_writable(out)
+    except results.ResultsError as exc:
+        _fail(str(exc))
+    todo = [j for j, s in zip(planned, states, strict=True) if force or s != "complete"]
+    if len(todo) < len(planned):
+        console.print(f"{len(planned) - len(todo)} of {len(planned)} runs already complete")
+    t0 = time.perf_counter()
+    try:
+        outcomes = _sweep_with_progress(todo, jobs, backend, scheduler, threads, quiet)
+    except SweepError as exc:
+        _fail(str(exc))
+    wall = time.perf_counter() - t0
+    failed = [o for o in outcomes if not o.ok]
+    _print_sweep_summary(planned, outcomes, wall)
+    for o in failed:
+        console.print(f"[bold red]failed:[/] {o.label}: {o.error} ({o.path})", soft_wrap=True)
+    if failed:
+        console.print(f"{len(failed)} run(s) failed; run the same command again to retry them")
+        raise typer.Exit(1)
+
+
+def _sweep_with_progress(todo, jobs, backend, scheduler, threads, quiet):
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    from coevo.sweep import execute
+
+    kwargs = dict(n_jobs=jobs, backend=backend, scheduler=scheduler, threads=threads or None)
+    if quiet or not todo:
+        return execute(todo, **kwargs)
+    columns = (
+        TextColumn("[bold]sweep"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("failed {task.fields[failed]}"),
+        TextColumn("eta"),
+        TimeRemainingColumn(),
+        TimeElapsedColumn(),
+    )
+    with Progress(*columns, console=console) as progress:
+        task = progress.add_task("sweep", total=len(todo), failed=0)
+        failures = 0
+
+        def on_outcome(outcome) -> None:
+            nonlocal failures
+            failures += not outcome.ok
+            progress.update(task, advance=1, failed=failures)
+
+        try:
+            return execute(todo, on_outcome=on_outcome, **kwargs)
+        except KeyboardInterrupt:
+            progress.stop()
+            done = progress.tasks[0].completed
+            console.print(
+                f"[bold red]interrupted[/]: {done:.0f} of {len(todo)} runs finished and kept; "
+                "run the same command again to resume"
+            )
+            raise typer.Exit(130) from None
+
+
+def _print_plan(planned, states) -> None:
+    from collections import Counter
+
+    from rich.table import Table
+
+    table = Table(title=f"{len(planned)} runs")
+    for col in ("#", "case", "seed", "overrides", "state", "folder"):
+        table.add_column(col)
+    for i, (job, state) in enumerate(zip(planned, states, strict=True)):
+        rest = " ".join(o for o in job.overrides if o.split("=")[0] not in ("case", "seed"))
+        table.add_row(str(i), job.config["case"], str(job.config["seed"]), rest, state,
+                      str(job.path))  # fmt: skip
+    out_console.print(table)
+    counts = Counter(states)
+    out_console.print(", ".join(f"{n} {s}" for s, n in sorted(counts.items())))
+
+
+def _print_sweep_summary(planned, outcomes, wall: float) -> None:
+    """Per case (and variant): runs, failures, mean final fitness over seeds, time."""
+    import statistics
+
+    from rich.table import Table
+
+    from coevo import results
+
+    by_path = {o.path: o for o in outcomes}
+    groups: dict[tuple[str, str], list] = {}
+    for job in planned:
+        key = (job.config["case"], results.variant(job.overrides) or "")
+        groups.setdefault(key, []).append(job)
+    table = Table(title=f"sweep: {len(planned)} runs, {len(outcomes)} run now in {wall:.1f} s")
+    for col in ("case", "variant", "runs", "failed", "final fitness (mean +- std)", "run time"):
+        table.add_column(col, justify="right" if col in ("runs", "failed", "run time") else "left")
+    for (case, var), members in groups.items():
+        finals, seconds, failed = [], 0.0, 0
+        for job in members:
+            o = by_path.get(str(job.path))
+            if o is not None and not o.ok:
+                failed += 1
+                continue
+            manifest = results.read_json(job.path / results.MANIFEST) or {}
+            if "final_fitness_mean" in manifest:
+                finals.append(manifest["final_fitness_mean"])
+                seconds += manifest.get("timings", {}).get("seconds", 0.0)
+        spread = statistics.stdev(finals) if len(finals) > 1 else 0.0
+        fitness = f"{statistics.mean(finals):+.4f} +- {spread:.4f}" if finals else "-"
+        table.add_row(case, var, str(len(members)), str(failed), fitness, f"{seconds:.1f} s")
+    out_console.print(table)
 
 
 @app.command(help="Measure the kernel, a paper-size run and the speed-up over the reference.")

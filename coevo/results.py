@@ -131,6 +131,8 @@ def prepare(path: Path, config: dict, overrides: Sequence[str]) -> None:
     path.mkdir(parents=True, exist_ok=True)
     for name in (MANIFEST, FAILED, CHAMPION, *(f"{t}.parquet" for t in TABLES)):
         (path / name).unlink(missing_ok=True)
+    for stale in path.glob(".*.tmp-*"):  # left by a process killed while writing
+        stale.unlink(missing_ok=True)
     write_text(path / CONFIG, yaml.safe_dump(config, sort_keys=False))
     write_text(path / OVERRIDES, yaml.safe_dump(list(overrides)))
 
@@ -163,11 +165,12 @@ def write_run(path: Path, result, config: dict, config_hash: str, overrides: Seq
     return manifest
 
 
-def mark_failed(path: Path, error: str, overrides: Sequence[str]) -> None:
+def mark_failed(path: Path, error: str, overrides: Sequence[str], detail: str = "") -> None:
     """Mark a folder as failed (no manifest, so it is redone next time)."""
     path.mkdir(parents=True, exist_ok=True)
     (path / MANIFEST).unlink(missing_ok=True)
-    write_json(path / FAILED, {"status": "failed", "error": error, "overrides": list(overrides)})
+    record = {"status": "failed", "error": error, "overrides": list(overrides), "detail": detail}
+    write_json(path / FAILED, record)
 
 
 def remove(path: Path) -> None:

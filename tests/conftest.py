@@ -1,0 +1,27 @@
+"""Shared fixtures: small configs, and one compiled kernel for the whole session (numba caches it
+on disk, so later processes and CLI subprocesses load it instead of compiling)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from coevo.config import compose, to_config
+
+SMALL = ["ga.generations=3", "ga.trials=8", "ga.population=4", "ga.episodes=4",
+         "ga.fitness_episodes=2", "simulator.steps=20"]  # fmt: skip
+
+
+@pytest.fixture(scope="session")
+def small_overrides() -> list[str]:
+    return list(SMALL)
+
+
+def small_config(case: str = "evolve_learn", *extra: str):
+    """A tiny, fast, valid config of ``case``."""
+    return to_config(compose([f"case={case}", *SMALL, *extra]))
+
+
+@pytest.fixture
+def rng() -> np.random.Generator:
+    return np.random.default_rng(12345)

@@ -1,0 +1,135 @@
+"""``coevo run`` as a user runs it: folders, tables, resume, and one-line errors for bad input."""
+
+from __future__ import annotations
+
+import io
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from coevo.cli import app
+
+runner = CliRunner()
+
+
+def invoke(*args):
+    return runner.invoke(app, list(args))
+
+
+@pytest.fixture
+def out(tmp_path) -> Path:
+    return tmp_path / "results"
+
+
+def test_run_writes_a_complete_folder(out, small_overrides):
+    r = invoke("run", "case=hand_learn", "seed=2", *small_overrides, "--out", str(out))
+    assert r.exit_code == 0, r.output
+    folder = out / "hand_learn" / ",".join(sorted(small_overrides)) / "seed=2"
+    assert f"results: {folder}" in r.stdout
+    names = {p.name for p in folder.iterdir()}
+    assert names == {"config.yaml", "overrides.yaml", "generations.parquet", "trials.parquet",
+                     "trajectory.parquet", "champion.json", "manifest.json"}  # fmt: skip
+    manifest = json.loads((folder / "manifest.json").read_text())
+    assert manifest["status"] == "complete" and manifest["seed"] == 2
+    assert yaml.safe_load((folder / "config.yaml").read_text())["ga"]["trials"] == 8
+    assert yaml.safe_load((folder / "overrides.yaml").read_text())[0] == "case=hand_learn"
+    g = pd.read_parquet(folder / "generations.parquet")
+    for col in ("case", "seed", "generation", "fitness_mean", "fitness_std", "fitness_best",
+                "fitness_min", "p_hard", "p_soft", "robot_steps_per_s", "structure_mode"):  # fmt: skip
+        assert col in g
+    assert g["generation"].tolist() == [1, 2, 3]
+    t = pd.read_parquet(folder / "trials.parquet")
+    assert len(t) == 3 * 8 and {"ind_Stop", "fitness", "structure_r2"} <= set(t)
+    tr = pd.read_parquet(folder / "trajectory.parquet")
+    assert {"step", "robot", "z", "v", "tilt", "controlling"} <= set(tr)
+    for frame in (g, t, tr):
+        assert (frame["case"] == "hand_learn").all() and (frame["seed"] == 2).all()
+    champion = json.loads((folder / "champion.json").read_text())
+    assert len(champion["structures"]) == 3
+
+
+def test_rerun_skips_and_force_redoes(out, small_overrides):
+    args = ("run", "case=hand_fixed", *small_overrides, "--out", str(out), "-q")
+    assert invoke(*args).exit_code == 0
+    (folder,) = out.glob("hand_fixed/*/seed=0")
+    before = (folder / "trials.parquet").read_bytes()
+    r = invoke(*args)
+    assert r.exit_code == 0 and "already complete" in r.stdout
+    r = invoke(*args, "--force")
+    assert r.exit_code == 0 and "already complete" not in r.stdout
+    assert pd.read_parquet(folder / "trials.parquet").equals(pd.read_parquet(io.BytesIO(before)))
+
+
+def test_a_folder_holding_another_config_is_not_reused(out, small_overrides):
+    args = ("run", "case=hand_fixed", *small_overrides, "--out", str(out), "-q")
+    assert invoke(*args).exit_code == 0
+    (folder,) = out.glob("hand_fixed/*/seed=0")
+    manifest = json.loads((folder / "manifest.json").read_text())
+    manifest["config_hash"] = "0" * 16  # as if written by another config
+    (folder / "manifest.json").write_text(json.dumps(manifest))
+    r = invoke(*args)
+    assert r.exit_code == 2 and "holds the results of another config" in r.stderr
+    assert invoke(*args, "--force").exit_code == 0
+
+
+def test_cfg_prints_the_composed_config_and_writes_nothing(out):
+    r = invoke("run", "case=hand_learn", "ga.generations=7", "--cfg", "--out", str(out))
+    assert r.exit_code == 0
+    printed = yaml.safe_load(r.stdout)
+    assert printed["case"] == "hand_learn" and printed["ga"]["generations"] == 7
+    assert not out.exists()
+
+
+def test_help_shows_examples_and_groups():
+    r = invoke("run", "--help")
+    assert "coevo run case=evolve_learn" in r.stdout
+    assert "case: evolve_fixed, evolve_learn, hand_fixed, hand_learn" in r.stdout
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["case=nope"], "choose one of: evolve_fixed, evolve_learn, hand_fixed, hand_learn"),
+        (["ga.foo=1"], "unknown key 'ga.foo'"),
+        (["ga.generations=abc"], "ga.generations"),
+        (["ga.p_soft=1.2"], "ga.p_soft=1.2 is out of range"),
+        (["ga.elites=20"], "ga.elites=20"),
+        (["ga.fitness_episodes=21"], "ga.fitness_episodes=21"),
+        (["ga.population=0"], "ga.population=0"),
+        (["case=evolve_learn,hand_fixed"], "is a sweep; run takes one value per key"),
+        (["seed=range(0,3)"], "is a sweep"),
+        (["seeds=0-3"], "seeds= is a sweep axis"),
+        (["ga.generations=="], "ga.generations"),
+    ],
+)
+def test_bad_input_exits_2_with_one_line_and_writes_nothing(out, args, message):
+    r = invoke("run", *args, "--out", str(out))
+    assert r.exit_code == 2
+    assert message in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+def test_unwritable_out_is_refused(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    r = invoke("run", "ga.generations=1", "--out", str(blocker / "results"))
+    assert r.exit_code == 2 and "cannot be written" in r.stderr
+    assert blocker.read_text() == "not a folder"
+
+
+def test_real_process_bad_input_has_no_traceback(tmp_path):
+    done = subprocess.run(
+        [sys.executable, "-m", "coevo.cli", "run", "ga.trials=abc", "--out", str(tmp_path / "o")],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 2
+    assert "Traceback" not in done.stderr and "ga.trials" in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1

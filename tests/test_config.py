@@ -1,0 +1,86 @@
+"""Config composition (Hydra) and validation: defaults are the paper's, bad input is one line."""
+
+from __future__ import annotations
+
+import pytest
+
+from coevo.config import ConfigError, compose, config_hash, conf_dir, groups, to_config, to_dict
+
+
+def test_defaults_are_spec_section_8():
+    c = to_config(compose([]))
+    assert c.seed == 0 and c.case == "evolve_learn"
+    s = c.simulator
+    assert (s.side, s.dt, s.z_goal, list(s.z_init), s.v_max, s.dv, s.tau0, s.steps) == (
+        1.0, 0.005, 3.0, [2.0, 3.0], 5, 1, 5.0, 100,
+    )  # fmt: skip
+    st = c.structure
+    assert (st.mode, st.search, st.candidates, st.epsilon) == ("learned", "stochastic", 20, 0.0)
+    assert (st.alpha0, st.alpha_decay) == (0.1, 0.99)
+    assert list(st.order) == ["Stop", "SlowDown", "HurryUp", "DontGoFast", "PushMore"]
+    g = c.ga
+    assert (g.generations, g.population, g.trials, g.episodes, g.fitness_episodes) == (
+        40, 20, 100, 20, 6,
+    )  # fmt: skip
+    assert (g.elites, g.p_crossover, g.p_hard, g.p_soft, g.soft_scale, g.init_sigma) == (
+        2, 0.8, 0.2, 0.5, 0.1, 1.0,
+    )  # fmt: skip
+    assert (g.sampling, g.mutation_off_after) == ("random", 34)
+    a = g.adapt
+    assert (a.eta, a.theta, a.kappa, a.gamma, a.l1, a.l2) == (0.95, 0.2, 1.06, 0.01, 5, 9)
+
+
+@pytest.mark.parametrize(
+    "case, kind, mode",
+    [("evolve_learn", "evolved", "learned"), ("evolve_fixed", "evolved", "fixed"),
+     ("hand_learn", "hand", "learned"), ("hand_fixed", "hand", "fixed")],
+)  # fmt: skip
+def test_cases_pick_behaviours_and_structure(case, kind, mode):
+    c = to_config(compose([f"case={case}"]))
+    assert (c.case, c.behaviours.kind, c.structure.mode) == (case, kind, mode)
+
+
+def test_overrides_and_hash():
+    c = compose(["seed=3", "ga.generations=10", "structure.search=exact"])
+    assert (c.seed, c.ga.generations, c.structure.search) == (3, 10, "exact")
+    d = to_dict(c)
+    assert d["structure"]["search"] == "exact" and isinstance(d["structure"]["search"], str)
+    assert config_hash(d) == config_hash(c) == config_hash(to_config(d))
+    assert config_hash(compose(["seed=4"])) != config_hash(compose(["seed=3"]))
+
+
+def test_groups_are_listed():
+    g = groups()
+    assert g["case"] == ["evolve_fixed", "evolve_learn", "hand_fixed", "hand_learn"]
+    assert set(g) == {"behaviours", "case", "ga", "simulator", "structure"}
+    assert (conf_dir() / "config.yaml").is_file()
+
+
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ("case=nope", "unknown option 'nope' for case; choose one of: evolve_fixed, evolve_learn"),
+        ("ga.foo=1", "unknown key 'ga.foo'"),
+        ("ga.generations=abc", "ga.generations"),
+        ("structure.search=greedy", "structure.search"),
+        ("ga.p_hard=1.5", "ga.p_hard=1.5 is out of range: a probability must be in [0, 1]"),
+        ("ga.p_crossover=-0.1", "a probability must be in [0, 1]"),
+        ("structure.epsilon=2", "structure.epsilon"),
+        ("ga.elites=20", "ga.elites=20 is out of range: must be in [0, ga.population=20)"),
+        ("ga.fitness_episodes=30", "must be in [1, ga.episodes=20]"),
+        ("ga.generations=0", "ga.generations=0 is out of range"),
+        ("ga.trials=-5", "ga.trials=-5"),
+        ("simulator.steps=0", "simulator.steps"),
+        ("simulator.z_init=[3,2]", "simulator.z_init"),
+        ("structure.order=[Stop,Stop,HurryUp,DontGoFast,PushMore]", "structure.order"),
+        ("ga.adapt.l2=3", "ga.adapt.l2"),
+        ("seed=-1", "seed=-1"),
+        ("structure.mode=fixed", "case=evolve_learn means"),
+    ],
+)
+def test_bad_input_is_one_clear_line(override, message):
+    with pytest.raises(ConfigError) as err:
+        compose([override])
+    text = str(err.value)
+    assert message in text
+    assert "\n" not in text

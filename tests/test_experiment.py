@@ -1,0 +1,115 @@
+"""One run end to end (without the CLI): wiring of Table 1, determinism, common random numbers."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+from conftest import small_config
+
+from coevo.evolution.schedule import fitness_derivative, mutation_rate_step
+from coevo.experiment import run
+
+TIMING = ["seconds", "robot_steps_per_s"]
+
+
+def tables(result):
+    return result.generations.drop(columns=TIMING), result.trials, result.trajectory
+
+
+@pytest.fixture(scope="module")
+def runs():
+    return {case: run(small_config(case)) for case in
+            ("evolve_learn", "evolve_fixed", "hand_learn", "hand_fixed")}  # fmt: skip
+
+
+def test_same_config_and_seed_give_identical_tables(runs):
+    again = run(small_config("evolve_learn"))
+    for a, b in zip(tables(runs["evolve_learn"]), tables(again), strict=True):
+        pd.testing.assert_frame_equal(a, b)
+    assert again.champion == runs["evolve_learn"].champion
+
+
+def test_threads_do_not_change_numbers():
+    one = run(small_config("hand_learn"), threads=1)
+    two = run(small_config("hand_learn"), threads=2)
+    for a, b in zip(tables(one), tables(two), strict=True):
+        pd.testing.assert_frame_equal(a, b)
+
+
+def test_another_seed_gives_other_numbers(runs):
+    other = run(small_config("evolve_learn", "seed=1"))
+    assert not other.trials["fitness"].equals(runs["evolve_learn"].trials["fitness"])
+
+
+def test_fitness_wiring_eq_13(runs):
+    r = runs["evolve_learn"]
+    window = 2  # ga.fitness_episodes in the small config
+    per_trial = r.trials["episode_reward"].map(lambda ep: float(np.mean(ep[-window:])))
+    assert np.allclose(per_trial, r.trials["fitness"])
+    means = r.trials.groupby("generation")["fitness"].mean().to_numpy()
+    assert np.allclose(means, r.generations["fitness_mean"])
+    best = r.trials.groupby("generation")["fitness"].max().to_numpy()
+    assert np.allclose(best, r.generations["fitness_best"])
+
+
+def test_common_random_numbers_across_cases(runs):
+    # the same seed: the same replay start and the same trial draws for both evolving cases
+    z0 = {c: r.trajectory.query("step == 0")["z"].to_numpy() for c, r in runs.items()}
+    assert all(np.array_equal(z0["hand_fixed"], z) for z in z0.values())
+    cols = [c for c in runs["evolve_learn"].trials if c.startswith("ind_")]
+    first = [
+        runs[c].trials.query("generation == 1")[cols] for c in ("evolve_learn", "evolve_fixed")
+    ]
+    pd.testing.assert_frame_equal(first[0], first[1])
+
+
+def test_hand_cases_do_not_evolve(runs):
+    for case in ("hand_learn", "hand_fixed"):
+        r = runs[case]
+        assert r.generations[["p_hard", "p_soft"]].isna().all().all()
+        assert (r.trials.filter(like="ind_") == -1).all().all()
+    hand = "Stop>SlowDown>HurryUp>DontGoFast>PushMore"
+    fixed = runs["hand_fixed"].trials
+    assert (fixed[["structure_r0", "structure_r1", "structure_r2"]] == hand).all().all()
+    assert (runs["evolve_fixed"].generations["structure_mode"] == hand).all()
+    assert (runs["hand_fixed"].generations["structure_share"] == 1.0).all()
+
+
+def test_mutation_rates_adapt_then_switch_off():
+    cfg = small_config("evolve_learn", "ga.generations=8", "ga.adapt.l1=1", "ga.adapt.l2=2",
+                       "ga.mutation_off_after=6", "ga.adapt.theta=0.0", "ga.adapt.gamma=0.5")  # fmt: skip
+    g = run(cfg).generations
+    p, fbar, expected = 0.2, list(g["fitness_mean"]), [0.2]
+    for m in range(1, 8):  # the rate that bred generation m + 1 (eqs 26, 27)
+        if m >= 3:
+            p = mutation_rate_step(p, fitness_derivative(fbar, m, 1, 2), 0.95, 0.0, 1.06, 0.5)
+        expected.append(p if m + 1 <= 6 else 0.0)
+    assert g["p_hard"].tolist() == pytest.approx(expected)
+    assert (g["p_hard"].iloc[6:] == 0).all() and (g["p_soft"].iloc[6:] == 0).all()
+    assert g["p_hard"].iloc[5] != 0.2  # it did adapt
+
+
+def test_champion_is_the_best_final_trial(runs):
+    for case, r in runs.items():
+        last = r.trials.query(f"generation == {r.generations['generation'].max()}")
+        best = last.loc[last["fitness"].idxmax()]
+        c = r.champion
+        assert c["fitness"] == pytest.approx(best["fitness"]) and c["trial"] == best["trial"]
+        assert [">".join(s) for s in c["structures"]] == [best[f"structure_r{i}"] for i in range(3)]
+        assert np.array(c["values"]).shape == (3, 5, 5)
+        assert set(c["behaviours"]) == {"PushMore", "DontGoFast", "Stop", "HurryUp", "SlowDown"}
+        if case.startswith("evolve"):
+            assert c["behaviours"]["Stop"]["individual"] == best["ind_Stop"]
+
+
+def test_trajectory_records_one_episode(runs):
+    t = runs["evolve_learn"].trajectory
+    steps = 20  # simulator.steps in the small config
+    assert len(t) == (steps + 1) * 3
+    assert list(t.columns[:2]) == ["case", "seed"]
+    assert (t.query("step == 0")["controlling"] == "none").all()
+    names = {"PushMore", "DontGoFast", "Stop", "HurryUp", "SlowDown", "none"}
+    assert set(t["controlling"]) <= names
+    tilt = t.groupby("step")["tilt"].nunique()
+    assert (tilt == 1).all()  # one tilt per step, repeated for the three robots

@@ -1,0 +1,140 @@
+"""The lifting task (SPEC 1, Tables 3-5): geometry, perception, actions, rewards (20)-(25)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from coevo.tasks import TASKS, lifting
+from coevo.tasks.lifting import (
+    DONT_GO_FAST,
+    HURRY_UP,
+    PUSH_MORE,
+    SLOW_DOWN,
+    STOP,
+    apply_action,
+    percept,
+    ranks,
+    robot_reward,
+    shared_reward,
+    tilt_deg,
+    tilt_slope,
+)
+
+
+def slope(deg: float) -> float:
+    return math.tan(math.radians(deg))
+
+
+def test_tilt_of_hand_computed_planes():
+    # robot 1 one side higher, robot 2 at the mean of 0 and 1: plane rises along x only
+    assert tilt_deg([0.0, 1.0, 0.5], side=1.0) == pytest.approx(45.0)
+    # robot 2 raised by h: gradient along y is 2h / (s sqrt 3)
+    h = math.sqrt(3.0) / 2.0
+    assert tilt_deg([0.0, 0.0, h], side=1.0) == pytest.approx(45.0)
+    assert tilt_deg([2.0, 2.0, 2.0], side=1.0) == 0.0
+    # a larger triangle halves the slope
+    assert tilt_deg([0.0, 2.0, 1.0], side=2.0) == pytest.approx(45.0)
+    assert tilt_slope(0.0, 1.0, 0.5, 1.0) == pytest.approx(1.0)
+    z = np.array([2.1, 2.7, 2.4])
+    assert math.degrees(math.atan(tilt_slope(*z, 1.0))) == pytest.approx(tilt_deg(z, 1.0))
+
+
+def test_ranks_lowest_to_highest_ties_by_index():
+    assert ranks(1.0, 3.0, 2.0) == (0, 2, 1)
+    assert ranks(2.0, 2.0, 2.0) == (0, 1, 2)
+    assert ranks(5.0, 1.0, 1.0) == (2, 0, 1)
+
+
+def test_percept_encodes_bucket_goal_rank_tilt():
+    # ((bucket * 2 + at_goal) * 3 + rank) * 2 + tilted
+    assert percept(0, 2.5, 0, 0, 3.0) == 0
+    assert percept(-3, 2.5, 0, 0, 3.0) == 0  # v <= 0 -> bucket 0
+    assert percept(7, 3.0, 2, 1, 3.0) == ((5 * 2 + 1) * 3 + 2) * 2 + 1 == 71
+    assert percept(3, 2.9, 1, 1, 3.0) == ((3 * 2 + 0) * 3 + 1) * 2 + 1
+    assert lifting.decode_percept(71) == (5, 1, 2, 1)
+
+
+def test_behaviour_states_follow_table_4():
+    p = percept(4, 3.2, 2, 1, 3.0)
+    assert lifting.behaviour_state(PUSH_MORE, p) == 0
+    assert lifting.behaviour_state(DONT_GO_FAST, p) == 4
+    assert lifting.behaviour_state(STOP, p) == 1
+    assert lifting.behaviour_state(HURRY_UP, p) == 2 * 2 + 1
+    assert lifting.behaviour_state(SLOW_DOWN, p) == 5
+    assert lifting.STATE_OF_PERCEPT.shape == (5, lifting.N_PERCEPTS)
+    for b, n in enumerate(lifting.N_STATES):
+        assert lifting.STATE_OF_PERCEPT[b].max() == n - 1
+
+
+@pytest.mark.parametrize(
+    "b, v, expected",
+    [
+        (PUSH_MORE, 5, 6),  # no cap
+        (DONT_GO_FAST, 7, 5),
+        (DONT_GO_FAST, 3, 3),
+        (STOP, 4, 0),
+        (HURRY_UP, 4, 5),
+        (HURRY_UP, 5, 5),
+        (SLOW_DOWN, 1, 0),
+        (SLOW_DOWN, 0, 0),
+        (SLOW_DOWN, 3, 2),
+    ],
+)
+def test_actions(b, v, expected):
+    assert apply_action(b, v, 1, 5) == expected
+
+
+def test_reward_terms_worked_by_hand():
+    # k = 4, tilt 10 -> 9.4 degrees (a drop of 0.6 > 0.5): r21 = +1; tilt >= tau0: r22 = -0.1*2
+    shared = shared_reward(slope(10.0), slope(9.4), 4, slope(5.0), slope(0.5))
+    assert shared == pytest.approx(1.0 - 0.2)
+    # z = 3.3: near the goal (r23 = +1) but past goal + 0.2 (r24 = -1); v = 6 > 5: r25 = -0.1
+    assert robot_reward(shared, 3.3, 6, 3.0, 5) == pytest.approx(0.8 + 1.0 - 1.0 - 0.1)
+    # k = 9, tilt 3 -> 2.8 (drop 0.2: r21 = -0.1), level: r22 = 1/3; far below goal: r23 = -0.1
+    shared = shared_reward(slope(3.0), slope(2.8), 9, slope(5.0), slope(0.5))
+    assert shared == pytest.approx(-0.1 + 1.0 / 3.0)
+    assert robot_reward(shared, 2.0, 2, 3.0, 5) == pytest.approx(shared - 0.1)
+    # rising tilt is punished by r21; a tilt below 0.5 degrees cannot drop by 0.5
+    assert shared_reward(slope(4.0), slope(4.2), 1, slope(5.0), slope(0.5)) == pytest.approx(0.9)
+    assert shared_reward(slope(0.4), 0.0, 1, slope(5.0), slope(0.5)) == pytest.approx(0.9)
+
+
+def test_tilt_drop_threshold_matches_degrees():
+    # the kernel compares slopes; it must agree with the literal degree test on either side
+    for prev, now in [(8.0, 7.49), (8.0, 7.51), (0.6, 0.09), (0.6, 0.11), (30.0, 29.4)]:
+        r22 = 1.0 if now < 5.0 else -0.1  # k = 1
+        r21 = shared_reward(slope(prev), slope(now), 1, slope(5.0), slope(0.5)) - r22
+        assert r21 == pytest.approx(1.0 if now - prev < -0.5 else -0.1)
+
+
+def test_hand_behaviours_are_table_2():
+    act = lifting.hand_activity()
+    assert act[PUSH_MORE, :1].tolist() == [1]
+    assert act[DONT_GO_FAST, :6].tolist() == [0, 0, 0, 0, 0, 1]
+    assert act[STOP, :2].tolist() == [0, 1]
+    assert act[HURRY_UP, :6].tolist() == [0, 1, 0, 0, 0, 0]  # lowest and tilted
+    assert act[SLOW_DOWN, :6].tolist() == [0, 0, 0, 0, 0, 1]  # highest and tilted
+
+
+@pytest.mark.parametrize("name", sorted(TASKS))
+def test_task_conformance(name):
+    """Every task meets the same small contract the kernel and the tables rely on."""
+    task = TASKS[name]
+    params = task.LiftingParams()
+    rng = np.random.default_rng(0)
+    z = task.initial_heights(rng, (50, 3), params.z_low, params.z_high)
+    assert z.shape == (50, 3) and (z >= params.z_low).all() and (z <= params.z_high).all()
+    assert len(task.BEHAVIOURS) == len(task.N_STATES) == 5
+    assert task.STATE_OF_PERCEPT.shape == (5, task.N_PERCEPTS)
+    assert task.hand_activity().shape == (5, task.MAX_STATES)
+    # every reward lies within the bounds of (20)-(25) at its step k
+    for k in (1, 4, 100):
+        for g_prev, g_now, zi, v in rng.uniform([0, 0, 0, 0], [1, 1, 6, 12], (200, 4)):
+            r = task.robot_reward(
+                task.shared_reward(g_prev, g_now, k, params.tan_tau0, params.tan_drop),
+                zi, int(v), params.z_goal, params.v_max,
+            )  # fmt: skip
+            assert -1.4 - 0.1 * math.sqrt(k) <= r <= 2.0 + 1.0 / math.sqrt(k)

@@ -1,0 +1,55 @@
+"""The built wheel carries conf/, finds it when installed, and caches kernels outside the package."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def wheel(tmp_path_factory) -> Path:
+    pytest.importorskip("hatchling")
+    dist = tmp_path_factory.mktemp("dist")
+    subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps", "--no-build-isolation",
+         "-q", "-w", str(dist)],
+        check=True,
+    )  # fmt: skip
+    (path,) = dist.glob("coevo-*.whl")
+    return path
+
+
+def test_wheel_contains_the_configs(wheel):
+    names = set(zipfile.ZipFile(wheel).namelist())
+    for conf in (ROOT / "conf").rglob("*.yaml"):
+        assert f"coevo/conf/{conf.relative_to(ROOT / 'conf').as_posix()}" in names
+    assert "coevo/cli.py" in names
+
+
+def test_installed_wheel_composes_and_caches_outside_the_package(wheel, tmp_path):
+    site = tmp_path / "site"
+    zipfile.ZipFile(wheel).extractall(site)
+    cache = tmp_path / "cache"
+    code = (
+        "import coevo, coevo.config as c\n"
+        "print(c.conf_dir())\n"
+        "print(c.compose(['case=hand_fixed']).case)\n"
+        "from coevo.tasks.lifting import tilt_slope\n"
+        "print(tilt_slope(0.0, 1.0, 0.5, 1.0))\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "PYTHONPATH")}
+    env.update(PYTHONPATH=str(site), XDG_CACHE_HOME=str(cache))
+    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env,
+                          capture_output=True, text=True, check=True)  # fmt: skip
+    conf, case, slope = done.stdout.split()
+    assert Path(conf) == site / "coevo" / "conf"
+    assert case == "hand_fixed" and float(slope) == 1.0
+    assert list((cache / "coevo").rglob("*.nbi")), "numba cache written to the user cache"
+    assert not list(site.rglob("*.nbi")), "nothing written inside the installed package"

@@ -1,0 +1,89 @@
+"""Zero-Order structure learning: eq (12) updates, eq (8) values, stochastic and exact search."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from coevo.agent.structure import (
+    N_STRUCTURES,
+    PERMS,
+    alpha_schedule,
+    assignment_optimum,
+    choose_structure,
+    exact_search,
+    stochastic_search,
+    structure_index,
+    structure_value,
+    zero_order_update,
+)
+
+
+def test_perms_are_all_structures_once():
+    assert PERMS.shape == (120, 5) == (N_STRUCTURES, 5)
+    assert len({tuple(p) for p in PERMS}) == 120
+    assert structure_index([2, 4, 3, 1, 0]) == next(
+        i for i, p in enumerate(PERMS) if list(p) == [2, 4, 3, 1, 0]
+    )
+
+
+def test_alpha_schedule_table_5():
+    a = alpha_schedule(0.1, 0.99, 20)
+    assert a[0] == pytest.approx(0.1)
+    assert a[1] == pytest.approx(0.099)
+    assert a[19] == pytest.approx(0.1 * 0.99**19)
+
+
+def test_zero_order_update_eq_12_by_hand():
+    # controlling pair: (1 - 0.1) * 2 + 0.1 * 0.5 = 1.85; any other pair of T decays: 0.9 * 2
+    assert zero_order_update(2.0, 0.1, 0.5, True) == pytest.approx(1.85)
+    assert zero_order_update(2.0, 0.1, 0.5, False) == pytest.approx(1.8)
+    # from zero, a first credited step moves V by a * r
+    assert zero_order_update(0.0, 0.05, -2.0, True) == pytest.approx(-0.1)
+
+
+def test_structure_value_eq_8():
+    V = np.arange(25, dtype=float).reshape(5, 5)
+    p = structure_index([2, 4, 3, 1, 0])
+    assert structure_value(V, p) == 2 + (5 + 4) + (10 + 3) + (15 + 1) + (20 + 0)
+
+
+def test_stochastic_search_keeps_first_strict_maximum():
+    V = np.zeros((5, 5))
+    a, b, c = (structure_index(s) for s in ([0, 1, 2, 3, 4], [0, 1, 2, 4, 3], [1, 0, 2, 3, 4]))
+    assert stochastic_search(V, np.array([c, b, a])) == c  # all tie at 0: the first candidate
+    V[0, 0] = 1.0  # a and b are worth 1, c is worth 0
+    assert stochastic_search(V, np.array([c, b, a])) == b  # a ties with b: not strictly better
+    assert stochastic_search(V, np.array([c, a, b])) == a
+    assert stochastic_search(V, np.array([c])) == c
+
+
+def test_exact_search_equals_linear_assignment(rng):
+    for _ in range(50):
+        V = rng.normal(size=(5, 5))
+        p = exact_search(V, 0.5)
+        best, cols = assignment_optimum(V)
+        assert structure_value(V, p) == pytest.approx(best)
+        assert list(PERMS[p]) == list(cols)  # unique optimum for continuous random V
+
+
+def test_exact_search_breaks_ties_uniformly():
+    V = np.zeros((5, 5))
+    # all 120 tie: tie_u in [k/120, (k+1)/120) picks structure k
+    assert exact_search(V, 0.0) == 0
+    assert exact_search(V, 0.999999) == 119
+    assert exact_search(V, 60.5 / 120) == 60
+    # two optima: behaviour 0 on top is worth 1 and the rest tie -> 24 tied structures
+    V[0, 0] = 1.0
+    tied = [p for p in range(120) if PERMS[p, 0] == 0]
+    assert [exact_search(V, (k + 0.5) / 24) for k in range(24)] == tied
+
+
+def test_choose_structure_epsilon_and_modes():
+    V = np.zeros((5, 5))
+    V[1, 3] = 2.0
+    cands = np.array([0, 1, 2])
+    assert choose_structure(V, cands, 0.3, 0.05, 77, 0.1, False) == 77  # explore: u < eps
+    assert choose_structure(V, cands, 0.3, 0.5, 77, 0.1, False) == stochastic_search(V, cands)
+    assert choose_structure(V, cands, 0.3, 0.5, 77, 0.1, True) == exact_search(V, 0.3)
+    assert PERMS[choose_structure(V, cands, 0.3, 0.5, 77, 0.0, True), 1] == 3

@@ -1,0 +1,26 @@
+"""Purely parallel subsumption: the highest active layer controls; none active -> -1."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from coevo.agent.subsumption import N_MASKS, controller_table, subsumption_controller
+
+HAND = np.array([2, 4, 3, 1, 0])  # Stop, SlowDown, HurryUp, DontGoFast, PushMore (highest first)
+
+
+def test_highest_active_layer_controls():
+    # PushMore (bit 0) and HurryUp (bit 3) active: HurryUp sits higher (layer 2)
+    assert subsumption_controller((1 << 0) | (1 << 3), HAND) == 2
+    assert subsumption_controller(1 << 0, HAND) == 4
+    assert subsumption_controller(0b11111, HAND) == 0  # Stop on top wins
+    assert subsumption_controller(0, HAND) == -1  # nothing active: no controller
+
+
+def test_controller_table_matches_the_definition():
+    table = np.empty(N_MASKS, dtype=np.int64)
+    order = np.array([4, 0, 2, 1, 3])
+    controller_table(order, table)
+    for mask in range(N_MASKS):
+        active = [layer for layer, b in enumerate(order) if (mask >> b) & 1]
+        assert table[mask] == (active[0] if active else -1)

@@ -1,0 +1,206 @@
+"""``coevo sweep``: expansion, planning, workers, resume after a kill, failures, dask."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from typer.testing import CliRunner
+
+from coevo.cli import app
+from coevo.config import ConfigError
+from coevo.sweep import SweepError, desugar_seeds, expand, plan
+
+runner = CliRunner()
+TIMING = ["seconds", "robot_steps_per_s"]
+TINY = ["ga.generations=2", "ga.trials=6", "ga.population=4", "ga.episodes=3",
+        "ga.fitness_episodes=2", "simulator.steps=15"]  # fmt: skip
+
+
+def tree(root: Path) -> dict[str, tuple[pd.DataFrame, ...]]:
+    """Every complete run below root: its tables without the timing columns."""
+    out = {}
+    for manifest in sorted(root.rglob("manifest.json")):
+        run = manifest.parent
+        g = pd.read_parquet(run / "generations.parquet").drop(columns=TIMING)
+        out[run.relative_to(root).as_posix()] = (
+            g,
+            pd.read_parquet(run / "trials.parquet"),
+            pd.read_parquet(run / "trajectory.parquet"),
+        )
+    return out
+
+
+def assert_same_tree(a: Path, b: Path) -> None:
+    ta, tb = tree(a), tree(b)
+    assert ta.keys() == tb.keys() and ta
+    for key in ta:
+        for x, y in zip(ta[key], tb[key], strict=True):
+            pd.testing.assert_frame_equal(x, y)
+
+
+def sweep(*args: str):
+    return runner.invoke(app, ["sweep", *args])
+
+
+def test_seeds_sugar():
+    assert desugar_seeds(["seeds=0-29"]) == ["seed=range(0,30)"]
+    assert desugar_seeds(["seeds=3,5,8"]) == ["seed=3,5,8"]
+    assert desugar_seeds(["seeds=4", "x=1"]) == ["seed=4", "x=1"]
+    for bad, message in [(["seeds=5-2"], "A <= B"), (["seeds=abc"], "not understood"),
+                         (["seeds=1", "seed=2"], "not both")]:  # fmt: skip
+        with pytest.raises(SweepError, match=message):
+            desugar_seeds(bad)
+
+
+def test_expand_is_the_cartesian_product():
+    runs = expand(["seeds=0-29"])
+    assert len(runs) == 120  # no case given: all four cases, the whole paper
+    assert runs[0] == ["case=evolve_learn", "seed=0"] and runs[-1] == ["case=hand_fixed", "seed=29"]
+    runs = expand(["case=hand_fixed", "seed=range(0,2)", "ga.population=20,40"])
+    assert runs == [
+        ["case=hand_fixed", "seed=0", "ga.population=20"],
+        ["case=hand_fixed", "seed=0", "ga.population=40"],
+        ["case=hand_fixed", "seed=1", "ga.population=20"],
+        ["case=hand_fixed", "seed=1", "ga.population=40"],
+    ]
+    assert expand(["case=hand_learn"]) == [["case=hand_learn"]]
+
+
+def test_plan_validates_everything_before_work(tmp_path):
+    out = tmp_path / "o"
+    jobs = plan(["case=hand_fixed,evolve_learn", "seeds=0-2", "ga.elites=1"], out)
+    assert len(jobs) == 6 and len({j.path for j in jobs}) == 6
+    assert [j.config["seed"] for j in jobs[:3]] == [0, 1, 2]
+    with pytest.raises(ConfigError, match="ga.elites=30"):
+        plan(["case=hand_fixed", "ga.elites=1,30"], out)
+    with pytest.raises(SweepError, match="would write the same folder"):
+        plan(["case=hand_fixed", "seed=1,1"], out)
+    r = sweep("case=evolve_learn,nope", "--out", str(out))
+    assert r.exit_code == 2 and "unknown option 'nope' for case" in r.stderr
+    assert not out.exists()
+
+
+def test_dry_run_lists_runs_and_writes_nothing(tmp_path):
+    out = tmp_path / "o"
+    r = sweep("seeds=0-1", *TINY, "--out", str(out), "--dry-run")
+    assert r.exit_code == 0 and "8 absent" in r.stdout
+    assert not out.exists()
+
+
+def test_workers_resume_and_give_identical_tables(tmp_path):
+    one, two = tmp_path / "one", tmp_path / "two"
+    r = sweep("case=evolve_learn,hand_learn", "seeds=0-2", *TINY, "--out", str(one), "-j", "1")
+    assert r.exit_code == 0, r.output
+    r = sweep("case=evolve_learn,hand_learn", "seeds=0-2", *TINY, "--out", str(two), "-j", "2")
+    assert r.exit_code == 0, r.output
+    assert_same_tree(one, two)
+    # a second pass skips everything; a removed manifest is redone, and only that run
+    r = sweep("case=evolve_learn,hand_learn", "seeds=0-2", *TINY, "--out", str(two), "-j", "2")
+    assert "6 of 6 runs already complete" in r.stderr
+    (victim,) = two.glob("hand_learn/*/seed=1")
+    (victim / "manifest.json").unlink()
+    before = {p: p.stat().st_mtime_ns for p in two.rglob("manifest.json")}
+    r = sweep("case=evolve_learn,hand_learn", "seeds=0-2", *TINY, "--out", str(two), "-j", "2")
+    assert r.exit_code == 0 and "5 of 6 runs already complete" in r.stderr
+    assert all(p.stat().st_mtime_ns == t for p, t in before.items())
+    assert_same_tree(one, two)
+
+
+def test_a_failing_run_does_not_stop_the_others(tmp_path, monkeypatch):
+    import coevo.experiment
+
+    real = coevo.experiment.run
+
+    def flaky(cfg, **kw):
+        if cfg.seed == 1:
+            raise RuntimeError("simulated failure")
+        return real(cfg, **kw)
+
+    monkeypatch.setattr(coevo.experiment, "run", flaky)
+    out = tmp_path / "o"
+    r = sweep("case=hand_fixed", "seeds=0-2", *TINY, "--out", str(out), "-j", "1", "-q")
+    assert r.exit_code == 1
+    assert "failed:" in r.stderr and "seed=1" in r.stderr and "simulated failure" in r.stderr
+    (failed,) = out.glob("hand_fixed/*/seed=1")
+    assert (failed / "failed.json").exists() and not (failed / "manifest.json").exists()
+    assert len(list(out.rglob("manifest.json"))) == 2
+    monkeypatch.setattr(coevo.experiment, "run", real)
+    r = sweep("case=hand_fixed", "seeds=0-2", *TINY, "--out", str(out), "-j", "1", "-q")
+    assert r.exit_code == 0 and "2 of 3 runs already complete" in r.stderr
+    assert not (failed / "failed.json").exists() and (failed / "manifest.json").exists()
+
+
+def _start(out: Path, *extra: str) -> subprocess.Popen:
+    cmd = [sys.executable, "-m", "coevo.cli", "sweep", "seeds=0-3", "ga.generations=12",
+           "--out", str(out), "-j", "2", "-q", *extra]  # fmt: skip
+    return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                            start_new_session=True)  # fmt: skip
+
+
+def _wait_for_first_run(proc: subprocess.Popen, out: Path, timeout: float = 120) -> None:
+    deadline = time.monotonic() + timeout
+    while not list(out.rglob("manifest.json")):
+        assert proc.poll() is None, proc.stderr.read().decode()
+        assert time.monotonic() < deadline
+        time.sleep(0.02)
+
+
+def test_killed_sweep_resumes_without_loss(tmp_path):
+    killed, clean = tmp_path / "killed", tmp_path / "clean"
+    proc = _start(killed)
+    _wait_for_first_run(proc, killed)
+    os.killpg(proc.pid, signal.SIGKILL)  # the parent and its workers, mid-way
+    proc.wait()
+    done = len(list(killed.rglob("manifest.json")))
+    assert 0 < done < 16
+    assert subprocess.run(_start(clean).args).returncode == 0
+    assert subprocess.run(_start(killed).args).returncode == 0
+    assert len(list(killed.rglob("manifest.json"))) == 16  # every run complete, exactly once
+    assert not list(killed.rglob(".*.tmp-*"))
+    assert_same_tree(clean, killed)
+
+
+def test_ctrl_c_stops_keeps_finished_runs_and_exits_nonzero(tmp_path):
+    out = tmp_path / "o"
+    proc = _start(out)
+    _wait_for_first_run(proc, out)
+    os.killpg(proc.pid, signal.SIGINT)  # what a terminal sends on Ctrl-C
+    t0 = time.monotonic()
+    code = proc.wait(timeout=60)
+    assert code != 0 and time.monotonic() - t0 < 30
+    for manifest in out.rglob("manifest.json"):  # whatever looks complete is complete
+        run = manifest.parent
+        for table in ("generations", "trials", "trajectory"):
+            assert len(pd.read_parquet(run / f"{table}.parquet")) > 0
+
+
+def test_dask_backend_gives_identical_tables(tmp_path):
+    pytest.importorskip("dask.distributed")
+    from dask.distributed import LocalCluster
+
+    args = ("case=evolve_fixed,hand_learn", "seeds=0-1", *TINY)
+    r = sweep(*args, "--out", str(tmp_path / "loky"), "-j", "2", "-q")
+    assert r.exit_code == 0, r.output
+    with LocalCluster(n_workers=2, threads_per_worker=1, host="127.0.0.1",
+                      dashboard_address=None) as cluster:  # fmt: skip
+        r = sweep(*args, "--out", str(tmp_path / "dask"), "--backend", "dask",
+                  "--scheduler", cluster.scheduler_address, "-q")  # fmt: skip
+    assert r.exit_code == 0, r.output
+    assert_same_tree(tmp_path / "loky", tmp_path / "dask")
+    r = sweep(*args, "--out", str(tmp_path / "local"), "--backend", "dask", "-j", "2", "-q")
+    assert r.exit_code == 0, r.output
+    assert_same_tree(tmp_path / "loky", tmp_path / "local")
+
+
+def test_backend_options_are_checked(tmp_path):
+    r = sweep("seeds=0", "--backend", "ray", "--out", str(tmp_path))
+    assert r.exit_code == 2 and "choose one of: loky, dask" in r.stderr
+    r = sweep("seeds=0", "--scheduler", "tcp://127.0.0.1:1", "--out", str(tmp_path))
+    assert r.exit_code == 2 and "needs --backend dask" in r.stderr
