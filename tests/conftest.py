@@ -8,8 +8,14 @@ import pytest
 
 from coevo.config import compose, to_config
 
-SMALL = ["ga.generations=3", "ga.trials=8", "ga.population=4", "ga.episodes=4",
-         "ga.fitness_episodes=2", "simulator.steps=20"]  # fmt: skip
+SMALL = [
+    "ga.generations=3",
+    "ga.trials=8",
+    "ga.population=4",
+    "ga.episodes=4",
+    "ga.fitness_episodes=2",
+    "simulator.steps=20",
+]
 
 
 @pytest.fixture(scope="session")

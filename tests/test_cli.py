@@ -33,15 +33,33 @@ def test_run_writes_a_complete_folder(out, small_overrides):
     folder = out / "hand_learn" / ",".join(sorted(small_overrides)) / "seed=2"
     assert f"results: {folder}" in r.stdout
     names = {p.name for p in folder.iterdir()}
-    assert names == {"config.yaml", "overrides.yaml", "generations.parquet", "trials.parquet",
-                     "trajectory.parquet", "champion.json", "manifest.json"}  # fmt: skip
+    assert names == {
+        "config.yaml",
+        "overrides.yaml",
+        "generations.parquet",
+        "trials.parquet",
+        "trajectory.parquet",
+        "champion.json",
+        "manifest.json",
+    }
     manifest = json.loads((folder / "manifest.json").read_text())
     assert manifest["status"] == "complete" and manifest["seed"] == 2
     assert yaml.safe_load((folder / "config.yaml").read_text())["ga"]["trials"] == 8
     assert yaml.safe_load((folder / "overrides.yaml").read_text())[0] == "case=hand_learn"
     g = pd.read_parquet(folder / "generations.parquet")
-    for col in ("case", "seed", "generation", "fitness_mean", "fitness_std", "fitness_best",
-                "fitness_min", "p_hard", "p_soft", "robot_steps_per_s", "structure_mode"):  # fmt: skip
+    for col in (
+        "case",
+        "seed",
+        "generation",
+        "fitness_mean",
+        "fitness_std",
+        "fitness_best",
+        "fitness_min",
+        "p_hard",
+        "p_soft",
+        "robot_steps_per_s",
+        "structure_mode",
+    ):
         assert col in g
     assert g["generation"].tolist() == [1, 2, 3]
     t = pd.read_parquet(folder / "trials.parquet")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from coevo.config import ConfigError, compose, config_hash, conf_dir, groups, to_config, to_dict
+from coevo.config import ConfigError, compose, conf_dir, config_hash, groups, to_config, to_dict
 
 
 def test_defaults_are_spec_section_8():
@@ -12,19 +12,35 @@ def test_defaults_are_spec_section_8():
     assert c.seed == 0 and c.case == "evolve_learn"
     s = c.simulator
     assert (s.side, s.dt, s.z_goal, list(s.z_init), s.v_max, s.dv, s.tau0, s.steps) == (
-        1.0, 0.005, 3.0, [2.0, 3.0], 5, 1, 5.0, 100,
-    )  # fmt: skip
+        1.0,
+        0.005,
+        3.0,
+        [2.0, 3.0],
+        5,
+        1,
+        5.0,
+        100,
+    )
     st = c.structure
     assert (st.mode, st.search, st.candidates, st.epsilon) == ("learned", "stochastic", 20, 0.0)
     assert (st.alpha0, st.alpha_decay) == (0.1, 0.99)
     assert list(st.order) == ["Stop", "SlowDown", "HurryUp", "DontGoFast", "PushMore"]
     g = c.ga
     assert (g.generations, g.population, g.trials, g.episodes, g.fitness_episodes) == (
-        40, 20, 100, 20, 6,
-    )  # fmt: skip
+        40,
+        20,
+        100,
+        20,
+        6,
+    )
     assert (g.elites, g.p_crossover, g.p_hard, g.p_soft, g.soft_scale, g.init_sigma) == (
-        2, 0.8, 0.2, 0.5, 0.1, 1.0,
-    )  # fmt: skip
+        2,
+        0.8,
+        0.2,
+        0.5,
+        0.1,
+        1.0,
+    )
     assert (g.sampling, g.mutation_off_after) == ("random", 34)
     a = g.adapt
     assert (a.eta, a.theta, a.kappa, a.gamma, a.l1, a.l2) == (0.95, 0.2, 1.06, 0.01, 5, 9)
@@ -32,9 +48,13 @@ def test_defaults_are_spec_section_8():
 
 @pytest.mark.parametrize(
     "case, kind, mode",
-    [("evolve_learn", "evolved", "learned"), ("evolve_fixed", "evolved", "fixed"),
-     ("hand_learn", "hand", "learned"), ("hand_fixed", "hand", "fixed")],
-)  # fmt: skip
+    [
+        ("evolve_learn", "evolved", "learned"),
+        ("evolve_fixed", "evolved", "fixed"),
+        ("hand_learn", "hand", "learned"),
+        ("hand_fixed", "hand", "fixed"),
+    ],
+)
 def test_cases_pick_behaviours_and_structure(case, kind, mode):
     c = to_config(compose([f"case={case}"]))
     assert (c.case, c.behaviours.kind, c.structure.mode) == (case, kind, mode)

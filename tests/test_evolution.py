@@ -1,4 +1,4 @@
-"""Co-evolution: trial fitness (13), sharing (14), operators (17)-(19), breeding, rates (26)-(27)."""
+"""Co-evolution: trial fitness (13), sharing (14), operators (17-19), breeding, rates (26-27)."""
 
 from __future__ import annotations
 
@@ -80,19 +80,22 @@ def test_breed_copies_elites_and_respects_zero_rates():
     pool = rng.normal(size=(6, 3, 2))
     fitness = np.array([0.1, 0.9, 0.5, 0.2, 0.8, 0.0])
     kw = dict(elites=2, soft_scale=0.1, init_sigma=1.0)
-    child = breed(pool, fitness, np.random.default_rng(0), p_crossover=0.0, p_hard=0.0,
-                  p_soft=0.0, **kw)  # fmt: skip
+    child = breed(
+        pool, fitness, np.random.default_rng(0), p_crossover=0.0, p_hard=0.0, p_soft=0.0, **kw
+    )
     assert np.array_equal(child[0], pool[1]) and np.array_equal(child[1], pool[4])
     # no crossover, no mutation: every child is a copy of some parent
     for c in child[2:]:
         assert any(np.array_equal(c, p) for p in pool)
     # crossover only: children lie on segments between parents (convex, entry-wise bounded)
-    child = breed(pool, fitness, np.random.default_rng(0), p_crossover=1.0, p_hard=0.0,
-                  p_soft=0.0, **kw)  # fmt: skip
+    child = breed(
+        pool, fitness, np.random.default_rng(0), p_crossover=1.0, p_hard=0.0, p_soft=0.0, **kw
+    )
     assert (child >= pool.min(axis=0) - 1e-12).all() and (child <= pool.max(axis=0) + 1e-12).all()
     # hard mutation always: the non-elites are fresh tables, unlike any parent
-    child = breed(pool, fitness, np.random.default_rng(0), p_crossover=0.0, p_hard=1.0,
-                  p_soft=0.0, **kw)  # fmt: skip
+    child = breed(
+        pool, fitness, np.random.default_rng(0), p_crossover=0.0, p_hard=1.0, p_soft=0.0, **kw
+    )
     assert not any(np.array_equal(c, p) for c in child[2:] for p in pool)
     assert child.shape == pool.shape
 

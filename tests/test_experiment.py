@@ -19,8 +19,10 @@ def tables(result):
 
 @pytest.fixture(scope="module")
 def runs():
-    return {case: run(small_config(case)) for case in
-            ("evolve_learn", "evolve_fixed", "hand_learn", "hand_fixed")}  # fmt: skip
+    return {
+        case: run(small_config(case))
+        for case in ("evolve_learn", "evolve_fixed", "hand_learn", "hand_fixed")
+    }
 
 
 def test_same_config_and_seed_give_identical_tables(runs):
@@ -77,8 +79,15 @@ def test_hand_cases_do_not_evolve(runs):
 
 
 def test_mutation_rates_adapt_then_switch_off():
-    cfg = small_config("evolve_learn", "ga.generations=8", "ga.adapt.l1=1", "ga.adapt.l2=2",
-                       "ga.mutation_off_after=6", "ga.adapt.theta=0.0", "ga.adapt.gamma=0.5")  # fmt: skip
+    cfg = small_config(
+        "evolve_learn",
+        "ga.generations=8",
+        "ga.adapt.l1=1",
+        "ga.adapt.l2=2",
+        "ga.mutation_off_after=6",
+        "ga.adapt.theta=0.0",
+        "ga.adapt.gamma=0.5",
+    )
     g = run(cfg).generations
     p, fbar, expected = 0.2, list(g["fitness_mean"]), [0.2]
     for m in range(1, 8):  # the rate that bred generation m + 1 (eqs 26, 27)

@@ -34,8 +34,12 @@ CASES = [("evolved", True), ("evolved", False), ("hand", True), ("hand", False)]
 def test_kernel_equals_reference(kind, learn, search):
     activity, draws, sim = batch(kind)
     alpha = alpha_schedule(0.1, 0.99, draws.z0.shape[1])
-    kw = dict(learn=learn, fixed=HAND, exact=search == "exact",
-              epsilon=0.3 if search == "epsilon" else 0.0)  # fmt: skip
+    kw = dict(
+        learn=learn,
+        fixed=HAND,
+        exact=search == "exact",
+        epsilon=0.3 if search == "epsilon" else 0.0,
+    )
     fast = evaluate(percept_masks(activity), draws, sim, alpha, **kw)
     slow = reference.evaluate(activity, draws, sim, alpha, **kw)
     assert np.array_equal(fast.episode_reward, slow.episode_reward)
@@ -46,8 +50,9 @@ def test_kernel_equals_reference(kind, learn, search):
 
 
 def test_kernel_equals_reference_with_other_task_constants():
-    sim = LiftingParams(side=2.0, dt=0.01, z_goal=2.6, z_low=1.5, z_high=2.8, v_max=3, dv=2,
-                        tau0=8.0, steps=30)  # fmt: skip
+    sim = LiftingParams(
+        side=2.0, dt=0.01, z_goal=2.6, z_low=1.5, z_high=2.8, v_max=3, dv=2, tau0=8.0, steps=30
+    )
     activity, draws, _ = batch("evolved", trials=4, episodes=5, sim=sim)
     alpha = alpha_schedule(0.3, 0.9, 5)
     for exact in (False, True):

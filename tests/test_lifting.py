@@ -135,6 +135,9 @@ def test_task_conformance(name):
         for g_prev, g_now, zi, v in rng.uniform([0, 0, 0, 0], [1, 1, 6, 12], (200, 4)):
             r = task.robot_reward(
                 task.shared_reward(g_prev, g_now, k, params.tan_tau0, params.tan_drop),
-                zi, int(v), params.z_goal, params.v_max,
-            )  # fmt: skip
+                zi,
+                int(v),
+                params.z_goal,
+                params.v_max,
+            )
             assert -1.4 - 0.1 * math.sqrt(k) <= r <= 2.0 + 1.0 / math.sqrt(k)

@@ -1,4 +1,4 @@
-"""The built wheel carries conf/, finds it when installed, and caches kernels outside the package."""
+"""The built wheel carries conf/, finds it when installed, caches kernels outside the package."""
 
 from __future__ import annotations
 
@@ -18,10 +18,20 @@ def wheel(tmp_path_factory) -> Path:
     pytest.importorskip("hatchling")
     dist = tmp_path_factory.mktemp("dist")
     subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", str(ROOT), "--no-deps", "--no-build-isolation",
-         "-q", "-w", str(dist)],
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            str(ROOT),
+            "--no-deps",
+            "--no-build-isolation",
+            "-q",
+            "-w",
+            str(dist),
+        ],
         check=True,
-    )  # fmt: skip
+    )
     (path,) = dist.glob("coevo-*.whl")
     return path
 
@@ -46,8 +56,14 @@ def test_installed_wheel_composes_and_caches_outside_the_package(wheel, tmp_path
     )
     env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "PYTHONPATH")}
     env.update(PYTHONPATH=str(site), XDG_CACHE_HOME=str(cache))
-    done = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env,
-                          capture_output=True, text=True, check=True)  # fmt: skip
+    done = subprocess.run(
+        [sys.executable, "-c", code],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     conf, case, slope = done.stdout.split()
     assert Path(conf) == site / "coevo" / "conf"
     assert case == "hand_fixed" and float(slope) == 1.0

@@ -10,8 +10,12 @@ from coevo.config import compose, config_hash, to_dict
 
 def test_run_dir_is_deterministic_and_readable():
     assert results.run_dir("out", "hand_fixed", 3) == Path("out/hand_fixed/seed=3")
-    a = results.run_dir("o", "evolve_learn", 1, ["case=evolve_learn", "seed=1", "ga.trials=5",
-                                                 "structure.search=exact"])  # fmt: skip
+    a = results.run_dir(
+        "o",
+        "evolve_learn",
+        1,
+        ["case=evolve_learn", "seed=1", "ga.trials=5", "structure.search=exact"],
+    )
     b = results.run_dir("o", "evolve_learn", 1, ["structure.search=exact", "ga.trials=5"])
     assert a == b == Path("o/evolve_learn/ga.trials=5,structure.search=exact/seed=1")
     long = results.variant([f"structure.order=[{'Stop,' * 40}]"])

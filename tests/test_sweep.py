@@ -19,8 +19,14 @@ from coevo.sweep import SweepError, desugar_seeds, expand, plan
 
 runner = CliRunner()
 TIMING = ["seconds", "robot_steps_per_s"]
-TINY = ["ga.generations=2", "ga.trials=6", "ga.population=4", "ga.episodes=3",
-        "ga.fitness_episodes=2", "simulator.steps=15"]  # fmt: skip
+TINY = [
+    "ga.generations=2",
+    "ga.trials=6",
+    "ga.population=4",
+    "ga.episodes=3",
+    "ga.fitness_episodes=2",
+    "simulator.steps=15",
+]
 
 
 def tree(root: Path) -> dict[str, tuple[pd.DataFrame, ...]]:
@@ -53,8 +59,11 @@ def test_seeds_sugar():
     assert desugar_seeds(["seeds=0-29"]) == ["seed=range(0,30)"]
     assert desugar_seeds(["seeds=3,5,8"]) == ["seed=3,5,8"]
     assert desugar_seeds(["seeds=4", "x=1"]) == ["seed=4", "x=1"]
-    for bad, message in [(["seeds=5-2"], "A <= B"), (["seeds=abc"], "not understood"),
-                         (["seeds=1", "seed=2"], "not both")]:  # fmt: skip
+    for bad, message in [
+        (["seeds=5-2"], "A <= B"),
+        (["seeds=abc"], "not understood"),
+        (["seeds=1", "seed=2"], "not both"),
+    ]:
         with pytest.raises(SweepError, match=message):
             desugar_seeds(bad)
 
@@ -78,7 +87,7 @@ def test_plan_validates_everything_before_work(tmp_path):
     jobs = plan(["case=hand_fixed,evolve_learn", "seeds=0-2", "ga.elites=1"], out)
     assert len(jobs) == 6 and len({j.path for j in jobs}) == 6
     assert [j.config["seed"] for j in jobs[:3]] == [0, 1, 2]
-    with pytest.raises(ConfigError, match="ga.elites=30"):
+    with pytest.raises(ConfigError, match=r"ga\.elites=30"):
         plan(["case=hand_fixed", "ga.elites=1,30"], out)
     with pytest.raises(SweepError, match="would write the same folder"):
         plan(["case=hand_fixed", "seed=1,1"], out)
@@ -138,10 +147,23 @@ def test_a_failing_run_does_not_stop_the_others(tmp_path, monkeypatch):
 
 
 def _start(out: Path, *extra: str) -> subprocess.Popen:
-    cmd = [sys.executable, "-m", "coevo.cli", "sweep", "seeds=0-3", "ga.generations=12",
-           "--out", str(out), "-j", "2", "-q", *extra]  # fmt: skip
-    return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                            start_new_session=True)  # fmt: skip
+    cmd = [
+        sys.executable,
+        "-m",
+        "coevo.cli",
+        "sweep",
+        "seeds=0-3",
+        "ga.generations=12",
+        "--out",
+        str(out),
+        "-j",
+        "2",
+        "-q",
+        *extra,
+    ]
+    return subprocess.Popen(
+        cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True
+    )
 
 
 def _wait_for_first_run(proc: subprocess.Popen, out: Path, timeout: float = 120) -> None:
@@ -188,10 +210,19 @@ def test_dask_backend_gives_identical_tables(tmp_path):
     args = ("case=evolve_fixed,hand_learn", "seeds=0-1", *TINY)
     r = sweep(*args, "--out", str(tmp_path / "loky"), "-j", "2", "-q")
     assert r.exit_code == 0, r.output
-    with LocalCluster(n_workers=2, threads_per_worker=1, host="127.0.0.1",
-                      dashboard_address=None) as cluster:  # fmt: skip
-        r = sweep(*args, "--out", str(tmp_path / "dask"), "--backend", "dask",
-                  "--scheduler", cluster.scheduler_address, "-q")  # fmt: skip
+    with LocalCluster(
+        n_workers=2, threads_per_worker=1, host="127.0.0.1", dashboard_address=None
+    ) as cluster:
+        r = sweep(
+            *args,
+            "--out",
+            str(tmp_path / "dask"),
+            "--backend",
+            "dask",
+            "--scheduler",
+            cluster.scheduler_address,
+            "-q",
+        )
     assert r.exit_code == 0, r.output
     assert_same_tree(tmp_path / "loky", tmp_path / "dask")
     r = sweep(*args, "--out", str(tmp_path / "local"), "--backend", "dask", "-j", "2", "-q")
