@@ -34,6 +34,10 @@ from coevo.tasks.lifting import BEHAVIOURS, N_ROBOTS, N_STATES, LiftingParams
 
 STRUCTURE_NAMES = np.array([">".join(BEHAVIOURS[b] for b in perm) for perm in PERMS])
 CONTROL_NAMES = np.array([*BEHAVIOURS, "none"])  # index -1 -> "none"
+GENERATION_COLUMNS = [
+    "generation", "fitness_mean", "fitness_std", "fitness_best", "fitness_min", "fitness_median",
+    "p_hard", "p_soft", "structure_mode", "structure_share", "seconds", "robot_steps_per_s",
+]  # fmt: skip
 
 
 @dataclass
@@ -58,71 +62,49 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
     g, st = cfg.ga, cfg.structure
     sim = LiftingParams.from_config(cfg.simulator)
     evolve = cfg.behaviours.kind == Kind.evolved
-    learn = st.mode == Mode.learned
     fixed = structure_index([BEHAVIOURS.index(name) for name in st.order])
     alpha = alpha_schedule(st.alpha0, st.alpha_decay, g.episodes)
     steps_per_generation = g.trials * g.episodes * N_ROBOTS * sim.steps
 
     pools = init_pools(stream(cfg.seed, "init"), g.population, N_STATES, g.init_sigma)
-    hand = [q[None] for q in hand_q_tables()]
     rates = [g.p_hard, g.p_soft]  # the adaptive rates p_hard, p_soft (eq 27)
     fbar: list[float] = []
     rows: list[dict] = []
-    per_trial: dict[str, list[np.ndarray]] = {k: [] for k in ("members", "fit", "final", "ep")}
+    history: dict[str, list[np.ndarray]] = {"members": [], "fitness": [], "final": [], "ep": []}
     kernel_seconds = 0.0
 
     for m in range(1, g.generations + 1):
         t0 = time.perf_counter()
         rng = generation_streams(cfg.seed, m)
-        if evolve:  # a trial draws one individual from each pool (ESP-style)
-            members = draw_trials(
-                rng["draws"], g.trials, g.population, len(pools), g.sampling.value
-            )
-            tables = [pool[members[:, b]] for b, pool in enumerate(pools)]
-        else:
-            members = np.full((g.trials, len(BEHAVIOURS)), -1, dtype=np.int64)
-            tables = [np.broadcast_to(q, (g.trials, *q.shape[1:])) for q in hand]
+        members, tables = _behaviour_sets(pools if evolve else None, rng["draws"], g)
         masks = percept_masks(stack_activity([greedy_activity(q) for q in tables]))  # eq (16)
-
         draws = draw_lifetimes(rng, g.trials, g.episodes, st.candidates, sim)
         k0 = time.perf_counter()
         life = evaluate(
-            masks, draws, sim, alpha, learn=learn, fixed=fixed, epsilon=st.epsilon,
-            exact=st.search == Search.exact,
+            masks, draws, sim, alpha, learn=st.mode == Mode.learned, fixed=fixed,
+            epsilon=st.epsilon, exact=st.search == Search.exact,
         )  # fmt: skip
         kernel_seconds += time.perf_counter() - k0
         fitness = trial_fitness(life.episode_reward, g.fitness_episodes)  # eq (13)
         fbar.append(float(fitness.mean()))
-
         final = life.structures[:, -1, :]  # (T, R) structure of each robot's last episode
-        counts = np.bincount(final.ravel(), minlength=N_STRUCTURES)
-        bred_with_mutation = evolve and mutation_on(m, g.mutation_off_after)
-        row = {
-            "generation": m,
-            "fitness_mean": fbar[-1],
-            "fitness_std": float(fitness.std(ddof=1)) if g.trials > 1 else 0.0,
-            "fitness_best": float(fitness.max()),
-            "fitness_min": float(fitness.min()),
-            "fitness_median": float(np.median(fitness)),
-            "p_hard": (rates[0] if bred_with_mutation else 0.0) if evolve else math.nan,
-            "p_soft": (rates[1] if bred_with_mutation else 0.0) if evolve else math.nan,
-            "structure_mode": STRUCTURE_NAMES[int(counts.argmax())],
-            "structure_share": float(counts.max() / final.size),
-        }
-        for key, value in zip(("members", "fit", "final", "ep"), (members, fitness, final,
-                              life.episode_reward), strict=True):  # fmt: skip
-            per_trial[key].append(value)
+        for key, value in zip(history, (members, fitness, final, life.episode_reward), strict=True):
+            history[key].append(value)
+        row = _generation_row(m, fitness, final)
+        # the rates that bred this population (row 1: the initial rates)
+        bred = [r if mutation_on(m, g.mutation_off_after) else 0.0 for r in rates]
+        row["p_hard"], row["p_soft"] = bred if evolve else (math.nan, math.nan)
 
         if evolve and m < g.generations:
             if m >= g.adapt.l2 + 1:  # eqs (26), (27)
-                d = fitness_derivative(fbar, m, g.adapt.l1, g.adapt.l2)
                 a = g.adapt
+                d = fitness_derivative(fbar, m, a.l1, a.l2)
                 rates = [mutation_rate_step(p, d, a.eta, a.theta, a.kappa, a.gamma) for p in rates]
             mutate = mutation_on(m + 1, g.mutation_off_after)
             pools = [
                 breed(
                     pool,
-                    share_fitness(members[:, b], fitness, g.population),
+                    share_fitness(members[:, b], fitness, g.population),  # eq (14)
                     rng["breed"],
                     elites=g.elites,
                     p_crossover=g.p_crossover,
@@ -133,20 +115,49 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
                 )
                 for b, pool in enumerate(pools)
             ]
-        seconds = time.perf_counter() - t0
-        row["seconds"] = seconds
-        row["robot_steps_per_s"] = steps_per_generation / seconds
+        row["seconds"] = time.perf_counter() - t0
+        row["robot_steps_per_s"] = steps_per_generation / row["seconds"]
         rows.append(row)
         if on_generation is not None:
             on_generation({**row, "generations": g.generations})
 
     champion, trajectory = _champion(cfg, sim, tables, masks, members, fitness, life)
-    generations = _with_keys(cfg, pd.DataFrame(rows))
-    trials = _with_keys(cfg, _trials_frame(per_trial, g.trials))
-    total = time.perf_counter() - started
-    timings = {"seconds": total, "kernel_seconds": kernel_seconds, "robot_steps": len(rows)
-               * steps_per_generation}  # fmt: skip
-    return RunResult(generations, trials, _with_keys(cfg, trajectory), champion, timings)
+    timings = {
+        "seconds": time.perf_counter() - started,
+        "kernel_seconds": kernel_seconds,
+        "robot_steps": g.generations * steps_per_generation,
+    }
+    return RunResult(
+        _with_keys(cfg, pd.DataFrame(rows, columns=GENERATION_COLUMNS)),
+        _with_keys(cfg, _trials_frame(history, g.trials)),
+        _with_keys(cfg, trajectory),
+        champion,
+        timings,
+    )
+
+
+def _behaviour_sets(pools, rng: np.random.Generator, g) -> tuple[np.ndarray, list[np.ndarray]]:
+    """Each trial's behaviour set: the individual drawn from each pool ``(T, 5)`` (ESP-style)
+    and the Q-tables ``[(T, states_b, 2)]``; with no pools, the hand-designed set (members -1)."""
+    if pools is None:
+        members = np.full((g.trials, len(BEHAVIOURS)), -1, dtype=np.int64)
+        return members, [np.broadcast_to(q, (g.trials, *q.shape)) for q in hand_q_tables()]
+    members = draw_trials(rng, g.trials, g.population, len(pools), g.sampling.value)
+    return members, [pool[members[:, b]] for b, pool in enumerate(pools)]
+
+
+def _generation_row(m: int, fitness: np.ndarray, final: np.ndarray) -> dict:
+    counts = np.bincount(final.ravel(), minlength=N_STRUCTURES)
+    return {
+        "generation": m,
+        "fitness_mean": float(fitness.mean()),
+        "fitness_std": float(fitness.std(ddof=1)) if fitness.size > 1 else 0.0,
+        "fitness_best": float(fitness.max()),
+        "fitness_min": float(fitness.min()),
+        "fitness_median": float(np.median(fitness)),
+        "structure_mode": STRUCTURE_NAMES[int(counts.argmax())],
+        "structure_share": float(counts.max() / final.size),
+    }
 
 
 def _with_keys(cfg: Config, frame: pd.DataFrame) -> pd.DataFrame:
@@ -155,20 +166,20 @@ def _with_keys(cfg: Config, frame: pd.DataFrame) -> pd.DataFrame:
     return frame
 
 
-def _trials_frame(per_trial: dict[str, list[np.ndarray]], trials: int) -> pd.DataFrame:
-    members = np.concatenate(per_trial["members"])
-    final = np.concatenate(per_trial["final"])
-    generations = len(per_trial["fit"])
+def _trials_frame(history: dict[str, list[np.ndarray]], trials: int) -> pd.DataFrame:
+    members = np.concatenate(history["members"])
+    final = np.concatenate(history["final"])
+    generations = len(history["fitness"])
     data: dict[str, object] = {
         "generation": np.repeat(np.arange(1, generations + 1), trials),
         "trial": np.tile(np.arange(trials), generations),
     }
     for b, name in enumerate(BEHAVIOURS):
         data[f"ind_{name}"] = members[:, b]
-    data["fitness"] = np.concatenate(per_trial["fit"])
+    data["fitness"] = np.concatenate(history["fitness"])
     for i in range(final.shape[1]):
         data[f"structure_r{i}"] = STRUCTURE_NAMES[final[:, i]]
-    data["episode_reward"] = list(np.concatenate(per_trial["ep"]))
+    data["episode_reward"] = list(np.concatenate(history["ep"]))
     return pd.DataFrame(data)
 
 
