@@ -24,7 +24,7 @@ from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from coevo.config import CASES, ConfigError, compose_many, to_dict
+from coevo.config import CASES, compose_many, to_dict
 from coevo.jobs import Job, make_job
 
 ALL_CASES = "case=" + ",".join(CASES)
@@ -108,11 +108,7 @@ def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
     bases: dict[tuple[str, ...], int] = {}
     for run in runs:
         bases.setdefault(tuple(o for o in run if _key(o) != "seed"), len(bases))
-    try:
-        composed = compose_many(list(bases))
-    except ConfigError as exc:
-        raise ConfigError(str(exc)) from None
-    configs = [to_dict(c) for c in composed]
+    configs = [to_dict(c) for c in compose_many(list(bases))]
     jobs, seen = [], {}
     for run in runs:
         config = copy.deepcopy(configs[bases[tuple(o for o in run if _key(o) != "seed")]])
