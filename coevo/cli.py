@@ -366,6 +366,43 @@ def _print_sweep_summary(planned, outcomes, wall: float) -> None:
     out_console.print(table)
 
 
+PLOT_HELP = (
+    "Draw the paper's figures and a statistical summary from the Parquet results of every run "
+    "folder below DIR (one run, a sweep, or several sweeps)."
+)
+PLOT_EPILOG = (
+    "\b\nWrites into DIR/figures (or --out):\n"
+    "  fig3_fitness.png/.svg      Fig. 3: mean fitness over generations, per case and variant\n"
+    "  fig4_trajectory.png/.svg   Fig. 4: one episode of a champion (--run, or the best seed)\n"
+    "  structures.png/.svg        learned structures: layers x behaviours, next to the hand one\n"
+    "  mutation_rates.png/.svg    p_hard and p_soft over generations\n"
+    "  summary.csv, comparisons.csv\n"
+    "\b\nExamples:\n"
+    "  coevo plot outputs/\n"
+    "  coevo plot outputs/ --run outputs/evolve_learn/seed=3 --out figures/"
+)
+
+
+@app.command(help=PLOT_HELP, epilog=PLOT_EPILOG)
+def plot(
+    root: Annotated[Path, typer.Argument(help="A results folder (any tree of run folders).")],
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", help="Figures folder (default DIR/figures).")
+    ] = None,
+    run: Annotated[
+        Path | None, typer.Option("--run", help="The run folder whose champion Fig. 4 shows.")
+    ] = None,
+    dpi: Annotated[int, typer.Option("--dpi", min=30, max=600, help="PNG resolution.")] = 150,
+) -> None:
+    from coevo.plots import PlotError, make_figures, print_report
+
+    try:
+        report = make_figures(root, out=out, run=run, dpi=dpi)
+    except PlotError as exc:
+        _fail(str(exc))
+    print_report(report, out_console)
+
+
 @app.command(help="Measure the kernel, a paper-size run and the speed-up over the reference.")
 def bench(
     repeats: Annotated[int, typer.Option("--repeats", "-r", min=1, help="Timed repeats.")] = 5,

@@ -63,7 +63,8 @@ def run_dir(out: Path | str, case: str, seed: int, overrides: Sequence[str] = ()
     return path / f"seed={seed}"
 
 
-def _write_atomic(path: Path, write) -> None:
+def write_atomic(path: Path, write) -> None:
+    """``write(tmp)`` to a temporary name in the same folder, then move it into place."""
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     try:
         write(tmp)
@@ -74,7 +75,7 @@ def _write_atomic(path: Path, write) -> None:
 
 
 def write_text(path: Path, text: str) -> None:
-    _write_atomic(path, lambda tmp: tmp.write_text(text))
+    write_atomic(path, lambda tmp: tmp.write_text(text))
 
 
 def write_json(path: Path, data: Any) -> None:
@@ -142,7 +143,7 @@ def write_run(path: Path, result, config: dict, config_hash: str, overrides: Seq
     manifest, last; returns the manifest."""
     for name in TABLES:
         frame: pd.DataFrame = getattr(result, name)
-        _write_atomic(path / f"{name}.parquet", lambda tmp, f=frame: f.to_parquet(tmp, index=False))
+        write_atomic(path / f"{name}.parquet", lambda tmp, f=frame: f.to_parquet(tmp, index=False))
     write_json(path / CHAMPION, result.champion)
     last = result.generations.iloc[-1]
     timings = dict(result.timings)
