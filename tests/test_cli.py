@@ -151,3 +151,29 @@ def test_real_process_bad_input_has_no_traceback(tmp_path):
     assert done.returncode == 2
     assert "Traceback" not in done.stderr and "ga.trials" in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1
+
+
+def test_plot_after_a_real_sweep_writes_every_figure(tmp_path, small_overrides):
+    out = tmp_path / "sweep"
+    r = invoke("sweep", "seeds=0-1", *small_overrides, "--out", str(out), "-j", "1", "-q")
+    assert r.exit_code == 0, r.output
+    r = invoke("plot", str(out))
+    assert r.exit_code == 0, r.output
+    figures = out / "figures"
+    for name in ("fig3_fitness", "fig4_trajectory", "structures", "mutation_rates"):
+        assert (figures / f"{name}.png").stat().st_size > 0
+        assert (figures / f"{name}.svg").stat().st_size > 0
+    summary = pd.read_csv(figures / "summary.csv")
+    assert sorted(summary["case"]) == ["evolve_fixed", "evolve_learn", "hand_fixed", "hand_learn"]
+    assert (summary["seeds"] == 2).all()
+    assert "8 runs used, 0 skipped" in r.stdout
+
+
+@pytest.mark.parametrize("make", ["missing", "empty"])
+def test_plot_bad_folder_exits_2(tmp_path, make):
+    root = tmp_path / "results"
+    if make == "empty":
+        root.mkdir()
+    r = invoke("plot", str(root))
+    assert r.exit_code == 2 and len(r.stderr.strip().splitlines()) == 1
+    assert not (root / "figures").exists()
