@@ -4,7 +4,9 @@
 - a full paper-size evolve_learn run (40 x 100 trials x 20 episodes x 100 steps x 3 robots);
 - the kernel's speed-up over :mod:`coevo.reference` on the same trials, in the same process;
 - the time a fresh process takes to load the cached kernels;
-- optionally (``--sweep``) the paper's full sweep, 4 cases x 30 seeds, with 1 and 2 workers.
+- optionally (``--sweep``) the paper's full sweep, 4 cases x 30 seeds: with 1 worker of 1 thread,
+  1 worker using every core through numba threads, and 2 workers of 1 thread; the parallel
+  efficiency compares 2 workers with 1 at the same threads per worker.
 
 Every figure is the median of several repeats; ratios are taken within one process.
 """
@@ -116,12 +118,13 @@ def startup(repeats: int) -> float:
     return statistics.median(times)
 
 
-def sweep_time(seeds: int, jobs: int, out: Path) -> float:
-    """Wall seconds of ``coevo sweep seeds=0-<seeds-1> --jobs N`` (4 cases, paper size)."""
+def sweep_time(seeds: int, jobs: int, threads: int, out: Path) -> float:
+    """Wall seconds of ``coevo sweep seeds=0-<seeds-1> --jobs N --threads T`` (4 cases, paper
+    size), in a fresh process: start-up, planning, workers and writing included."""
     t0 = time.perf_counter()
     subprocess.run(
         [sys.executable, "-m", "coevo.cli", "sweep", f"seeds=0-{seeds - 1}", "--jobs", str(jobs),
-         "--out", str(out), "--quiet"],
+         "--threads", str(threads), "--out", str(out), "--quiet"],
         check=True,
         stdout=subprocess.DEVNULL,
     )  # fmt: skip
@@ -154,13 +157,17 @@ def main(repeats: int = 5, sweep: bool = False, seeds: int = 30, console: Consol
     add("speed-up over reference", ratio, "x", TARGETS["speedup"])
     add("fresh process, cached kernel", startup(3), "s", TARGETS["startup"], higher=False)
     if sweep:
+        runs = 4 * seeds
         with tempfile.TemporaryDirectory() as tmp:
-            t1 = sweep_time(seeds, 1, Path(tmp) / "w1")
-            t2 = sweep_time(seeds, 2, Path(tmp) / "w2")
-        target = TARGETS["sweep_2w"] * seeds / 30
-        add(f"sweep 4 x {seeds} runs, 1 worker", t1, "s")
-        add(f"sweep 4 x {seeds} runs, 2 workers", t2, "s", target, higher=False)
-        add("parallel efficiency (1w / 2w)", t1 / t2, "x", TARGETS["efficiency"])
+            serial = sweep_time(seeds, 1, 1, Path(tmp) / "serial")
+            threaded = sweep_time(seeds, 1, 0, Path(tmp) / "threaded")
+            two = sweep_time(seeds, 2, 0, Path(tmp) / "two")
+        add(f"sweep of {runs}, 1 worker x 1 thread", serial, "s")
+        add(f"sweep of {runs}, 1 worker x {cores} threads", threaded, "s")
+        add(f"sweep of {runs}, 2 workers x 1 thread", two, "s",
+            TARGETS["sweep_2w"] * seeds / 30, higher=False)  # fmt: skip
+        add("  per run, 2 workers", two / runs, "s")
+        add("parallel efficiency (1w / 2w)", serial / two, "x", TARGETS["efficiency"])
 
     table = Table(title="coevo bench")
     for col in ("measure", "value", "unit", "target", "ok"):

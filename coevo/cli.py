@@ -13,8 +13,9 @@ from rich.console import Console
 
 from coevo import __version__
 
-console = Console(stderr=True, highlight=False)
-out_console = Console(highlight=False, soft_wrap=True)
+# Piped output (no terminal) gets 120 columns rather than rich's 80, so tables stay readable.
+console = Console(stderr=True, highlight=False, width=None if sys.stderr.isatty() else 120)
+out_console = Console(highlight=False, soft_wrap=True, width=None if sys.stdout.isatty() else 120)
 
 
 def _groups_help() -> str:

@@ -11,10 +11,10 @@ from __future__ import annotations
 import hashlib
 import json
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, is_dataclass
 from enum import StrEnum
 from pathlib import Path
-from typing import Any
+from typing import Any, get_args, get_origin, get_type_hints
 
 from omegaconf import DictConfig, OmegaConf
 
@@ -292,16 +292,49 @@ def validate(cfg: DictConfig | Config) -> None:
 
 
 def to_config(cfg: DictConfig | dict, check: bool = True) -> Config:
-    """A typed :class:`Config` from a composed DictConfig or a plain dict (as workers receive)."""
-    try:
-        merged = OmegaConf.merge(OmegaConf.structured(Config), cfg)
-        out = OmegaConf.to_object(merged)
-    except Exception as exc:
-        raise ConfigError(_explain(exc, [])) from None
-    assert isinstance(out, Config)
+    """A typed :class:`Config` from a composed DictConfig or a plain dict (as workers receive).
+
+    Missing keys take the schema's defaults; an unknown key or a value of the wrong type is a
+    ConfigError. (A plain conversion: OmegaConf's structured merge costs ~50 ms a run.)"""
+    data = OmegaConf.to_container(cfg, resolve=True) if isinstance(cfg, DictConfig) else cfg
+    out = _build(Config, data, "")
     if check:
         validate(out)
     return out
+
+
+def _build(cls: type, data: Any, path: str) -> Any:
+    """The dataclass ``cls`` from a mapping, checking keys and converting values to field types."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path.rstrip('.') or 'the config'} must be a mapping, got {data!r}")
+    hints = get_type_hints(cls)
+    names = {f.name for f in fields(cls)}
+    unknown = sorted(set(data) - names)
+    if unknown:
+        raise ConfigError(f"unknown key '{path}{unknown[0]}'; keys: {', '.join(sorted(names))}")
+    return cls(**{k: _convert(hints[k], v, f"{path}{k}") for k, v in data.items()})
+
+
+def _convert(kind: Any, value: Any, key: str) -> Any:
+    if is_dataclass(kind):
+        return _build(kind, value, f"{key}.")
+    if isinstance(kind, type) and issubclass(kind, StrEnum):
+        try:
+            return kind(value)
+        except ValueError:
+            raise ConfigError(
+                f"{key}={value} is not allowed; choose one of: {', '.join(kind)}"
+            ) from None
+    if get_origin(kind) is list:
+        if not isinstance(value, list | tuple):
+            raise ConfigError(f"{key}={value} must be a list")
+        (item,) = get_args(kind)
+        return [_convert(item, v, f"{key}[{i}]") for i, v in enumerate(value)]
+    if kind is float and isinstance(value, int | float) and not isinstance(value, bool):
+        return float(value)
+    if isinstance(value, kind) and not (kind is int and isinstance(value, bool)):
+        return value
+    raise ConfigError(f"{key}={value!r} must be of type {kind.__name__}")
 
 
 def to_dict(cfg: DictConfig | Config) -> dict[str, Any]:

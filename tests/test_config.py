@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from coevo.config import ConfigError, compose, conf_dir, config_hash, groups, to_config, to_dict
@@ -104,3 +106,22 @@ def test_bad_input_is_one_clear_line(override, message):
     text = str(err.value)
     assert message in text
     assert "\n" not in text
+
+
+def test_to_config_from_a_plain_dict_checks_keys_and_types():
+    d = to_dict(compose(["case=hand_learn", "seed=5"]))
+    c = to_config(d)
+    assert c.case == "hand_learn" and c.seed == 5 and c.structure.search == "stochastic"
+    assert isinstance(c.simulator.side, float) and isinstance(c.ga.trials, int)
+    assert to_config({"seed": 2, "ga": {"generations": 3}}).ga.population == 20  # defaults
+    for bad, message in [
+        ({"ga": {"foo": 1}}, "unknown key 'ga.foo'"),
+        ({"ga": {"trials": "many"}}, "ga.trials='many' must be of type int"),
+        ({"ga": {"trials": True}}, "ga.trials=True must be of type int"),
+        ({"structure": {"search": "greedy"}}, "choose one of: stochastic, exact"),
+        ({"ga": 3}, "ga must be a mapping"),
+        ({"structure": {"order": "Stop"}}, "structure.order=Stop must be a list"),
+        ({"ga": {"elites": 50}}, "ga.elites=50 is out of range"),
+    ]:
+        with pytest.raises(ConfigError, match=re.escape(message)):
+            to_config(bad)
