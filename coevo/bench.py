@@ -123,11 +123,23 @@ def sweep_time(seeds: int, jobs: int, threads: int, out: Path) -> float:
     size), in a fresh process: start-up, planning, workers and writing included."""
     t0 = time.perf_counter()
     subprocess.run(
-        [sys.executable, "-m", "coevo.cli", "sweep", f"seeds=0-{seeds - 1}", "--jobs", str(jobs),
-         "--threads", str(threads), "--out", str(out), "--quiet"],
+        [
+            sys.executable,
+            "-m",
+            "coevo.cli",
+            "sweep",
+            f"seeds=0-{seeds - 1}",
+            "--jobs",
+            str(jobs),
+            "--threads",
+            str(threads),
+            "--out",
+            str(out),
+            "--quiet",
+        ],
         check=True,
         stdout=subprocess.DEVNULL,
-    )  # fmt: skip
+    )
     return time.perf_counter() - t0
 
 
@@ -164,8 +176,13 @@ def main(repeats: int = 5, sweep: bool = False, seeds: int = 30, console: Consol
             two = sweep_time(seeds, 2, 0, Path(tmp) / "two")
         add(f"sweep of {runs}, 1 worker x 1 thread", serial, "s")
         add(f"sweep of {runs}, 1 worker x {cores} threads", threaded, "s")
-        add(f"sweep of {runs}, 2 workers x 1 thread", two, "s",
-            TARGETS["sweep_2w"] * seeds / 30, higher=False)  # fmt: skip
+        add(
+            f"sweep of {runs}, 2 workers x 1 thread",
+            two,
+            "s",
+            TARGETS["sweep_2w"] * seeds / 30,
+            higher=False,
+        )
         add("  per run, 2 workers", two / runs, "s")
         add("parallel efficiency (1w / 2w)", serial / two, "x", TARGETS["efficiency"])
 

@@ -327,8 +327,9 @@ def _print_plan(planned, states) -> None:
         table.add_column(col)
     for i, (job, state) in enumerate(zip(planned, states, strict=True)):
         rest = " ".join(o for o in job.overrides if o.split("=")[0] not in ("case", "seed"))
-        table.add_row(str(i), job.config["case"], str(job.config["seed"]), rest, state,
-                      str(job.path))  # fmt: skip
+        table.add_row(
+            str(i), job.config["case"], str(job.config["seed"]), rest, state, str(job.path)
+        )
     out_console.print(table)
     counts = Counter(states)
     out_console.print(", ".join(f"{n} {s}" for s, n in sorted(counts.items())))

@@ -81,9 +81,15 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
         draws = draw_lifetimes(rng, g.trials, g.episodes, st.candidates, sim)
         k0 = time.perf_counter()
         life = evaluate(
-            masks, draws, sim, alpha, learn=st.mode == Mode.learned, fixed=fixed,
-            epsilon=st.epsilon, exact=st.search == Search.exact,
-        )  # fmt: skip
+            masks,
+            draws,
+            sim,
+            alpha,
+            learn=st.mode == Mode.learned,
+            fixed=fixed,
+            epsilon=st.epsilon,
+            exact=st.search == Search.exact,
+        )
         kernel_seconds += time.perf_counter() - k0
         fitness = trial_fitness(life.episode_reward, g.fitness_episodes)  # eq (13)
         fbar.append(float(fitness.mean()))

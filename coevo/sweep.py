@@ -137,7 +137,6 @@ class Outcome:
     final_fitness: float = float("nan")
     seconds: float = 0.0
     error: str = ""
-    skipped: bool = False
 
 
 def worker(
@@ -150,22 +149,22 @@ def worker(
 
     job = Job(config, overrides, Path(path))
     t0 = time.perf_counter()
-    sink = io.StringIO()
+    outcome = Outcome(path, config["case"], config["seed"], job.label, ok=False)
     mute = contextlib.ExitStack()
     if quiet:
+        sink = io.StringIO()
         mute.enter_context(contextlib.redirect_stdout(sink))
         mute.enter_context(contextlib.redirect_stderr(sink))
     try:
         with mute:
             manifest = execute(job, threads=threads)
-        return Outcome(path, config["case"], config["seed"], job.label, True,
-                       manifest["final_fitness_mean"], time.perf_counter() - t0)  # fmt: skip
+        outcome.ok, outcome.final_fitness = True, manifest["final_fitness_mean"]
     except Exception as exc:
-        error = f"{type(exc).__name__}: {exc}".splitlines()[0]
+        outcome.error = f"{type(exc).__name__}: {exc}".splitlines()[0]
         with contextlib.suppress(OSError):
-            results.mark_failed(job.path, error, overrides, traceback.format_exc())
-        return Outcome(path, config["case"], config["seed"], job.label, False,
-                       seconds=time.perf_counter() - t0, error=error)  # fmt: skip
+            results.mark_failed(job.path, outcome.error, overrides, traceback.format_exc())
+    outcome.seconds = time.perf_counter() - t0
+    return outcome
 
 
 def threads_per_worker(jobs: int, threads: int | None = None) -> int:
