@@ -15,17 +15,29 @@ __version__ = "0.1.0"
 # kernel calling into an edited helper in another module would load stale code: the cache folder
 # is named after a hash of all of them instead.
 _KERNEL_SOURCES = ("lifetime.py", "tasks/lifting.py", "agent/structure.py", "agent/subsumption.py")
+# Everything that decides a run's numbers: a results folder made by other code is stale.
+_SCIENCE_SOURCES = ("lifetime.py", "experiment.py", "streams.py", "tasks", "agent", "evolution")
+
+
+def _digest(names: tuple[str, ...]) -> str:
+    here = Path(__file__).resolve().parent
+    digest = hashlib.sha256()
+    for name in names:
+        path = here / name
+        for file in sorted(path.glob("*.py")) if path.is_dir() else [path]:
+            if file.is_file():
+                digest.update(file.name.encode() + file.read_bytes())
+    return digest.hexdigest()[:12]
+
+
+def code_digest() -> str:
+    """A hash of coevo's science sources: results made by other code are recomputed."""
+    return _digest(_SCIENCE_SOURCES)
 
 
 def _numba_cache_dir() -> str:
     """A user-writable numba cache folder, so cached kernels work with a read-only site-packages."""
-    here = Path(__file__).resolve().parent
-    digest = hashlib.sha256()
-    for name in _KERNEL_SOURCES:
-        path = here / name
-        if path.is_file():
-            digest.update(path.read_bytes())
-    tag = f"numba-{__version__}-{digest.hexdigest()[:12]}"
+    tag = f"numba-{__version__}-{_digest(_KERNEL_SOURCES)}"
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
     for root in (os.path.join(base, "coevo"), os.path.join(tempfile.gettempdir(), "coevo-cache")):
         folder = os.path.join(root, tag)

@@ -114,8 +114,19 @@ def startup(repeats: int) -> float:
     times = []
     for _ in range(repeats):
         done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+        if done.returncode != 0:
+            raise BenchError(f"the start-up probe failed: {_last_line(done.stderr)}")
         times.append(float(done.stdout.strip().splitlines()[-1]))
     return statistics.median(times)
+
+
+class BenchError(RuntimeError):
+    """A measurement that could not be taken; one line for the user."""
+
+
+def _last_line(text: str) -> str:
+    lines = [line for line in text.strip().splitlines() if line.strip()]
+    return lines[-1] if lines else "no output"
 
 
 def sweep_time(seeds: int, jobs: int, threads: int, out: Path) -> float:

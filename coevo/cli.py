@@ -10,6 +10,7 @@ from typing import Annotated, NoReturn
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 
 from coevo import __version__
 
@@ -57,7 +58,7 @@ class UsageError(Exception):
 
 
 def _fail(message: str, code: int = 2) -> NoReturn:
-    console.print(f"[bold red]error:[/] {message}", soft_wrap=True)
+    console.print(f"[bold red]error:[/] {escape(message)}", soft_wrap=True)
     raise typer.Exit(code)
 
 
@@ -113,7 +114,7 @@ def run(
 ) -> None:
     from coevo import results
     from coevo.config import ConfigError, compose, to_dict
-    from coevo.jobs import make_job
+    from coevo.jobs import case_defaults, make_job
 
     overrides = list(overrides or [])
     try:
@@ -126,18 +127,26 @@ def run(
 
         out_console.print(OmegaConf.to_yaml(composed), end="", markup=False)
         return
-    job = make_job(to_dict(composed), overrides, out)
+    config = to_dict(composed)
+    job = make_job(config, overrides, out, case_defaults([config["case"]])[config["case"]])
     state = results.status(job.path, job.hash)
     if state == "complete" and not force:
         out_console.print(f"already complete: {job.path} (use --force to redo it)")
         return
     if state == "mismatch" and not force:
         _fail(f"{job.path} holds the results of another config; use --force to replace them")
+    if state == "stale":
+        console.print(f"{job.path} was made by other coevo code: redoing it")
     try:
         results.check_writable(out)
     except results.ResultsError as exc:
         _fail(str(exc))
-    manifest = _run_with_progress(job, threads, quiet)
+    from coevo.jobs import RunBusy
+
+    try:
+        manifest = _run_with_progress(job, threads, quiet)
+    except RunBusy as exc:
+        _fail(str(exc), code=1)
     _print_summary(job, manifest)
 
 
@@ -232,7 +241,7 @@ def sweep(
 
     from coevo import results
     from coevo.config import ConfigError
-    from coevo.sweep import SweepError, plan
+    from coevo.sweep import SweepError, check_scheduler, plan
 
     if backend not in ("loky", "dask"):
         _fail(f"--backend {backend} is unknown; choose one of: loky, dask")
@@ -252,11 +261,15 @@ def sweep(
         _fail(f"{clash.path} holds the results of another config; use --force or another --out")
     try:
         results.check_writable(out)
-    except results.ResultsError as exc:
+        if scheduler:
+            check_scheduler(scheduler)
+    except (results.ResultsError, SweepError) as exc:
         _fail(str(exc))
     todo = [j for j, s in zip(planned, states, strict=True) if force or s != "complete"]
     if len(todo) < len(planned):
         console.print(f"{len(planned) - len(todo)} of {len(planned)} runs already complete")
+    if stale := states.count("stale"):
+        console.print(f"{stale} runs were made by other coevo code: redoing them")
     t0 = time.perf_counter()
     try:
         outcomes = _sweep_with_progress(todo, jobs, backend, scheduler, threads, quiet)
@@ -266,7 +279,9 @@ def sweep(
     failed = [o for o in outcomes if not o.ok]
     _print_sweep_summary(planned, outcomes, wall)
     for o in failed:
-        console.print(f"[bold red]failed:[/] {o.label}: {o.error} ({o.path})", soft_wrap=True)
+        console.print(
+            f"[bold red]failed:[/] {escape(f'{o.label}: {o.error} ({o.path})')}", soft_wrap=True
+        )
     if failed:
         console.print(f"{len(failed)} run(s) failed; run the same command again to retry them")
         raise typer.Exit(1)
@@ -286,7 +301,10 @@ def _sweep_with_progress(todo, jobs, backend, scheduler, threads, quiet):
 
     kwargs = dict(n_jobs=jobs, backend=backend, scheduler=scheduler, threads=threads or None)
     if quiet or not todo:
-        return execute(todo, **kwargs)
+        try:
+            return execute(todo, **kwargs)
+        except KeyboardInterrupt:
+            _interrupted(todo)
     columns = (
         TextColumn("[bold]sweep"),
         BarColumn(),
@@ -309,12 +327,18 @@ def _sweep_with_progress(todo, jobs, backend, scheduler, threads, quiet):
             return execute(todo, on_outcome=on_outcome, **kwargs)
         except KeyboardInterrupt:
             progress.stop()
-            done = progress.tasks[0].completed
-            console.print(
-                f"[bold red]interrupted[/]: {done:.0f} of {len(todo)} runs finished and kept; "
-                "run the same command again to resume"
-            )
-            raise typer.Exit(130) from None
+            _interrupted(todo)
+
+
+def _interrupted(todo) -> NoReturn:
+    from coevo import results
+
+    done = sum(results.status(j.path, j.hash) == "complete" for j in todo)
+    console.print(
+        f"[bold red]interrupted[/]: {done} of {len(todo)} runs finished and kept; "
+        "run the same command again to resume"
+    )
+    raise typer.Exit(130)
 
 
 def _print_plan(planned, states) -> None:
@@ -323,10 +347,10 @@ def _print_plan(planned, states) -> None:
     from rich.table import Table
 
     table = Table(title=f"{len(planned)} runs")
-    for col in ("#", "case", "seed", "overrides", "state", "folder"):
+    for col in ("#", "case", "seed", "variant", "state", "folder"):
         table.add_column(col)
     for i, (job, state) in enumerate(zip(planned, states, strict=True)):
-        rest = " ".join(o for o in job.overrides if o.split("=")[0] not in ("case", "seed"))
+        rest = job.variant or ""
         table.add_row(
             str(i), job.config["case"], str(job.config["seed"]), rest, state, str(job.path)
         )
@@ -346,7 +370,7 @@ def _print_sweep_summary(planned, outcomes, wall: float) -> None:
     by_path = {o.path: o for o in outcomes}
     groups: dict[tuple[str, str], list] = {}
     for job in planned:
-        key = (job.config["case"], results.variant(job.overrides) or "")
+        key = (job.config["case"], job.variant or "")
         groups.setdefault(key, []).append(job)
     table = Table(title=f"sweep: {len(planned)} runs, {len(outcomes)} run now in {wall:.1f} s")
     for col in ("case", "variant", "runs", "failed", "final fitness (mean +- std)", "run time"):
@@ -387,7 +411,9 @@ PLOT_EPILOG = (
 
 @app.command(help=PLOT_HELP, epilog=PLOT_EPILOG)
 def plot(
-    root: Annotated[Path, typer.Argument(help="A results folder (any tree of run folders).")],
+    root: Annotated[
+        Path, typer.Argument(metavar="DIR", help="A results folder (any tree of run folders).")
+    ],
     out: Annotated[
         Path | None, typer.Option("--out", "-o", help="Figures folder (default DIR/figures).")
     ] = None,
@@ -402,7 +428,7 @@ def plot(
         report = make_figures(root, out=out, run=run, dpi=dpi)
     except PlotError as exc:
         _fail(str(exc))
-    print_report(report, out_console)
+    print_report(report, out_console, warn=console)
 
 
 @app.command(help="Measure the kernel, a paper-size run and the speed-up over the reference.")
@@ -415,16 +441,28 @@ def bench(
 ) -> None:
     from coevo import bench as b
 
-    b.main(repeats=repeats, sweep=sweep, seeds=seeds, console=out_console)
+    try:
+        b.main(repeats=repeats, sweep=sweep, seeds=seeds, console=out_console)
+    except b.BenchError as exc:
+        _fail(str(exc), code=1)
 
 
 def main() -> None:
-    """Console-script entry point."""
+    """Console-script entry point: click's usage errors also become one line, exit code 2."""
     try:
-        app()
-    except KeyboardInterrupt:
+        code = app(standalone_mode=False)
+    except typer.TyperException as exc:  # click's (vendored by typer) usage and parameter errors
+        if type(exc).__name__ == "NoArgsIsHelpError":
+            out_console.print(exc.format_message(), markup=False)
+            sys.exit(0)
+        ctx = getattr(exc, "ctx", None)
+        hint = f" (see {ctx.command_path} --help)" if ctx is not None else ""
+        console.print(f"[bold red]error:[/] {escape(exc.format_message())}{hint}", soft_wrap=True)
+        sys.exit(getattr(exc, "exit_code", 2))
+    except (KeyboardInterrupt, typer.Abort):
         console.print("[bold red]interrupted[/]")
         sys.exit(130)
+    sys.exit(code if isinstance(code, int) else 0)
 
 
 if __name__ == "__main__":

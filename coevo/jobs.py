@@ -3,11 +3,18 @@ sweep worker."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import contextlib
+import os
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from coevo import results
+
+try:
+    import fcntl
+except ImportError:  # not POSIX: no folder locks
+    fcntl = None
 from coevo.config import config_hash, to_config
 
 
@@ -18,6 +25,7 @@ class Job:
     config: dict
     overrides: list[str]
     path: Path
+    variant: str | None = None  # the folder segment naming how the config differs from its case
 
     @property
     def hash(self) -> str:
@@ -28,17 +36,51 @@ class Job:
         return " ".join(self.overrides) or "(defaults)"
 
 
-def make_job(config: dict, overrides: Sequence[str], out: Path | str) -> Job:
-    path = results.run_dir(out, config["case"], config["seed"], overrides)
-    return Job(config, list(overrides), path)
+def make_job(config: dict, overrides: Sequence[str], out: Path | str, reference: dict) -> Job:
+    """The job of a config; ``reference`` is the default config of its case, which names the
+    folder's variant segment (the keys whose values differ from it)."""
+    variant = results.variant(config, reference)
+    path = results.run_dir(out, config["case"], config["seed"], variant)
+    return Job(config, list(overrides), path, variant)
+
+
+def case_defaults(cases) -> dict[str, dict]:
+    """The default config of each case, as plain dicts."""
+    from coevo.config import compose_many, to_dict
+
+    cases = sorted(set(cases))
+    composed = compose_many([[f"case={c}"] for c in cases])
+    return {c: to_dict(cfg) for c, cfg in zip(cases, composed, strict=True)}
+
+
+class RunBusy(RuntimeError):
+    """Another process is writing this run folder right now."""
+
+
+@contextlib.contextmanager
+def _lock(path: Path) -> Iterator[None]:
+    """Hold an exclusive lock on a run folder while writing it; the OS drops it if we die."""
+    path.mkdir(parents=True, exist_ok=True)
+    fd = os.open(path / ".lock", os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        if fcntl is not None:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                raise RunBusy(f"{path} is being written by another coevo process") from None
+        yield
+    finally:
+        os.close(fd)
 
 
 def execute(job: Job, *, threads: int | None = None, on_generation=None) -> dict:
-    """Run ``job`` and write its folder; returns the manifest. The folder is claimed first (config
-    written, any earlier manifest removed), so an interrupted job leaves an incomplete folder."""
+    """Run ``job`` and write its folder; returns the manifest. The folder is locked, then claimed
+    (config written, any earlier manifest removed), so an interrupted job leaves an incomplete
+    folder and two processes never write one folder at once (RunBusy)."""
     from coevo.experiment import run
 
     cfg = to_config(job.config)
-    results.prepare(job.path, job.config, job.overrides)
-    result = run(cfg, threads=threads, on_generation=on_generation)
-    return results.write_run(job.path, result, job.config, job.hash, job.overrides)
+    with _lock(job.path):
+        results.prepare(job.path, job.config, job.overrides)
+        result = run(cfg, threads=threads, on_generation=on_generation)
+        return results.write_run(job.path, result, job.config, job.hash, job.overrides)

@@ -450,17 +450,20 @@ def bootstrap_ci(
     return low, high
 
 
-def generation_to_reach(curve: np.ndarray, generations: np.ndarray, share: float = REACH) -> int:
+def generation_to_reach(
+    curve: np.ndarray, generations: np.ndarray, share: float = REACH, noise: float = 0.0
+) -> int | None:
     """The first generation at which ``curve`` has covered ``share`` of its way from its first
     value to its last: the first g with curve(g) - curve(1) >= share * (curve(G) - curve(1)).
 
     Fitness (eq 13) starts negative and may end near zero, so "90 % of the final level" is taken
     relative to the starting level rather than as a ratio to the final value. A curve that does
-    not rise (final <= first) is at its final level from the first generation."""
+    not rise by more than ``noise`` (the seed-to-seed spread of its final value) is flat: there is
+    no generation to report (None), as for the hand-designed cases."""
     curve = np.asarray(curve, dtype=float)
     rise = curve[-1] - curve[0]
-    if not rise > 0:
-        return int(generations[0])
+    if not rise > max(noise, 0.0):
+        return None
     reached = np.flatnonzero(curve - curve[0] >= share * rise)
     return int(generations[reached[0]])
 
@@ -476,7 +479,8 @@ def summarise(groups: Sequence[Group]) -> pd.DataFrame:
     - ``last6_mean``: mean over seeds of each seed's mean over its last 6 generations (the ones
       bred without mutation in the paper's setting);
     - ``best_trial`` with ``best_seed``, ``best_generation``: the best single trial of the group;
-    - ``gen_to_90``: :func:`generation_to_reach` on the curve of Fig. 3 (mean over seeds)."""
+    - ``gen_to_90``: :func:`generation_to_reach` on the curve of Fig. 3 (mean over seeds); empty
+      when the curve rises by no more than ``final_std`` (flat, as the hand cases)."""
     rows = []
     for g in groups:
         gens, mean = g.matrix("fitness_mean")
@@ -500,10 +504,15 @@ def summarise(groups: Sequence[Group]) -> pd.DataFrame:
                 "best_trial": float(best[i, j]),
                 "best_seed": int(g.seeds[i]),
                 "best_generation": int(gens[j]),
-                "gen_to_90": generation_to_reach(mean.mean(axis=0), gens),
+                "gen_to_90": generation_to_reach(
+                    mean.mean(axis=0), gens, noise=float(final.std(ddof=1)) if len(final) > 1 else 0
+                ),
             }
         )
-    return pd.DataFrame(rows)
+    frame = pd.DataFrame(rows)
+    if len(frame):
+        frame["gen_to_90"] = frame["gen_to_90"].astype("Int64")  # empty for flat curves
+    return frame
 
 
 def holm(pvalues: Sequence[float]) -> np.ndarray:
@@ -1057,9 +1066,10 @@ def _p(x: float) -> str:
     return f"{x:.1e}" if x < 1e-3 else f"{x:.3f}"
 
 
-def print_report(report: PlotReport, console: Console) -> None:
-    """The summary and the pairwise comparisons as rich tables, then the warnings (at most 10
-    shown) and what was written."""
+def print_report(report: PlotReport, console: Console, warn: Console | None = None) -> None:
+    """The summary and the pairwise comparisons as rich tables, and what was written, on
+    ``console``; the warnings (at most 10 shown) on ``warn`` (default: ``console``)."""
+    warn = warn or console
     from rich.markup import escape
     from rich.table import Table
 
@@ -1082,7 +1092,7 @@ def print_report(report: PlotReport, console: Console) -> None:
             f"{_num(r.final_mean)} [{_num(r.final_ci_low)}, {_num(r.final_ci_high)}]",
             _num(r.last6_mean),
             f"{_num(r.best_trial)} (seed {r.best_seed}, g{r.best_generation})",
-            str(r.gen_to_90),
+            "-" if pd.isna(r.gen_to_90) else str(r.gen_to_90),
         )
     console.print(t)
     if len(report.comparisons):
@@ -1106,9 +1116,9 @@ def print_report(report: PlotReport, console: Console) -> None:
             )
         console.print(c)
     for line in report.warnings[:10]:
-        console.print(f"[yellow]warning:[/] {escape(line)}", highlight=False, soft_wrap=True)
+        warn.print(f"[yellow]warning:[/] {escape(line)}", highlight=False, soft_wrap=True)
     if len(report.warnings) > 10:
-        console.print(f"[yellow]warning:[/] ... and {len(report.warnings) - 10} more")
+        warn.print(f"[yellow]warning:[/] ... and {len(report.warnings) - 10} more")
     where = report.files[0].parent if report.files else "?"
     console.print(
         escape(f"{report.runs} runs used, {report.skipped} skipped; {len(report.files)} files in ")

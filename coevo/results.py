@@ -14,7 +14,6 @@ import hashlib
 import json
 import os
 import re
-import shutil
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -23,7 +22,7 @@ from typing import Any
 import pandas as pd
 import yaml
 
-from coevo import __version__
+from coevo import __version__, code_digest
 
 TABLES = ("generations", "trials", "trajectory")
 MANIFEST = "manifest.json"
@@ -31,35 +30,59 @@ FAILED = "failed.json"
 CONFIG = "config.yaml"
 OVERRIDES = "overrides.yaml"
 CHAMPION = "champion.json"
-_OWN_KEYS = ("case", "seed", "seeds")  # overrides that the folder layout itself encodes
+_OWN_KEYS = {"case", "seed"}  # what the folder layout encodes itself
 
 
 class ResultsError(ValueError):
     """A results folder that cannot be used; the message is one line for the user."""
 
 
-def _key(override: str) -> str:
+def override_key(override: str) -> str:
+    """The key of a Hydra override (``+a.b=1`` -> ``a.b``)."""
     return override.split("=", 1)[0].lstrip("+~")
 
 
-def variant(overrides: Sequence[str]) -> str | None:
-    """The readable folder segment for overrides other than case and seed (sorted), or None."""
-    rest = sorted(o for o in overrides if _key(o) not in _OWN_KEYS)
-    if not rest:
+def _flatten(node: Any, prefix: str = "") -> dict[str, Any]:
+    if not isinstance(node, dict):
+        return {prefix: node}
+    out: dict[str, Any] = {}
+    for key, value in node.items():
+        out.update(
+            _flatten(value, f"{prefix}{key}." if isinstance(value, dict) else f"{prefix}{key}")
+        )
+    return out
+
+
+def _format(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, list | tuple):
+        return "[" + ",".join(_format(v) for v in value) + "]"
+    return str(value)
+
+
+def variant(config: dict, reference: dict) -> str | None:
+    """The readable folder segment of a config: its keys that differ from ``reference`` (the
+    defaults of its case), sorted, as ``key=value,...``; None when only case and seed differ.
+    Named from the resolved config, so ``ga.generations=40`` (the default) is no variant."""
+    ours, theirs = _flatten(config), _flatten(reference)
+    keys = (ours.keys() | theirs.keys()) - _OWN_KEYS
+    diff = sorted(k for k in keys if ours.get(k) != theirs.get(k))
+    if not diff:
         return None
-    name = re.sub(r"[/\\\s]+", "_", ",".join(rest))
+    name = ",".join(f"{k}={_format(ours.get(k, '~'))}" for k in diff)
+    name = re.sub(r"[/\\\s]+", "_", name)
     if len(name) > 120:  # too long for a folder name: keep a readable head and a hash
         digest = hashlib.sha256(name.encode()).hexdigest()[:10]
         name = f"{name[:80]}..{digest}"
     return name
 
 
-def run_dir(out: Path | str, case: str, seed: int, overrides: Sequence[str] = ()) -> Path:
-    """The folder of one run, deterministic from its case, seed and other overrides."""
+def run_dir(out: Path | str, case: str, seed: int, variant: str | None = None) -> Path:
+    """The folder of one run: ``<out>/<case>/[<variant>/]seed=<k>``."""
     path = Path(out) / case
-    v = variant(overrides)
-    if v:
-        path = path / v
+    if variant:
+        path = path / variant
     return path / f"seed={seed}"
 
 
@@ -82,6 +105,11 @@ def write_json(path: Path, data: Any) -> None:
     write_text(path, json.dumps(data, indent=2, sort_keys=False) + "\n")
 
 
+def load_yaml(path: Path) -> Any:
+    """A YAML file, with libyaml's C loader when there is one."""
+    return yaml.load(path.read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+
+
 def read_json(path: Path) -> dict | None:
     try:
         return json.loads(path.read_text())
@@ -90,13 +118,16 @@ def read_json(path: Path) -> dict | None:
 
 
 def status(path: Path, config_hash: str) -> str:
-    """``absent``, ``complete`` (same config), ``incomplete`` (same config, or no config yet),
+    """``absent``, ``complete`` (same config, same code), ``stale`` (same config, made by other
+    coevo code: its numbers may differ), ``incomplete`` (same config, or no config yet),
     ``failed`` (same config, marked failed) or ``mismatch`` (the folder holds another config)."""
     if not path.exists():
         return "absent"
     manifest = read_json(path / MANIFEST)
     if manifest is not None:
-        return "complete" if manifest.get("config_hash") == config_hash else "mismatch"
+        if manifest.get("config_hash") != config_hash:
+            return "mismatch"
+        return "complete" if manifest.get("code_digest") == code_digest() else "stale"
     stored = folder_hash(path)
     if stored is not None and stored != config_hash:
         return "mismatch"
@@ -108,23 +139,22 @@ def folder_hash(path: Path) -> str | None:
     from coevo.config import config_hash
 
     try:
-        data = yaml.safe_load((path / CONFIG).read_text())
+        data = load_yaml(path / CONFIG)
     except (OSError, yaml.YAMLError):
         return None
     return config_hash(data) if isinstance(data, dict) else None
 
 
 def check_writable(out: Path | str) -> None:
-    """Raise ResultsError unless ``out`` can be created and written."""
-    out = Path(out)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        probe = out / f".coevo-write-test-{os.getpid()}"
-        probe.write_text("")
-        probe.unlink()
-    except OSError as exc:
-        reason = exc.strerror or type(exc).__name__
-        raise ResultsError(f"--out {out} cannot be written: {reason}") from None
+    """Raise ResultsError unless ``out`` could be created and written; creates nothing."""
+    out = Path(out).absolute()
+    existing = out
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not existing.is_dir():
+        raise ResultsError(f"--out {out} cannot be written: {existing} is not a folder")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise ResultsError(f"--out {out} cannot be written: {existing} is not writable")
 
 
 def prepare(path: Path, config: dict, overrides: Sequence[str]) -> None:
@@ -152,6 +182,7 @@ def write_run(path: Path, result, config: dict, config_hash: str, overrides: Seq
     manifest = {
         "status": "complete",
         "coevo_version": __version__,
+        "code_digest": code_digest(),
         "config_hash": config_hash,
         "case": config["case"],
         "seed": config["seed"],
@@ -174,10 +205,6 @@ def mark_failed(path: Path, error: str, overrides: Sequence[str], detail: str = 
     write_json(path / FAILED, record)
 
 
-def remove(path: Path) -> None:
-    shutil.rmtree(path, ignore_errors=True)
-
-
 @dataclass
 class Run:
     """A complete run folder found under a results tree."""
@@ -197,7 +224,7 @@ def find_runs(root: Path | str) -> tuple[list[Run], list[Path]]:
             other.append(folder)
             continue
         try:
-            config = yaml.safe_load((folder / CONFIG).read_text())
+            config = load_yaml(folder / CONFIG)
         except (OSError, yaml.YAMLError):
             other.append(folder)
             continue
@@ -212,12 +239,6 @@ def _run_folders(root: Path) -> Iterator[Path]:
         if markers.intersection(filenames):
             yield Path(dirpath)
             dirnames[:] = []
-
-
-def load_table(run: Run | Path, name: str) -> pd.DataFrame:
-    """One table of one run."""
-    path = run.path if isinstance(run, Run) else Path(run)
-    return pd.read_parquet(path / f"{name}.parquet")
 
 
 def load_champion(path: Path | str) -> dict:

@@ -18,24 +18,20 @@ import copy
 import io
 import os
 import re
-import time
 import traceback
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from coevo.config import CASES, compose_many, to_dict
-from coevo.jobs import Job, make_job
+from coevo.jobs import Job, case_defaults, make_job
+from coevo.results import override_key as _key
 
 ALL_CASES = "case=" + ",".join(CASES)
 
 
 class SweepError(ValueError):
     """A sweep that cannot start; the message is one line for the user."""
-
-
-def _key(override: str) -> str:
-    return override.split("=", 1)[0].lstrip("+~")
 
 
 def _value(override: str) -> str:
@@ -84,8 +80,8 @@ def expand(overrides: Sequence[str]) -> list[list[str]]:
     try:
         parsed = OverridesParser.create().parse_overrides(list(overrides))
         batches = BasicSweeper.split_arguments(parsed, max_batch_size=None)
-    except HydraException as exc:
-        raise SweepError(" ".join(str(exc).split())) from None
+    except (HydraException, ValueError, TypeError) as exc:  # e.g. range(0,3,0)
+        raise SweepError(" ".join(str(exc).split()) or type(exc).__name__) from None
     return [list(run) for run in batches[0]] if batches else [[]]
 
 
@@ -109,13 +105,14 @@ def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
     for run in runs:
         bases.setdefault(tuple(o for o in run if _key(o) != "seed"), len(bases))
     configs = [to_dict(c) for c in compose_many(list(bases))]
+    defaults = case_defaults(c["case"] for c in configs)
     jobs, seen = [], {}
     for run in runs:
         config = copy.deepcopy(configs[bases[tuple(o for o in run if _key(o) != "seed")]])
         seed = _seed_of(run)
         if seed is not None:
             config["seed"] = seed
-        job = make_job(config, run, out)
+        job = make_job(config, run, out, defaults[config["case"]])
         if job.path in seen:
             raise SweepError(
                 f"runs '{seen[job.path]}' and '{job.label}' would write the same folder {job.path}"
@@ -134,8 +131,6 @@ class Outcome:
     seed: int
     label: str
     ok: bool
-    final_fitness: float = float("nan")
-    seconds: float = 0.0
     error: str = ""
 
 
@@ -145,10 +140,9 @@ def worker(
     """Run one job; never raises for a failing run. ``quiet``: swallow anything printed (in a
     worker process, where it would garble the parent's progress bar)."""
     from coevo import results
-    from coevo.jobs import Job, execute
+    from coevo.jobs import Job, RunBusy, execute
 
     job = Job(config, overrides, Path(path))
-    t0 = time.perf_counter()
     outcome = Outcome(path, config["case"], config["seed"], job.label, ok=False)
     mute = contextlib.ExitStack()
     if quiet:
@@ -157,13 +151,14 @@ def worker(
         mute.enter_context(contextlib.redirect_stderr(sink))
     try:
         with mute:
-            manifest = execute(job, threads=threads)
-        outcome.ok, outcome.final_fitness = True, manifest["final_fitness_mean"]
+            execute(job, threads=threads)
+        outcome.ok = True
+    except RunBusy as exc:  # another sweep is writing it: leave the folder to that one
+        outcome.error = str(exc)
     except Exception as exc:
         outcome.error = f"{type(exc).__name__}: {exc}".splitlines()[0]
         with contextlib.suppress(OSError):
             results.mark_failed(job.path, outcome.error, overrides, traceback.format_exc())
-    outcome.seconds = time.perf_counter() - t0
     return outcome
 
 
@@ -183,23 +178,20 @@ def _backend(backend: str, scheduler: str | None, jobs: int) -> Iterator[int]:
         with joblib.parallel_config(backend="loky", n_jobs=jobs):
             yield jobs
         return
-    try:
-        from dask.distributed import Client, LocalCluster
-    except ImportError:
-        raise SweepError(
-            "--backend dask needs dask.distributed: pip install 'coevo[dask]'"
-        ) from None
+    distributed = _distributed()
     cluster = None
     try:
         if scheduler:
-            client = Client(scheduler, timeout="10s")
+            client = _connect(scheduler)
         else:
-            cluster = LocalCluster(
+            cluster = distributed.LocalCluster(
                 n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None
             )
-            client = Client(cluster)
-    except OSError as exc:
-        raise SweepError(f"cannot reach the dask scheduler {scheduler}: {exc}") from None
+            client = distributed.Client(cluster)
+    except SweepError:
+        raise
+    except Exception as exc:
+        raise SweepError(f"cannot start a local dask cluster: {exc}") from None
     try:
         with joblib.parallel_config(backend="dask", n_jobs=-1):
             yield -1
@@ -207,6 +199,36 @@ def _backend(backend: str, scheduler: str | None, jobs: int) -> Iterator[int]:
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+def _distributed():
+    try:
+        import dask.distributed
+    except ImportError:
+        raise SweepError(
+            "--backend dask needs dask.distributed: pip install 'coevo[dask]'"
+        ) from None
+    return dask.distributed
+
+
+def _connect(scheduler: str):
+    distributed = _distributed()
+    try:
+        return distributed.Client(scheduler, timeout="10s")
+    except Exception as exc:  # OSError, TimeoutError, ValueError for a malformed address ...
+        reason = " ".join(str(exc).split()) or type(exc).__name__
+        raise SweepError(f"cannot reach the dask scheduler {scheduler}: {reason}") from None
+
+
+def check_scheduler(scheduler: str) -> None:
+    """Raise SweepError unless the dask scheduler answers (before any work or output)."""
+    try:
+        import dask.distributed  # noqa: F401
+    except ImportError:
+        raise SweepError(
+            "--backend dask needs dask.distributed: pip install 'coevo[dask]'"
+        ) from None
+    _connect(scheduler).close()
 
 
 def execute(

@@ -32,7 +32,8 @@ def test_run_writes_a_complete_folder(out, small_overrides):
     assert r.exit_code == 0, r.output
     folder = out / "hand_learn" / ",".join(sorted(small_overrides)) / "seed=2"
     assert f"results: {folder}" in r.stdout
-    names = {p.name for p in folder.iterdir()}
+    assert {p.name for p in folder.iterdir() if p.name.startswith(".")} == {".lock"}
+    names = {p.name for p in folder.iterdir() if not p.name.startswith(".")}
     assert names == {
         "config.yaml",
         "overrides.yaml",
@@ -84,6 +85,14 @@ def test_rerun_skips_and_force_redoes(out, small_overrides):
     assert pd.read_parquet(folder / "trials.parquet").equals(pd.read_parquet(io.BytesIO(before)))
 
 
+def test_restating_a_default_is_the_same_run(out, small_overrides):
+    args = ("run", "case=hand_fixed", *small_overrides, "--out", str(out), "-q")
+    assert invoke(*args).exit_code == 0
+    r = invoke(*args, "ga.p_hard=0.2", "structure.search=stochastic")  # both the defaults
+    assert r.exit_code == 0 and "already complete" in r.stdout
+    assert len(list(out.rglob("manifest.json"))) == 1
+
+
 def test_a_folder_holding_another_config_is_not_reused(out, small_overrides):
     args = ("run", "case=hand_fixed", *small_overrides, "--out", str(out), "-q")
     assert invoke(*args).exit_code == 0
@@ -124,6 +133,9 @@ def test_help_shows_examples_and_groups():
         (["seed=range(0,3)"], "is a sweep"),
         (["seeds=0-3"], "seeds= is a sweep axis"),
         (["ga.generations=="], "ga.generations"),
+        (["structure.search=EXACT"], "expected one of [stochastic, exact]"),
+        (["ga.sampling=foo"], "expected one of [random, balanced]"),
+        (["simulator.z_init=[3,2]"], "must be [low, high] with low <= high"),
     ],
 )
 def test_bad_input_exits_2_with_one_line_and_writes_nothing(out, args, message):
@@ -142,15 +154,32 @@ def test_unwritable_out_is_refused(tmp_path):
     assert blocker.read_text() == "not a folder"
 
 
-def test_real_process_bad_input_has_no_traceback(tmp_path):
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["run", "ga.trials=abc"], "ga.trials"),
+        (["run", "--threads", "-1"], "Invalid value for '--threads'"),
+        (["run", "--bogus"], "No such option: --bogus"),
+        (["sweep", "--jobs", "x"], "Invalid value for '--jobs'"),
+        (["nocommand"], "No such command 'nocommand'"),
+        (["plot"], "Missing argument 'DIR'"),
+        (["sweep", "seeds=range(0,3,0)"], "range() arg 3 must not be zero"),
+        (["sweep", "seeds=0", "--backend", "dask", "--scheduler", "garbage"], "cannot reach"),
+    ],
+)
+def test_real_process_bad_input_is_one_line_without_traceback(tmp_path, args, message):
+    out = tmp_path / "o"
     done = subprocess.run(
-        [sys.executable, "-m", "coevo.cli", "run", "ga.trials=abc", "--out", str(tmp_path / "o")],
+        [sys.executable, "-m", "coevo.cli", *args, "--out", str(out)]
+        if args[0] in ("run", "sweep")
+        else [sys.executable, "-m", "coevo.cli", *args],
         capture_output=True,
         text=True,
     )
-    assert done.returncode == 2
-    assert "Traceback" not in done.stderr and "ga.trials" in done.stderr
-    assert len(done.stderr.strip().splitlines()) == 1
+    assert done.returncode == 2, done.stderr
+    assert "Traceback" not in done.stderr and message in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1, done.stderr
+    assert not out.exists()
 
 
 def test_plot_after_a_real_sweep_writes_every_figure(tmp_path, small_overrides):

@@ -55,15 +55,30 @@ def test_fitness_wiring_eq_13(runs):
     assert np.allclose(best, r.generations["fitness_best"])
 
 
-def test_common_random_numbers_across_cases(runs):
-    # the same seed: the same replay start and the same trial draws for both evolving cases
+def test_common_random_numbers_across_cases(runs, monkeypatch):
+    """With one seed, every case sees the same initial heights and search draws in every
+    generation, and the two evolving cases start from the same pools and trial draws."""
+    import coevo.experiment as ex
+
+    seen: dict[str, list] = {}
+    real = ex.evaluate
+
+    def spy(masks, draws, *args, **kw):
+        seen.setdefault(case, []).append((masks.copy(), draws))
+        return real(masks, draws, *args, **kw)
+
+    monkeypatch.setattr(ex, "evaluate", spy)
+    for case in ("evolve_learn", "evolve_fixed", "hand_learn", "hand_fixed"):
+        run(small_config(case))
+    for case in ("evolve_fixed", "hand_learn", "hand_fixed"):
+        for (_, mine), (_, ref) in zip(seen[case], seen["evolve_learn"], strict=True):
+            assert np.array_equal(mine.z0, ref.z0)
+            assert np.array_equal(mine.candidates, ref.candidates)
+    first = [seen[c][0][0] for c in ("evolve_learn", "evolve_fixed")]
+    assert np.array_equal(*first)  # same initial pools, same draws: the same behaviour sets
+    assert not np.array_equal(seen["evolve_learn"][0][0], seen["hand_learn"][0][0])
     z0 = {c: r.trajectory.query("step == 0")["z"].to_numpy() for c, r in runs.items()}
     assert all(np.array_equal(z0["hand_fixed"], z) for z in z0.values())
-    cols = [c for c in runs["evolve_learn"].trials if c.startswith("ind_")]
-    first = [
-        runs[c].trials.query("generation == 1")[cols] for c in ("evolve_learn", "evolve_fixed")
-    ]
-    pd.testing.assert_frame_equal(first[0], first[1])
 
 
 def test_hand_cases_do_not_evolve(runs):
@@ -78,7 +93,17 @@ def test_hand_cases_do_not_evolve(runs):
     assert (runs["hand_fixed"].generations["structure_share"] == 1.0).all()
 
 
-def test_mutation_rates_adapt_then_switch_off():
+def test_mutation_rates_adapt_then_switch_off(monkeypatch):
+    import coevo.experiment as ex
+
+    bred: list[tuple[float, float]] = []
+    real = ex.breed
+
+    def spy(pool, fitness, rng, **kw):
+        bred.append((kw["p_hard"], kw["p_soft"]))
+        return real(pool, fitness, rng, **kw)
+
+    monkeypatch.setattr(ex, "breed", spy)
     cfg = small_config(
         "evolve_learn",
         "ga.generations=8",
@@ -95,8 +120,15 @@ def test_mutation_rates_adapt_then_switch_off():
             p = mutation_rate_step(p, fitness_derivative(fbar, m, 1, 2), 0.95, 0.0, 1.06, 0.5)
         expected.append(p if m + 1 <= 6 else 0.0)
     assert g["p_hard"].tolist() == pytest.approx(expected)
-    assert (g["p_hard"].iloc[6:] == 0).all() and (g["p_soft"].iloc[6:] == 0).all()
     assert g["p_hard"].iloc[5] != 0.2  # it did adapt
+    # what breeding really used: five pools after each of generations 1..7, and never mutation
+    # for the populations of generations 7 and 8
+    assert len(bred) == 5 * 7
+    used = [bred[5 * (m - 1)] for m in range(1, 8)]
+    assert [h for h, _ in used] == pytest.approx(expected[1:])
+    assert all(b == (0.0, 0.0) for b in bred[5 * 5 :])
+    assert all(h > 0 and s > 0 for h, s in bred[: 5 * 5])
+    assert all(b == bred[5 * (i // 5)] for i, b in enumerate(bred))  # all pools alike
 
 
 def test_champion_is_the_best_final_trial(runs):

@@ -300,7 +300,7 @@ def test_summary_matches_hand_computation(results: plots.Results) -> None:
     assert el["gen_to_90"] == 6
     hf = s.loc["hand_fixed"]
     assert hf["final_mean"] == pytest.approx(1.0) and hf["final_std"] == pytest.approx(0.1)
-    assert hf["gen_to_90"] == 1  # a flat line is at its final level from the start
+    assert pd.isna(hf["gen_to_90"])  # a flat line has no generation at which it rises to 90 %
     assert hf["last6_mean"] == pytest.approx(1.0)
     hl = s.loc["hand_learn"]
     assert hl["final_mean"] == pytest.approx(0.75) and hl["seeds"] == 2
@@ -326,7 +326,11 @@ def test_generation_to_reach_from_a_negative_start() -> None:
     # 90 % of the rise from -1 to -0.1 is 0.81: first reached at -0.18 (generation 3). As a ratio
     # to the final level it would be meaningless: 0.9 * -0.1 = -0.09 lies above the final -0.1.
     assert plots.generation_to_reach(np.array([-1.0, -0.5, -0.18, -0.15, -0.1]), gens) == 3
-    assert plots.generation_to_reach(np.array([0.5, 0.4, 0.3, 0.3, 0.2]), gens) == 1
+    assert plots.generation_to_reach(np.array([0.5, 0.4, 0.3, 0.3, 0.2]), gens) is None
+    # a rise within the seed-to-seed noise is no rise
+    wobble = np.array([0.80, 0.81, 0.80, 0.82, 0.81])
+    assert plots.generation_to_reach(wobble, gens, noise=0.03) is None
+    assert plots.generation_to_reach(wobble, gens, noise=0.0) == 2
 
 
 def test_pairwise_comparisons_match_hand_computation(results: plots.Results) -> None:
@@ -463,7 +467,7 @@ def test_make_figures_writes_every_file(tree: Path, report: plots.PlotReport) ->
     assert csv.loc["evolve_learn", "gen_to_90"] == 6
     assert list(csv.reset_index().columns) == list(report.summary.columns)
     numeric = report.summary.select_dtypes("number").columns
-    np.testing.assert_allclose(csv.reset_index()[numeric], report.summary[numeric])
+    np.testing.assert_allclose(csv.reset_index()[numeric], report.summary[numeric].astype(float))
     assert len(pd.read_csv(out / "comparisons.csv")) == 3
 
 

@@ -146,24 +146,16 @@ def test_a_failing_run_does_not_stop_the_others(tmp_path, monkeypatch):
     assert not (failed / "failed.json").exists() and (failed / "manifest.json").exists()
 
 
-def _start(out: Path, *extra: str) -> subprocess.Popen:
-    cmd = [
-        sys.executable,
-        "-m",
-        "coevo.cli",
-        "sweep",
-        "seeds=0-3",
-        "ga.generations=12",
-        "--out",
-        str(out),
-        "-j",
-        "2",
-        "-q",
-        *extra,
-    ]
+def _command(out: Path, quiet: bool = True) -> list[str]:
+    return [sys.executable, "-m", "coevo.cli", "sweep", "seeds=0-3", "ga.generations=12",
+            "--out", str(out), "-j", "2", *(["-q"] if quiet else [])]  # fmt: skip
+
+
+def _start(out: Path, quiet: bool = True) -> subprocess.Popen:
     return subprocess.Popen(
-        cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True
-    )
+        _command(out, quiet), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+        start_new_session=True,
+    )  # fmt: skip
 
 
 def _wait_for_first_run(proc: subprocess.Popen, out: Path, timeout: float = 120) -> None:
@@ -182,21 +174,42 @@ def test_killed_sweep_resumes_without_loss(tmp_path):
     proc.wait()
     done = len(list(killed.rglob("manifest.json")))
     assert 0 < done < 16
-    assert subprocess.run(_start(clean).args).returncode == 0
-    assert subprocess.run(_start(killed).args).returncode == 0
+    assert subprocess.run(_command(clean), capture_output=True).returncode == 0
+    assert subprocess.run(_command(killed), capture_output=True).returncode == 0
     assert len(list(killed.rglob("manifest.json"))) == 16  # every run complete, exactly once
     assert not list(killed.rglob(".*.tmp-*"))
     assert_same_tree(clean, killed)
 
 
-def test_ctrl_c_stops_keeps_finished_runs_and_exits_nonzero(tmp_path):
+def _group_alive(pgid: int) -> list[int]:
+    """Pids still alive in a process group (Linux /proc)."""
+    alive = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[2]) == pgid and fields[0] != "Z":  # pgrp, and not a zombie
+            alive.append(int(stat.parent.name))
+    return alive
+
+
+@pytest.mark.parametrize("quiet", [True, False])
+def test_ctrl_c_stops_keeps_finished_runs_and_exits_nonzero(tmp_path, quiet):
     out = tmp_path / "o"
-    proc = _start(out)
+    proc = _start(out, quiet)
     _wait_for_first_run(proc, out)
     os.killpg(proc.pid, signal.SIGINT)  # what a terminal sends on Ctrl-C
     t0 = time.monotonic()
     code = proc.wait(timeout=60)
-    assert code != 0 and time.monotonic() - t0 < 30
+    assert code == 130 and time.monotonic() - t0 < 30
+    err = proc.stderr.read().decode()
+    done = len(list(out.rglob("manifest.json")))
+    assert f"interrupted: {done} of 16 runs finished and kept" in err
+    deadline = time.monotonic() + 10
+    while _group_alive(proc.pid) and time.monotonic() < deadline:  # the workers stop too
+        time.sleep(0.1)
+    assert not _group_alive(proc.pid)
     for manifest in out.rglob("manifest.json"):  # whatever looks complete is complete
         run = manifest.parent
         for table in ("generations", "trials", "trajectory"):
@@ -228,6 +241,26 @@ def test_dask_backend_gives_identical_tables(tmp_path):
     r = sweep(*args, "--out", str(tmp_path / "local"), "--backend", "dask", "-j", "2", "-q")
     assert r.exit_code == 0, r.output
     assert_same_tree(tmp_path / "loky", tmp_path / "local")
+
+
+def test_two_processes_never_write_one_folder(tmp_path):
+    from coevo.jobs import _lock
+
+    args = ("case=hand_fixed", "seed=0", *TINY, "--out", str(tmp_path), "-j", "1", "-q")
+    assert sweep(*args).exit_code == 0
+    (run,) = tmp_path.glob("hand_fixed/*/seed=0")
+    before = {p.name: p.read_bytes() for p in run.iterdir()}
+    with _lock(run):  # as if another sweep were writing this folder right now
+        r = sweep(*args, "--force")
+    assert r.exit_code == 1 and "being written by another coevo process" in r.stderr
+    assert {p.name: p.read_bytes() for p in run.iterdir()} == before  # untouched, not failed
+
+
+def test_unwritable_out_stops_the_sweep_before_work(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    r = sweep("seeds=0-1", *TINY, "--out", str(blocker / "o"))
+    assert r.exit_code == 2 and "cannot be written" in r.stderr
 
 
 def test_backend_options_are_checked(tmp_path):
