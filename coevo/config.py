@@ -18,7 +18,6 @@ from typing import Any, get_args, get_origin, get_type_hints
 
 from omegaconf import DictConfig, OmegaConf
 
-BEHAVIOURS = ("PushMore", "DontGoFast", "Stop", "HurryUp", "SlowDown")
 HAND_ORDER = ["Stop", "SlowDown", "HurryUp", "DontGoFast", "PushMore"]
 # The paper's four cases (Fig. 3): case -> (behaviours.kind, structure.mode).
 CASES = {
@@ -256,10 +255,11 @@ def validate(cfg: DictConfig | Config) -> None:
     _check(0 <= st.epsilon <= 1, "structure.epsilon", st.epsilon, "must be in [0, 1]")
     _check(0 < st.alpha0 <= 1, "structure.alpha0", st.alpha0, "must be in (0, 1]")
     _check(0 < st.alpha_decay <= 1, "structure.alpha_decay", st.alpha_decay, "must be in (0, 1]")
-    if sorted(st.order) != sorted(BEHAVIOURS):
+    behaviours = TASKS[c.simulator.name].BEHAVIOURS
+    if sorted(st.order) != sorted(behaviours):
         raise ConfigError(
             f"structure.order={list(st.order)} must list each behaviour once: "
-            f"{', '.join(BEHAVIOURS)}"
+            f"{', '.join(behaviours)}"
         )
     _check(g.generations >= 1, "ga.generations", g.generations, "must be >= 1")
     _check(g.population >= 2, "ga.population", g.population, "must be >= 2")
