@@ -114,7 +114,7 @@ def run(
 ) -> None:
     from coevo import results
     from coevo.config import ConfigError, compose, to_dict
-    from coevo.jobs import case_defaults, make_job
+    from coevo.jobs import RunBusy, case_defaults, make_job
 
     overrides = list(overrides or [])
     try:
@@ -141,8 +141,6 @@ def run(
         results.check_writable(out)
     except results.ResultsError as exc:
         _fail(str(exc))
-    from coevo.jobs import RunBusy
-
     try:
         manifest = _run_with_progress(job, threads, quiet)
     except RunBusy as exc:
