@@ -37,7 +37,18 @@ import pandas as pd
 
 from coevo.config import CASES
 from coevo.config import HAND_ORDER as HAND_STRUCTURE
-from coevo.results import CONFIG, FAILED, MANIFEST, TABLES, Run, find_runs, read_json, write_atomic
+from coevo.results import (
+    CONFIG,
+    FAILED,
+    MANIFEST,
+    TABLES,
+    Run,
+    find_runs,
+    flatten,
+    format_value,
+    read_json,
+    write_atomic,
+)
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -203,23 +214,6 @@ def _get(config: dict, dotted: str) -> Any:
     return node
 
 
-def _flatten(config: dict, prefix: str = "") -> dict[str, Any]:
-    flat: dict[str, Any] = {}
-    for key, value in config.items():
-        name = f"{prefix}{key}"
-        if isinstance(value, dict):
-            flat.update(_flatten(value, f"{name}."))
-        else:
-            flat[name] = tuple(value) if isinstance(value, list) else value
-    return flat
-
-
-def _fmt_value(value: Any) -> str:
-    if isinstance(value, tuple):
-        return "[" + ",".join(str(v) for v in value) + "]"
-    return str(value)
-
-
 def variant_labels(configs: Sequence[dict]) -> list[str]:
     """A label per config naming the keys that differ between the configs, other than ``seed``,
     ``case`` and the keys the case itself sets (``behaviours.kind``, ``structure.mode``, unless
@@ -227,7 +221,7 @@ def variant_labels(configs: Sequence[dict]) -> list[str]:
     config differs in nothing else."""
     flat = []
     for cfg in configs:
-        f = {k: v for k, v in _flatten(cfg).items() if k not in _IGNORED_KEYS}
+        f = {k: v for k, v in flatten(cfg).items() if k not in _IGNORED_KEYS}
         kind, mode = CASE_KEYS.get(cfg.get("case"), (None, None))
         if f.get("behaviours.kind") == kind:
             f.pop("behaviours.kind")
@@ -237,7 +231,7 @@ def variant_labels(configs: Sequence[dict]) -> list[str]:
     keys = sorted(set().union(*flat)) if flat else []
     missing = object()
     differing = [k for k in keys if len({_hashable(f.get(k, missing)) for f in flat}) > 1]
-    return [", ".join(f"{k}={_fmt_value(f[k])}" for k in differing if k in f) for f in flat]
+    return [", ".join(f"{k}={format_value(f[k])}" for k in differing if k in f) for f in flat]
 
 
 def _hashable(value: Any) -> Any:

@@ -42,22 +42,24 @@ def override_key(override: str) -> str:
     return override.split("=", 1)[0].lstrip("+~")
 
 
-def _flatten(node: Any, prefix: str = "") -> dict[str, Any]:
+def flatten(node: Any, prefix: str = "") -> dict[str, Any]:
+    """A nested config as ``{"a.b.c": value}``."""
     if not isinstance(node, dict):
         return {prefix: node}
     out: dict[str, Any] = {}
     for key, value in node.items():
         out.update(
-            _flatten(value, f"{prefix}{key}." if isinstance(value, dict) else f"{prefix}{key}")
+            flatten(value, f"{prefix}{key}." if isinstance(value, dict) else f"{prefix}{key}")
         )
     return out
 
 
-def _format(value: Any) -> str:
+def format_value(value: Any) -> str:
+    """A config value as in an override: ``true``, ``[a,b]``, ``0.1``."""
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, list | tuple):
-        return "[" + ",".join(_format(v) for v in value) + "]"
+        return "[" + ",".join(format_value(v) for v in value) + "]"
     return str(value)
 
 
@@ -65,12 +67,12 @@ def variant(config: dict, reference: dict) -> str | None:
     """The readable folder segment of a config: its keys that differ from ``reference`` (the
     defaults of its case), sorted, as ``key=value,...``; None when only case and seed differ.
     Named from the resolved config, so ``ga.generations=40`` (the default) is no variant."""
-    ours, theirs = _flatten(config), _flatten(reference)
+    ours, theirs = flatten(config), flatten(reference)
     keys = (ours.keys() | theirs.keys()) - _OWN_KEYS
     diff = sorted(k for k in keys if ours.get(k) != theirs.get(k))
     if not diff:
         return None
-    name = ",".join(f"{k}={_format(ours.get(k, '~'))}" for k in diff)
+    name = ",".join(f"{k}={format_value(ours.get(k, '~'))}" for k in diff)
     name = re.sub(r"[/\\\s]+", "_", name)
     if len(name) > 120:  # too long for a folder name: keep a readable head and a hash
         digest = hashlib.sha256(name.encode()).hexdigest()[:10]
