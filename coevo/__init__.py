@@ -11,12 +11,21 @@ from pathlib import Path
 
 __version__ = "0.1.0"
 
-# Modules whose numba kernels are cached. Numba keys a cached kernel on its own file only, so a
-# kernel calling into an edited helper in another module would load stale code: the cache folder
-# is named after a hash of all of them instead.
-_KERNEL_SOURCES = ("lifetime.py", "tasks/lifting.py", "agent/structure.py", "agent/subsumption.py")
+# Modules holding numba functions that are cached. Numba keys a cached function on its own file
+# only, so a function calling into an edited helper in another module would load stale code: the
+# cache folder is named after a hash of all of them instead. (A task's generated kernel module is
+# named after a hash of its own sources: coevo.lifetime.kernel_for.)
+_KERNEL_SOURCES = ("kernel.py", "lifetime.py", "tasks", "agent")
 # Everything that decides a run's numbers: a results folder made by other code is stale.
-_SCIENCE_SOURCES = ("lifetime.py", "experiment.py", "streams.py", "tasks", "agent", "evolution")
+_SCIENCE_SOURCES = (
+    "kernel.py",
+    "lifetime.py",
+    "experiment.py",
+    "streams.py",
+    "tasks",
+    "agent",
+    "evolution",
+)
 
 
 def _digest(names: tuple[str, ...]) -> str:
@@ -35,19 +44,24 @@ def code_digest() -> str:
     return _digest(_SCIENCE_SOURCES)
 
 
-def _numba_cache_dir() -> str:
-    """A user-writable numba cache folder, so cached kernels work with a read-only site-packages."""
-    tag = f"numba-{__version__}-{_digest(_KERNEL_SOURCES)}"
+def cache_root() -> str:
+    """coevo's user-writable cache folder (numba's compiled kernels, generated kernel modules), so
+    that cached kernels work with a read-only site-packages."""
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
     for root in (os.path.join(base, "coevo"), os.path.join(tempfile.gettempdir(), "coevo-cache")):
-        folder = os.path.join(root, tag)
         try:
-            os.makedirs(folder, exist_ok=True)
-            if os.access(folder, os.W_OK):
-                return folder
+            os.makedirs(root, exist_ok=True)
+            if os.access(root, os.W_OK):
+                return root
         except OSError:
             continue
-    return os.path.join(tempfile.gettempdir(), tag)
+    return tempfile.gettempdir()
+
+
+def _numba_cache_dir() -> str:
+    folder = os.path.join(cache_root(), f"numba-{__version__}-{_digest(_KERNEL_SOURCES)}")
+    os.makedirs(folder, exist_ok=True)
+    return folder
 
 
 if not os.environ.get("NUMBA_CACHE_DIR"):

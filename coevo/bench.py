@@ -33,21 +33,24 @@ TARGETS = {
 }
 
 
-def _generation_inputs(trials: int, seed: int = 0):
-    """A paper-size generation of random evolved behaviour sets, and its draws."""
+def _generation_inputs(trials: int, seed: int = 0, task_name: str = "lifting"):
+    """A paper-size generation of random evolved behaviour sets of a task, and its draws:
+    (task, params, activity, masks, draws, alpha)."""
+    from coevo import tasks
     from coevo.agent.behaviours import greedy_activity, percept_masks, stack_activity
     from coevo.agent.structure import alpha_schedule
     from coevo.evolution.pools import init_pools
     from coevo.lifetime import draw_lifetimes
     from coevo.streams import generation_streams
-    from coevo.tasks.lifting import N_STATES, LiftingParams
 
-    sim = LiftingParams()
+    task = tasks.get(task_name)
+    sim = task.params()
     rng = generation_streams(seed, 1)
-    pools = init_pools(rng["init"], trials, N_STATES, 1.0)
+    pools = init_pools(rng["init"], trials, task.states(sim), 1.0)
     activity = stack_activity([greedy_activity(p) for p in pools])
-    draws = draw_lifetimes(rng, trials, 20, 20, sim)
-    return activity, percept_masks(activity), draws, sim, alpha_schedule(0.1, 0.99, 20)
+    draws = draw_lifetimes(rng, task, sim, trials, 20, 20)
+    masks = percept_masks(activity, task.state_of_percept(sim))
+    return task, sim, activity, masks, draws, alpha_schedule(0.1, 0.99, 20)
 
 
 def _median_time(fn, repeats: int, inner: int = 1) -> float:
@@ -64,12 +67,14 @@ def kernel_throughput(repeats: int, threads: int) -> float:
     """Robot-steps/s of the kernel on a paper-size generation (100 trials, learned structure)."""
     from coevo.lifetime import evaluate, set_threads
 
-    _, masks, draws, sim, alpha = _generation_inputs(100)
+    task, sim, _, masks, draws, alpha = _generation_inputs(100)
     set_threads(threads)
-    evaluate(masks, draws, sim, alpha, learn=True)  # compile or load
-    seconds = _median_time(lambda: evaluate(masks, draws, sim, alpha, learn=True), repeats, 10)
+    evaluate(task, sim, masks, draws, alpha, learn=True)  # compile or load
+    seconds = _median_time(
+        lambda: evaluate(task, sim, masks, draws, alpha, learn=True), repeats, 10
+    )
     set_threads(0)
-    return draws.z0.size * sim.steps / seconds
+    return draws.tie_u.size * sim.steps / seconds
 
 
 def paper_run(repeats: int, case: str = "evolve_learn") -> tuple[float, float]:
@@ -90,12 +95,13 @@ def reference_speedup(repeats: int, trials: int = 4) -> tuple[float, float, floa
     from coevo import reference
     from coevo.lifetime import evaluate, set_threads
 
-    activity, masks, draws, sim, alpha = _generation_inputs(trials)
+    task, sim, activity, masks, draws, alpha = _generation_inputs(trials)
     set_threads(1)
-    evaluate(masks, draws, sim, alpha, learn=True)
-    fast = _median_time(lambda: evaluate(masks, draws, sim, alpha, learn=True), repeats, 50)
+    evaluate(task, sim, masks, draws, alpha, learn=True)
+    fast = _median_time(lambda: evaluate(task, sim, masks, draws, alpha, learn=True), repeats, 50)
     slow = _median_time(
-        lambda: reference.evaluate(activity, draws, sim, alpha, learn=True), max(1, repeats // 2)
+        lambda: reference.evaluate(task, sim, activity, draws, alpha, learn=True),
+        max(1, repeats // 2),
     )
     set_threads(0)
     return slow, fast, slow / fast
@@ -107,8 +113,8 @@ def startup(repeats: int) -> float:
         "import time; t = time.perf_counter()\n"
         "from coevo.bench import _generation_inputs\n"
         "from coevo.lifetime import evaluate\n"
-        "_, m, d, s, a = _generation_inputs(1)\n"
-        "evaluate(m, d, s, a, learn=True)\n"
+        "task, s, _, m, d, a = _generation_inputs(1)\n"
+        "evaluate(task, s, m, d, a, learn=True)\n"
         "print(time.perf_counter() - t)\n"
     )
     times = []

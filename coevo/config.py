@@ -18,7 +18,11 @@ from typing import Any, get_args, get_origin, get_type_hints
 
 from omegaconf import DictConfig, OmegaConf
 
-HAND_ORDER = ["Stop", "SlowDown", "HurryUp", "DontGoFast", "PushMore"]
+from coevo.tasks.contract import SimulatorConf
+from coevo.tasks.lifting import HAND_ORDER as _LIFTING_ORDER
+from coevo.tasks.lifting import LiftingConf
+
+HAND_ORDER = list(_LIFTING_ORDER)  # the paper's hand structure (lifting), highest first
 # The paper's four cases (Fig. 3): case -> (behaviours.kind, structure.mode).
 CASES = {
     "evolve_learn": ("evolved", "learned"),
@@ -53,19 +57,6 @@ class Sampling(StrEnum):
 
 
 @dataclass
-class SimulatorConf:
-    name: str = "lifting"  # the task (coevo.tasks registry)
-    side: float = 1.0  # side of the contact-point triangle
-    dt: float = 0.005  # z(k) = z(k-1) + v(k) * dt
-    z_goal: float = 3.0  # goal height
-    z_init: list[float] = field(default_factory=lambda: [2.0, 3.0])  # z_i(0) ~ U(low, high)
-    v_max: int = 5  # speed limit (hand behaviours, reward 25)
-    dv: int = 1  # velocity increment
-    tau0: float = 5.0  # tilt threshold, degrees
-    steps: int = 100  # steps per episode
-
-
-@dataclass
 class BehavioursConf:
     kind: Kind = Kind.evolved  # evolved Q-tables, or the hand-designed Table 2
 
@@ -78,7 +69,7 @@ class StructureConf:
     epsilon: float = 0.0  # epsilon-greedy exploration
     alpha0: float = 0.1  # alpha_e = alpha0 * alpha_decay ** e
     alpha_decay: float = 0.99
-    order: list[str] = field(default_factory=lambda: list(HAND_ORDER))  # highest first
+    order: list[str] | None = None  # the fixed structure, highest first; None: the task's hand one
 
 
 @dataclass
@@ -113,7 +104,7 @@ class GAConf:
 class Config:
     seed: int = 0
     case: str = "evolve_learn"
-    simulator: SimulatorConf = field(default_factory=SimulatorConf)
+    simulator: SimulatorConf = field(default_factory=LiftingConf)  # a task's params (coevo.tasks)
     behaviours: BehavioursConf = field(default_factory=BehavioursConf)
     structure: StructureConf = field(default_factory=StructureConf)
     ga: GAConf = field(default_factory=GAConf)
@@ -138,16 +129,32 @@ def groups() -> dict[str, list[str]]:
     }
 
 
-_registered = False
+_registered: set[str] = set()
 
 
 def _register_schema() -> None:
-    global _registered
-    if not _registered:
-        from hydra.core.config_store import ConfigStore
+    """Store the schema, and every task's parameters as ``simulator/<name>_schema`` (the base of
+    ``conf/simulator/<name>.yaml``) and, for a task with no such file, as ``simulator/<name>``."""
+    from hydra.core.config_store import ConfigStore
 
-        ConfigStore.instance().store(name="coevo_schema", node=Config)
-        _registered = True
+    from coevo import tasks
+
+    store = ConfigStore.instance()
+    if "" not in _registered:
+        store.store(name="coevo_schema", node=Config)
+        _registered.add("")
+    files = {p.stem for p in (conf_dir() / "simulator").glob("*.yaml")}
+    for name in tasks.names():
+        if name in _registered:
+            continue
+        try:
+            params = tasks.get(name).params
+        except tasks.TaskError:
+            continue  # reported when the task is asked for
+        store.store(group="simulator", name=f"{name}_schema", node=params)
+        if name not in files:
+            store.store(group="simulator", name=name, node=params)
+        _registered.add(name)
 
 
 def compose(overrides: Sequence[str] = ()) -> DictConfig:
@@ -171,10 +178,26 @@ def compose_many(override_lists: Iterable[Sequence[str]]) -> list[DictConfig]:
                 cfg = hydra_compose(config_name="config", overrides=overrides)
             except Exception as exc:  # Hydra and OmegaConf errors: report the cause in one line
                 raise ConfigError(_explain(exc, overrides)) from None
+            _task_defaults(cfg)
             validate(cfg)
             out.append(cfg)
     GlobalHydra.instance().clear()
     return out
+
+
+def _task(name: str):
+    from coevo import tasks
+
+    try:
+        return tasks.get(name)
+    except tasks.TaskError as exc:
+        raise ConfigError(str(exc)) from None
+
+
+def _task_defaults(cfg: DictConfig) -> None:
+    """Fill in what defaults to the task's own: ``structure.order`` (the hand structure)."""
+    if cfg.structure.get("order") is None:
+        cfg.structure.order = list(_task(str(cfg.simulator.name)).hand_order)
 
 
 def _explain(exc: BaseException, overrides: Sequence[str]) -> str:
@@ -225,12 +248,7 @@ def _check(ok: bool, key: str, value: Any, allowed: str) -> None:
 def validate(cfg: DictConfig | Config) -> None:
     """Ranges and cross-field rules that the schema's types cannot express."""
     c = cfg if isinstance(cfg, Config) else to_config(cfg, check=False)
-    from coevo.tasks import TASKS
-
-    if c.simulator.name not in TASKS:
-        raise ConfigError(
-            f"simulator.name={c.simulator.name} is unknown; choose one of: {', '.join(TASKS)}"
-        )
+    task = _task(c.simulator.name)
     s, st, g, a = c.simulator, c.structure, c.ga, c.ga.adapt
     _check(c.seed >= 0, "seed", c.seed, "must be >= 0")
     if c.case in CASES and CASES[c.case] != (c.behaviours.kind.value, st.mode.value):
@@ -239,24 +257,18 @@ def validate(cfg: DictConfig | Config) -> None:
             f"case={c.case} means behaviours.kind={kind} and structure.mode={mode}, but the config "
             f"has {c.behaviours.kind.value} and {st.mode.value}; pick the case with case=..."
         )
-    _check(s.side > 0, "simulator.side", s.side, "must be > 0")
-    _check(s.dt > 0, "simulator.dt", s.dt, "must be > 0")
-    _check(
-        len(s.z_init) == 2 and s.z_init[0] <= s.z_init[1],
-        "simulator.z_init",
-        list(s.z_init),
-        "must be [low, high] with low <= high",
-    )
-    _check(s.v_max >= 1, "simulator.v_max", s.v_max, "must be >= 1")
-    _check(s.dv >= 1, "simulator.dv", s.dv, "must be >= 1")
-    _check(0 < s.tau0 < 90, "simulator.tau0", s.tau0, "must be in (0, 90) degrees")
     _check(s.steps >= 1, "simulator.steps", s.steps, "must be >= 1")
+    if task.check is not None:
+        try:
+            task.check(s)
+        except ValueError as exc:
+            raise ConfigError(str(exc)) from None
     _check(st.candidates >= 1, "structure.candidates", st.candidates, "must be >= 1")
     _check(0 <= st.epsilon <= 1, "structure.epsilon", st.epsilon, "must be in [0, 1]")
     _check(0 < st.alpha0 <= 1, "structure.alpha0", st.alpha0, "must be in (0, 1]")
     _check(0 < st.alpha_decay <= 1, "structure.alpha_decay", st.alpha_decay, "must be in (0, 1]")
-    behaviours = TASKS[c.simulator.name].BEHAVIOURS
-    if sorted(st.order) != sorted(behaviours):
+    behaviours = task.behaviours
+    if st.order is not None and sorted(st.order) != sorted(behaviours):
         raise ConfigError(
             f"structure.order={list(st.order)} must list each behaviour once: "
             f"{', '.join(behaviours)}"
@@ -316,8 +328,15 @@ def _build(cls: type, data: Any, path: str) -> Any:
 
 
 def _convert(kind: Any, value: Any, key: str) -> Any:
+    if kind is SimulatorConf:  # the task's own parameters, by its name
+        name = value.get("name", "lifting") if isinstance(value, dict) else None
+        kind = _task(str(name)).params if name is not None else kind
     if is_dataclass(kind):
         return _build(kind, value, f"{key}.")
+    if type(None) in get_args(kind):  # an optional key: None, or a value of the other type
+        if value is None:
+            return None
+        (kind,) = (k for k in get_args(kind) if k is not type(None))
     if isinstance(kind, type) and issubclass(kind, StrEnum):
         try:
             return kind(value)

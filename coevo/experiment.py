@@ -22,18 +22,17 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from coevo import tasks
 from coevo.agent.behaviours import greedy_activity, hand_q_tables, percept_masks, stack_activity
-from coevo.agent.structure import N_STRUCTURES, PERMS, alpha_schedule, structure_index
+from coevo.agent.structure import alpha_schedule, permutations, structure_index
 from coevo.config import Config, Kind, Mode, Search
 from coevo.evolution.fitness import share_fitness, trial_fitness
 from coevo.evolution.pools import breed, draw_trials, init_pools
 from coevo.evolution.schedule import fitness_derivative, mutation_on, mutation_rate_step
 from coevo.lifetime import draw_lifetimes, evaluate, replay, set_threads
 from coevo.streams import generation_streams, stream
-from coevo.tasks.lifting import BEHAVIOURS, N_ROBOTS, N_STATES, LiftingParams
+from coevo.tasks.contract import Task
 
-STRUCTURE_NAMES = np.array([">".join(BEHAVIOURS[b] for b in perm) for perm in PERMS])
-CONTROL_NAMES = np.array([*BEHAVIOURS, "none"])  # index -1 -> "none"
 GENERATION_COLUMNS = [
     "generation", "fitness_mean", "fitness_std", "fitness_best", "fitness_min", "fitness_median",
     "p_hard", "p_soft", "structure_mode", "structure_share", "seconds", "robot_steps_per_s",
@@ -59,14 +58,19 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
     started = time.perf_counter()
     if threads is not None:
         set_threads(threads)
-    g, st = cfg.ga, cfg.structure
-    sim = LiftingParams.from_config(cfg.simulator)
+    g, st, sim = cfg.ga, cfg.structure, cfg.simulator
+    task = tasks.get(sim.name)
+    perms = permutations(task.n)
+    states, state_of_percept = task.states(sim), task.state_of_percept(sim)
+    width = max(states)
     evolve = cfg.behaviours.kind == Kind.evolved
-    fixed = structure_index([BEHAVIOURS.index(name) for name in st.order])
+    fixed = structure_index(task.index(st.order), perms)
     alpha = alpha_schedule(st.alpha0, st.alpha_decay, g.episodes)
-    steps_per_generation = g.trials * g.episodes * N_ROBOTS * sim.steps
+    steps_per_generation = g.trials * g.episodes * task.robots * sim.steps
+    names = _names(task, perms)
 
-    pools = init_pools(stream(cfg.seed, "init"), g.population, N_STATES, g.init_sigma)
+    pools = init_pools(stream(cfg.seed, "init"), g.population, states, g.init_sigma)
+    hand = hand_q_tables(task.hand_activity(sim), states)
     rates = [g.p_hard, g.p_soft]  # the adaptive rates p_hard, p_soft (eq 27)
     fbar: list[float] = []
     rows: list[dict] = []
@@ -76,14 +80,16 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
     for m in range(1, g.generations + 1):
         t0 = time.perf_counter()
         rng = generation_streams(cfg.seed, m)
-        members, tables = _behaviour_sets(pools if evolve else None, rng["draws"], g)
-        masks = percept_masks(stack_activity([greedy_activity(q) for q in tables]))  # eq (16)
-        draws = draw_lifetimes(rng, g.trials, g.episodes, st.candidates, sim)
+        members, tables = _behaviour_sets(pools if evolve else None, hand, rng["draws"], g)
+        activity = stack_activity([greedy_activity(q) for q in tables], width)  # eq (16)
+        masks = percept_masks(activity, state_of_percept)
+        draws = draw_lifetimes(rng, task, sim, g.trials, g.episodes, st.candidates)
         k0 = time.perf_counter()
         life = evaluate(
+            task,
+            sim,
             masks,
             draws,
-            sim,
             alpha,
             learn=st.mode == Mode.learned,
             fixed=fixed,
@@ -96,7 +102,7 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
         final = life.structures[:, -1, :]  # (T, R) structure of each robot's last episode
         for key, value in zip(history, (members, fitness, final, life.episode_reward), strict=True):
             history[key].append(value)
-        row = _generation_row(m, fitness, final)
+        row = _generation_row(m, fitness, final, names)
         # the rates that bred this population (row 1: the initial rates)
         bred = [r if mutation_on(m, g.mutation_off_after) else 0.0 for r in rates]
         row["p_hard"], row["p_soft"] = bred if evolve else (math.nan, math.nan)
@@ -127,7 +133,7 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
         if on_generation is not None:
             on_generation({**row, "generations": g.generations})
 
-    champion, trajectory = _champion(cfg, sim, tables, masks, members, fitness, life)
+    champion, trajectory = _champion(cfg, task, names, tables, masks, members, fitness, life)
     timings = {
         "seconds": time.perf_counter() - started,
         "kernel_seconds": kernel_seconds,
@@ -135,25 +141,43 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
     }
     return RunResult(
         _with_keys(cfg, pd.DataFrame(rows, columns=GENERATION_COLUMNS)),
-        _with_keys(cfg, _trials_frame(history, g.trials)),
+        _with_keys(cfg, _trials_frame(history, g.trials, task, names)),
         _with_keys(cfg, trajectory),
         champion,
         timings,
     )
 
 
-def _behaviour_sets(pools, rng: np.random.Generator, g) -> tuple[np.ndarray, list[np.ndarray]]:
-    """Each trial's behaviour set: the individual drawn from each pool ``(T, 5)`` (ESP-style)
+@dataclass(frozen=True)
+class _Names:
+    """Display names of a task's behaviours, structures and controlling behaviours."""
+
+    behaviours: tuple[str, ...]
+    structures: np.ndarray  # (n!,) "A>B>C" for every structure, highest layer first
+    control: np.ndarray  # (n + 1,) behaviour names, then "none" (index -1)
+
+
+def _names(task: Task, perms: np.ndarray) -> _Names:
+    b = task.behaviours
+    return _Names(
+        b,
+        np.array([">".join(b[i] for i in perm) for perm in perms]),
+        np.array([*b, "none"]),
+    )
+
+
+def _behaviour_sets(pools, hand, rng: np.random.Generator, g) -> tuple[np.ndarray, list]:
+    """Each trial's behaviour set: the individual drawn from each pool ``(T, n)`` (ESP-style)
     and the Q-tables ``[(T, states_b, 2)]``; with no pools, the hand-designed set (members -1)."""
     if pools is None:
-        members = np.full((g.trials, len(BEHAVIOURS)), -1, dtype=np.int64)
-        return members, [np.broadcast_to(q, (g.trials, *q.shape)) for q in hand_q_tables()]
+        members = np.full((g.trials, len(hand)), -1, dtype=np.int64)
+        return members, [np.broadcast_to(q, (g.trials, *q.shape)) for q in hand]
     members = draw_trials(rng, g.trials, g.population, len(pools), g.sampling.value)
     return members, [pool[members[:, b]] for b, pool in enumerate(pools)]
 
 
-def _generation_row(m: int, fitness: np.ndarray, final: np.ndarray) -> dict:
-    counts = np.bincount(final.ravel(), minlength=N_STRUCTURES)
+def _generation_row(m: int, fitness: np.ndarray, final: np.ndarray, names: _Names) -> dict:
+    counts = np.bincount(final.ravel(), minlength=len(names.structures))
     return {
         "generation": m,
         "fitness_mean": float(fitness.mean()),
@@ -161,7 +185,7 @@ def _generation_row(m: int, fitness: np.ndarray, final: np.ndarray) -> dict:
         "fitness_best": float(fitness.max()),
         "fitness_min": float(fitness.min()),
         "fitness_median": float(np.median(fitness)),
-        "structure_mode": STRUCTURE_NAMES[int(counts.argmax())],
+        "structure_mode": names.structures[int(counts.argmax())],
         "structure_share": float(counts.max() / final.size),
     }
 
@@ -172,7 +196,7 @@ def _with_keys(cfg: Config, frame: pd.DataFrame) -> pd.DataFrame:
     return frame
 
 
-def _trials_frame(history: dict[str, list[np.ndarray]], trials: int) -> pd.DataFrame:
+def _trials_frame(history: dict[str, list[np.ndarray]], trials: int, task, names) -> pd.DataFrame:
     members = np.concatenate(history["members"])
     final = np.concatenate(history["final"])
     generations = len(history["fitness"])
@@ -180,55 +204,58 @@ def _trials_frame(history: dict[str, list[np.ndarray]], trials: int) -> pd.DataF
         "generation": np.repeat(np.arange(1, generations + 1), trials),
         "trial": np.tile(np.arange(trials), generations),
     }
-    for b, name in enumerate(BEHAVIOURS):
+    for b, name in enumerate(task.behaviours):
         data[f"ind_{name}"] = members[:, b]
     data["fitness"] = np.concatenate(history["fitness"])
     for i in range(final.shape[1]):
-        data[f"structure_r{i}"] = STRUCTURE_NAMES[final[:, i]]
+        data[f"structure_r{i}"] = names.structures[final[:, i]]
     data["episode_reward"] = list(np.concatenate(history["ep"]))
     return pd.DataFrame(data)
 
 
-def _champion(cfg, sim, tables, masks, members, fitness, life):
+def _champion(cfg, task, names, tables, masks, members, fitness, life):
     """The best trial of the final generation, and one replayed episode of it (Fig. 4)."""
     best = int(np.argmax(fitness))
     structures = life.structures[best, -1]
+    perms = permutations(task.n)
     champion = {
         "case": cfg.case,
         "seed": cfg.seed,
         "generation": cfg.ga.generations,
         "trial": best,
         "fitness": float(fitness[best]),
-        "behaviour_order": list(BEHAVIOURS),
+        "behaviour_order": list(task.behaviours),
         "behaviours": {
             name: {
                 "individual": int(members[best, b]),
                 "q": np.asarray(tables[b][best]).tolist(),
                 "activity": greedy_activity(tables[b][best]).tolist(),
             }
-            for b, name in enumerate(BEHAVIOURS)
+            for b, name in enumerate(task.behaviours)
         },
-        "structures": [[BEHAVIOURS[b] for b in PERMS[p]] for p in structures],
+        "structures": [[task.behaviours[b] for b in perms[p]] for p in structures],
         "values": life.values[best].tolist(),
     }
-    z0 = stream(cfg.seed, "replay").uniform(sim.z_low, sim.z_high, N_ROBOTS)
-    rec = replay(masks[best], structures, z0, sim)
-    steps = rec["z"].shape[0]
+    world = task.draw_world(stream(cfg.seed, "replay"), 1, 1, cfg.simulator)
+    rec = replay(task, cfg.simulator, masks[best], structures, world)
+    steps, robots = rec["ctrl"].shape
     layer = rec["ctrl"]  # (steps, R) controlling layer, -1 for none
-    behaviour = PERMS[structures][np.arange(N_ROBOTS), np.maximum(layer, 0)]
+    behaviour = perms[structures][np.arange(robots), np.maximum(layer, 0)]
     behaviour = np.where(layer >= 0, behaviour, -1)
-    tilt = np.degrees(np.arctan(rec["slope"]))
-    trajectory = pd.DataFrame(
-        {
-            "step": np.repeat(np.arange(steps), N_ROBOTS),
-            "robot": np.tile(np.arange(N_ROBOTS), steps),
-            "z": rec["z"].ravel(),
-            "v": rec["v"].ravel(),
-            "tilt": np.repeat(tilt, N_ROBOTS),
-            "layer": layer.ravel(),
-            "controlling": CONTROL_NAMES[behaviour.ravel()],
-            "reward": rec["reward"].ravel(),
-        }
-    )
-    champion["replay"] = {"z0": z0.tolist(), "episode_reward": rec["episode_reward"]}
+    data: dict[str, object] = {
+        "step": np.repeat(np.arange(steps), robots),
+        "robot": np.tile(np.arange(robots), steps),
+    }
+    for j, name in enumerate(task.trace):
+        data[name] = rec["trace"][:, :, j].ravel()
+    data["layer"] = layer.ravel()
+    data["controlling"] = names.control[behaviour.ravel()]
+    data["reward"] = rec["reward"].ravel()
+    trajectory = pd.DataFrame(data)
+    if task.trajectory is not None:
+        trajectory = task.trajectory(trajectory, cfg.simulator)
+    replayed = {
+        name: np.asarray(a)[0, 0].tolist() for name, a in zip(task.world, world, strict=False)
+    }
+    champion["replay"] = {**replayed, "episode_reward": rec["episode_reward"]}
     return champion, trajectory

@@ -1,56 +1,52 @@
-"""The hot path: every trial's whole lifetime (Table 1's inner loop), batched, in numba.
+"""The hot path's Python side: draw a batch's randomness, pick the task's compiled kernel, run it.
 
-A trial is a team of three robots sharing one behaviour set, living E episodes of S steps; each
-robot keeps its own Zero-Order table and picks its own structure at the start of every episode. One
-call of :func:`evaluate` runs all trials of a generation, in parallel over trials (numba threads).
-All randomness is drawn beforehand (:func:`draw_lifetimes`), so the kernel is a pure function of its
-inputs: the same draws give the same numbers whatever the number of threads, and the same numbers as
-the plain implementation in :mod:`coevo.reference`.
+:func:`evaluate` runs every trial of a generation in one call of the task's kernel
+(:mod:`coevo.kernel`), :func:`replay` one recorded episode of a finished agent. All randomness is
+drawn beforehand (:func:`draw_lifetimes`), so a lifetime is a pure function of its inputs: the
+same draws give the same numbers whatever the number of threads, and the same numbers as the plain
+implementation in :mod:`coevo.reference`.
 
-Array shapes: T trials, E episodes, R = 3 robots, K stochastic-search candidates, S steps.
+Array shapes: T trials, E episodes, R robots, K stochastic-search candidates, n behaviours.
 """
 
 from __future__ import annotations
 
+import hashlib
+import importlib.util
+import math
+import os
+import sys
 from dataclasses import dataclass
+from pathlib import Path
+from types import ModuleType
 
 import numba
 import numpy as np
-from numba import njit, prange
 
-from coevo.agent.structure import (
-    N_LAYERS,
-    N_STRUCTURES,
-    PERMS,
-    choose_structure,
-    zero_order_update,
-)
-from coevo.agent.subsumption import N_MASKS, controller_table
-from coevo.tasks.lifting import (
-    N_ROBOTS,
-    LiftingParams,
-    apply_action,
-    initial_heights,
-    percept,
-    ranks,
-    robot_reward,
-    shared_reward,
-    tilt_slope,
-)
+from coevo.agent.structure import permutations
+from coevo.tasks.contract import Task
+
+MAX_BLOCK = 64  # trials a kernel block steps together (the batch width of the task's functions)
 
 
 @dataclass
 class Draws:
     """All randomness of a batch of lifetimes, drawn before the kernel runs."""
 
-    z0: np.ndarray  # (T, E, R) initial heights of every episode
+    world: tuple[np.ndarray, ...]  # the task's draws, each (T, E, ...)
     candidates: np.ndarray  # (T, E, R, K) structure indices for the stochastic search
     tie_u: np.ndarray  # (T, E, R) U[0,1) tie-breaks of the exact search
     eps_u: np.ndarray  # (T, E, R) U[0,1) epsilon-greedy draws
     eps_pick: np.ndarray  # (T, E, R) the random structure taken when exploring
 
     def subset(self, trials) -> Draws:
-        return Draws(*(np.ascontiguousarray(a[trials]) for a in vars(self).values()))
+        def pick(a):
+            return np.ascontiguousarray(a[trials])
+
+        return Draws(tuple(map(pick, self.world)), *(pick(a) for a in self._arrays()))
+
+    def _arrays(self):
+        return self.candidates, self.tie_u, self.eps_u, self.eps_pick
 
 
 @dataclass
@@ -58,198 +54,109 @@ class Lifetimes:
     """What the kernel returns for T trials."""
 
     episode_reward: np.ndarray  # (T, E) mean team reward per step of each episode
-    structures: np.ndarray  # (T, E, R) structure (row of PERMS) each robot ran in each episode
-    values: np.ndarray  # (T, R, 5, 5) each robot's final Zero-Order table V[layer, behaviour]
+    structures: np.ndarray  # (T, E, R) structure (row of permutations(n)) of each robot
+    values: np.ndarray  # (T, R, n, n) each robot's final Zero-Order table V[layer, behaviour]
+    credit_sum: np.ndarray  # (T, n) rewards received while each behaviour controlled (window)
+    credit_steps: np.ndarray  # (T, n) robot-steps each behaviour controlled (window)
 
 
 def draw_lifetimes(
-    rngs: dict[str, np.random.Generator], trials: int, episodes: int, candidates: int, sim
-) -> Draws:
-    """Draw a batch's randomness, each kind from its own stream (common random numbers: the initial
-    heights do not depend on the search settings, nor the candidates on the task)."""
-    shape = (trials, episodes, N_ROBOTS)
+    rngs: dict[str, np.random.Generator], task: Task, params, trials: int, episodes: int,
+    candidates: int,
+) -> Draws:  # fmt: skip
+    """Draw a batch's randomness, each kind from its own stream (common random numbers: the task's
+    draws do not depend on the search settings, nor the candidates on the task)."""
+    shape = (trials, episodes, task.robots)
+    n_structures = math.factorial(task.n)
+    world = task.draw_world(rngs["world"], trials, episodes, params)
     return Draws(
-        z0=initial_heights(rngs["heights"], shape, sim.z_low, sim.z_high),
-        candidates=rngs["search"].integers(0, N_STRUCTURES, (*shape, candidates), dtype=np.int64),
+        world=tuple(np.ascontiguousarray(a) for a in world),
+        candidates=rngs["search"].integers(0, n_structures, (*shape, candidates), dtype=np.int64),
         tie_u=rngs["ties"].random(shape),
         eps_u=rngs["explore"].random(shape),
-        eps_pick=rngs["explore"].integers(0, N_STRUCTURES, shape, dtype=np.int64),
+        eps_pick=rngs["explore"].integers(0, n_structures, shape, dtype=np.int64),
     )
 
 
-@njit(cache=True)
-def lifetime(
-    mask, z0, cand, tie_u, eps_u, eps_pick, learn, fixed, epsilon, exact, alpha,
-    side, dt, z_goal, v_max, dv, tan_tau0, tan_drop, steps,
-    ep_reward, structures, V, trace, tz, tv, tctrl, treward, tslope,
-):  # fmt: skip
-    """One trial's lifetime: E episodes of S steps for the R robots of a team (Table 1, inner loop).
-
-    Inputs: ``mask`` (72,) activity masks of the team's behaviour set, ``z0`` (E, R), ``cand``
-    (E, R, K), ``tie_u``/``eps_u``/``eps_pick`` (E, R), ``fixed`` (R,) structures used when not
-    learning, ``alpha`` (E,). Outputs, written in place: ``ep_reward`` (E,) mean team reward per
-    step, ``structures`` (E, R), ``V`` (R, 5, 5), zero on entry. With ``trace``, every step's z, v,
-    controlling layer, reward (E, S+1, R) and slope (E, S+1) are recorded too.
-
-    The loop is written out in one function on purpose: numba does not inline functions that take
-    arrays, and a call per step costs more than the step itself.
-    """
-    E, R = z0.shape
-    st = np.empty((R, N_LAYERS), np.int64)
-    table = np.empty((R, N_MASKS), np.int64)
-    w = np.empty((R, N_LAYERS))  # V[i, l, T_i(l)] during an episode
-    z = np.empty(R)
-    v = np.empty(R, np.int64)
-    ctrl = np.empty(R, np.int64)
-    for e in range(E):
-        for i in range(R):  # each robot picks its structure for the episode (eq 4, 8)
-            if learn:
-                p = choose_structure(
-                    V[i], cand[e, i], tie_u[e, i], eps_u[e, i], eps_pick[e, i], epsilon, exact
-                )
-            else:
-                p = fixed[i]
-            structures[e, i] = p
-            st[i, :] = PERMS[p]
-            for layer in range(N_LAYERS):  # this episode's pairs (l, T(l)), updated locally
-                w[i, layer] = V[i, layer, st[i, layer]]
-            controller_table(st[i], table[i])
-            z[i] = z0[e, i]
-            v[i] = 0
-        a = alpha[e]
-        g = tilt_slope(z[0], z[1], z[2], side)  # tan(tau(0))
-        if trace:
-            tslope[e, 0] = g
-            for i in range(R):
-                tz[e, 0, i], tv[e, 0, i], tctrl[e, 0, i], treward[e, 0, i] = z[i], 0, -1, 0.0
-        total = 0.0
-        for k in range(1, steps + 1):
-            # every robot perceives the state after step k-1 (SPEC 1.4) ...
-            tilted = 1 if g > tan_tau0 else 0
-            rank = ranks(z[0], z[1], z[2])
-            for i in range(R):
-                # ... the highest active layer controls (subsumption); none active: v unchanged
-                c = table[i, mask[percept(v[i], z[i], rank[i], tilted, z_goal)]]
-                if c >= 0:
-                    v[i] = apply_action(st[i, c], v[i], dv, v_max)
-                ctrl[i] = c
-                z[i] = z[i] + v[i] * dt
-            g_prev = g
-            g = tilt_slope(z[0], z[1], z[2], side)
-            shared = shared_reward(g_prev, g, k, tan_tau0, tan_drop)  # (21) + (22)
-            team = 0.0
-            for i in range(R):
-                r = robot_reward(shared, z[i], v[i], z_goal, v_max)  # (20)
-                team += r
-                if learn:
-                    for layer in range(N_LAYERS):  # eq (12), every pair of the structure
-                        w[i, layer] = zero_order_update(w[i, layer], a, r, layer == ctrl[i])
-                if trace:
-                    tz[e, k, i], tv[e, k, i], tctrl[e, k, i], treward[e, k, i] = (
-                        z[i],
-                        v[i],
-                        ctrl[i],
-                        r,
-                    )
-            if trace:
-                tslope[e, k] = g
-            total += team / R  # the team's reward: mean over robots
-        ep_reward[e] = total / steps
-        for i in range(R):
-            for layer in range(N_LAYERS):
-                V[i, layer, st[i, layer]] = w[i, layer]
-
-
-_NO_TRACE = (
-    np.zeros((0, 0, 0)),
-    np.zeros((0, 0, 0), np.int64),
-    np.zeros((0, 0, 0), np.int64),
-    np.zeros((0, 0, 0)),
-    np.zeros((0, 0)),
-)
-
-
-@njit(cache=True, parallel=True)
-def _evaluate(
-    masks, z0, cand, tie_u, eps_u, eps_pick, learn, fixed, epsilon, exact, alpha,
-    side, dt, z_goal, v_max, dv, tan_tau0, tan_drop, steps,
-    ep_reward, structures, V, tz, tv, tctrl, treward, tslope,
-):  # fmt: skip
-    for t in prange(masks.shape[0]):
-        lifetime(
-            masks[t], z0[t], cand[t], tie_u[t], eps_u[t], eps_pick[t], learn, fixed, epsilon,
-            exact, alpha, side, dt, z_goal, v_max, dv, tan_tau0, tan_drop, steps,
-            ep_reward[t], structures[t], V[t], False, tz, tv, tctrl, treward, tslope,
-        )  # fmt: skip
-
-
-def _sim_args(sim: LiftingParams) -> tuple:
-    return (
-        float(sim.side), float(sim.dt), float(sim.z_goal), int(sim.v_max), int(sim.dv),
-        float(sim.tan_tau0), float(sim.tan_drop), int(sim.steps),
-    )  # fmt: skip
-
-
-def _fixed(fixed, robots: int) -> np.ndarray:
-    return np.broadcast_to(np.asarray(fixed, dtype=np.int64), (robots,)).copy()
+def _block(trials: int) -> int:
+    """Trials per block: equal blocks, at least one per thread, at most MAX_BLOCK trials."""
+    blocks = max(numba.get_num_threads(), -(-trials // MAX_BLOCK))
+    return max(1, -(-trials // blocks))
 
 
 def evaluate(
+    task: Task,
+    params,
     masks: np.ndarray,
     draws: Draws,
-    sim: LiftingParams,
     alpha: np.ndarray,
     *,
     learn: bool,
     fixed=0,
     epsilon: float = 0.0,
     exact: bool = False,
+    prior: np.ndarray | None = None,
+    credit_window: int | None = None,
 ) -> Lifetimes:
-    """Run every trial's lifetime. ``masks`` (T, 72): one behaviour set a trial; ``fixed``: the
-    structure (row of PERMS, or one per robot) used when ``learn`` is False."""
-    T, E, R = draws.z0.shape
+    """Run every trial's lifetime. ``masks`` (T, P): one behaviour set a trial; ``fixed``: the
+    structure (a row index of ``permutations(n)``, or one per robot) used when ``learn`` is False;
+    ``prior`` (T, R, n, n): the robots' initial V (zeros when None); with ``credit_window`` = w,
+    each behaviour's rewards while controlling are summed over the last w episodes."""
+    kernel = kernel_for(task)
+    T, E, R = draws.tie_u.shape
+    n = task.n
+    values = np.zeros((T, R, n, n)) if prior is None else np.array(prior, dtype=np.float64)
     out = Lifetimes(
         episode_reward=np.zeros((T, E)),
         structures=np.zeros((T, E, R), dtype=np.int64),
-        values=np.zeros((T, R, N_LAYERS, N_LAYERS)),
+        values=values,
+        credit_sum=np.zeros((T, n)),
+        credit_steps=np.zeros((T, n), dtype=np.int64),
     )
-    _evaluate(
-        np.ascontiguousarray(masks, dtype=np.int64), draws.z0, draws.candidates, draws.tie_u,
-        draws.eps_u, draws.eps_pick, bool(learn), _fixed(fixed, R), float(epsilon), bool(exact),
-        np.ascontiguousarray(alpha, dtype=np.float64), *_sim_args(sim),
-        out.episode_reward, out.structures, out.values, *_NO_TRACE,
+    window = E - (credit_window or 0)
+    kernel.evaluate(
+        _block(T), np.ascontiguousarray(masks, dtype=np.int64), draws.world, draws.candidates,
+        draws.tie_u, draws.eps_u, draws.eps_pick, bool(learn), _fixed(fixed, R), float(epsilon),
+        bool(exact), np.ascontiguousarray(alpha, dtype=np.float64), permutations(n),
+        task.kernel_params(params), int(params.steps), window, credit_window is not None,
+        out.episode_reward, out.structures, out.values, out.credit_sum, out.credit_steps,
     )  # fmt: skip
     return out
 
 
-def replay(mask: np.ndarray, structures, z0: np.ndarray, sim: LiftingParams) -> dict:
+def replay(task: Task, params, mask: np.ndarray, structures, world: tuple) -> dict:
     """One episode of a finished agent with frozen structures (no learning), recorded step by step.
 
-    ``mask`` (72,), ``structures`` (R,) rows of PERMS, ``z0`` (R,). Returns arrays over steps
-    0..S: ``z``, ``v``, ``ctrl`` (R each; at step k the layer that set v(k), -1 for none),
-    ``reward`` (R) and ``slope`` = tan(tau); plus ``episode_reward``.
+    ``mask`` (P,), ``structures`` (R,) rows of ``permutations(n)``, ``world`` the task's draws of
+    one trial and one episode (each array of leading shape (1, 1)). Returns arrays over steps
+    0..S: ``trace`` (S+1, R, len(task.trace)), ``ctrl`` (S+1, R: at step k the layer that
+    controlled, -1 for none; -1 at step 0) and ``reward`` (S+1, R; 0 at step 0); plus
+    ``episode_reward``.
     """
-    S = int(sim.steps)
-    R = len(z0)
-    z, v = np.zeros((1, S + 1, R)), np.zeros((1, S + 1, R), np.int64)
-    ctrl, reward, slope = (
-        np.zeros((1, S + 1, R), np.int64),
-        np.zeros((1, S + 1, R)),
-        np.zeros((1, S + 1)),
-    )
-    empty = np.zeros((1, R, 0), np.int64)
-    ep_reward = np.zeros(1)
-    lifetime(
-        np.ascontiguousarray(mask, dtype=np.int64), np.asarray(z0, np.float64).reshape(1, R),
-        empty, np.zeros((1, R)), np.ones((1, R)), np.zeros((1, R), np.int64), False,
-        _fixed(structures, R), 0.0, False, np.zeros(1), *_sim_args(sim),
-        ep_reward, np.zeros((1, R), np.int64), np.zeros((R, N_LAYERS, N_LAYERS)), True,
-        z, v, ctrl, reward, slope,
+    kernel = kernel_for(task)
+    S, R, n = int(params.steps), task.robots, task.n
+    trace = np.zeros((S + 1, R, len(task.trace)))
+    ctrl, reward = np.zeros((S + 1, R), np.int64), np.zeros((S + 1, R))
+    ep_reward = np.zeros((1, 1))
+    shape = (1, 1, R)
+    kernel.lifetimes(
+        0, 1, np.ascontiguousarray(np.asarray(mask)[None], dtype=np.int64),
+        tuple(np.ascontiguousarray(a) for a in world), np.zeros((*shape, 1), np.int64),
+        np.zeros(shape), np.ones(shape), np.zeros(shape, np.int64), False, _fixed(structures, R),
+        0.0, False, np.zeros(1), permutations(n), task.kernel_params(params), S, 1, False,
+        ep_reward, np.zeros(shape, np.int64), np.zeros((1, R, n, n)), np.zeros((1, n)),
+        np.zeros((1, n), np.int64), trace, ctrl, reward,
     )  # fmt: skip
     return {
-        "z": z[0], "v": v[0], "ctrl": ctrl[0], "reward": reward[0], "slope": slope[0],
-        "episode_reward": float(ep_reward[0]),
-    }  # fmt: skip
+        "trace": trace,
+        "ctrl": ctrl,
+        "reward": reward,
+        "episode_reward": float(ep_reward[0, 0]),
+    }
+
+
+def _fixed(fixed, robots: int) -> np.ndarray:
+    return np.broadcast_to(np.asarray(fixed, dtype=np.int64), (robots,)).copy()
 
 
 def set_threads(n: int | None) -> int:
@@ -257,3 +164,70 @@ def set_threads(n: int | None) -> int:
     limit = numba.config.NUMBA_NUM_THREADS
     numba.set_num_threads(max(1, min(limit, n or limit)))
     return numba.get_num_threads()
+
+
+# --- one compiled kernel per task -------------------------------------------------------------
+
+_TEMPLATE = Path(__file__).with_name("kernel.py")
+_TASK_LINE = "from coevo.tasks import lifting_kernel as task  # coevo:task"
+_kernels: dict[str, ModuleType] = {}
+
+
+def kernel_for(task: Task) -> ModuleType:
+    """The kernel module of ``task``: a copy of :mod:`coevo.kernel` naming the task's kernel
+    module, written once into coevo's cache folder under a name that hashes every source it
+    compiles (so an edited source never loads a stale compiled kernel) and imported from there."""
+    if task.kernel in _kernels:
+        return _kernels[task.kernel]
+    template = _TEMPLATE.read_text()
+    if _TASK_LINE not in template:
+        raise RuntimeError(f"{_TEMPLATE} lost its task line '{_TASK_LINE}'")
+    source = template.replace(
+        _TASK_LINE, f"import {task.kernel} as task  # generated from coevo/kernel.py"
+    )
+    digest = hashlib.sha256(source.encode())
+    for path in _kernel_sources(task.kernel):
+        digest.update(path.name.encode() + path.read_bytes())
+    name = f"coevo_kernel_{task.name}_{digest.hexdigest()[:16]}"
+    path = _write_once(_kernels_dir() / f"{name}.py", source)
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    _kernels[task.kernel] = module
+    return module
+
+
+def _kernel_sources(module: str) -> list[Path]:
+    """The files a task's kernel compiles: coevo's agent modules and every module beside the
+    task's kernel module."""
+    found = importlib.util.find_spec(module)
+    if found is None or not found.origin:
+        raise ModuleNotFoundError(f"the task's kernel module {module} cannot be found")
+    here = Path(__file__).resolve().parent
+    folders = [here / "agent", Path(found.origin).resolve().parent]
+    return [p for folder in folders for p in sorted(folder.glob("*.py"))]
+
+
+def _kernels_dir() -> Path:
+    from coevo import cache_root
+
+    folder = Path(cache_root()) / "kernels"
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder
+
+
+def _write_once(path: Path, text: str) -> Path:
+    """Create ``path`` with ``text`` unless it exists; never rewrite it (numba keys its cache on
+    the file's time stamp), and never leave a half-written file under that name."""
+    if path.exists():
+        return path
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(text)
+    try:
+        os.link(tmp, path)
+    except FileExistsError:
+        pass
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path

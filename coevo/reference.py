@@ -1,68 +1,23 @@
 """A plain, scalar implementation of a trial's lifetime, written the way one first writes it from
-the paper: Python loops, lists and ``math``, tilt in degrees, every behaviour's perception computed
-literally from Table 4, every equation as printed.
+the paper: Python loops and lists, one robot at a time, every behaviour's perception read from the
+task's literal description, every equation as printed.
 
-It shares nothing with the kernel in :mod:`coevo.lifetime` but the input draws and the order of
-the 120 structures (``itertools.permutations``), so it serves as the tests' oracle (both must return
-identical per-episode rewards on the same draws) and as the benchmark's baseline.
+The method's part (subsumption, Zero-Order learning, the structure search) is written here; the
+task's part comes from the task's *reference module* (``Task.reference``, e.g.
+:mod:`coevo.tasks.lifting_reference`): ``reset(world, t, e, sim) -> state``,
+``behaviour_state(state, i, b, sim) -> int``, ``act(state, i, b, sim)`` and
+``advance(state, k, sim) -> rewards``. It shares nothing with the kernel in :mod:`coevo.kernel`
+but the input draws and the order of the structures (``itertools.permutations``), so it serves as
+the tests' oracle (both must return identical numbers on the same draws) and as the benchmark's
+baseline.
 """
 
 from __future__ import annotations
 
-import math
+import importlib
 from itertools import permutations
 
 import numpy as np
-
-STRUCTURES = list(permutations(range(5)))  # the same order as coevo.agent.structure.PERMS
-PUSH_MORE, DONT_GO_FAST, STOP, HURRY_UP, SLOW_DOWN = range(5)
-
-
-def tilt_degrees(z: list[float], side: float) -> float:
-    """Angle between the plane through the three contact points and the horizontal."""
-    # contact points (0, 0), (s, 0), (s/2, s*sqrt(3)/2); plane z = z0 + gx*x + gy*y
-    gx = (z[1] - z[0]) / side
-    gy = (2.0 * z[2] - z[0] - z[1]) / (side * math.sqrt(3.0))
-    return math.degrees(math.atan(math.sqrt(gx * gx + gy * gy)))
-
-
-def rank_of(z: list[float], i: int) -> int:
-    """0 for the lowest robot .. 2 for the highest; ties broken by robot index."""
-    return sum(1 for j in range(len(z)) if (z[j], j) < (z[i], i))
-
-
-def state_of(b: int, v: int, z: float, rank: int, tilted: bool, z_goal: float) -> int:
-    """Behaviour b's own state (Table 4)."""
-    if b == PUSH_MORE:
-        return 0
-    if b == DONT_GO_FAST:
-        return 0 if v <= 0 else min(v, 5)
-    if b == STOP:
-        return 0 if z < z_goal else 1
-    return 2 * rank + (1 if tilted else 0)  # HurryUp and SlowDown see rank and tilt
-
-
-def act(b: int, v: int, dv: int, v_max: int) -> int:
-    """Behaviour b's action on the velocity (Table 4)."""
-    if b == PUSH_MORE:
-        return v + dv
-    if b == DONT_GO_FAST:
-        return min(v, v_max)
-    if b == STOP:
-        return 0
-    if b == HURRY_UP:
-        return min(v + dv, v_max)
-    return max(v - dv, 0)
-
-
-def reward(k: int, tau_prev: float, tau: float, z: float, v: int, sim) -> float:
-    """Eq (20): r = r21 + r22 + r23 + r24 + r25 for one robot at step k >= 1."""
-    r21 = 1.0 if tau - tau_prev < -0.5 else -0.1
-    r22 = 1.0 / math.sqrt(k) if tau < sim.tau0 else -0.1 * math.sqrt(k)
-    r23 = 1.0 if abs(z - sim.z_goal) < 0.5 else -0.1
-    r24 = -1.0 if z > sim.z_goal + 0.2 else 0.0
-    r25 = -0.1 if v > sim.v_max else 0.0
-    return r21 + r22 + r23 + r24 + r25
 
 
 def structure_value(V: list[list[float]], structure) -> float:
@@ -73,99 +28,105 @@ def structure_value(V: list[list[float]], structure) -> float:
     return total
 
 
-def choose(V, candidates, tie_u, eps_u, eps_pick, epsilon, exact) -> int:
-    """Index (into STRUCTURES) of the structure for the next episode."""
+def choose(V, structures, candidates, tie_u, eps_u, eps_pick, epsilon, exact) -> int:
+    """Index (into ``structures``) of the structure for the next episode (eq 4)."""
     if eps_u < epsilon:
         return int(eps_pick)
     if exact:
-        values = [structure_value(V, s) for s in STRUCTURES]
+        values = [structure_value(V, s) for s in structures]
         best = max(values)
         ties = [p for p, value in enumerate(values) if value == best]
         return ties[min(int(tie_u * len(ties)), len(ties) - 1)]
     best_p = int(candidates[0])
-    best_value = structure_value(V, STRUCTURES[best_p])
+    best_value = structure_value(V, structures[best_p])
     for p in candidates[1:]:
-        value = structure_value(V, STRUCTURES[int(p)])
+        value = structure_value(V, structures[int(p)])
         if value > best_value:
             best_p, best_value = int(p), value
     return best_p
 
 
-def lifetime(
-    activity, z0, cand, tie_u, eps_u, eps_pick, *, learn, fixed, epsilon, exact, alpha, sim
-):
-    """One trial. ``activity[b][s]`` is 1 where behaviour b acts in its state s. Returns the
-    per-episode mean team reward, the structure of each robot in each episode, and the final V."""
-    episodes, robots = len(z0), len(z0[0])
-    V = [[[0.0] * 5 for _ in range(5)] for _ in range(robots)]
-    episode_rewards, structures = [], []
+def lifetime(ref, sim, activity, world, t, draws, *, learn, fixed, epsilon, exact, alpha, V,
+             window):  # fmt: skip
+    """Trial ``t``. ``activity[b][s]`` is 1 where behaviour b acts in its state s; ``V`` the robots'
+    initial Zero-Order tables (changed in place). Returns the per-episode mean team reward, the
+    structure of each robot in each episode, and each behaviour's summed reward and robot-steps
+    while controlling from episode ``window`` on."""
+    n = len(activity)
+    structures = list(permutations(range(n)))
+    episodes, robots = draws.tie_u.shape[1], draws.tie_u.shape[2]
+    credit_sum, credit_steps = [0.0] * n, [0] * n
+    episode_rewards, chosen_all = [], []
     for e in range(episodes):
         if learn:
             chosen = [
-                choose(V[i], cand[e][i], tie_u[e][i], eps_u[e][i], eps_pick[e][i], epsilon, exact)
+                choose(V[i], structures, draws.candidates[t, e, i], draws.tie_u[t, e, i],
+                       draws.eps_u[t, e, i], draws.eps_pick[t, e, i], epsilon, exact)
                 for i in range(robots)
-            ]
+            ]  # fmt: skip
         else:
             chosen = [int(f) for f in fixed]
-        structures.append(chosen)
-        T = [STRUCTURES[p] for p in chosen]
-        z = [float(x) for x in z0[e]]
-        v = [0] * robots
-        tau = tilt_degrees(z, sim.side)
+        chosen_all.append(chosen)
+        T = [structures[p] for p in chosen]
+        state = ref.reset(world, t, e, sim)
         total = 0.0
         for k in range(1, sim.steps + 1):
-            tilted = tau > sim.tau0
-            ranks = [rank_of(z, i) for i in range(robots)]
             controlling = []
-            for i in range(robots):
+            for i in range(robots):  # the highest layer whose behaviour acts controls
                 ctrl = -1
                 for layer, b in enumerate(T[i]):
-                    s = state_of(b, v[i], z[i], ranks[i], tilted, sim.z_goal)
-                    if activity[b][s]:
+                    if activity[b][ref.behaviour_state(state, i, b, sim)]:
                         ctrl = layer
-                        v[i] = act(b, v[i], sim.dv, sim.v_max)
                         break
                 controlling.append(ctrl)
-            z = [z[i] + v[i] * sim.dt for i in range(robots)]
-            tau_prev, tau = tau, tilt_degrees(z, sim.side)
+            for i in range(robots):  # every robot acted on what it saw after step k-1
+                if controlling[i] >= 0:
+                    ref.act(state, i, T[i][controlling[i]], sim)
+            rewards = ref.advance(state, k, sim)
             team = 0.0
             for i in range(robots):
-                r = reward(k, tau_prev, tau, z[i], v[i], sim)
+                r = rewards[i]
                 team += r
-                if learn:
+                if learn:  # eq (12)
                     a = alpha[e]
                     for layer, b in enumerate(T[i]):
                         hit = 1.0 if layer == controlling[i] else 0.0
                         V[i][layer][b] = (1 - a) * V[i][layer][b] + a * r * hit
+                if e >= window and controlling[i] >= 0:
+                    b = T[i][controlling[i]]
+                    credit_sum[b] += r
+                    credit_steps[b] += 1
             total += team / robots
         episode_rewards.append(total / sim.steps)
-    return episode_rewards, structures, V
+    return episode_rewards, chosen_all, credit_sum, credit_steps
 
 
-def evaluate(activity, draws, sim, alpha, *, learn, fixed=0, epsilon=0.0, exact=False):
-    """Every trial of a batch, one after the other: the same contract as ``lifetime.evaluate`` but
-    taking per-behaviour activity tables ``(T, 5, states)`` instead of percept masks."""
+def evaluate(task, sim, activity, draws, alpha, *, learn, fixed=0, epsilon=0.0, exact=False,
+             prior=None, credit_window=None):  # fmt: skip
+    """Every trial of a batch, one after the other: the contract of :func:`coevo.lifetime.evaluate`
+    but taking per-behaviour activity tables ``(T, n, states)`` instead of percept masks."""
     from coevo.lifetime import Lifetimes
 
-    T, E, R = draws.z0.shape
+    ref = importlib.import_module(task.reference)
+    T, E, R = draws.tie_u.shape
+    n = task.n
     fixed = np.broadcast_to(np.asarray(fixed), (R,)).tolist()
-    out = Lifetimes(np.zeros((T, E)), np.zeros((T, E, R), np.int64), np.zeros((T, R, 5, 5)))
+    values = np.zeros((T, R, n, n)) if prior is None else np.array(prior, dtype=np.float64)
+    out = Lifetimes(
+        np.zeros((T, E)), np.zeros((T, E, R), np.int64), values, np.zeros((T, n)),
+        np.zeros((T, n), np.int64),
+    )  # fmt: skip
+    world = tuple(a.tolist() for a in draws.world)
     for t in range(T):
-        rewards, structures, V = lifetime(
-            np.asarray(activity[t]).tolist(),
-            draws.z0[t].tolist(),
-            draws.candidates[t].tolist(),
-            draws.tie_u[t].tolist(),
-            draws.eps_u[t].tolist(),
-            draws.eps_pick[t].tolist(),
-            learn=learn,
-            fixed=fixed,
-            epsilon=epsilon,
-            exact=exact,
-            alpha=list(alpha),
-            sim=sim,
-        )
+        V = out.values[t].tolist()
+        rewards, structures, credit_sum, credit_steps = lifetime(
+            ref, sim, np.asarray(activity[t]).tolist(), world, t, draws, learn=learn,
+            fixed=fixed, epsilon=epsilon, exact=exact, alpha=list(alpha), V=V,
+            window=E - (credit_window or 0) if credit_window else E,
+        )  # fmt: skip
         out.episode_reward[t] = rewards
         out.structures[t] = structures
         out.values[t] = V
+        out.credit_sum[t] = credit_sum
+        out.credit_steps[t] = credit_steps
     return out

@@ -2,15 +2,17 @@
 
 Every stream is ``SeedSequence(seed, spawn_key=(stream, generation))``: it depends on the seed, its
 name and the generation only, never on which worker runs the job, nor on how much another stream
-consumed. Hence common random numbers: with one seed, all four cases see the same initial heights
-and search candidates in every generation, and the evolving cases start from the same pools.
+consumed. Hence common random numbers: with one seed, all four cases see the same task draws
+(``world``: the lifting task's initial heights, the navigation task's layouts) and search candidates
+in every generation, and the evolving cases start from the same pools. (``world`` was called
+``heights`` before the task contract; the name does not enter the seed, its index does.)
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-STREAMS = ("init", "breed", "draws", "heights", "search", "ties", "explore", "replay")
+STREAMS = ("init", "breed", "draws", "world", "search", "ties", "explore", "replay")
 
 
 def stream(seed: int, name: str, generation: int = 0) -> np.random.Generator:

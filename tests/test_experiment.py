@@ -63,16 +63,16 @@ def test_common_random_numbers_across_cases(runs, monkeypatch):
     seen: dict[str, list] = {}
     real = ex.evaluate
 
-    def spy(masks, draws, *args, **kw):
+    def spy(task, sim, masks, draws, *args, **kw):
         seen.setdefault(case, []).append((masks.copy(), draws))
-        return real(masks, draws, *args, **kw)
+        return real(task, sim, masks, draws, *args, **kw)
 
     monkeypatch.setattr(ex, "evaluate", spy)
     for case in ("evolve_learn", "evolve_fixed", "hand_learn", "hand_fixed"):
         run(small_config(case))
     for case in ("evolve_fixed", "hand_learn", "hand_fixed"):
         for (_, mine), (_, ref) in zip(seen[case], seen["evolve_learn"], strict=True):
-            assert np.array_equal(mine.z0, ref.z0)
+            assert np.array_equal(mine.world[0], ref.world[0])
             assert np.array_equal(mine.candidates, ref.candidates)
     first = [seen[c][0][0] for c in ("evolve_learn", "evolve_fixed")]
     assert np.array_equal(*first)  # same initial pools, same draws: the same behaviour sets

@@ -7,21 +7,30 @@ import math
 import numpy as np
 import pytest
 
-from coevo.tasks import TASKS, lifting
+from coevo.tasks import lifting
 from coevo.tasks.lifting import (
     DONT_GO_FAST,
     HURRY_UP,
     PUSH_MORE,
     SLOW_DOWN,
     STOP,
+    LiftingConf,
+    tilt_deg,
+)
+from coevo.tasks.lifting_kernel import (
     apply_action,
-    percept,
     ranks,
     robot_reward,
     shared_reward,
-    tilt_deg,
     tilt_slope,
 )
+from coevo.tasks.lifting_kernel import percept as _percept
+
+PAPER = LiftingConf()
+
+
+def percept(v, z, rank, tilted, z_goal, v_max=5):
+    return _percept(v, z, rank, tilted, z_goal, v_max)
 
 
 def slope(deg: float) -> float:
@@ -64,9 +73,11 @@ def test_behaviour_states_follow_table_4():
     assert lifting.behaviour_state(STOP, p) == 1
     assert lifting.behaviour_state(HURRY_UP, p) == 2 * 2 + 1
     assert lifting.behaviour_state(SLOW_DOWN, p) == 5
-    assert lifting.STATE_OF_PERCEPT.shape == (5, lifting.N_PERCEPTS)
-    for b, n in enumerate(lifting.N_STATES):
-        assert lifting.STATE_OF_PERCEPT[b].max() == n - 1
+    sop = lifting.state_of_percept(PAPER)
+    assert sop.shape == (5, 72) == (5, lifting.n_percepts(PAPER))
+    for b, n in enumerate(lifting.states(PAPER)):
+        assert sop[b].max() == n - 1
+    assert lifting.states(PAPER) == (1, 6, 2, 6, 6)  # Table 4
 
 
 @pytest.mark.parametrize(
@@ -111,7 +122,7 @@ def test_tilt_drop_threshold_matches_degrees():
 
 
 def test_hand_behaviours_are_table_2():
-    act = lifting.hand_activity()
+    act = lifting.hand_activity(PAPER)
     assert act[PUSH_MORE, :1].tolist() == [1]
     assert act[DONT_GO_FAST, :6].tolist() == [0, 0, 0, 0, 0, 1]
     assert act[STOP, :2].tolist() == [0, 1]
@@ -119,25 +130,46 @@ def test_hand_behaviours_are_table_2():
     assert act[SLOW_DOWN, :6].tolist() == [0, 0, 0, 0, 0, 1]  # highest and tilted
 
 
-@pytest.mark.parametrize("name", sorted(TASKS))
-def test_task_conformance(name):
-    """Every task meets the same small contract the kernel and the tables rely on."""
-    task = TASKS[name]
-    params = task.LiftingParams()
+@pytest.mark.parametrize("v_max", [3, 5, 8])
+def test_dont_go_fast_buckets_follow_v_max(v_max):
+    """DontGoFast sees v <= 0, 1, ..., v_max - 1, >= v_max (Table 4 at v_max = 5), and the hand
+    DontGoFast acts in the top bucket only, so the hand behaviours never exceed v_max."""
+    sim = LiftingConf(v_max=v_max)
+    assert lifting.states(sim)[DONT_GO_FAST] == v_max + 1
+    buckets = [percept(v, 2.5, 0, 0, 3.0, v_max) // 12 for v in range(-1, v_max + 3)]
+    assert buckets == [0, 0, *range(1, v_max), v_max, v_max, v_max]
+    hand = lifting.hand_activity(sim)[DONT_GO_FAST, : v_max + 1]
+    assert hand.tolist() == [0] * v_max + [1]
+
+
+def test_hand_design_keeps_velocity_under_any_v_max():
+    from coevo.agent.behaviours import percept_masks
+    from coevo.agent.structure import permutations, structure_index
+    from coevo.lifetime import replay
+
+    task = lifting.TASK
+    for v_max in (2, 3, 5, 7):
+        sim = LiftingConf(v_max=v_max, steps=60)
+        mask = percept_masks(lifting.hand_activity(sim)[None], lifting.state_of_percept(sim))[0]
+        hand = structure_index(task.index(task.hand_order), permutations(5))
+        rec = replay(task, sim, mask, [hand] * 3, (np.array([[[2.0, 2.1, 2.2]]]),))
+        v = rec["trace"][:, :, 1]
+        assert v.max() == v_max  # it reaches the limit and never passes it
+
+
+def test_draw_world_is_table_5_initial_heights():
     rng = np.random.default_rng(0)
-    z = task.initial_heights(rng, (50, 3), params.z_low, params.z_high)
-    assert z.shape == (50, 3) and (z >= params.z_low).all() and (z <= params.z_high).all()
-    assert len(task.BEHAVIOURS) == len(task.N_STATES) == 5
-    assert task.STATE_OF_PERCEPT.shape == (5, task.N_PERCEPTS)
-    assert task.hand_activity().shape == (5, task.MAX_STATES)
-    # every reward lies within the bounds of (20)-(25) at its step k
+    (z,) = lifting.draw_world(rng, 40, 5, LiftingConf(z_init=[1.5, 2.5]))
+    assert z.shape == (40, 5, 3) and (z >= 1.5).all() and (z <= 2.5).all()
+    assert z.std() > 0.2  # spread over the interval, not a constant
+
+
+def test_rewards_stay_within_the_bounds_of_eq_20():
+    rng = np.random.default_rng(0)
+    p = lifting.kernel_params(PAPER)
     for k in (1, 4, 100):
         for g_prev, g_now, zi, v in rng.uniform([0, 0, 0, 0], [1, 1, 6, 12], (200, 4)):
-            r = task.robot_reward(
-                task.shared_reward(g_prev, g_now, k, params.tan_tau0, params.tan_drop),
-                zi,
-                int(v),
-                params.z_goal,
-                params.v_max,
+            r = robot_reward(
+                shared_reward(g_prev, g_now, k, p.tan_tau0, p.tan_drop), zi, int(v), 3.0, 5
             )
             assert -1.4 - 0.1 * math.sqrt(k) <= r <= 2.0 + 1.0 / math.sqrt(k)

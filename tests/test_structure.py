@@ -6,22 +6,47 @@ import numpy as np
 import pytest
 
 from coevo.agent.structure import (
-    N_STRUCTURES,
-    PERMS,
     alpha_schedule,
     assignment_optimum,
-    choose_structure,
-    exact_search,
-    stochastic_search,
-    structure_index,
-    structure_value,
+    permutations,
     zero_order_update,
 )
+from coevo.agent.structure import choose_structure as _choose
+from coevo.agent.structure import exact_search as _exact_search
+from coevo.agent.structure import stochastic_search as _stochastic_search
+from coevo.agent.structure import structure_index as _structure_index
+from coevo.agent.structure import structure_value as _structure_value
+
+PERMS = permutations(5)
+
+
+def structure_index(structure, perms=PERMS):
+    return _structure_index(structure, perms)
+
+
+def structure_value(V, p):
+    return _structure_value(V, PERMS, p)
+
+
+def stochastic_search(V, candidates):
+    return _stochastic_search(V, PERMS, candidates)
+
+
+def exact_search(V, tie_u):
+    return _exact_search(V, PERMS, tie_u, np.empty(len(PERMS)))
+
+
+def choose_structure(V, cands, tie_u, eps_u, eps_pick, epsilon, exact):
+    return _choose(V, PERMS, cands, tie_u, eps_u, eps_pick, epsilon, exact, np.empty(len(PERMS)))
 
 
 def test_perms_are_all_structures_once():
-    assert PERMS.shape == (120, 5) == (N_STRUCTURES, 5)
+    assert PERMS.shape == (120, 5)
     assert len({tuple(p) for p in PERMS}) == 120
+    for n, count in ((2, 2), (4, 24), (6, 720)):
+        table = permutations(n)
+        assert table.shape == (count, n) and len({tuple(p) for p in table}) == count
+        assert (np.sort(table, axis=1) == np.arange(n)).all()
     assert structure_index([2, 4, 3, 1, 0]) == next(
         i for i, p in enumerate(PERMS) if list(p) == [2, 4, 3, 1, 0]
     )

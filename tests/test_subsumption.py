@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from coevo.agent.subsumption import N_MASKS, controller_table, subsumption_controller
+from coevo.agent.subsumption import controller_table, subsumption_controller
+
+N_MASKS = 32  # 5 behaviours
 
 HAND = np.array([2, 4, 3, 1, 0])  # Stop, SlowDown, HurryUp, DontGoFast, PushMore (highest first)
 
@@ -24,3 +26,12 @@ def test_controller_table_matches_the_definition():
     for mask in range(N_MASKS):
         active = [layer for layer, b in enumerate(order) if (mask >> b) & 1]
         assert table[mask] == (active[0] if active else -1)
+
+
+def test_controller_table_for_other_numbers_of_behaviours():
+    for order in (np.array([1, 0]), np.array([2, 0, 3, 1])):
+        table = np.empty(1 << len(order), dtype=np.int64)
+        controller_table(order, table)
+        for mask in range(len(table)):
+            active = [layer for layer, b in enumerate(order) if (mask >> b) & 1]
+            assert table[mask] == (active[0] if active else -1)

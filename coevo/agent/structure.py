@@ -1,4 +1,4 @@
-"""Zero-Order structure learning (Section II).
+"""Zero-Order structure learning (Section II), for n behaviours in n layers.
 
 Each robot keeps ``V[layer, behaviour]`` (eq 11: the Zero-Order value folded with the probabilities
 of controlling), updated every step for the pairs of its current structure T (eq 12), also when no
@@ -7,21 +7,27 @@ layer is active (then every pair decays toward 0):
     V[l, T(l)] <- (1 - a) V[l, T(l)] + a * r * [layer l controls]
 
 and picks, at the start of each episode, a structure maximising eq (8), ``sum_l V[l, T(l)]``, by
-stochastic search over K random structures (the paper) or exactly. With m = n = 5 there are 120
-structures; ``PERMS`` lists them in lexicographic order and structures are passed around as rows of
-it (highest layer first).
+stochastic search over K random structures (the paper) or exactly. Structures are the n!
+permutations of the behaviours; ``permutations(n)`` lists them in lexicographic order (120 rows for
+the paper's five behaviours) and a structure is passed around as its row index (highest layer
+first).
 """
 
 from __future__ import annotations
 
-from itertools import permutations
+from functools import cache
+from itertools import permutations as _permutations
 
 import numpy as np
 from numba import njit
 
-N_LAYERS = 5
-PERMS = np.array(list(permutations(range(N_LAYERS))), dtype=np.int64)  # (120, 5)
-N_STRUCTURES = PERMS.shape[0]
+
+@cache
+def permutations(n: int) -> np.ndarray:
+    """Every structure of n behaviours, ``(n!, n)`` int64, lexicographic; read-only."""
+    table = np.array(list(_permutations(range(n))), dtype=np.int64)
+    table.flags.writeable = False
+    return table
 
 
 def alpha_schedule(alpha0: float, decay: float, episodes: int) -> np.ndarray:
@@ -29,59 +35,61 @@ def alpha_schedule(alpha0: float, decay: float, episodes: int) -> np.ndarray:
     return alpha0 * decay ** np.arange(episodes, dtype=np.float64)
 
 
-def structure_index(structure) -> int:
-    """Row of ``PERMS`` holding this structure (behaviour indices, highest layer first)."""
-    return int(np.flatnonzero((np.asarray(structure) == PERMS).all(axis=1))[0])
+def structure_index(structure, perms: np.ndarray) -> int:
+    """Row of ``perms`` holding this structure (behaviour indices, highest layer first)."""
+    return int(np.flatnonzero((np.asarray(structure) == perms).all(axis=1))[0])
 
 
 @njit(cache=True)
 def zero_order_update(value: float, a: float, r: float, controls: bool) -> float:
     """Eq (12) for one pair (l, T(l)) of the current structure at one step:
     ``(1 - a) * V[l, T(l)] + a * r * [layer l controls]``. Every pair of T decays; the controlling
-    one also moves toward the robot's reward r."""
+    one also moves toward the robot's reward r. (The kernel does the same in two passes: every
+    pair times (1 - a), then a * r added to the controlling one; the numbers are identical.)"""
     return (1.0 - a) * value + a * r * (1.0 if controls else 0.0)
 
 
 @njit(cache=True)
-def structure_value(V: np.ndarray, p: int) -> float:
-    """Eq (8) with the folded values of eq (11): sum_l V[l, T(l)] for structure ``PERMS[p]``."""
+def structure_value(V: np.ndarray, perms: np.ndarray, p: int) -> float:
+    """Eq (8) with the folded values of eq (11): sum_l V[l, T(l)] for structure ``perms[p]``."""
     total = 0.0
-    for layer in range(N_LAYERS):
-        total += V[layer, PERMS[p, layer]]
+    for layer in range(perms.shape[1]):
+        total += V[layer, perms[p, layer]]
     return total
 
 
 @njit(cache=True)
-def stochastic_search(V: np.ndarray, candidates: np.ndarray) -> int:
+def stochastic_search(V: np.ndarray, perms: np.ndarray, candidates: np.ndarray) -> int:
     """The paper's search: the first strict maximum of eq (8) among the candidate structures."""
     best = candidates[0]
-    best_value = structure_value(V, best)
+    best_value = structure_value(V, perms, best)
     for c in range(1, candidates.shape[0]):
-        value = structure_value(V, candidates[c])
+        value = structure_value(V, perms, candidates[c])
         if value > best_value:
             best, best_value = candidates[c], value
     return best
 
 
 @njit(cache=True)
-def exact_search(V: np.ndarray, tie_u: float) -> int:
+def exact_search(V: np.ndarray, perms: np.ndarray, tie_u: float, values: np.ndarray) -> int:
     """The optimum of eq (8) over all structures; ties broken uniformly by ``tie_u`` in [0, 1).
 
-    Exhaustive over the 120 structures, which solves the same linear assignment problem (layers x
-    behaviours) as ``scipy.optimize.linear_sum_assignment`` (see :func:`assignment_optimum`).
+    Exhaustive over the n! structures (``values`` is scratch space of that length), which solves
+    the same linear assignment problem (layers x behaviours) as
+    ``scipy.optimize.linear_sum_assignment`` (see :func:`assignment_optimum`).
     """
-    values = np.empty(N_STRUCTURES)
+    n_structures = perms.shape[0]
     best_value = -np.inf
-    for p in range(N_STRUCTURES):
-        values[p] = structure_value(V, p)
+    for p in range(n_structures):
+        values[p] = structure_value(V, perms, p)
         if values[p] > best_value:
             best_value = values[p]
     ties = 0
-    for p in range(N_STRUCTURES):
+    for p in range(n_structures):
         if values[p] == best_value:
             ties += 1
     pick = min(int(tie_u * ties), ties - 1)
-    for p in range(N_STRUCTURES):
+    for p in range(n_structures):
         if values[p] == best_value:
             if pick == 0:
                 return p
@@ -92,19 +100,21 @@ def exact_search(V: np.ndarray, tie_u: float) -> int:
 @njit(cache=True)
 def choose_structure(
     V: np.ndarray,
+    perms: np.ndarray,
     candidates: np.ndarray,
     tie_u: float,
     eps_u: float,
     eps_pick: int,
     epsilon: float,
     exact: bool,
+    values: np.ndarray,
 ) -> int:
     """A robot's structure for the next episode (eq 4): epsilon-greedy over the chosen search."""
     if eps_u < epsilon:
         return eps_pick
     if exact:
-        return exact_search(V, tie_u)
-    return stochastic_search(V, candidates)
+        return exact_search(V, perms, tie_u, values)
+    return stochastic_search(V, perms, candidates)
 
 
 def assignment_optimum(V: np.ndarray) -> tuple[float, np.ndarray]:

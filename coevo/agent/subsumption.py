@@ -10,8 +10,6 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-N_MASKS = 32  # 5 behaviours -> 2**5 activity masks
-
 
 @njit(cache=True)
 def subsumption_controller(mask: int, structure: np.ndarray) -> int:
@@ -24,6 +22,7 @@ def subsumption_controller(mask: int, structure: np.ndarray) -> int:
 
 @njit(cache=True)
 def controller_table(structure: np.ndarray, out: np.ndarray) -> None:
-    """``out[mask]`` = the controlling layer for every activity mask: a per-episode lookup table."""
+    """``out[mask]`` = the controlling layer for every activity mask (``2**n`` of them for n
+    behaviours): a per-episode lookup table."""
     for mask in range(out.shape[0]):
         out[mask] = subsumption_controller(mask, structure)

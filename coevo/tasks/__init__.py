@@ -1,8 +1,79 @@
-"""Simulators. Each task module defines its robots, behaviour kinds with their perception maps and
-actions, the reward, and the hand-designed behaviours; ``TASKS`` maps ``simulator.name`` to it."""
+"""The task registry: ``simulator.name`` -> a :class:`~coevo.tasks.contract.Task`.
 
-from coevo.tasks import lifting
+coevo's own tasks are listed in ``BUILTIN``; a task in another installed package registers through
+the entry-point group ``coevo.tasks``, whose entries load to a ``Task``::
 
-TASKS = {"lifting": lifting}
+    [project.entry-points."coevo.tasks"]
+    corridor = "coevo_corridor:TASK"
 
-__all__ = ["TASKS", "lifting"]
+Looking a task up imports only its description, never numba (see :mod:`coevo.tasks.contract`).
+"""
+
+from __future__ import annotations
+
+import importlib
+from importlib.metadata import entry_points
+
+from coevo.tasks.contract import SimulatorConf, Task, conformance
+
+BUILTIN = {
+    "lifting": "coevo.tasks.lifting:TASK",
+    "navigation": "coevo.tasks.navigation:TASK",
+}
+ENTRY_POINTS = "coevo.tasks"
+_registered: dict[str, Task] = {}
+
+
+class TaskError(ValueError):
+    """A task that cannot be found or loaded; the message is one line for the user."""
+
+
+def _load(target: str) -> Task:
+    module, _, attr = target.partition(":")
+    return getattr(importlib.import_module(module), attr)
+
+
+def _entry_points() -> dict:
+    return {ep.name: ep for ep in entry_points(group=ENTRY_POINTS)}
+
+
+def names() -> list[str]:
+    """Every task coevo can run: built in, registered, and from installed packages."""
+    return sorted({*BUILTIN, *_registered, *_entry_points()})
+
+
+def get(name: str) -> Task:
+    """The task called ``name``."""
+    if name in _registered:
+        return _registered[name]
+    try:
+        if name in BUILTIN:
+            task = _load(BUILTIN[name])
+        else:
+            found = _entry_points()
+            if name not in found:
+                raise TaskError(
+                    f"simulator.name={name} is unknown; choose one of: {', '.join(names())}"
+                )
+            task = found[name].load()
+    except TaskError:
+        raise
+    except Exception as exc:  # a broken plug-in: say which, in one line
+        raise TaskError(f"task '{name}' cannot be loaded: {type(exc).__name__}: {exc}") from None
+    if not isinstance(task, Task) or task.name != name:
+        raise TaskError(f"task '{name}' does not load to a coevo Task named '{name}'")
+    _registered[name] = task
+    return task
+
+
+def register(task: Task) -> Task:
+    """Register a task by hand (tests, notebooks) and return it; it must pass the conformance
+    checks."""
+    problems = conformance(task)
+    if problems:
+        raise TaskError(f"task '{task.name}': {'; '.join(problems)}")
+    _registered[task.name] = task
+    return task
+
+
+__all__ = ["BUILTIN", "SimulatorConf", "Task", "TaskError", "get", "names", "register"]

@@ -5,4 +5,4 @@ candidates: 20
 epsilon: 0.0
 alpha0: 0.1
 alpha_decay: 0.99
-order: [Stop, SlowDown, HurryUp, DontGoFast, PushMore]   # highest priority first
+order: null   # the fixed structure, highest priority first; null: the task's hand structure (Table 2 for lifting)

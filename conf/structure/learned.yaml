@@ -5,4 +5,4 @@ candidates: 20       # K, structures drawn per episode by the stochastic search
 epsilon: 0.0         # probability of a uniformly random structure instead (exploration; off)
 alpha0: 0.1          # learning rate at episode 0: alpha_e = alpha0 * alpha_decay ** e
 alpha_decay: 0.99
-order: [Stop, SlowDown, HurryUp, DontGoFast, PushMore]   # the hand structure (highest first)
+order: null         # the structure of the fixed cases (null: the task's hand structure)

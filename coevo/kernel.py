@@ -1,0 +1,151 @@
+"""The lifetime kernel (Table 1's inner loop), written once for every task.
+
+A trial is a team of robots sharing one behaviour set, living E episodes of S steps; each robot
+keeps its own Zero-Order table V and picks its own structure at the start of every episode. The
+trials of a generation are independent, so they run in blocks (in parallel over numba threads), and
+within a block every step is taken for all of its trials at once, batch-last, so that the task's
+functions and the Zero-Order update vectorise across trials. All randomness is drawn beforehand
+(:func:`coevo.lifetime.draw_lifetimes`): the kernel is a pure function of its inputs, and the
+numbers do not depend on the number of threads or on how trials are cut into blocks.
+
+This file is a template. It names its task in one line (marked ``coevo:task``), the paper's
+lifting task; :func:`coevo.lifetime.kernel_for` writes a copy of it per task with that line
+replaced, into coevo's cache folder, so that numba compiles the task's functions into the loop by
+direct reference and caches the result on disk (a kernel taking the task's functions as arguments
+would recompile in every process).
+
+Array shapes: T trials, E episodes, R robots, K stochastic-search candidates, n behaviours (and
+layers), n! structures, P joint percepts, S steps, B trials in a block.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from coevo.agent.structure import choose_structure
+from coevo.agent.subsumption import controller_table
+from coevo.tasks import lifting_kernel as task  # coevo:task
+
+
+@njit(cache=True, error_model="numpy")
+def lifetimes(
+    lo, hi, masks, world, cand, tie_u, eps_u, eps_pick, learn, fixed, epsilon, exact, alpha,
+    perms, p, steps, window, tally, ep_reward, structures, V, credit_sum, credit_steps,
+    trace, trace_ctrl, trace_reward,
+):  # fmt: skip
+    """The lifetimes of trials ``lo .. hi-1``.
+
+    Inputs: ``masks`` (T, P) activity bit masks of each trial's behaviour set, ``world`` the task's
+    draws, ``cand`` (T, E, R, K), ``tie_u``/``eps_u``/``eps_pick`` (T, E, R), ``fixed`` (R,) the
+    structures used when not learning, ``alpha`` (E,), ``perms`` (n!, n). Outputs, written in
+    place: ``ep_reward`` (T, E) mean team reward per step of each episode, ``structures``
+    (T, E, R), ``V`` (T, R, n, n) each robot's Zero-Order table (its initial values on entry).
+    With ``tally``, from episode ``window`` on, ``credit_sum``/``credit_steps`` (T, n) add up each
+    behaviour's rewards and robot-steps while it controls. With a non-empty ``trace`` (S+1, R, .)
+    trial ``lo``'s first episode is recorded step by step (``task.record``), with the controlling
+    layer and reward of every robot (``trace_ctrl``, ``trace_reward``, (S+1, R)).
+    """
+    B = hi - lo
+    E = ep_reward.shape[1]
+    R = structures.shape[2]
+    n = perms.shape[1]
+    masks_n = 1 << n
+    state = task.new_state(B)
+    layer_behaviour = np.empty((R, B, n), np.int64)  # T_i(l) of every robot in this episode
+    code = np.empty((R, B, masks_n), np.int64)  # activity mask -> layer * 16 + behaviour, or -1
+    table = np.empty(masks_n, np.int64)
+    scratch = np.empty(perms.shape[0])
+    w = np.empty((R, n, B))  # V[l, T(l)] of every robot during an episode
+    w_flat = w.reshape(R * n * B)
+    percept = np.empty((R, B), np.int64)
+    ctrl = np.empty((R, B), np.int64)
+    behaviour = np.empty((R, B), np.int64)
+    reward = np.empty((R, B))
+    total = np.empty(B)
+    tracing = trace.shape[0] > 0
+    for e in range(E):
+        for b in range(B):
+            t = lo + b
+            for i in range(R):  # each robot picks its structure for the episode (eq 4, 8)
+                if learn:
+                    q = choose_structure(
+                        V[t, i], perms, cand[t, e, i], tie_u[t, e, i], eps_u[t, e, i],
+                        eps_pick[t, e, i], epsilon, exact, scratch,
+                    )  # fmt: skip
+                else:
+                    q = fixed[i]
+                structures[t, e, i] = q
+                for layer in range(n):
+                    layer_behaviour[i, b, layer] = perms[q, layer]
+                    w[i, layer, b] = V[t, i, layer, perms[q, layer]]
+                controller_table(layer_behaviour[i, b], table)  # subsumption, once per episode
+                for m in range(masks_n):
+                    c = table[m]
+                    code[i, b, m] = c * 16 + layer_behaviour[i, b, c] if c >= 0 else -1
+            total[b] = 0.0
+        task.reset(state, world, lo, e, p)
+        if tracing:
+            task.record(state, 0, trace[0])
+            trace_ctrl[0, :] = -1
+            trace_reward[0, :] = 0.0
+        a = alpha[e]
+        keep = 1.0 - a
+        count = tally and e >= window
+        for k in range(1, steps + 1):
+            # every robot perceives the state after step k-1 (SPEC 1.4) ...
+            task.perceive(state, world, lo, e, p, percept)
+            # ... and the highest active layer controls (subsumption); none active: -1
+            for i in range(R):
+                for b in range(B):
+                    cd = code[i, b, masks[lo + b, percept[i, b]]]
+                    ctrl[i, b] = cd >> 4
+                    behaviour[i, b] = (cd & 15) | (cd >> 63)
+            task.step(state, world, lo, e, k, p, behaviour, reward)
+            for b in range(B):
+                team = 0.0
+                for i in range(R):
+                    team += reward[i, b]
+                total[b] += team / R  # the team's reward: mean over robots
+            if learn:  # eq (12) for every pair of the structure: all decay ...
+                for j in range(w_flat.shape[0]):
+                    w_flat[j] = keep * w_flat[j]
+            if learn or count:
+                for i in range(R):
+                    for b in range(B):
+                        c = ctrl[i, b]
+                        if c >= 0:
+                            r = reward[i, b]
+                            if learn:  # ... and the controlling one moves toward r
+                                w[i, c, b] = w[i, c, b] + a * r
+                            if count:
+                                credit_sum[lo + b, behaviour[i, b]] += r
+                                credit_steps[lo + b, behaviour[i, b]] += 1
+            if tracing:
+                task.record(state, 0, trace[k])
+                for i in range(R):
+                    trace_ctrl[k, i] = ctrl[i, 0]
+                    trace_reward[k, i] = reward[i, 0]
+        tracing = False
+        for b in range(B):
+            t = lo + b
+            ep_reward[t, e] = total[b] / steps
+            for i in range(R):
+                for layer in range(n):
+                    V[t, i, layer, layer_behaviour[i, b, layer]] = w[i, layer, b]
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def evaluate(
+    block, masks, world, cand, tie_u, eps_u, eps_pick, learn, fixed, epsilon, exact, alpha,
+    perms, p, steps, window, tally, ep_reward, structures, V, credit_sum, credit_steps,
+):  # fmt: skip
+    """Every trial's lifetime, in blocks of ``block`` trials spread over numba's threads."""
+    T = masks.shape[0]
+    no_trace, no_int = np.empty((0, 0, 0)), np.empty((0, 0), np.int64)
+    for j in prange((T + block - 1) // block):
+        lifetimes(
+            j * block, min(T, (j + 1) * block), masks, world, cand, tie_u, eps_u, eps_pick,
+            learn, fixed, epsilon, exact, alpha, perms, p, steps, window, tally, ep_reward,
+            structures, V, credit_sum, credit_steps, no_trace, no_int, np.empty((0, 0)),
+        )  # fmt: skip

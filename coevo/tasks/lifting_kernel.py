@@ -1,0 +1,141 @@
+"""The lifting task's numba functions (the kernel half of :mod:`coevo.tasks.lifting`), each acting
+on a block of trials at once; arrays are batch-last, ``(robots, block)``, so the loops over trials
+vectorise.
+
+The state of a block is ``(z, v, g)``: heights ``z`` (3, B), integer velocities ``v`` (3, B) and
+the slope ``g = tan(tau) = |grad z|`` (B,) of the contact plane after the last step. Tilts are
+compared through their tangent: tau > tau0 iff g > tan(tau0), and tau(k) - tau(k-1) < -d iff
+g(k-1) > tan(d) and g(k) < tan(atan(g(k-1)) - d) = (g(k-1) - tan d) / (1 + g(k-1) tan d). That is
+exact in real arithmetic and spares an ``atan`` per step; :mod:`coevo.tasks.lifting_reference`
+works in degrees, literally, and the tests check both give the same rewards.
+
+``error_model="numpy"``: a division by zero gives inf or nan instead of raising, so that the loops
+have no early exit and vectorise; no division here can be by zero.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from coevo.tasks.lifting import DONT_GO_FAST, HURRY_UP, PUSH_MORE, ROBOTS, SLOW_DOWN, STOP
+
+_SQRT3 = math.sqrt(3.0)
+R = ROBOTS
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def tilt_slope(z0: float, z1: float, z2: float, side: float) -> float:
+    """tan(tau) = |grad z| of the plane z = z0 + gx*x + gy*y through the three contact points."""
+    gx = (z1 - z0) / side
+    gy = (2.0 * z2 - z0 - z1) / (side * _SQRT3)
+    return math.sqrt(gx * gx + gy * gy)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def apply_action(b: int, v: int, dv: int, v_max: int) -> int:
+    """The velocity after behaviour ``b`` acts (Table 4); ``b = -1`` (no layer acts): unchanged.
+    Written as selects, not branches, so that it vectorises."""
+    up = v + dv
+    down = v - dv
+    out = v
+    out = up if b == PUSH_MORE else out  # no cap
+    out = (v if v < v_max else v_max) if b == DONT_GO_FAST else out
+    out = 0 if b == STOP else out
+    out = (up if up < v_max else v_max) if b == HURRY_UP else out
+    out = (down if down > 0 else 0) if b == SLOW_DOWN else out
+    return out
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def ranks(z0: float, z1: float, z2: float):
+    """Rank of each robot among the heights, 0 lowest .. 2 highest, ties broken by robot index."""
+    c01 = 1 if z0 <= z1 else 0
+    c02 = 1 if z0 <= z2 else 0
+    c12 = 1 if z1 <= z2 else 0
+    return 2 - c01 - c02, c01 + 1 - c12, c02 + c12
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def percept(v: int, z: float, rank: int, tilted: int, z_goal: float, v_max: int) -> int:
+    """A robot's joint percept ((bucket * 2 + at_goal) * 3 + rank) * 2 + tilted."""
+    bucket = 0 if v <= 0 else (v_max if v >= v_max else v)
+    at_goal = 1 if z >= z_goal else 0
+    return ((bucket * 2 + at_goal) * 3 + rank) * 2 + tilted
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def shared_reward(g_prev: float, g_now: float, k: int, tan_tau0: float, tan_drop: float) -> float:
+    """The team terms (21) + (22) at step k >= 1, from the slopes tan(tau(k-1)), tan(tau(k))."""
+    drop = (g_prev > tan_drop) & (g_now < (g_prev - tan_drop) / (1.0 + g_prev * tan_drop))
+    r21 = 1.0 if drop else -0.1
+    r22 = 1.0 / math.sqrt(k) if g_now < tan_tau0 else -0.1 * math.sqrt(k)
+    return r21 + r22
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def robot_reward(shared: float, z: float, v: int, z_goal: float, v_max: int) -> float:
+    """Reward (20) of one robot: the team terms plus its own (23), (24), (25)."""
+    r23 = 1.0 if abs(z - z_goal) < 0.5 else -0.1
+    r24 = -1.0 if z > z_goal + 0.2 else 0.0
+    r25 = -0.1 if v > v_max else 0.0
+    return shared + r23 + r24 + r25
+
+
+@njit(cache=True, error_model="numpy")
+def new_state(block: int):
+    return np.empty((R, block)), np.empty((R, block), np.int64), np.empty(block)
+
+
+@njit(cache=True, error_model="numpy")
+def reset(state, world, t0, e, p) -> None:
+    """Episode ``e`` starts at the drawn heights ``world[0][t, e]``, at rest (SPEC 1.3)."""
+    z, v, g = state
+    z_init = world[0]
+    for b in range(g.shape[0]):
+        for i in range(R):
+            z[i, b] = z_init[t0 + b, e, i]
+            v[i, b] = 0
+        g[b] = tilt_slope(z[0, b], z[1, b], z[2, b], p.side)  # tan(tau(0))
+
+
+@njit(cache=True, error_model="numpy")
+def perceive(state, world, t0, e, p, out) -> None:
+    """Each robot's joint percept ((bucket * 2 + at_goal) * 3 + rank) * 2 + tilted, from the
+    state after the previous step (SPEC 1.4); ranks 0 lowest .. 2 highest, ties by index."""
+    z, v, g = state
+    for b in range(g.shape[0]):
+        tilted = 1 if g[b] > p.tan_tau0 else 0
+        rank0, rank1, rank2 = ranks(z[0, b], z[1, b], z[2, b])
+        for i in range(R):
+            rank = rank0 if i == 0 else (rank1 if i == 1 else rank2)
+            out[i, b] = percept(v[i, b], z[i, b], rank, tilted, p.z_goal, p.v_max)
+
+
+@njit(cache=True, error_model="numpy")
+def step(state, world, t0, e, k, p, behaviour, reward) -> None:
+    """Step k: the controlling behaviours set v(k), z moves by v(k) dt, and each robot gets
+    reward (20) = the team terms (21) + (22) and its own (23), (24), (25)."""
+    z, v, g = state
+    for b in range(g.shape[0]):
+        for i in range(R):
+            vi = apply_action(behaviour[i, b], v[i, b], p.dv, p.v_max)
+            v[i, b] = vi
+            z[i, b] = z[i, b] + vi * p.dt
+        g_prev = g[b]
+        g[b] = tilt_slope(z[0, b], z[1, b], z[2, b], p.side)
+        shared = shared_reward(g_prev, g[b], k, p.tan_tau0, p.tan_drop)  # (21) + (22)
+        for i in range(R):
+            reward[i, b] = robot_reward(shared, z[i, b], v[i, b], p.z_goal, p.v_max)
+
+
+@njit(cache=True, error_model="numpy")
+def record(state, b, out) -> None:
+    """Trial ``b``'s trace values (z, v, slope) of every robot, ``out`` (3, 3)."""
+    z, v, g = state
+    for i in range(R):
+        out[i, 0] = z[i, b]
+        out[i, 1] = v[i, b]
+        out[i, 2] = g[b]
