@@ -114,7 +114,7 @@ def run(
 ) -> None:
     from coevo import results
     from coevo.config import ConfigError, compose, to_dict
-    from coevo.jobs import RunBusy, case_defaults, make_job
+    from coevo.jobs import RunBusy, case_defaults, defaults_key, make_job
 
     overrides = list(overrides or [])
     try:
@@ -128,7 +128,8 @@ def run(
         out_console.print(OmegaConf.to_yaml(composed), end="", markup=False)
         return
     config = to_dict(composed)
-    job = make_job(config, overrides, out, case_defaults([config["case"]])[config["case"]])
+    key = defaults_key(config)
+    job = make_job(config, overrides, out, case_defaults([key])[key])
     state = results.status(job.path, job.hash)
     if state == "complete" and not force:
         out_console.print(f"already complete: {job.path} (use --force to redo it)")
@@ -427,6 +428,59 @@ def plot(
     except PlotError as exc:
         _fail(str(exc))
     print_report(report, out_console, warn=console)
+
+
+TASKS_HELP = (
+    "List the tasks coevo can run: built in, and from installed packages (entry-point group "
+    "coevo.tasks; see docs/adding-a-task.md). With --check, run each task's conformance check: "
+    "its description, and its kernel against its plain reference in the four cases."
+)
+
+
+@app.command("tasks", help=TASKS_HELP)
+def tasks_command(
+    name: Annotated[str | None, typer.Argument(help="Only this task.")] = None,
+    check: Annotated[bool, typer.Option("--check", help="Run the conformance check.")] = False,
+) -> None:
+    import math
+
+    from rich.table import Table
+
+    from coevo import tasks
+
+    names = tasks.names() if name is None else [name]
+    table = Table(title="coevo tasks")
+    columns = ["task", "robots", "behaviours", "structures", "defined in", "description"]
+    for col in [*columns, *(["check"] if check else [])]:
+        table.add_column(col)
+    failed = 0
+    for task_name in names:
+        try:
+            task = tasks.get(task_name)
+        except tasks.TaskError as exc:
+            if name is not None:
+                _fail(str(exc))
+            table.add_row(task_name, "", "", "", "", escape(str(exc)), *(["failed"] * check))
+            failed += 1
+            continue
+        row = [
+            task.name,
+            str(task.robots),
+            ", ".join(task.behaviours),
+            str(math.factorial(task.n)),
+            task.params.__module__,
+            task.description,
+        ]
+        if check:
+            from coevo.tasks.check import check_task
+
+            problems = check_task(task)
+            failed += bool(problems)
+            row.append("[green]ok[/]" if not problems else escape("; ".join(problems)))
+        table.add_row(*row)
+    out_console.print(table)
+    if failed:
+        raise typer.Exit(1)
 
 
 @app.command(help="Measure the kernel, a paper-size run and the speed-up over the reference.")

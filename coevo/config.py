@@ -20,7 +20,6 @@ from omegaconf import DictConfig, OmegaConf
 
 from coevo.tasks.contract import SimulatorConf
 from coevo.tasks.lifting import HAND_ORDER as _LIFTING_ORDER
-from coevo.tasks.lifting import LiftingConf
 
 HAND_ORDER = list(_LIFTING_ORDER)  # the paper's hand structure (lifting), highest first
 # The paper's four cases (Fig. 3): case -> (behaviours.kind, structure.mode).
@@ -104,7 +103,8 @@ class GAConf:
 class Config:
     seed: int = 0
     case: str = "evolve_learn"
-    simulator: SimulatorConf = field(default_factory=LiftingConf)  # a task's params (coevo.tasks)
+    # a task's parameters: the simulator group merges a SimulatorConf subclass in (coevo.tasks)
+    simulator: SimulatorConf = field(default_factory=SimulatorConf)
     behaviours: BehavioursConf = field(default_factory=BehavioursConf)
     structure: StructureConf = field(default_factory=StructureConf)
     ga: GAConf = field(default_factory=GAConf)
@@ -309,7 +309,11 @@ def to_config(cfg: DictConfig | dict, check: bool = True) -> Config:
     Missing keys take the schema's defaults; an unknown key or a value of the wrong type is a
     ConfigError. (A plain conversion: OmegaConf's structured merge costs ~50 ms a run.)"""
     data = OmegaConf.to_container(cfg, resolve=True) if isinstance(cfg, DictConfig) else cfg
+    if isinstance(data, dict) and "simulator" not in data:  # the paper's task, with its defaults
+        data = {**data, "simulator": {"name": "lifting"}}
     out = _build(Config, data, "")
+    if out.structure.order is None:
+        out.structure.order = list(_task(out.simulator.name).hand_order)
     if check:
         validate(out)
     return out

@@ -37,20 +37,25 @@ class Job:
 
 
 def make_job(config: dict, overrides: Sequence[str], out: Path | str, reference: dict) -> Job:
-    """The job of a config; ``reference`` is the default config of its case, which names the
-    folder's variant segment (the keys whose values differ from it)."""
+    """The job of a config; ``reference`` is the default config of its case and task, which names
+    the folder's variant segment (the keys whose values differ from it)."""
     variant = results.variant(config, reference)
     path = results.run_dir(out, config["case"], config["seed"], variant)
     return Job(config, list(overrides), path, variant)
 
 
-def case_defaults(cases) -> dict[str, dict]:
-    """The default config of each case, as plain dicts."""
+def defaults_key(config: dict) -> tuple[str, str]:
+    """What a run's defaults depend on: its case and its task."""
+    return config["case"], config["simulator"]["name"]
+
+
+def case_defaults(keys) -> dict[tuple[str, str], dict]:
+    """The default config of each (case, task), as plain dicts."""
     from coevo.config import compose_many, to_dict
 
-    cases = sorted(set(cases))
-    composed = compose_many([[f"case={c}"] for c in cases])
-    return {c: to_dict(cfg) for c, cfg in zip(cases, composed, strict=True)}
+    keys = sorted(set(keys))
+    composed = compose_many([[f"case={c}", f"simulator={t}"] for c, t in keys])
+    return {k: to_dict(cfg) for k, cfg in zip(keys, composed, strict=True)}
 
 
 class RunBusy(RuntimeError):

@@ -63,16 +63,23 @@ def format_value(value: Any) -> str:
     return str(value)
 
 
+DEFAULT_TASK = "lifting"  # the paper's task: its runs' variants do not name it
+
+
 def variant(config: dict, reference: dict) -> str | None:
     """The readable folder segment of a config: its keys that differ from ``reference`` (the
-    defaults of its case), sorted, as ``key=value,...``; None when only case and seed differ.
-    Named from the resolved config, so ``ga.generations=40`` (the default) is no variant."""
+    defaults of its case and task), sorted, as ``key=value,...``, after ``simulator=<task>`` for a
+    task other than the paper's; None when only case and seed differ. Named from the resolved
+    config, so ``ga.generations=40`` (the default) is no variant."""
     ours, theirs = flatten(config), flatten(reference)
     keys = (ours.keys() | theirs.keys()) - _OWN_KEYS
     diff = sorted(k for k in keys if ours.get(k) != theirs.get(k))
-    if not diff:
+    task = config.get("simulator", {}).get("name", DEFAULT_TASK)
+    parts = [] if task == DEFAULT_TASK else [f"simulator={task}"]
+    parts += [f"{k}={format_value(ours.get(k, '~'))}" for k in diff]
+    if not parts:
         return None
-    name = ",".join(f"{k}={format_value(ours.get(k, '~'))}" for k in diff)
+    name = ",".join(parts)
     name = re.sub(r"[/\\\s]+", "_", name)
     if len(name) > 120:  # too long for a folder name: keep a readable head and a hash
         digest = hashlib.sha256(name.encode()).hexdigest()[:10]

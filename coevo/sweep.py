@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from coevo.config import CASES, compose_many, to_dict
-from coevo.jobs import Job, case_defaults, make_job
+from coevo.jobs import Job, case_defaults, defaults_key, make_job
 from coevo.results import override_key as _key
 
 ALL_CASES = "case=" + ",".join(CASES)
@@ -105,14 +105,14 @@ def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
     for run in runs:
         bases.setdefault(tuple(o for o in run if _key(o) != "seed"), len(bases))
     configs = [to_dict(c) for c in compose_many(list(bases))]
-    defaults = case_defaults(c["case"] for c in configs)
+    defaults = case_defaults(defaults_key(c) for c in configs)
     jobs, seen = [], {}
     for run in runs:
         config = copy.deepcopy(configs[bases[tuple(o for o in run if _key(o) != "seed")]])
         seed = _seed_of(run)
         if seed is not None:
             config["seed"] = seed
-        job = make_job(config, run, out, defaults[config["case"]])
+        job = make_job(config, run, out, defaults[defaults_key(config)])
         if job.path in seen:
             raise SweepError(
                 f"runs '{seen[job.path]}' and '{job.label}' would write the same folder {job.path}"

@@ -13,7 +13,7 @@ from coevo.lifetime import draw_lifetimes, evaluate, replay, set_threads
 from coevo.streams import generation_streams
 from coevo.tasks.lifting import LiftingConf
 
-TASKS = ["lifting"]
+TASKS = ["lifting", "navigation"]
 
 
 def batch(name: str, kind: str, trials: int = 3, episodes: int = 6, sim=None, seed: int = 7):

@@ -1,0 +1,189 @@
+"""The paper's introductory example as a test bed: mobile robots navigate a grid arena with walls
+and obstacles to a goal, with an obstacle-avoidance behaviour and a go-forward behaviour each in
+its own pool (plus seeking the goal and stopping there). Settled in ``docs/tasks/navigation.md``;
+this module is the task's description, :mod:`coevo.tasks.navigation_kernel` its numba functions
+and :mod:`coevo.tasks.navigation_reference` its plain version.
+
+The arena is ``size`` x ``size`` free cells inside a border wall; obstacle segments of 1 to
+``max_length`` cells are placed with a free cell between any two and between any one and the wall,
+so the free cells stay connected: every layout is solvable. Coordinates: x east, y north; headings
+0 north, 1 east, 2 south, 3 west. A team of three robots shares the arena and the goal, each with
+its own start; the robots do not block each other (each is its own navigation problem, which
+averages the noise of a trial over three starts).
+
+Each robot perceives, in its own frame: whether the cells ahead, to the left and to the right are
+blocked, where the goal lies (ahead, left, right or behind), and whether it is at the goal:
+
+    percept = (((at_goal * 4 + goal_direction) * 2 + ahead) * 2 + left) * 2 + right   (64 values)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from coevo.tasks.contract import SimulatorConf, Task
+
+ROBOTS = 3
+BEHAVIOURS = ("GoForward", "AvoidObstacle", "SeekGoal", "Stop")
+GO_FORWARD, AVOID_OBSTACLE, SEEK_GOAL, STOP = range(4)
+HAND_ORDER = ("Stop", "AvoidObstacle", "SeekGoal", "GoForward")  # highest first
+AHEAD, LEFT, RIGHT, BEHIND = range(4)  # where the goal lies, in the robot's frame
+PERCEPTS = 64
+
+
+@dataclass
+class NavigationConf(SimulatorConf):
+    """The ``simulator.*`` keys of ``simulator=navigation`` (docs/tasks/navigation.md)."""
+
+    name: str = "navigation"
+    steps: int = 60  # steps per episode
+    size: int = 10  # free cells along each side of the arena, inside the border wall
+    obstacles: int = 8  # obstacle segments tried per layout (placed when they keep clearance)
+    max_length: int = 3  # longest obstacle segment, cells
+    min_distance: int = 6  # Manhattan distance of every start from the goal, at least
+    progress: float = 1.0  # reward per cell of Manhattan distance gained toward the goal
+    goal: float = 1.0  # reward of a step that ends at the goal
+    time: float = 0.1  # cost of a step that does not end at the goal
+    bump: float = 0.5  # cost of driving into a wall or an obstacle
+
+
+class KernelParams(NamedTuple):
+    progress: float
+    goal: float
+    time: float
+    bump: float
+
+
+def kernel_params(p: NavigationConf) -> KernelParams:
+    return KernelParams(float(p.progress), float(p.goal), float(p.time), float(p.bump))
+
+
+def check(p: NavigationConf) -> None:
+    """One line naming the key and what is allowed."""
+    rules = [
+        (p.steps >= 1, "steps", p.steps, "must be >= 1"),
+        (3 <= p.size <= 60, "size", p.size, "must be in [3, 60]"),
+        (p.obstacles >= 0, "obstacles", p.obstacles, "must be >= 0"),
+        (1 <= p.max_length <= p.size, "max_length", p.max_length, f"must be in [1, size={p.size}]"),
+        (
+            1 <= p.min_distance <= p.size - 1,
+            "min_distance",
+            p.min_distance,
+            f"must be in [1, size - 1 = {p.size - 1}]",
+        ),
+        (p.time >= 0, "time", p.time, "must be >= 0 (a cost)"),
+        (p.bump >= 0, "bump", p.bump, "must be >= 0 (a cost)"),
+    ]
+    for ok, key, value, allowed in rules:
+        if not ok:
+            raise ValueError(f"simulator.{key}={value} is out of range: {allowed}")
+
+
+def states(p: NavigationConf) -> tuple[int, ...]:
+    """GoForward sees the cell ahead (2); AvoidObstacle the cells ahead and right (4); SeekGoal the
+    goal's direction and whether the cell on that side is blocked (8); Stop the goal (2)."""
+    return (2, 4, 8, 2)
+
+
+def decode_percept(q: int) -> tuple[int, int, int, int, int]:
+    """(at_goal, goal_direction, ahead, left, right) of a joint percept."""
+    right, q = q % 2, q // 2
+    left, q = q % 2, q // 2
+    ahead, q = q % 2, q // 2
+    direction, at_goal = q % 4, q // 4
+    return at_goal, direction, ahead, left, right
+
+
+def behaviour_state(b: int, q: int) -> int:
+    """Behaviour b's state at joint percept ``q`` (its map M_b)."""
+    at_goal, direction, ahead, left, right = decode_percept(q)
+    if b == GO_FORWARD:
+        return ahead
+    if b == AVOID_OBSTACLE:
+        return ahead * 2 + right
+    if b == SEEK_GOAL:  # the side it would turn to: left for a goal on the left, else right
+        side = ahead if direction == AHEAD else (left if direction == LEFT else right)
+        return direction * 2 + side
+    return at_goal  # Stop
+
+
+def state_of_percept(p: NavigationConf) -> np.ndarray:
+    return np.array(
+        [[behaviour_state(b, q) for q in range(PERCEPTS)] for b in range(4)], dtype=np.int64
+    )
+
+
+def hand_activity(p: NavigationConf) -> np.ndarray:
+    """GoForward acts when the way ahead is free; AvoidObstacle when it is blocked (turning right);
+    SeekGoal when the goal is not ahead and the side toward it is free (turning toward it); Stop at
+    the goal."""
+    act = np.zeros((4, 8), dtype=np.uint8)
+    act[GO_FORWARD, 0] = 1
+    act[AVOID_OBSTACLE, 2:4] = 1
+    for direction in (LEFT, RIGHT, BEHIND):
+        act[SEEK_GOAL, direction * 2 + 0] = 1
+    act[STOP, 1] = 1
+    return act
+
+
+def draw_world(rng: np.random.Generator, trials: int, episodes: int, p: NavigationConf) -> tuple:
+    """Every episode's layout, from uniform draws: ``grid`` (T, E, size+2, size+2) uint8, 1 for a
+    wall or obstacle, indexed [y, x]; ``goal`` (T, E, 2) as (x, y); ``start`` (T, E, 3, 3) as
+    (x, y, heading) of each robot."""
+    from coevo.tasks.navigation_kernel import build_layouts
+
+    n = trials * episodes
+    segments = rng.random((n, p.obstacles, 4))
+    goal_u = rng.random(n)
+    start_u = rng.random((n, ROBOTS, 2))
+    grid, goal, start = build_layouts(
+        segments, goal_u, start_u, int(p.size), int(p.max_length), int(p.min_distance)
+    )
+    size = p.size + 2
+    return (
+        grid.reshape(trials, episodes, size, size),
+        goal.reshape(trials, episodes, 2),
+        start.reshape(trials, episodes, ROBOTS, 3),
+    )
+
+
+def trajectory(frame, p: NavigationConf):
+    """The replayed episode's table: integer cells and headings, and whether each robot is at the
+    goal."""
+    for column in ("x", "y", "heading", "distance"):
+        frame[column] = frame[column].astype(np.int64)
+    frame.insert(frame.columns.get_loc("distance") + 1, "at_goal", frame["distance"] == 0)
+    return frame
+
+
+TASK = Task(
+    name="navigation",
+    params=NavigationConf,
+    kernel="coevo.tasks.navigation_kernel",
+    robots=ROBOTS,
+    behaviours=BEHAVIOURS,
+    actions=(
+        "move one cell ahead (a bump if blocked)",
+        "turn right",
+        "turn toward the goal (left if it is on the left, else right)",
+        "stay",
+    ),
+    hand_order=HAND_ORDER,
+    states=states,
+    state_of_percept=state_of_percept,
+    hand_activity=hand_activity,
+    kernel_params=kernel_params,
+    draw_world=draw_world,
+    trace=("x", "y", "heading", "distance"),
+    world=("grid", "goal", "start"),
+    reference="coevo.tasks.navigation_reference",
+    trajectory=trajectory,
+    check=check,
+    figure="coevo.tasks.navigation_figure:trajectory_figure",
+    abbreviations=("GF", "AO", "SG", "St"),
+    colours=("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"),
+    description="Robots navigate a grid arena with obstacles to a goal (the paper's example).",
+)

@@ -1,0 +1,195 @@
+"""The navigation task's numba functions (the kernel half of :mod:`coevo.tasks.navigation`), each
+acting on a block of trials at once, batch-last; and the layout builder behind its ``draw_world``.
+
+The state of a block is ``(x, y, heading, distance)``, each (3, B) int64: every robot's cell,
+heading (0 north, 1 east, 2 south, 3 west) and Manhattan distance to the goal. ``world`` is
+``(grid, goal, start)``; ``grid[t, e, y, x]`` is 1 for a wall or an obstacle.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from coevo.tasks.navigation import (
+    AHEAD,
+    AVOID_OBSTACLE,
+    BEHIND,
+    GO_FORWARD,
+    LEFT,
+    RIGHT,
+    ROBOTS,
+    SEEK_GOAL,
+)
+
+R = ROBOTS
+DX = (0, 1, 0, -1)  # x step of heading 0 north, 1 east, 2 south, 3 west
+DY = (1, 0, -1, 0)
+
+
+@njit(cache=True, inline="always")
+def goal_direction(ox: int, oy: int, heading: int) -> int:
+    """Where the goal, at offset (ox, oy), lies in the robot's frame: AHEAD when it is within 45
+    degrees of the heading (ties to ahead, and at the goal itself), BEHIND within 45 degrees of the
+    back (ties to behind), else LEFT or RIGHT."""
+    forward = ox * DX[heading] + oy * DY[heading]
+    left = ox * DX[(heading + 3) % 4] + oy * DY[(heading + 3) % 4]
+    side = left if left >= 0 else -left
+    if forward >= side:
+        return AHEAD
+    if -forward >= side:
+        return BEHIND
+    return LEFT if left > 0 else RIGHT
+
+
+@njit(cache=True)
+def new_state(block: int):
+    return (
+        np.empty((R, block), np.int64),
+        np.empty((R, block), np.int64),
+        np.empty((R, block), np.int64),
+        np.empty((R, block), np.int64),
+    )
+
+
+@njit(cache=True)
+def reset(state, world, t0, e, p) -> None:
+    """Episode ``e`` starts every robot at its drawn cell and heading."""
+    x, y, heading, distance = state
+    _, goal, start = world
+    for b in range(x.shape[1]):
+        t = t0 + b
+        for i in range(R):
+            x[i, b] = start[t, e, i, 0]
+            y[i, b] = start[t, e, i, 1]
+            heading[i, b] = start[t, e, i, 2]
+            distance[i, b] = abs(goal[t, e, 0] - x[i, b]) + abs(goal[t, e, 1] - y[i, b])
+
+
+@njit(cache=True)
+def perceive(state, world, t0, e, p, out) -> None:
+    """Each robot's joint percept (((at_goal * 4 + direction) * 2 + ahead) * 2 + left) * 2 + right
+    from the state after the previous step."""
+    x, y, heading, distance = state
+    grid, goal, _ = world
+    for b in range(x.shape[1]):
+        t = t0 + b
+        for i in range(R):
+            h, xi, yi = heading[i, b], x[i, b], y[i, b]
+            ahead = grid[t, e, yi + DY[h], xi + DX[h]]
+            left = grid[t, e, yi + DY[(h + 3) % 4], xi + DX[(h + 3) % 4]]
+            right = grid[t, e, yi + DY[(h + 1) % 4], xi + DX[(h + 1) % 4]]
+            at_goal = 1 if distance[i, b] == 0 else 0
+            direction = goal_direction(goal[t, e, 0] - xi, goal[t, e, 1] - yi, h)
+            out[i, b] = (((at_goal * 4 + direction) * 2 + ahead) * 2 + left) * 2 + right
+
+
+@njit(cache=True)
+def step(state, world, t0, e, k, p, behaviour, reward) -> None:
+    """Every robot executes its controlling behaviour's action; its reward is the distance gained
+    (``progress`` a cell), ``goal`` if it ends at the goal else ``-time``, ``-bump`` for a bump."""
+    x, y, heading, distance = state
+    grid, goal, _ = world
+    for b in range(x.shape[1]):
+        t = t0 + b
+        gx, gy = goal[t, e, 0], goal[t, e, 1]
+        for i in range(R):
+            beh, h = behaviour[i, b], heading[i, b]
+            bump = 0
+            if beh == GO_FORWARD:
+                nx, ny = x[i, b] + DX[h], y[i, b] + DY[h]
+                if grid[t, e, ny, nx]:
+                    bump = 1
+                else:
+                    x[i, b], y[i, b] = nx, ny
+            elif beh == AVOID_OBSTACLE:
+                heading[i, b] = (h + 1) % 4
+            elif beh == SEEK_GOAL:
+                direction = goal_direction(gx - x[i, b], gy - y[i, b], h)
+                if direction == LEFT:
+                    heading[i, b] = (h + 3) % 4
+                elif direction in (RIGHT, BEHIND):
+                    heading[i, b] = (h + 1) % 4
+            # Stop, or no layer active: stay
+            d = abs(gx - x[i, b]) + abs(gy - y[i, b])
+            r = p.progress * (distance[i, b] - d) + (p.goal if d == 0 else -p.time)
+            reward[i, b] = r - p.bump if bump else r
+            distance[i, b] = d
+
+
+@njit(cache=True)
+def record(state, b, out) -> None:
+    """Trial ``b``'s trace values (x, y, heading, distance) of every robot, ``out`` (3, 4)."""
+    x, y, heading, distance = state
+    for i in range(R):
+        out[i, 0] = x[i, b]
+        out[i, 1] = y[i, b]
+        out[i, 2] = heading[i, b]
+        out[i, 3] = distance[i, b]
+
+
+@njit(cache=True)
+def build_layouts(segments, goal_u, start_u, size, max_length, min_distance):
+    """Layouts from uniform draws: ``segments`` (n, S, 4) place up to S obstacle segments (x, y,
+    length, orientation), each kept only if no other obstacle and no wall lies within one cell of
+    it (so the free cells stay connected); ``goal_u`` (n,) picks the goal among the free cells;
+    ``start_u`` (n, R, 2) each robot's start among the free cells at least ``min_distance`` from the
+    goal (the farthest ones if none is), and its heading. Returns grid (n, size+2, size+2) uint8,
+    goal (n, 2) and start (n, R, 3) int64."""
+    n = segments.shape[0]
+    g = size + 2
+    grid = np.zeros((n, g, g), np.uint8)
+    goal = np.empty((n, 2), np.int64)
+    start = np.empty((n, R, 3), np.int64)
+    cells = np.empty((size * size, 2), np.int64)
+    for j in range(n):
+        grid[j, 0, :] = 1
+        grid[j, g - 1, :] = 1
+        grid[j, :, 0] = 1
+        grid[j, :, g - 1] = 1
+        for s in range(segments.shape[1]):
+            u = segments[j, s]
+            length = min(1 + int(u[2] * max_length), max_length)
+            dx, dy = (1, 0) if u[3] < 0.5 else (0, 1)
+            span_x = size - 2 - dx * (length - 1)  # x0 in [2, 1 + span_x]: its ring is inside
+            span_y = size - 2 - dy * (length - 1)
+            if span_x < 1 or span_y < 1:
+                continue
+            x0 = 2 + min(int(u[0] * span_x), span_x - 1)
+            y0 = 2 + min(int(u[1] * span_y), span_y - 1)
+            x1, y1 = x0 + dx * (length - 1), y0 + dy * (length - 1)
+            clear = True
+            for yy in range(y0 - 1, y1 + 2):
+                for xx in range(x0 - 1, x1 + 2):
+                    if grid[j, yy, xx]:
+                        clear = False
+            if clear:
+                for c in range(length):
+                    grid[j, y0 + dy * c, x0 + dx * c] = 1
+        free = 0
+        for yy in range(1, size + 1):
+            for xx in range(1, size + 1):
+                if not grid[j, yy, xx]:
+                    cells[free, 0], cells[free, 1] = xx, yy
+                    free += 1
+        pick = min(int(goal_u[j] * free), free - 1)
+        gx, gy = cells[pick, 0], cells[pick, 1]
+        goal[j, 0], goal[j, 1] = gx, gy
+        farthest = 0
+        for c in range(free):
+            farthest = max(farthest, abs(cells[c, 0] - gx) + abs(cells[c, 1] - gy))
+        need = min(min_distance, farthest)
+        eligible = 0
+        for c in range(free):
+            if abs(cells[c, 0] - gx) + abs(cells[c, 1] - gy) >= need:
+                eligible += 1
+        for i in range(R):
+            pick = min(int(start_u[j, i, 0] * eligible), eligible - 1)
+            for c in range(free):
+                if abs(cells[c, 0] - gx) + abs(cells[c, 1] - gy) >= need:
+                    if pick == 0:
+                        start[j, i, 0], start[j, i, 1] = cells[c, 0], cells[c, 1]
+                        break
+                    pick -= 1
+            start[j, i, 2] = min(int(start_u[j, i, 1] * 4), 3)
+    return grid, goal, start
