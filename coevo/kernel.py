@@ -16,6 +16,11 @@ would recompile in every process).
 
 Array shapes: T trials, E episodes, R robots, K stochastic-search candidates, n behaviours (and
 layers), n! structures, P joint percepts, S steps, B trials in a block.
+
+Who controls is decided by table look-up: at the start of an episode each robot's structure turns
+into a table from the activity mask (one bit a behaviour) to ``layer * 16 + behaviour`` of the
+controlling layer (-1: none), and, when the task has at most ``DIRECT`` joint percepts, straight
+from the percept to that code; int8 tables, so that a block's tables stay in the L1 cache.
 """
 
 from __future__ import annotations
@@ -27,6 +32,8 @@ from coevo.agent.structure import choose_structure
 from coevo.agent.subsumption import controller_table
 from coevo.tasks import lifting_kernel as task  # coevo:task
 
+DIRECT = 1024  # joint percepts up to which each robot's episode table maps percepts directly
+
 
 @njit(cache=True, error_model="numpy")
 def lifetimes(
@@ -36,26 +43,31 @@ def lifetimes(
 ):  # fmt: skip
     """The lifetimes of trials ``lo .. hi-1``.
 
-    Inputs: ``masks`` (T, P) activity bit masks of each trial's behaviour set, ``world`` the task's
-    draws, ``cand`` (T, E, R, K), ``tie_u``/``eps_u``/``eps_pick`` (T, E, R), ``fixed`` (R,) the
-    structures used when not learning, ``alpha`` (E,), ``perms`` (n!, n). Outputs, written in
-    place: ``ep_reward`` (T, E) mean team reward per step of each episode, ``structures``
-    (T, E, R), ``V`` (T, R, n, n) each robot's Zero-Order table (its initial values on entry).
-    With ``tally``, from episode ``window`` on, ``credit_sum``/``credit_steps`` (T, n) add up each
-    behaviour's rewards and robot-steps while it controls. With a non-empty ``trace`` (S+1, R, .)
-    trial ``lo``'s first episode is recorded step by step (``task.record``), with the controlling
-    layer and reward of every robot (``trace_ctrl``, ``trace_reward``, (S+1, R)).
+    Inputs: ``masks`` (T, P) uint8 activity bit masks of each trial's behaviour set; ``world``
+    the task's draws; ``cand`` (T, E, R, K); ``tie_u``, ``eps_u``, ``eps_pick`` (T, E, R);
+    ``fixed`` (R,) the structures used when not learning; ``alpha`` (E,); ``perms`` (n!, n).
+    Outputs, written in place: ``ep_reward`` (T, E) mean team reward per step of each episode,
+    ``structures`` (T, E, R), ``V`` (T, R, n, n) each robot's Zero-Order table (its initial
+    values on entry). With ``tally``, from episode ``window`` on, ``credit_sum`` and
+    ``credit_steps`` (T, n) add up each behaviour's rewards and robot-steps while it controls.
+    With a non-empty ``trace`` (S+1, R, .) trial ``lo``'s first episode is recorded step by step
+    (``task.record``), with the controlling layer and reward of every robot (``trace_ctrl``,
+    ``trace_reward``, (S+1, R)).
     """
     B = hi - lo
     E = ep_reward.shape[1]
     R = structures.shape[2]
     n = perms.shape[1]
     masks_n = 1 << n
+    P = masks.shape[1]
+    direct = P <= DIRECT
     state = task.new_state(B)
     layer_behaviour = np.empty((R, B, n), np.int64)  # T_i(l) of every robot in this episode
-    code = np.empty((R, B, masks_n), np.int64)  # activity mask -> layer * 16 + behaviour, or -1
+    # percept (direct) or activity mask -> layer * 16 + behaviour of the controller, or -1
+    code = np.empty((R, B, P if direct else masks_n), np.int8)
     table = np.empty(masks_n, np.int64)
-    scratch = np.empty(perms.shape[0])
+    by_mask = np.empty(masks_n, np.int8)
+    scratch = np.empty(max(perms.shape[0], cand.shape[3]))
     w = np.empty((R, n, B))  # V[l, T(l)] of every robot during an episode
     w_flat = w.reshape(R * n * B)
     percept = np.empty((R, B), np.int64)
@@ -82,7 +94,12 @@ def lifetimes(
                 controller_table(layer_behaviour[i, b], table)  # subsumption, once per episode
                 for m in range(masks_n):
                     c = table[m]
-                    code[i, b, m] = c * 16 + layer_behaviour[i, b, c] if c >= 0 else -1
+                    by_mask[m] = c * 16 + layer_behaviour[i, b, c] if c >= 0 else -1
+                if direct:
+                    for q in range(P):
+                        code[i, b, q] = by_mask[masks[t, q]]
+                else:
+                    code[i, b, :] = by_mask
             total[b] = 0.0
         task.reset(state, world, lo, e, p)
         if tracing:
@@ -98,7 +115,8 @@ def lifetimes(
             # ... and the highest active layer controls (subsumption); none active: -1
             for i in range(R):
                 for b in range(B):
-                    cd = code[i, b, masks[lo + b, percept[i, b]]]
+                    q = percept[i, b]
+                    cd = np.int64(code[i, b, q] if direct else code[i, b, masks[lo + b, q]])
                     ctrl[i, b] = cd >> 4
                     behaviour[i, b] = (cd & 15) | (cd >> 63)
             task.step(state, world, lo, e, k, p, behaviour, reward)

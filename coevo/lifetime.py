@@ -115,7 +115,7 @@ def evaluate(
     )
     window = E - (credit_window or 0)
     kernel.evaluate(
-        _block(T), np.ascontiguousarray(masks, dtype=np.int64), draws.world, draws.candidates,
+        _block(T), np.ascontiguousarray(masks, dtype=np.uint8), draws.world, draws.candidates,
         draws.tie_u, draws.eps_u, draws.eps_pick, bool(learn), _fixed(fixed, R), float(epsilon),
         bool(exact), np.ascontiguousarray(alpha, dtype=np.float64), permutations(n),
         task.kernel_params(params), int(params.steps), window, credit_window is not None,
@@ -140,7 +140,7 @@ def replay(task: Task, params, mask: np.ndarray, structures, world: tuple) -> di
     ep_reward = np.zeros((1, 1))
     shape = (1, 1, R)
     kernel.lifetimes(
-        0, 1, np.ascontiguousarray(np.asarray(mask)[None], dtype=np.int64),
+        0, 1, np.ascontiguousarray(np.asarray(mask)[None], dtype=np.uint8),
         tuple(np.ascontiguousarray(a) for a in world), np.zeros((*shape, 1), np.int64),
         np.zeros(shape), np.ones(shape), np.zeros(shape, np.int64), False, _fixed(structures, R),
         0.0, False, np.zeros(1), permutations(n), task.kernel_params(params), S, 1, False,

@@ -29,7 +29,7 @@ def structure_value(V, p):
 
 
 def stochastic_search(V, candidates):
-    return _stochastic_search(V, PERMS, candidates)
+    return _stochastic_search(V, PERMS, candidates, np.empty(len(candidates)))
 
 
 def exact_search(V, tie_u):

@@ -49,7 +49,7 @@ def zero_order_update(value: float, a: float, r: float, controls: bool) -> float
     return (1.0 - a) * value + a * r * (1.0 if controls else 0.0)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def structure_value(V: np.ndarray, perms: np.ndarray, p: int) -> float:
     """Eq (8) with the folded values of eq (11): sum_l V[l, T(l)] for structure ``perms[p]``."""
     total = 0.0
@@ -58,19 +58,33 @@ def structure_value(V: np.ndarray, perms: np.ndarray, p: int) -> float:
     return total
 
 
-@njit(cache=True)
-def stochastic_search(V: np.ndarray, perms: np.ndarray, candidates: np.ndarray) -> int:
-    """The paper's search: the first strict maximum of eq (8) among the candidate structures."""
-    best = candidates[0]
-    best_value = structure_value(V, perms, best)
+@njit(cache=True, inline="always")
+def structure_values(V: np.ndarray, perms: np.ndarray, structures: np.ndarray, values) -> None:
+    """Eq (8) for several structures at once: ``values[c]`` = sum_l V[l, T_c(l)] for structure
+    ``perms[structures[c]]``. The same additions as :func:`structure_value`, in the same order
+    (layer 0 first), done layer by layer across the structures so that they run in parallel."""
+    for c in range(structures.shape[0]):
+        values[c] = 0.0
+    for layer in range(perms.shape[1]):
+        for c in range(structures.shape[0]):
+            values[c] += V[layer, perms[structures[c], layer]]
+
+
+@njit(cache=True, inline="always")
+def stochastic_search(
+    V: np.ndarray, perms: np.ndarray, candidates: np.ndarray, values: np.ndarray
+) -> int:
+    """The paper's search: the first strict maximum of eq (8) among the candidate structures
+    (``values``: scratch of at least their number)."""
+    structure_values(V, perms, candidates, values)
+    best = 0
     for c in range(1, candidates.shape[0]):
-        value = structure_value(V, perms, candidates[c])
-        if value > best_value:
-            best, best_value = candidates[c], value
-    return best
+        if values[c] > values[best]:
+            best = c
+    return candidates[best]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def exact_search(V: np.ndarray, perms: np.ndarray, tie_u: float, values: np.ndarray) -> int:
     """The optimum of eq (8) over all structures; ties broken uniformly by ``tie_u`` in [0, 1).
 
@@ -79,9 +93,13 @@ def exact_search(V: np.ndarray, perms: np.ndarray, tie_u: float, values: np.ndar
     ``scipy.optimize.linear_sum_assignment`` (see :func:`assignment_optimum`).
     """
     n_structures = perms.shape[0]
+    for p in range(n_structures):  # eq (8) for every structure, layer by layer (as above)
+        values[p] = 0.0
+    for layer in range(perms.shape[1]):
+        for p in range(n_structures):
+            values[p] += V[layer, perms[p, layer]]
     best_value = -np.inf
     for p in range(n_structures):
-        values[p] = structure_value(V, perms, p)
         if values[p] > best_value:
             best_value = values[p]
     ties = 0
@@ -97,7 +115,7 @@ def exact_search(V: np.ndarray, perms: np.ndarray, tie_u: float, values: np.ndar
     return 0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def choose_structure(
     V: np.ndarray,
     perms: np.ndarray,
@@ -109,12 +127,13 @@ def choose_structure(
     exact: bool,
     values: np.ndarray,
 ) -> int:
-    """A robot's structure for the next episode (eq 4): epsilon-greedy over the chosen search."""
+    """A robot's structure for the next episode (eq 4): epsilon-greedy over the chosen search;
+    ``values`` is scratch space of at least max(n!, candidates)."""
     if eps_u < epsilon:
         return eps_pick
     if exact:
         return exact_search(V, perms, tie_u, values)
-    return stochastic_search(V, perms, candidates)
+    return stochastic_search(V, perms, candidates, values)
 
 
 def assignment_optimum(V: np.ndarray) -> tuple[float, np.ndarray]:

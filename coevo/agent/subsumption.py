@@ -11,7 +11,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def subsumption_controller(mask: int, structure: np.ndarray) -> int:
     """The controlling layer for an activity bit mask: the first (highest) active layer, or -1."""
     for layer in range(structure.shape[0]):
@@ -20,7 +20,7 @@ def subsumption_controller(mask: int, structure: np.ndarray) -> int:
     return -1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def controller_table(structure: np.ndarray, out: np.ndarray) -> None:
     """``out[mask]`` = the controlling layer for every activity mask (``2**n`` of them for n
     behaviours): a per-episode lookup table."""
