@@ -130,6 +130,8 @@ def run(
     config = to_dict(composed)
     key = defaults_key(config)
     job = make_job(config, overrides, out, case_defaults([key])[key])
+    for note in job.notes:
+        console.print(f"note: {escape(note)}; the run is the one without it", soft_wrap=True)
     state = results.status(job.path, job.hash)
     if state == "complete" and not force:
         out_console.print(f"already complete: {job.path} (use --force to redo it)")
@@ -251,6 +253,7 @@ def sweep(
         planned = plan(list(overrides or []), out)
     except (ConfigError, SweepError) as exc:
         _fail(str(exc))
+    _print_folding(planned)
     states = [results.status(j.path, j.hash) for j in planned]
     if dry_run:
         _print_plan(planned, states)
@@ -284,6 +287,20 @@ def sweep(
     if failed:
         console.print(f"{len(failed)} run(s) failed; run the same command again to retry them")
         raise typer.Exit(1)
+
+
+def _print_folding(planned) -> None:
+    """Say which keys were folded out of the runs' identity, once each, and how many planned runs
+    that merged."""
+    notes = sorted({note for job in planned for note in job.notes})
+    for note in notes:
+        console.print(f"note: {escape(note)}", soft_wrap=True)
+    total = sum(job.planned for job in planned)
+    if total > len(planned):
+        console.print(
+            f"{total} planned runs fold into {len(planned)} distinct runs "
+            "(keys a case ignores do not make a new run)"
+        )
 
 
 def _sweep_with_progress(todo, jobs, backend, scheduler, threads, quiet):

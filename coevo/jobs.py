@@ -6,7 +6,7 @@ from __future__ import annotations
 import contextlib
 import os
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from coevo import results
@@ -22,10 +22,12 @@ from coevo.config import config_hash, to_config
 class Job:
     """A composed, validated run: plain config dict, the overrides that made it, its folder."""
 
-    config: dict
+    config: dict  # the effective config (coevo.effective): what runs, what is hashed
     overrides: list[str]
     path: Path
     variant: str | None = None  # the folder segment naming how the config differs from its case
+    notes: list[str] = field(default_factory=list)  # keys folded out of the identity, and why
+    planned: int = 1  # the planned runs of a sweep that fold into this one
 
     @property
     def hash(self) -> str:
@@ -37,11 +39,15 @@ class Job:
 
 
 def make_job(config: dict, overrides: Sequence[str], out: Path | str, reference: dict) -> Job:
-    """The job of a config; ``reference`` is the default config of its case and task, which names
-    the folder's variant segment (the keys whose values differ from it)."""
+    """The job of a config; ``reference`` is the default config of its case and task. Keys that
+    cannot change the run's numbers are folded to it first (:func:`coevo.effective.fold`); the
+    rest name the folder's variant segment (the keys whose values differ from it)."""
+    from coevo.effective import fold
+
+    config, notes = fold(config, reference)
     variant = results.variant(config, reference)
     path = results.run_dir(out, config["case"], config["seed"], variant)
-    return Job(config, list(overrides), path, variant)
+    return Job(config, list(overrides), path, variant, notes)
 
 
 def defaults_key(config: dict) -> tuple[str, str]:
@@ -88,4 +94,14 @@ def execute(job: Job, *, threads: int | None = None, on_generation=None) -> dict
     with _lock(job.path):
         results.prepare(job.path, job.config, job.overrides)
         result = run(cfg, threads=threads, on_generation=on_generation)
+        tag(result, job)
         return results.write_run(job.path, result, job.config, job.hash, job.overrides)
+
+
+def tag(result, job: Job) -> None:
+    """Give every table the run's identity beside ``case`` and ``seed``: ``variant`` (the folder
+    segment, "" for a case's defaults) and ``config_hash``, so that the tables of a whole tree
+    concatenate into one tidy frame."""
+    for frame in (result.generations, result.trials, result.trajectory):
+        frame.insert(2, "variant", job.variant or "")
+        frame.insert(3, "config_hash", job.hash)

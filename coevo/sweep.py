@@ -106,7 +106,8 @@ def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
         bases.setdefault(tuple(o for o in run if _key(o) != "seed"), len(bases))
     configs = [to_dict(c) for c in compose_many(list(bases))]
     defaults = case_defaults(defaults_key(c) for c in configs)
-    jobs, seen = [], {}
+    jobs: list[Job] = []
+    seen: dict[Path, Job] = {}
     for run in runs:
         config = copy.deepcopy(configs[bases[tuple(o for o in run if _key(o) != "seed")]])
         seed = _seed_of(run)
@@ -114,10 +115,15 @@ def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
             config["seed"] = seed
         job = make_job(config, run, out, defaults[defaults_key(config)])
         if job.path in seen:
+            first = seen[job.path]
+            if first.hash == job.hash:  # the same effective run: keep one
+                first.notes = sorted({*first.notes, *job.notes})
+                first.planned += 1
+                continue
             raise SweepError(
-                f"runs '{seen[job.path]}' and '{job.label}' would write the same folder {job.path}"
+                f"runs '{first.label}' and '{job.label}' would write the same folder {job.path}"
             )
-        seen[job.path] = job.label
+        seen[job.path] = job
         jobs.append(job)
     return jobs
 

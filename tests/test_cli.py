@@ -30,8 +30,11 @@ def out(tmp_path) -> Path:
 def test_run_writes_a_complete_folder(out, small_overrides):
     r = invoke("run", "case=hand_learn", "seed=2", *small_overrides, "--out", str(out))
     assert r.exit_code == 0, r.output
-    folder = out / "hand_learn" / ",".join(sorted(small_overrides)) / "seed=2"
+    # ga.population cannot matter in a hand case: it is folded out of the folder's name
+    counted = sorted(o for o in small_overrides if not o.startswith("ga.population"))
+    folder = out / "hand_learn" / ",".join(counted) / "seed=2"
     assert f"results: {folder}" in r.stdout
+    assert "note: ga.population=4 is ignored: case hand_learn runs the hand-designed" in r.output
     assert {p.name for p in folder.iterdir() if p.name.startswith(".")} == {".lock"}
     names = {p.name for p in folder.iterdir() if not p.name.startswith(".")}
     assert names == {
@@ -67,8 +70,11 @@ def test_run_writes_a_complete_folder(out, small_overrides):
     assert len(t) == 3 * 8 and {"ind_Stop", "fitness", "structure_r2"} <= set(t)
     tr = pd.read_parquet(folder / "trajectory.parquet")
     assert {"step", "robot", "z", "v", "tilt", "controlling"} <= set(tr)
+    manifest_hash = manifest["config_hash"]
     for frame in (g, t, tr):
         assert (frame["case"] == "hand_learn").all() and (frame["seed"] == 2).all()
+        assert (frame["variant"] == folder.parent.name).all()
+        assert (frame["config_hash"] == manifest_hash).all()
     champion = json.loads((folder / "champion.json").read_text())
     assert len(champion["structures"]) == 3
 

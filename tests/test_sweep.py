@@ -89,11 +89,19 @@ def test_plan_validates_everything_before_work(tmp_path):
     assert [j.config["seed"] for j in jobs[:3]] == [0, 1, 2]
     with pytest.raises(ConfigError, match=r"ga\.elites=30"):
         plan(["case=hand_fixed", "ga.elites=1,30"], out)
-    with pytest.raises(SweepError, match="would write the same folder"):
-        plan(["case=hand_fixed", "seed=1,1"], out)
+    (same,) = plan(["case=hand_fixed", "seed=1,1"], out)  # one run planned twice: one job
+    assert same.planned == 2
     r = sweep("case=evolve_learn,nope", "--out", str(out))
     assert r.exit_code == 2 and "unknown option 'nope' for case" in r.stderr
     assert not out.exists()
+
+
+def test_two_different_runs_never_share_a_folder(tmp_path, monkeypatch):
+    import coevo.results as res
+
+    monkeypatch.setattr(res, "variant", lambda config, reference: "clash")
+    with pytest.raises(SweepError, match="would write the same folder"):
+        plan(["case=hand_fixed", "ga.trials=5,6"], tmp_path)
 
 
 def test_dry_run_lists_runs_and_writes_nothing(tmp_path):

@@ -1,0 +1,98 @@
+"""The effective config: a run's identity comes only from the keys that can change its numbers.
+
+Some keys cannot matter in some cases: nothing evolves in the hand-designed cases, nothing is
+learned with a fixed structure, the exact search tries every structure whatever
+``structure.candidates`` says, and so on (:func:`ignored`). Such keys are *folded* to the defaults
+of the run's case and task (:func:`fold`) before the run's config hash, folder and variant are
+made, with a one-line note naming each, so that ``coevo run case=hand_fixed ga.p_hard=0.5`` is the
+default hand_fixed run and a sweep over such a key runs each distinct run once. The folded config
+is what runs and what ``config.yaml`` records; ``overrides.yaml`` keeps what was typed.
+
+That a folded key cannot change the numbers is proven, not assumed: ``tests/test_effective.py``
+changes every folded key in every case it is folded for, runs it *without* folding, and finds the
+tables identical to the default run's.
+"""
+
+from __future__ import annotations
+
+from copy import deepcopy
+from typing import Any
+
+# Keys of the co-evolution: they only act through breeding and trial draws of evolved behaviours.
+EVOLUTION_KEYS = (
+    "ga.population", "ga.elites", "ga.p_crossover", "ga.p_hard", "ga.p_soft", "ga.soft_scale",
+    "ga.init_sigma", "ga.sampling", "ga.mutation_off_after", "ga.adapt.eta", "ga.adapt.theta",
+    "ga.adapt.kappa", "ga.adapt.gamma", "ga.adapt.l1", "ga.adapt.l2",
+)  # fmt: skip
+# Keys that only act through mutation (eqs 17, 18 and the rate adaptation 26, 27).
+MUTATION_KEYS = (
+    "ga.p_hard", "ga.p_soft", "ga.soft_scale", "ga.adapt.eta", "ga.adapt.theta", "ga.adapt.kappa",
+    "ga.adapt.gamma", "ga.adapt.l1", "ga.adapt.l2",
+)  # fmt: skip
+# Keys of structure learning: they only act when the structure is learned.
+LEARNING_KEYS = (
+    "structure.search", "structure.candidates", "structure.epsilon", "structure.alpha0",
+    "structure.alpha_decay",
+)  # fmt: skip
+
+
+def _get(config: dict, key: str) -> Any:
+    node: Any = config
+    for part in key.split("."):
+        if not isinstance(node, dict) or part not in node:
+            return None
+        node = node[part]
+    return node
+
+
+def _set(config: dict, key: str, value: Any) -> None:
+    *path, last = key.split(".")
+    node = config
+    for part in path:
+        node = node[part]
+    node[last] = deepcopy(value)
+
+
+def ignored(config: dict) -> dict[str, str]:
+    """The keys that cannot change this run's numbers, each with the reason (one clause)."""
+    out: dict[str, str] = {}
+    case = config.get("case")
+    ga, st = config["ga"], config["structure"]
+    if config["behaviours"]["kind"] == "hand":
+        for key in EVOLUTION_KEYS:
+            out[key] = f"case {case} runs the hand-designed behaviours: nothing evolves"
+    elif ga["mutation_off_after"] == 0:
+        for key in MUTATION_KEYS:
+            out[key] = "ga.mutation_off_after=0: no generation is bred with mutation"
+    if st["mode"] == "fixed":
+        for key in LEARNING_KEYS:
+            out[key] = f"case {case} has a fixed structure: nothing is learned"
+    else:
+        out["structure.order"] = (
+            f"case {case} learns its structure (structure.order is the fixed one)"
+        )
+        if st["epsilon"] >= 1.0:
+            for key in ("structure.search", "structure.candidates"):
+                out[key] = "structure.epsilon=1 draws every episode's structure at random"
+        elif st["search"] == "exact":
+            out["structure.candidates"] = "structure.search=exact tries every structure"
+    return out
+
+
+def fold(config: dict, reference: dict) -> tuple[dict, list[str]]:
+    """``config`` with every ignored key set to its value in ``reference`` (the defaults of the
+    run's case and task), and a note for each key that was changed."""
+    folded = deepcopy(config)
+    notes = []
+    for key, reason in ignored(config).items():
+        value, default = _get(config, key), _get(reference, key)
+        if value != default and default is not None:
+            _set(folded, key, default)
+            notes.append(f"{key}={_format(value)} is ignored: {reason}")
+    return folded, notes
+
+
+def _format(value: Any) -> str:
+    from coevo.results import format_value
+
+    return format_value(value)

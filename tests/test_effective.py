@@ -1,0 +1,143 @@
+"""The effective config (coevo.effective): folding is proven, not assumed. Every key folded in a
+case is changed there and the run is made *without* folding: its tables equal the default run's.
+And every such key does change the numbers where it is not folded, so the proof is not vacuous."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+from conftest import SMALL
+
+from coevo.config import compose, to_config, to_dict
+from coevo.effective import fold, ignored
+from coevo.experiment import run
+
+# Six generations and a short adaptation window, so that the rate adaptation (eqs 26, 27) and the
+# switch-off of mutation would act if they mattered.
+BASE = [*SMALL, "ga.generations=6", "ga.adapt.l1=1", "ga.adapt.l2=3", "ga.mutation_off_after=5"]
+ALTERNATIVE = {  # a value for every foldable key that differs from BASE's
+    "ga.population": 6,
+    "ga.elites": 0,
+    "ga.p_crossover": 0.1,
+    "ga.p_hard": 0.9,
+    "ga.p_soft": 0.0,
+    "ga.soft_scale": 1.0,
+    "ga.init_sigma": 3.0,
+    "ga.sampling": "balanced",
+    "ga.mutation_off_after": 1,
+    "ga.adapt.eta": 0.5,
+    "ga.adapt.theta": 3.5,
+    "ga.adapt.kappa": 2.0,
+    "ga.adapt.gamma": 5.0,
+    "ga.adapt.l1": 2,
+    "ga.adapt.l2": 2,
+    "structure.search": "exact",
+    "structure.candidates": 3,
+    "structure.epsilon": 0.5,
+    "structure.alpha0": 0.9,
+    "structure.alpha_decay": 0.5,
+    "structure.order": "[PushMore,Stop,SlowDown,HurryUp,DontGoFast]",
+}
+SETTINGS = [  # (case, extra overrides): every rule of coevo.effective.ignored is met once
+    ("hand_fixed", []),
+    ("hand_learn", []),
+    ("evolve_fixed", []),
+    ("evolve_learn", []),
+    ("evolve_learn", ["structure.search=exact"]),
+    ("evolve_learn", ["structure.epsilon=1.0"]),
+    ("evolve_fixed", ["ga.mutation_off_after=0"]),
+]
+TIMING = ["seconds", "robot_steps_per_s"]
+# Where a rate-adaptation key acts at all (eq 27 takes a branch only past its thresholds): gamma
+# large makes the stagnation branch the fallback, so eta, theta, kappa, l1 and l2 each pick a
+# branch. (Found by running; each adaptation key then changes the numbers here.)
+WHERE_IT_COUNTS = {
+    "ga.adapt.eta": ["ga.adapt.gamma=100"],
+    "ga.adapt.theta": ["ga.adapt.gamma=100"],
+    "ga.adapt.gamma": ["ga.adapt.theta=10.0"],
+    "ga.adapt.kappa": ["simulator=navigation", "ga.adapt.gamma=100"],
+    "ga.adapt.l1": ["ga.adapt.gamma=100", "ga.adapt.theta=1.0"],
+    "ga.adapt.l2": ["ga.adapt.gamma=100"],
+    "structure.alpha_decay": ["structure.search=exact"],
+}
+
+
+def overrides(case, extra):
+    return [f"case={case}", *BASE, *extra]
+
+
+def tables(result):
+    return result.generations.drop(columns=TIMING), result.trials, result.trajectory
+
+
+def assert_same(a, b):
+    for x, y in zip(tables(a), tables(b), strict=True):
+        pd.testing.assert_frame_equal(x, y)
+    assert a.champion == b.champion
+
+
+def differs(a, b) -> bool:
+    """Some table or the champion differs. (ga.init_sigma changes no fitness: greedy choice,
+    crossover and norm-scaled soft mutation are blind to the scale of the Q-tables; it shows only
+    in the champion's Q values.)"""
+    same = all(x.equals(y) for x, y in zip(tables(a), tables(b), strict=True))
+    return not same or a.champion != b.champion
+
+
+@pytest.fixture(scope="module")
+def base_runs():
+    return {(c, tuple(e)): run(to_config(compose(overrides(c, e)))) for c, e in SETTINGS}
+
+
+def _alt(key):
+    return f"{key}={ALTERNATIVE[key]}"
+
+
+@pytest.mark.parametrize("case, extra", SETTINGS, ids=lambda v: v if isinstance(v, str) else "")
+def test_folded_keys_cannot_change_the_numbers(base_runs, case, extra):
+    config = to_dict(compose(overrides(case, extra)))
+    keys = ignored(config)
+    assert keys, "every setting folds something"
+    base = base_runs[(case, tuple(extra))]
+    for key in keys:
+        if key in " ".join(extra):
+            continue  # the setting itself
+        changed = to_config(compose([*overrides(case, extra), _alt(key)]))  # no folding here
+        assert_same(run(changed), base)
+
+
+@pytest.mark.parametrize("key", sorted(ALTERNATIVE))
+def test_each_foldable_key_changes_the_numbers_where_it_counts(base_runs, key):
+    case = "evolve_fixed" if key == "structure.order" else "evolve_learn"
+    extra = WHERE_IT_COUNTS.get(key, [])
+    base = base_runs.get((case, tuple(extra))) or run(to_config(compose(overrides(case, extra))))
+    assert key not in ignored(to_dict(compose(overrides(case, extra))))
+    changed = run(to_config(compose([*overrides(case, extra), _alt(key)])))
+    assert differs(changed, base), f"{key} changes nothing in {case}"
+
+
+def test_fold_sets_ignored_keys_to_the_case_defaults_with_a_note():
+    reference = to_dict(compose(["case=hand_fixed"]))
+    config = to_dict(compose(["case=hand_fixed", "ga.p_hard=0.5", "structure.candidates=5"]))
+    folded, notes = fold(config, reference)
+    assert folded == reference
+    assert notes == [
+        "ga.p_hard=0.5 is ignored: case hand_fixed runs the hand-designed behaviours: nothing "
+        "evolves",
+        "structure.candidates=5 is ignored: case hand_fixed has a fixed structure: nothing is "
+        "learned",
+    ]
+    kept = to_dict(compose(["case=hand_fixed", "ga.trials=50"]))
+    assert fold(kept, reference) == (kept, [])  # a key that counts stays
+
+
+def test_a_sweep_runs_each_effective_run_once(tmp_path):
+    from coevo.sweep import plan
+
+    jobs = plan(
+        ["case=hand_learn,hand_fixed", "seed=0", "structure.candidates=5,20,80", *SMALL], tmp_path
+    )
+    assert sum(j.planned for j in jobs) == 6 and len(jobs) == 4  # hand_fixed: 3 -> 1
+    (fixed,) = (j for j in jobs if j.config["case"] == "hand_fixed")
+    assert fixed.planned == 3 and fixed.config["structure"]["candidates"] == 20
+    assert any("structure.candidates=80 is ignored" in n for n in fixed.notes)
