@@ -1,36 +1,51 @@
-"""``coevo bench``: the figures behind coevo's speed claims, measured here and now.
+"""``coevo bench``: the figures behind coevo's speed claims, measured here and now, with targets.
 
-- kernel throughput (robot-steps/s) on one thread and on all, on a paper-size generation;
-- a full paper-size evolve_learn run (40 x 100 trials x 20 episodes x 100 steps x 3 robots);
-- the kernel's speed-up over :mod:`coevo.reference` on the same trials, in the same process;
-- the time a fresh process takes to load the cached kernels;
-- optionally (``--sweep``) the paper's full sweep, 4 cases x 30 seeds: with 1 worker of 1 thread,
-  1 worker using every core through numba threads, and 2 workers of 1 thread; the parallel
-  efficiency compares 2 workers with 1 at the same threads per worker.
+- the kernel's throughput (robot-steps/s) on a paper-size generation (100 trials, learned
+  structure), for every built-in task, on one thread and on all cores; the thread scaling of
+  lifting, from interleaved measurements;
+- a full paper-size evolve_learn run, compute only, and its robot-steps/s;
+- the kernel's speed-up over :mod:`coevo.reference` on the same trials, one thread, same process;
+- whole processes, each a fresh ``python -m coevo.cli``: ``coevo run case=evolve_learn`` (paper
+  size, kernels cached), ``--help``, ``run --cfg`` and ``sweep seeds=0-29 --dry-run``;
+- with ``--sweep``: the paper's sweep (4 cases x 30 seeds) with 2 workers x 1 thread (the
+  default), 1 worker x 1 thread and 1 worker x all cores, their parallel efficiency, and the part
+  of a run's time spent outside the kernel (draws, breeding, tables, Parquet, dispatch).
 
-Every figure is the median of several repeats; ratios are taken within one process.
+Each figure is the median of several repeats (``--repeats``); ratios come from measurements taken
+in one process, interleaved. The machine is what it is: rerun the bench when it is busy.
 """
 
 from __future__ import annotations
 
+import json
+import os
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 from rich.console import Console
 from rich.table import Table
 
+# (target, higher is better) of each figure that has one
 TARGETS = {
-    "kernel_1t": 40e6,  # robot-steps/s, one thread
-    "paper_run": 1.0,  # seconds of compute
-    "speedup": 50.0,  # kernel / reference, one thread
-    "startup": 1.0,  # seconds, fresh process, cached kernel
-    "sweep_2w": 90.0,  # seconds, 120 runs with 2 workers
-    "efficiency": 1.7,  # 1-worker time / 2-worker time
+    "kernel_1t": (200e6, True),  # lifting robot-steps/s, one thread
+    "paper_run": (1.0, False),  # seconds of compute of a paper-size evolve_learn run
+    "speedup": (50.0, True),  # kernel / reference, one thread
+    "run_process": (1.0, False),  # seconds, `coevo run case=evolve_learn`, whole process
+    "light_process": (0.5, False),  # seconds, --help / --cfg / --dry-run of the paper sweep
+    "sweep_2w": (10.0, False),  # seconds, the paper's 120 runs, 2 workers
+    "efficiency": (1.7, True),  # 1-worker time / 2-worker time at 1 thread each
+    "overhead": (0.10, False),  # share of a run's time outside the kernel
 }
+BENCH_TASKS = ("lifting", "navigation")
+
+
+class BenchError(RuntimeError):
+    """A measurement that could not be taken; one line for the user."""
 
 
 def _generation_inputs(trials: int, seed: int = 0, task_name: str = "lifting"):
@@ -53,39 +68,48 @@ def _generation_inputs(trials: int, seed: int = 0, task_name: str = "lifting"):
     return task, sim, activity, masks, draws, alpha_schedule(0.1, 0.99, 20)
 
 
-def _median_time(fn, repeats: int, inner: int = 1) -> float:
-    times = []
+def _times(fn: Callable[[], object], repeats: int, inner: int = 1) -> list[float]:
+    out = []
     for _ in range(repeats):
         t0 = time.perf_counter()
         for _ in range(inner):
             fn()
-        times.append((time.perf_counter() - t0) / inner)
-    return statistics.median(times)
+        out.append((time.perf_counter() - t0) / inner)
+    return out
 
 
-def kernel_throughput(repeats: int, threads: int) -> float:
-    """Robot-steps/s of the kernel on a paper-size generation (100 trials, learned structure)."""
+def kernel_throughputs(repeats: int, task_name: str = "lifting") -> tuple[float, float]:
+    """(one thread, all threads) robot-steps/s of a task's kernel on a paper-size generation,
+    the two measured interleaved, so that both see the same machine."""
     from coevo.lifetime import evaluate, set_threads
 
-    task, sim, _, masks, draws, alpha = _generation_inputs(100)
-    set_threads(threads)
-    evaluate(task, sim, masks, draws, alpha, learn=True)  # compile or load
-    seconds = _median_time(
-        lambda: evaluate(task, sim, masks, draws, alpha, learn=True), repeats, 10
-    )
-    set_threads(0)
-    return draws.tie_u.size * sim.steps / seconds
+    task, sim, _, masks, draws, alpha = _generation_inputs(100, task_name=task_name)
+
+    def once():
+        evaluate(task, sim, masks, draws, alpha, learn=True)
+
+    steps = draws.tie_u.size * sim.steps
+    once()  # compile or load
+    one, many = [], []
+    try:
+        for _ in range(repeats):
+            set_threads(1)
+            one += _times(once, 1, 5)
+            set_threads(0)
+            many += _times(once, 1, 5)
+    finally:
+        set_threads(0)
+    return steps / statistics.median(one), steps / statistics.median(many)
 
 
 def paper_run(repeats: int, case: str = "evolve_learn") -> tuple[float, float]:
-    """Median seconds of a full paper-size run (compute only, nothing written), and its
-    robot-steps."""
+    """Median seconds of a paper-size run (compute only, nothing written), and its robot-steps."""
     from coevo.config import compose, to_config
     from coevo.experiment import run
 
     cfg = to_config(compose([f"case={case}"]))
     run(to_config(compose([f"case={case}", "ga.generations=1"])))  # warm up
-    seconds = _median_time(lambda: run(cfg), repeats)
+    seconds = statistics.median(_times(lambda: run(cfg), repeats))
     g = cfg.ga
     return seconds, g.generations * g.trials * g.episodes * 3 * cfg.simulator.steps
 
@@ -97,119 +121,133 @@ def reference_speedup(repeats: int, trials: int = 4) -> tuple[float, float, floa
 
     task, sim, activity, masks, draws, alpha = _generation_inputs(trials)
     set_threads(1)
-    evaluate(task, sim, masks, draws, alpha, learn=True)
-    fast = _median_time(lambda: evaluate(task, sim, masks, draws, alpha, learn=True), repeats, 50)
-    slow = _median_time(
-        lambda: reference.evaluate(task, sim, activity, draws, alpha, learn=True),
-        max(1, repeats // 2),
-    )
-    set_threads(0)
+    try:
+        evaluate(task, sim, masks, draws, alpha, learn=True)
+        fast = statistics.median(
+            _times(lambda: evaluate(task, sim, masks, draws, alpha, learn=True), repeats, 50)
+        )
+        slow = statistics.median(
+            _times(
+                lambda: reference.evaluate(task, sim, activity, draws, alpha, learn=True),
+                max(1, repeats // 2),
+            )
+        )
+    finally:
+        set_threads(0)
     return slow, fast, slow / fast
 
 
-def startup(repeats: int) -> float:
-    """Seconds for a fresh process to import coevo's kernel and run it once (cache warm)."""
-    code = (
-        "import time; t = time.perf_counter()\n"
-        "from coevo.bench import _generation_inputs\n"
-        "from coevo.lifetime import evaluate\n"
-        "task, s, _, m, d, a = _generation_inputs(1)\n"
-        "evaluate(task, s, m, d, a, learn=True)\n"
-        "print(time.perf_counter() - t)\n"
-    )
-    times = []
-    for _ in range(repeats):
-        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-        if done.returncode != 0:
-            raise BenchError(f"the start-up probe failed: {_last_line(done.stderr)}")
-        times.append(float(done.stdout.strip().splitlines()[-1]))
-    return statistics.median(times)
-
-
-class BenchError(RuntimeError):
-    """A measurement that could not be taken; one line for the user."""
-
-
-def _last_line(text: str) -> str:
-    lines = [line for line in text.strip().splitlines() if line.strip()]
-    return lines[-1] if lines else "no output"
-
-
-def sweep_time(seeds: int, jobs: int, threads: int, out: Path) -> float:
-    """Wall seconds of ``coevo sweep seeds=0-<seeds-1> --jobs N --threads T`` (4 cases, paper
-    size), in a fresh process: start-up, planning, workers and writing included."""
+def _process(args: list[str], env: dict | None = None) -> float:
+    """Wall seconds of a fresh ``python -m coevo.cli ARGS`` process."""
     t0 = time.perf_counter()
-    subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "coevo.cli",
-            "sweep",
-            f"seeds=0-{seeds - 1}",
-            "--jobs",
-            str(jobs),
-            "--threads",
-            str(threads),
-            "--out",
-            str(out),
-            "--quiet",
-        ],
-        check=True,
-        stdout=subprocess.DEVNULL,
+    done = subprocess.run(
+        [sys.executable, "-m", "coevo.cli", *args], capture_output=True, text=True, env=env
     )
-    return time.perf_counter() - t0
+    seconds = time.perf_counter() - t0
+    if done.returncode != 0:
+        lines = [line for line in done.stderr.splitlines() if line.strip()]
+        raise BenchError(f"coevo {' '.join(args)} failed: {lines[-1] if lines else 'no output'}")
+    return seconds
+
+
+def processes(repeats: int) -> dict[str, float]:
+    """Median wall seconds of whole coevo processes (kernels cached)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        run = ["run", "case=evolve_learn", "--out", tmp, "--force", "-q"]
+        _process(run)  # compile or load once
+        out = {"run": statistics.median(_process(run) for _ in range(repeats))}
+        light = {
+            "help": ["--help"],
+            "cfg": ["run", "case=evolve_learn", "--cfg"],
+            "dry_run": ["sweep", "seeds=0-29", "--out", tmp, "--dry-run"],
+        }
+        for name, args in light.items():
+            out[name] = statistics.median(_process(args) for _ in range(repeats))
+    return out
+
+
+def sweep_time(seeds: int, jobs: int, threads: int, out: Path) -> tuple[float, dict]:
+    """Wall seconds of ``coevo sweep seeds=0-<seeds-1> --jobs N --threads T`` (4 cases, paper
+    size) in a fresh process, and the summed run and kernel seconds of its manifests."""
+    wall = _process(
+        ["sweep", f"seeds=0-{seeds - 1}", "--jobs", str(jobs), "--threads", str(threads),
+         "--out", str(out), "--quiet"]
+    )  # fmt: skip
+    sums = {"seconds": 0.0, "kernel_seconds": 0.0, "runs": 0}
+    for manifest in out.rglob("manifest.json"):
+        t = json.loads(manifest.read_text()).get("timings", {})
+        sums["seconds"] += t.get("seconds", 0.0)
+        sums["kernel_seconds"] += t.get("kernel_seconds", 0.0)
+        sums["runs"] += 1
+    return wall, sums
 
 
 def main(repeats: int = 5, sweep: bool = False, seeds: int = 30, console: Console | None = None):
     console = console or Console()
     import numba
 
-    cores = numba.config.NUMBA_NUM_THREADS
-    rows = []
+    cores = os.cpu_count() or 1
+    threads = numba.config.NUMBA_NUM_THREADS
+    rows: list[tuple] = []
 
-    def add(name, value, unit, target=None, higher=True):
-        ok = None if target is None else (value >= target if higher else value <= target)
-        rows.append((name, value, unit, target, higher, ok))
+    def add(name, value, unit, target: str | None = None, scale: float = 1.0):
+        goal = TARGETS.get(target) if target else None
+        ok = None
+        if goal is not None:
+            bound, higher = goal
+            ok = value * scale >= bound if higher else value * scale <= bound
+        rows.append((name, value, unit, goal, scale, ok))
 
-    console.print(f"coevo bench: {cores} cores, median of {repeats} repeats")
-    k1 = kernel_throughput(repeats, 1)
-    add("kernel, 1 thread", k1 / 1e6, "M robot-steps/s", TARGETS["kernel_1t"] / 1e6)
-    kn = kernel_throughput(repeats, 0)
-    add(f"kernel, {cores} threads", kn / 1e6, "M robot-steps/s")
-    add("thread scaling", kn / k1, "x")
+    console.print(
+        f"coevo bench: {cores} cores, numba {threads} threads, median of {repeats} repeats"
+    )
+    for name in BENCH_TASKS:
+        k1, kn = kernel_throughputs(repeats, name)
+        target = "kernel_1t" if name == "lifting" else None
+        add(f"{name} kernel, 1 thread", k1 / 1e6, "M robot-steps/s", target, 1e6)
+        add(f"{name} kernel, {threads} threads", kn / 1e6, "M robot-steps/s")
+        if name == "lifting":  # interleaved medians; above the thread count it is noise
+            scaling = kn / k1
+            label = f"lifting thread scaling ({threads} threads)"
+            add(label if scaling <= threads else f"{label}, noisy: rerun", scaling, "x")
     seconds, steps = paper_run(max(3, repeats // 2))
-    add("paper-size evolve_learn run", seconds, "s", TARGETS["paper_run"], higher=False)
+    add("paper-size evolve_learn run, compute", seconds, "s", "paper_run")
     add("  of which robot-steps/s", steps / seconds / 1e6, "M/s")
     slow, fast, ratio = reference_speedup(repeats)
-    add("reference, 4 trials, 1 thread", slow, "s")
+    add("reference, 4 lifting trials, 1 thread", slow, "s")
     add("kernel, same trials, 1 thread", fast * 1e3, "ms")
-    add("speed-up over reference", ratio, "x", TARGETS["speedup"])
-    add("fresh process, cached kernel", startup(3), "s", TARGETS["startup"], higher=False)
+    add("speed-up over the reference", ratio, "x", "speedup")
+    proc = processes(max(3, repeats // 2))
+    add("coevo run case=evolve_learn, whole process", proc["run"], "s", "run_process")
+    add("coevo --help, whole process", proc["help"], "s", "light_process")
+    add("coevo run case=evolve_learn --cfg", proc["cfg"], "s", "light_process")
+    add("coevo sweep seeds=0-29 --dry-run", proc["dry_run"], "s", "light_process")
     if sweep:
         runs = 4 * seeds
+        per_core = max(1, cores // 2)
         with tempfile.TemporaryDirectory() as tmp:
-            serial = sweep_time(seeds, 1, 1, Path(tmp) / "serial")
-            threaded = sweep_time(seeds, 1, 0, Path(tmp) / "threaded")
-            two = sweep_time(seeds, 2, 0, Path(tmp) / "two")
+            two, sums = sweep_time(seeds, 2, per_core, Path(tmp) / "two")
+            serial, _ = sweep_time(seeds, 1, 1, Path(tmp) / "serial")
+            threaded, _ = sweep_time(seeds, 1, cores, Path(tmp) / "threaded")
+        scale = 30 / seeds
+        add(f"sweep of {runs}, 2 workers x {per_core} thread", two, "s", "sweep_2w", scale)
         add(f"sweep of {runs}, 1 worker x 1 thread", serial, "s")
         add(f"sweep of {runs}, 1 worker x {cores} threads", threaded, "s")
-        add(
-            f"sweep of {runs}, 2 workers x 1 thread",
-            two,
-            "s",
-            TARGETS["sweep_2w"] * seeds / 30,
-            higher=False,
-        )
-        add("  per run, 2 workers", two / runs, "s")
-        add("parallel efficiency (1w / 2w)", serial / two, "x", TARGETS["efficiency"])
+        add("parallel efficiency (1w x 1t / 2w x 1t)", serial / two, "x", "efficiency")
+        if sums["runs"]:
+            outside = 1.0 - sums["kernel_seconds"] / max(sums["seconds"], 1e-12)
+            add("run time outside the kernel (2 workers)", outside * 100, "%", "overhead", 0.01)
+            idle = 1 - sums["seconds"] / (2 * two)
+            add("worker time outside runs (start-up, dispatch)", idle * 100, "%")
 
     table = Table(title="coevo bench")
     for col in ("measure", "value", "unit", "target", "ok"):
         table.add_column(col, justify="right" if col in ("value", "target") else "left")
-    for name, value, unit, target, higher, ok in rows:
-        tgt = "" if target is None else f"{'>=' if higher else '<='} {target:g}"
+    for name, value, unit, goal, scale, ok in rows:
+        target = "" if goal is None else f"{'>=' if goal[1] else '<='} {goal[0] / scale:g}"
         mark = "" if ok is None else ("[green]yes[/]" if ok else "[red]no[/]")
-        table.add_row(name, f"{value:,.3g}" if value < 1000 else f"{value:,.0f}", unit, tgt, mark)
+        text = f"{value:,.3g}" if abs(value) < 1000 else f"{value:,.0f}"
+        table.add_row(name, text, unit, target, mark)
     console.print(table)
     return rows
 
