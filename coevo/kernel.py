@@ -38,14 +38,15 @@ DIRECT = 1024  # joint percepts up to which each robot's episode table maps perc
 @njit(cache=True, error_model="numpy")
 def lifetimes(
     lo, hi, masks, world, cand, tie_u, eps_u, eps_pick, learn, fixed, epsilon, exact, alpha,
-    perms, p, steps, window, tally, ep_reward, structures, V, credit_sum, credit_steps,
+    perms, offsets, p, steps, window, tally, ep_reward, structures, V, credit_sum, credit_steps,
     trace, trace_ctrl, trace_reward,
 ):  # fmt: skip
     """The lifetimes of trials ``lo .. hi-1``.
 
     Inputs: ``masks`` (T, P) uint8 activity bit masks of each trial's behaviour set; ``world``
     the task's draws; ``cand`` (T, E, R, K); ``tie_u``, ``eps_u``, ``eps_pick`` (T, E, R);
-    ``fixed`` (R,) the structures used when not learning; ``alpha`` (E,); ``perms`` (n!, n).
+    ``fixed`` (R,) the structures used when not learning; ``alpha`` (E,); ``perms`` (n!, n) and
+    ``offsets`` (n!, n) (:func:`coevo.agent.structure.value_offsets`).
     Outputs, written in place: ``ep_reward`` (T, E) mean team reward per step of each episode,
     ``structures`` (T, E, R), ``V`` (T, R, n, n) each robot's Zero-Order table (its initial
     values on entry). With ``tally``, from episode ``window`` on, ``credit_sum`` and
@@ -67,9 +68,8 @@ def lifetimes(
     code = np.empty((R, B, P if direct else masks_n), np.int8)
     table = np.empty(masks_n, np.int64)
     by_mask = np.empty(masks_n, np.int8)
-    scratch = np.empty(max(perms.shape[0], cand.shape[3]))
+    scratch = np.empty(perms.shape[0])
     w = np.empty((R, n, B))  # V[l, T(l)] of every robot during an episode
-    w_flat = w.reshape(R * n * B)
     percept = np.empty((R, B), np.int64)
     ctrl = np.empty((R, B), np.int64)
     behaviour = np.empty((R, B), np.int64)
@@ -82,8 +82,8 @@ def lifetimes(
             for i in range(R):  # each robot picks its structure for the episode (eq 4, 8)
                 if learn:
                     q = choose_structure(
-                        V[t, i], perms, cand[t, e, i], tie_u[t, e, i], eps_u[t, e, i],
-                        eps_pick[t, e, i], epsilon, exact, scratch,
+                        V[t, i].reshape(n * n), offsets, cand[t, e, i], tie_u[t, e, i],
+                        eps_u[t, e, i], eps_pick[t, e, i], epsilon, exact, scratch,
                     )  # fmt: skip
                 else:
                     q = fixed[i]
@@ -125,20 +125,18 @@ def lifetimes(
                 for i in range(R):
                     team += reward[i, b]
                 total[b] += team / R  # the team's reward: mean over robots
-            if learn:  # eq (12) for every pair of the structure: all decay ...
-                for j in range(w_flat.shape[0]):
-                    w_flat[j] = keep * w_flat[j]
-            if learn or count:
+            if learn:  # eq (12) for every pair of the structure, as one pass that vectorises
+                for i in range(R):
+                    for layer in range(n):
+                        for b in range(B):
+                            hit = a * reward[i, b] if ctrl[i, b] == layer else 0.0
+                            w[i, layer, b] = keep * w[i, layer, b] + hit
+            if count:
                 for i in range(R):
                     for b in range(B):
-                        c = ctrl[i, b]
-                        if c >= 0:
-                            r = reward[i, b]
-                            if learn:  # ... and the controlling one moves toward r
-                                w[i, c, b] = w[i, c, b] + a * r
-                            if count:
-                                credit_sum[lo + b, behaviour[i, b]] += r
-                                credit_steps[lo + b, behaviour[i, b]] += 1
+                        if ctrl[i, b] >= 0:
+                            credit_sum[lo + b, behaviour[i, b]] += reward[i, b]
+                            credit_steps[lo + b, behaviour[i, b]] += 1
             if tracing:
                 task.record(state, 0, trace[k])
                 for i in range(R):
@@ -156,7 +154,7 @@ def lifetimes(
 @njit(cache=True, parallel=True, error_model="numpy")
 def evaluate(
     block, masks, world, cand, tie_u, eps_u, eps_pick, learn, fixed, epsilon, exact, alpha,
-    perms, p, steps, window, tally, ep_reward, structures, V, credit_sum, credit_steps,
+    perms, offsets, p, steps, window, tally, ep_reward, structures, V, credit_sum, credit_steps,
 ):  # fmt: skip
     """Every trial's lifetime, in blocks of ``block`` trials spread over numba's threads."""
     T = masks.shape[0]
@@ -164,6 +162,6 @@ def evaluate(
     for j in prange((T + block - 1) // block):
         lifetimes(
             j * block, min(T, (j + 1) * block), masks, world, cand, tie_u, eps_u, eps_pick,
-            learn, fixed, epsilon, exact, alpha, perms, p, steps, window, tally, ep_reward,
+            learn, fixed, epsilon, exact, alpha, perms, offsets, p, steps, window, tally, ep_reward,
             structures, V, credit_sum, credit_steps, no_trace, no_int, np.empty((0, 0)),
         )  # fmt: skip

@@ -87,9 +87,10 @@ def test_kernel_equals_reference_from_a_prior(name):
     assert not np.array_equal(plain.structures, fast.structures)  # the prior is used
 
 
-def test_kernel_equals_reference_with_other_task_constants():
+@pytest.mark.parametrize("side", [2.0, 3.0, 0.7])  # a power of two (x / side is x * 1/side) or not
+def test_kernel_equals_reference_with_other_task_constants(side):
     sim = LiftingConf(
-        side=2.0, dt=0.01, z_goal=2.6, z_init=[1.5, 2.8], v_max=3, dv=2, tau0=8.0, steps=30
+        side=side, dt=0.01, z_goal=2.6, z_init=[1.5, 2.8], v_max=3, dv=2, tau0=8.0, steps=30
     )
     task, sim, activity, draws = batch("lifting", "evolved", trials=4, episodes=5, sim=sim)
     alpha = alpha_schedule(0.3, 0.9, 5)

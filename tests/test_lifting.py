@@ -173,3 +173,19 @@ def test_rewards_stay_within_the_bounds_of_eq_20():
                 shared_reward(g_prev, g_now, k, p.tan_tau0, p.tan_drop), zi, int(v), 3.0, 5
             )
             assert -1.4 - 0.1 * math.sqrt(k) <= r <= 2.0 + 1.0 / math.sqrt(k)
+
+
+@pytest.mark.parametrize("side, pow2", [(1.0, True), (2.0, True), (0.25, True), (3.0, False)])
+def test_the_fast_slope_is_the_slope_to_the_bit(side, pow2):
+    """Dividing by a power of two and multiplying by its (exact) reciprocal give the same bits;
+    any other side keeps the division."""
+    from coevo.tasks.lifting_kernel import slope_fast
+
+    p = lifting.kernel_params(LiftingConf(side=side))
+    assert p.side_pow2 is pow2
+    z = np.random.default_rng(1).uniform(1.0, 4.0, size=(2000, 3))
+    for z0, z1, z2 in z:
+        assert slope_fast(z0, z1, z2, p, p.side_pow2) == tilt_slope(z0, z1, z2, side)
+    if not pow2:  # the multiplication would not be exact here: the guard matters
+        fast = [slope_fast(*row, p, True) for row in z]
+        assert any(f != tilt_slope(*row, side) for f, row in zip(fast, z, strict=True))

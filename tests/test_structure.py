@@ -8,7 +8,9 @@ import pytest
 from coevo.agent.structure import (
     alpha_schedule,
     assignment_optimum,
+    flat_value,
     permutations,
+    value_offsets,
     zero_order_update,
 )
 from coevo.agent.structure import choose_structure as _choose
@@ -18,6 +20,7 @@ from coevo.agent.structure import structure_index as _structure_index
 from coevo.agent.structure import structure_value as _structure_value
 
 PERMS = permutations(5)
+OFFSETS = value_offsets(5)
 
 
 def structure_index(structure, perms=PERMS):
@@ -29,15 +32,16 @@ def structure_value(V, p):
 
 
 def stochastic_search(V, candidates):
-    return _stochastic_search(V, PERMS, candidates, np.empty(len(candidates)))
+    return _stochastic_search(V.ravel(), OFFSETS, candidates)
 
 
 def exact_search(V, tie_u):
-    return _exact_search(V, PERMS, tie_u, np.empty(len(PERMS)))
+    return _exact_search(V.ravel(), OFFSETS, tie_u, np.empty(len(PERMS)))
 
 
 def choose_structure(V, cands, tie_u, eps_u, eps_pick, epsilon, exact):
-    return _choose(V, PERMS, cands, tie_u, eps_u, eps_pick, epsilon, exact, np.empty(len(PERMS)))
+    flat, scratch = V.ravel(), np.empty(len(PERMS))
+    return _choose(flat, OFFSETS, cands, tie_u, eps_u, eps_pick, epsilon, exact, scratch)
 
 
 def test_perms_are_all_structures_once():
@@ -71,6 +75,9 @@ def test_structure_value_eq_8():
     V = np.arange(25, dtype=float).reshape(5, 5)
     p = structure_index([2, 4, 3, 1, 0])
     assert structure_value(V, p) == 2 + (5 + 4) + (10 + 3) + (15 + 1) + (20 + 0)
+    # the kernel reads the same pairs through flat offsets l * 5 + T(l)
+    assert OFFSETS[p].tolist() == [2, 9, 13, 16, 20]
+    assert flat_value(V.ravel(), OFFSETS, p) == structure_value(V, p)
 
 
 def test_stochastic_search_keeps_first_strict_maximum():

@@ -58,48 +58,51 @@ def structure_value(V: np.ndarray, perms: np.ndarray, p: int) -> float:
     return total
 
 
-@njit(cache=True, inline="always")
-def structure_values(V: np.ndarray, perms: np.ndarray, structures: np.ndarray, values) -> None:
-    """Eq (8) for several structures at once: ``values[c]`` = sum_l V[l, T_c(l)] for structure
-    ``perms[structures[c]]``. The same additions as :func:`structure_value`, in the same order
-    (layer 0 first), done layer by layer across the structures so that they run in parallel."""
-    for c in range(structures.shape[0]):
-        values[c] = 0.0
-    for layer in range(perms.shape[1]):
-        for c in range(structures.shape[0]):
-            values[c] += V[layer, perms[structures[c], layer]]
+@cache
+def value_offsets(n: int) -> np.ndarray:
+    """``offsets[p, l] = l * n + T_p(l)``: where structure p's layer-l pair sits in a robot's V
+    table flattened row by row, ``(n!, n)``; read-only."""
+    perms = permutations(n)
+    table = np.arange(n, dtype=np.int64) * n + perms
+    table.flags.writeable = False
+    return table
 
 
 @njit(cache=True, inline="always")
-def stochastic_search(
-    V: np.ndarray, perms: np.ndarray, candidates: np.ndarray, values: np.ndarray
-) -> int:
-    """The paper's search: the first strict maximum of eq (8) among the candidate structures
-    (``values``: scratch of at least their number)."""
-    structure_values(V, perms, candidates, values)
-    best = 0
+def flat_value(V_flat: np.ndarray, offsets: np.ndarray, p: int) -> float:
+    """Eq (8) for structure p from the flattened V: the same additions as
+    :func:`structure_value`, in the same order (layer 0 first; 0 + x is x, so it starts there)."""
+    total = V_flat[offsets[p, 0]]
+    for layer in range(1, offsets.shape[1]):
+        total += V_flat[offsets[p, layer]]
+    return total
+
+
+@njit(cache=True, inline="always")
+def stochastic_search(V_flat: np.ndarray, offsets: np.ndarray, candidates: np.ndarray) -> int:
+    """The paper's search: the first strict maximum of eq (8) among the candidate structures.
+    ``V_flat`` is the robot's V flattened row by row, ``offsets`` from :func:`value_offsets`."""
+    best = candidates[0]
+    best_value = flat_value(V_flat, offsets, best)
     for c in range(1, candidates.shape[0]):
-        if values[c] > values[best]:
-            best = c
-    return candidates[best]
+        value = flat_value(V_flat, offsets, candidates[c])
+        if value > best_value:
+            best, best_value = candidates[c], value
+    return best
 
 
 @njit(cache=True, inline="always")
-def exact_search(V: np.ndarray, perms: np.ndarray, tie_u: float, values: np.ndarray) -> int:
+def exact_search(V_flat: np.ndarray, offsets: np.ndarray, tie_u: float, values) -> int:
     """The optimum of eq (8) over all structures; ties broken uniformly by ``tie_u`` in [0, 1).
 
     Exhaustive over the n! structures (``values`` is scratch space of that length), which solves
     the same linear assignment problem (layers x behaviours) as
     ``scipy.optimize.linear_sum_assignment`` (see :func:`assignment_optimum`).
     """
-    n_structures = perms.shape[0]
-    for p in range(n_structures):  # eq (8) for every structure, layer by layer (as above)
-        values[p] = 0.0
-    for layer in range(perms.shape[1]):
-        for p in range(n_structures):
-            values[p] += V[layer, perms[p, layer]]
+    n_structures = offsets.shape[0]
     best_value = -np.inf
     for p in range(n_structures):
+        values[p] = flat_value(V_flat, offsets, p)
         if values[p] > best_value:
             best_value = values[p]
     ties = 0
@@ -117,8 +120,8 @@ def exact_search(V: np.ndarray, perms: np.ndarray, tie_u: float, values: np.ndar
 
 @njit(cache=True, inline="always")
 def choose_structure(
-    V: np.ndarray,
-    perms: np.ndarray,
+    V_flat: np.ndarray,
+    offsets: np.ndarray,
     candidates: np.ndarray,
     tie_u: float,
     eps_u: float,
@@ -128,12 +131,12 @@ def choose_structure(
     values: np.ndarray,
 ) -> int:
     """A robot's structure for the next episode (eq 4): epsilon-greedy over the chosen search;
-    ``values`` is scratch space of at least max(n!, candidates)."""
+    ``V_flat`` its V flattened row by row, ``values`` scratch space of n!."""
     if eps_u < epsilon:
         return eps_pick
     if exact:
-        return exact_search(V, perms, tie_u, values)
-    return stochastic_search(V, perms, candidates, values)
+        return exact_search(V_flat, offsets, tie_u, values)
+    return stochastic_search(V_flat, offsets, candidates)
 
 
 def assignment_optimum(V: np.ndarray) -> tuple[float, np.ndarray]:

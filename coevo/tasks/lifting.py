@@ -60,6 +60,8 @@ class KernelParams(NamedTuple):
     dv: int
     tan_tau0: float  # tan(tau0)
     tan_drop: float  # tan(0.5 degrees)
+    inv_side: float  # 1 / side
+    side_pow2: bool  # side is a power of two: x / side == x * inv_side exactly
 
 
 def kernel_params(p: LiftingConf) -> KernelParams:
@@ -71,6 +73,8 @@ def kernel_params(p: LiftingConf) -> KernelParams:
         int(p.dv),
         math.tan(math.radians(p.tau0)),
         math.tan(math.radians(TILT_DROP)),
+        1.0 / float(p.side),
+        math.frexp(float(p.side))[0] == 0.5,
     )
 
 

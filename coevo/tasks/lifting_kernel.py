@@ -35,6 +35,16 @@ def tilt_slope(z0: float, z1: float, z2: float, side: float) -> float:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def slope_fast(z0: float, z1: float, z2: float, p, pow2: bool) -> float:
+    """:func:`tilt_slope` with the division by ``side`` made a multiplication by ``1 / side``
+    when ``pow2`` (side a power of two, where both give the same bits: the reciprocal is exact).
+    ``pow2`` is a constant where it is called, so each loop keeps only one of the two."""
+    gx = (z1 - z0) * p.inv_side if pow2 else (z1 - z0) / p.side
+    gy = (2.0 * z2 - z0 - z1) / (p.side * _SQRT3)
+    return math.sqrt(gx * gx + gy * gy)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def apply_action(b: int, v: int, dv: int, v_max: int) -> int:
     """The velocity after behaviour ``b`` acts (Table 4); ``b = -1`` (no layer acts): unchanged.
     Written as selects, not branches, so that it vectorises."""
@@ -118,6 +128,14 @@ def perceive(state, world, t0, e, p, out) -> None:
 def step(state, world, t0, e, k, p, behaviour, reward) -> None:
     """Step k: the controlling behaviours set v(k), z moves by v(k) dt, and each robot gets
     reward (20) = the team terms (21) + (22) and its own (23), (24), (25)."""
+    if p.side_pow2:
+        _step(state, k, p, behaviour, reward, True)
+    else:
+        _step(state, k, p, behaviour, reward, False)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _step(state, k, p, behaviour, reward, pow2) -> None:
     z, v, g = state
     for b in range(g.shape[0]):
         for i in range(R):
@@ -125,7 +143,7 @@ def step(state, world, t0, e, k, p, behaviour, reward) -> None:
             v[i, b] = vi
             z[i, b] = z[i, b] + vi * p.dt
         g_prev = g[b]
-        g[b] = tilt_slope(z[0, b], z[1, b], z[2, b], p.side)
+        g[b] = slope_fast(z[0, b], z[1, b], z[2, b], p, pow2)
         shared = shared_reward(g_prev, g[b], k, p.tan_tau0, p.tan_drop)  # (21) + (22)
         for i in range(R):
             reward[i, b] = robot_reward(shared, z[i, b], v[i, b], p.z_goal, p.v_max)
