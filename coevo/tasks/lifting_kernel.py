@@ -3,7 +3,9 @@ on a block of trials at once; arrays are batch-last, ``(robots, block)``, so the
 vectorise.
 
 The state of a block is ``(z, v, g)``: heights ``z`` (3, B), integer velocities ``v`` (3, B) and
-the slope ``g = tan(tau) = |grad z|`` (B,) of the contact plane after the last step. Tilts are
+the slope ``g = tan(tau) = |grad z|`` (B,) of the contact plane after the last step. The loops
+over trials index 1-D rows taken at the top of each function (``z0 = z[0]`` ...): LLVM vectorises
+those, not ``z[i, b]`` on the 2-D arrays (measured: half the time). Tilts are
 compared through their tangent: tau > tau0 iff g > tan(tau0), and tau(k) - tau(k-1) < -d iff
 g(k-1) > tan(d) and g(k) < tan(atan(g(k-1)) - d) = (g(k-1) - tan d) / (1 + g(k-1) tan d). That is
 exact in real arithmetic and spares an ``atan`` per step; :mod:`coevo.tasks.lifting_reference`
@@ -116,12 +118,14 @@ def perceive(state, world, t0, e, p, out) -> None:
     """Each robot's joint percept ((bucket * 2 + at_goal) * 3 + rank) * 2 + tilted, from the
     state after the previous step (SPEC 1.4); ranks 0 lowest .. 2 highest, ties by index."""
     z, v, g = state
+    z0, z1, z2, v0, v1, v2 = z[0], z[1], z[2], v[0], v[1], v[2]  # rows: the loop vectorises
+    out0, out1, out2 = out[0], out[1], out[2]
     for b in range(g.shape[0]):
         tilted = 1 if g[b] > p.tan_tau0 else 0
-        rank0, rank1, rank2 = ranks(z[0, b], z[1, b], z[2, b])
-        for i in range(R):
-            rank = rank0 if i == 0 else (rank1 if i == 1 else rank2)
-            out[i, b] = percept(v[i, b], z[i, b], rank, tilted, p.z_goal, p.v_max)
+        rank0, rank1, rank2 = ranks(z0[b], z1[b], z2[b])
+        out0[b] = percept(v0[b], z0[b], rank0, tilted, p.z_goal, p.v_max)
+        out1[b] = percept(v1[b], z1[b], rank1, tilted, p.z_goal, p.v_max)
+        out2[b] = percept(v2[b], z2[b], rank2, tilted, p.z_goal, p.v_max)
 
 
 @njit(cache=True, error_model="numpy")
@@ -137,16 +141,21 @@ def step(state, world, t0, e, k, p, behaviour, reward) -> None:
 @njit(cache=True, inline="always", error_model="numpy")
 def _step(state, k, p, behaviour, reward, pow2) -> None:
     z, v, g = state
+    for i in range(R):  # each robot's controlling behaviour sets v(k); z moves
+        zi, vi, act = z[i], v[i], behaviour[i]
+        for b in range(g.shape[0]):
+            velocity = apply_action(act[b], vi[b], p.dv, p.v_max)
+            vi[b] = velocity
+            zi[b] = zi[b] + velocity * p.dt
+    z0, z1, z2, v0, v1, v2 = z[0], z[1], z[2], v[0], v[1], v[2]
+    r0, r1, r2 = reward[0], reward[1], reward[2]
     for b in range(g.shape[0]):
-        for i in range(R):
-            vi = apply_action(behaviour[i, b], v[i, b], p.dv, p.v_max)
-            v[i, b] = vi
-            z[i, b] = z[i, b] + vi * p.dt
         g_prev = g[b]
-        g[b] = slope_fast(z[0, b], z[1, b], z[2, b], p, pow2)
+        g[b] = slope_fast(z0[b], z1[b], z2[b], p, pow2)
         shared = shared_reward(g_prev, g[b], k, p.tan_tau0, p.tan_drop)  # (21) + (22)
-        for i in range(R):
-            reward[i, b] = robot_reward(shared, z[i, b], v[i, b], p.z_goal, p.v_max)
+        r0[b] = robot_reward(shared, z0[b], v0[b], p.z_goal, p.v_max)
+        r1[b] = robot_reward(shared, z1[b], v1[b], p.z_goal, p.v_max)
+        r2[b] = robot_reward(shared, z2[b], v2[b], p.z_goal, p.v_max)
 
 
 @njit(cache=True, error_model="numpy")
