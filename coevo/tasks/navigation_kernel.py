@@ -23,23 +23,28 @@ from coevo.tasks.navigation import (
 )
 
 R = ROBOTS
-DX = (0, 1, 0, -1)  # x step of heading 0 north, 1 east, 2 south, 3 west
-DY = (1, 0, -1, 0)
+
+
+@njit(cache=True, inline="always")
+def unit(heading: int):
+    """The (x, y) step of a heading (0 north, 1 east, 2 south, 3 west), as arithmetic."""
+    return (1 if heading == 1 else 0) - (1 if heading == 3 else 0), (1 if heading == 0 else 0) - (
+        1 if heading == 2 else 0
+    )
 
 
 @njit(cache=True, inline="always")
 def goal_direction(ox: int, oy: int, heading: int) -> int:
     """Where the goal, at offset (ox, oy), lies in the robot's frame: AHEAD when it is within 45
     degrees of the heading (ties to ahead, and at the goal itself), BEHIND within 45 degrees of the
-    back (ties to behind), else LEFT or RIGHT."""
-    forward = ox * DX[heading] + oy * DY[heading]
-    left = ox * DX[(heading + 3) % 4] + oy * DY[(heading + 3) % 4]
+    back (ties to behind), else LEFT or RIGHT. (The left of heading (dx, dy) is (-dy, dx).)"""
+    dx, dy = unit(heading)
+    forward = ox * dx + oy * dy
+    left = oy * dx - ox * dy
     side = left if left >= 0 else -left
-    if forward >= side:
-        return AHEAD
-    if -forward >= side:
-        return BEHIND
-    return LEFT if left > 0 else RIGHT
+    direction = LEFT if left > 0 else RIGHT
+    direction = BEHIND if -forward >= side else direction
+    return AHEAD if forward >= side else direction
 
 
 @njit(cache=True)
@@ -76,9 +81,10 @@ def perceive(state, world, t0, e, p, out) -> None:
         t = t0 + b
         for i in range(R):
             h, xi, yi = heading[i, b], x[i, b], y[i, b]
-            ahead = grid[t, e, yi + DY[h], xi + DX[h]]
-            left = grid[t, e, yi + DY[(h + 3) % 4], xi + DX[(h + 3) % 4]]
-            right = grid[t, e, yi + DY[(h + 1) % 4], xi + DX[(h + 1) % 4]]
+            dx, dy = unit(h)
+            ahead = grid[t, e, yi + dy, xi + dx]
+            left = grid[t, e, yi + dx, xi - dy]  # the left of (dx, dy) is (-dy, dx)
+            right = grid[t, e, yi - dx, xi + dy]
             at_goal = 1 if distance[i, b] == 0 else 0
             direction = goal_direction(goal[t, e, 0] - xi, goal[t, e, 1] - yi, h)
             out[i, b] = (((at_goal * 4 + direction) * 2 + ahead) * 2 + left) * 2 + right
@@ -87,33 +93,29 @@ def perceive(state, world, t0, e, p, out) -> None:
 @njit(cache=True)
 def step(state, world, t0, e, k, p, behaviour, reward) -> None:
     """Every robot executes its controlling behaviour's action; its reward is the distance gained
-    (``progress`` a cell), ``goal`` if it ends at the goal else ``-time``, ``-bump`` for a bump."""
+    (``progress`` a cell), ``goal`` if it ends at the goal else ``-time``, ``-bump`` for a bump.
+    Written with selects rather than branches: the behaviours in control are unpredictable."""
     x, y, heading, distance = state
     grid, goal, _ = world
     for b in range(x.shape[1]):
         t = t0 + b
         gx, gy = goal[t, e, 0], goal[t, e, 1]
         for i in range(R):
-            beh, h = behaviour[i, b], heading[i, b]
-            bump = 0
-            if beh == GO_FORWARD:
-                nx, ny = x[i, b] + DX[h], y[i, b] + DY[h]
-                if grid[t, e, ny, nx]:
-                    bump = 1
-                else:
-                    x[i, b], y[i, b] = nx, ny
-            elif beh == AVOID_OBSTACLE:
-                heading[i, b] = (h + 1) % 4
-            elif beh == SEEK_GOAL:
-                direction = goal_direction(gx - x[i, b], gy - y[i, b], h)
-                if direction == LEFT:
-                    heading[i, b] = (h + 3) % 4
-                elif direction in (RIGHT, BEHIND):
-                    heading[i, b] = (h + 1) % 4
-            # Stop, or no layer active: stay
-            d = abs(gx - x[i, b]) + abs(gy - y[i, b])
+            beh, h, xi, yi = behaviour[i, b], heading[i, b], x[i, b], y[i, b]
+            dx, dy = unit(h)
+            forward = beh == GO_FORWARD
+            blocked = grid[t, e, yi + dy, xi + dx] != 0
+            move = 1 if forward and not blocked else 0
+            xi, yi = xi + dx * move, yi + dy * move
+            direction = goal_direction(gx - x[i, b], gy - y[i, b], h)
+            seek = beh == SEEK_GOAL
+            right = (beh == AVOID_OBSTACLE) or (seek and direction >= RIGHT)  # RIGHT, BEHIND
+            left = seek and direction == LEFT
+            heading[i, b] = (h + (1 if right else 0) + (3 if left else 0)) % 4
+            x[i, b], y[i, b] = xi, yi
+            d = abs(gx - xi) + abs(gy - yi)
             r = p.progress * (distance[i, b] - d) + (p.goal if d == 0 else -p.time)
-            reward[i, b] = r - p.bump if bump else r
+            reward[i, b] = r - p.bump if forward and blocked else r
             distance[i, b] = d
 
 
