@@ -1,6 +1,8 @@
-"""The lifting task's numbers never change by accident: paper-size runs of the four cases (seeds 0
-and 1) and of the search, exploration, sampling and task-constant variants give exactly the tables
-pinned in ``pins/lifting.json`` (made by ``pins/make_lifting_pins.py`` before the task contract)."""
+"""The tasks' numbers never change by accident: paper-size runs of the four cases of lifting (seeds
+0 and 1) and of its search, exploration, sampling and task-constant variants give exactly the tables
+pinned in ``pins/lifting.json`` (made by ``pins/make_lifting_pins.py`` before the task contract),
+and the four cases of navigation and its reversed hand structure those of ``pins/navigation.json``
+(made when the task landed)."""
 
 from __future__ import annotations
 
@@ -14,11 +16,15 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parent / "pins"))
 import make_lifting_pins as pins
 
-PINNED = json.loads((Path(pins.__file__).parent / "lifting.json").read_text())
+PINNED = {
+    name: pin
+    for file in pins.FILES
+    for name, pin in json.loads((Path(pins.__file__).parent / file).read_text()).items()
+}
 
 
-@pytest.mark.parametrize("name", sorted(pins.RUNS))
-def test_lifting_numbers_are_pinned(name):
+@pytest.mark.parametrize("name", sorted(PINNED))
+def test_numbers_are_pinned(name):
     want, got = PINNED[name], pins.compute(name)
     for column, values in want["generations"].items():
         assert column in got["generations"], f"{name}: generations.{column} is gone"

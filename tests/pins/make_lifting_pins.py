@@ -1,4 +1,5 @@
-"""Write ``lifting.json``: today's numbers of the lifting task, pinned (see test_pins.py).
+"""Write ``lifting.json`` and ``navigation.json``: today's numbers of the tasks, pinned (see
+test_pins.py). Lifting's were made before the task contract; navigation's when it landed.
 
 Run it only to re-pin deliberately, after a change that is *meant* to alter the lifting numbers,
 and say why in the commit: ``python tests/pins/make_lifting_pins.py``.
@@ -32,6 +33,16 @@ RUNS = {
         "simulator.steps=50",
     ],
 }
+# navigation, at paper size: the four cases and the reversed hand structure
+NAVIGATION = {
+    **{f"navigation-{c}": ["simulator=navigation", f"case={c}"] for c in CASES},
+    "navigation-reversed": [
+        "simulator=navigation",
+        "case=hand_fixed",
+        "structure.order=[GoForward,SeekGoal,AvoidObstacle,Stop]",
+    ],
+}
+FILES = {"lifting.json": RUNS, "navigation.json": NAVIGATION}
 TRIAL_COLUMNS = ("generation", "trial", "fitness", "episode_reward")
 CHAMPION_KEYS = (
     "case", "seed", "generation", "trial", "fitness", "behaviour_order", "behaviours",
@@ -78,10 +89,15 @@ def compute(name: str) -> dict:
     from coevo.config import compose, to_config
     from coevo.experiment import run
 
-    return pin(run(to_config(compose(RUNS[name]))))
+    return pin(run(to_config(compose({**RUNS, **NAVIGATION}[name]))))
 
 
 if __name__ == "__main__":
-    data = {name: compute(name) for name in RUNS}
-    (HERE / "lifting.json").write_text(json.dumps(data, indent=1) + "\n")
-    print(f"pinned {len(data)} runs in {HERE / 'lifting.json'}")
+    import sys
+
+    for file, runs in FILES.items():
+        if sys.argv[1:] and file not in sys.argv[1:]:
+            continue
+        data = {name: compute(name) for name in runs}
+        (HERE / file).write_text(json.dumps(data, indent=1) + "\n")
+        print(f"pinned {len(data)} runs in {HERE / file}")
