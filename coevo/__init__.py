@@ -15,7 +15,7 @@ __version__ = "0.1.0"
 # only, so a function calling into an edited helper in another module would load stale code: the
 # cache folder is named after a hash of all of them instead. (A task's generated kernel module is
 # named after a hash of its own sources: coevo.lifetime.kernel_for.)
-_KERNEL_SOURCES = ("kernel.py", "lifetime.py", "tasks", "agent")
+_KERNEL_SOURCES = ("kernel.py", "lifetime.py", "tasks", "agent", "evolution")
 # Everything that decides a run's numbers: a results folder made by other code is stale.
 _SCIENCE_SOURCES = (
     "kernel.py",

@@ -136,3 +136,29 @@ def test_mutation_rate_step_eq_27():
 
 def test_mutation_switches_off_after_generation_34():
     assert mutation_on(34, 34) and not mutation_on(35, 34)
+
+
+def test_breed_is_the_reference_breeding_to_the_bit():
+    """The numba breeding takes the same draws and does the same arithmetic as the plain NumPy
+    one (soft mutation's norm included), for any shape, rate and tie."""
+    from coevo.evolution.pools import breed_reference
+
+    rng = np.random.default_rng(0)
+    for trial in range(300):
+        pop, states = int(rng.integers(2, 30)), int(rng.integers(1, 9))
+        pool = rng.normal(size=(pop, states, 2)) * rng.uniform(0.01, 10)
+        fitness = rng.normal(size=pop) if trial % 3 else np.round(rng.normal(size=pop), 1)
+        kw = dict(
+            elites=int(rng.integers(0, pop)),
+            p_crossover=float(rng.random()),
+            p_hard=float(rng.choice([0.0, rng.random(), 1.0])),
+            p_soft=float(rng.choice([0.0, rng.random(), 1.0])),
+            soft_scale=float(rng.choice([0.0, 0.1, 1.0])),
+            init_sigma=float(rng.uniform(0.5, 3.0)),
+        )
+        seed = int(rng.integers(1 << 30))
+        fast, slow = np.random.default_rng(seed), np.random.default_rng(seed)
+        assert np.array_equal(
+            breed(pool, fitness, fast, **kw), breed_reference(pool, fitness, slow, **kw)
+        )
+        assert fast.random() == slow.random()  # and the stream is left at the same place
