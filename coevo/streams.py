@@ -21,6 +21,21 @@ def stream(seed: int, name: str, generation: int = 0) -> np.random.Generator:
     return np.random.Generator(np.random.PCG64(np.random.SeedSequence(seed, spawn_key=key)))
 
 
-def generation_streams(seed: int, generation: int) -> dict[str, np.random.Generator]:
+class Streams(dict):
+    """The streams of one generation by name, each made when first asked for (making a Generator
+    costs some 30 microseconds, and a run does not use every stream in every generation)."""
+
+    def __init__(self, seed: int, generation: int):
+        super().__init__()
+        self.seed, self.generation = seed, generation
+
+    def __missing__(self, name: str) -> np.random.Generator:
+        if name not in STREAMS:
+            raise KeyError(name)
+        self[name] = stream(self.seed, name, self.generation)
+        return self[name]
+
+
+def generation_streams(seed: int, generation: int) -> Streams:
     """All streams of one generation, by name."""
-    return {name: stream(seed, name, generation) for name in STREAMS}
+    return Streams(seed, generation)
