@@ -62,19 +62,32 @@ class Lifetimes:
 
 def draw_lifetimes(
     rngs: dict[str, np.random.Generator], task: Task, params, trials: int, episodes: int,
-    candidates: int,
+    candidates: int, *, learn: bool = True, exact: bool | None = None,
+    epsilon: float | None = None,
 ) -> Draws:  # fmt: skip
     """Draw a batch's randomness, each kind from its own stream (common random numbers: the task's
-    draws do not depend on the search settings, nor the candidates on the task)."""
+    draws do not depend on the search settings, nor the candidates on the task).
+
+    Draws a lifetime cannot use are skipped (zeros in their place): all but the task's with a
+    fixed structure, the candidates with the exact search (``exact=True``), the tie-breaks with
+    the stochastic one (``exact=False``), the exploration draws when ``epsilon=0``. Each kind
+    comes from its own stream, so skipping one changes no other number. ``None``: draw it."""
     shape = (trials, episodes, task.robots)
     n_structures = math.factorial(task.n)
     world = task.draw_world(rngs["world"], trials, episodes, params)
+    search = learn and exact is not True
+    ties = learn and exact is not False
+    explore = learn and epsilon != 0.0
     return Draws(
         world=tuple(np.ascontiguousarray(a) for a in world),
-        candidates=rngs["search"].integers(0, n_structures, (*shape, candidates), dtype=np.int64),
-        tie_u=rngs["ties"].random(shape),
-        eps_u=rngs["explore"].random(shape),
-        eps_pick=rngs["explore"].integers(0, n_structures, shape, dtype=np.int64),
+        candidates=rngs["search"].integers(0, n_structures, (*shape, candidates), dtype=np.int64)
+        if search
+        else np.zeros((*shape, 0), np.int64),
+        tie_u=rngs["ties"].random(shape) if ties else np.zeros(shape),
+        eps_u=rngs["explore"].random(shape) if explore else np.zeros(shape),
+        eps_pick=rngs["explore"].integers(0, n_structures, shape, dtype=np.int64)
+        if explore
+        else np.zeros(shape, np.int64),
     )
 
 

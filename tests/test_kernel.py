@@ -163,3 +163,25 @@ def test_hand_design_lifts_the_object_level_to_the_goal():
     assert np.abs(z[-1] - sim.z_goal).max() < 0.05
     assert np.degrees(np.arctan(slope[-1, 0])) < sim.tau0
     assert v.max() <= sim.v_max
+
+
+@pytest.mark.parametrize("name", TASKS)
+@pytest.mark.parametrize(
+    "learn, exact, epsilon", [(False, False, 0.0), (True, True, 0.0), (True, False, 0.0)]
+)
+def test_draws_a_lifetime_cannot_use_are_skipped_and_change_nothing(name, learn, exact, epsilon):
+    task = tasks.get(name)
+    sim = task.params()
+    alpha = alpha_schedule(0.1, 0.99, 3)
+    activity = np.repeat(task.hand_activity(sim)[None], 4, axis=0)
+    masks = percept_masks(activity, task.state_of_percept(sim))
+    full = draw_lifetimes(generation_streams(3, 1), task, sim, 4, 3, 20)
+    lean = draw_lifetimes(
+        generation_streams(3, 1), task, sim, 4, 3, 20, learn=learn, exact=exact, epsilon=epsilon
+    )
+    assert all(np.array_equal(a, b) for a, b in zip(full.world, lean.world, strict=True))
+    assert lean.candidates.size == (full.candidates.size if learn and not exact else 0)
+    kw = dict(learn=learn, exact=exact, epsilon=epsilon, fixed=hand_structure(task))
+    assert_same(
+        evaluate(task, sim, masks, full, alpha, **kw), evaluate(task, sim, masks, lean, alpha, **kw)
+    )
