@@ -8,6 +8,7 @@ mask per joint percept (bit ``b`` set when behaviour ``b`` is active there)."""
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 ACT, NO_ACTION = 0, 1
 
@@ -45,9 +46,16 @@ def percept_masks(activity: np.ndarray, state_of_percept: np.ndarray) -> np.ndar
     Bit ``b`` of ``mask[t, p]`` is behaviour b's activity in its own state M_b(p)
     (``state_of_percept[b, p]``).
     """
-    activity = np.asarray(activity)
-    n = activity.shape[1]
-    mask = np.zeros((activity.shape[0], state_of_percept.shape[1]), dtype=np.int64)
-    for b in range(n):
-        mask |= activity[:, b, state_of_percept[b]].astype(np.int64) << b
+    activity = np.ascontiguousarray(activity, dtype=np.uint8)
+    return _masks(activity, np.ascontiguousarray(state_of_percept, dtype=np.int64))
+
+
+@njit(cache=True)
+def _masks(activity: np.ndarray, state_of_percept: np.ndarray) -> np.ndarray:
+    trials, n, _ = activity.shape
+    mask = np.zeros((trials, state_of_percept.shape[1]), dtype=np.int64)
+    for t in range(trials):
+        for b in range(n):
+            for p in range(state_of_percept.shape[1]):
+                mask[t, p] |= np.int64(activity[t, b, state_of_percept[b, p]]) << b
     return mask
