@@ -64,6 +64,16 @@ def _numba_cache_dir() -> str:
     return folder
 
 
+def __getattr__(name: str):
+    """``coevo.load(DIR)``: imported on first use, so that ``import coevo`` stays cheap (no
+    pandas, no pyarrow)."""
+    if name == "load":
+        from coevo.analysis.load import load
+
+        return load
+    raise AttributeError(f"module 'coevo' has no attribute {name!r}")
+
+
 if not os.environ.get("NUMBA_CACHE_DIR"):
     os.environ["NUMBA_CACHE_DIR"] = _numba_cache_dir()
     if "numba" in sys.modules:  # numba read its settings already: make it read them again

@@ -1,5 +1,6 @@
-"""The ``coevo`` command line: run, sweep, plot, bench. It parses, reports and exits; the science
-lives elsewhere. Bad input exits with code 2 and one line on stderr, before anything is written."""
+"""The ``coevo`` command line: run, sweep, plot, report, bench. It parses, reports and exits; the
+science lives elsewhere. Bad input exits with code 2 and one line on stderr, before anything is
+written."""
 
 from __future__ import annotations
 
@@ -45,7 +46,7 @@ RUN_EPILOG = (
 app = typer.Typer(
     name="coevo",
     help="Hybrid behaviour co-evolution and structure learning (Farahmand et al.): run the "
-    "paper's experiments, sweep them, plot them.",
+    "paper's experiments, sweep them, plot them, report them.",
     no_args_is_help=True,
     add_completion=False,
     rich_markup_mode=None,
@@ -410,18 +411,29 @@ def _print_sweep_summary(planned, outcomes, wall: float) -> None:
 
 PLOT_HELP = (
     "Draw the paper's figures and a statistical summary from the Parquet results of every run "
-    "folder below DIR (one run, a sweep, or several sweeps)."
+    "folder below DIR (one run, a sweep, or several sweeps with variants)."
 )
 PLOT_EPILOG = (
     "\b\nWrites into DIR/figures (or --out):\n"
-    "  fig3_fitness.png/.svg      Fig. 3: mean fitness over generations, per case and variant\n"
+    "  fig3_fitness.png/.svg      Fig. 3: mean fitness over generations; a panel per variant\n"
+    "  final_fitness.png/.svg     final fitness of every group: seeds, mean, 95 % CI\n"
     "  fig4_trajectory.png/.svg   Fig. 4: one episode of a champion (--run, or the best seed)\n"
     "  structures.png/.svg        learned structures: layers x behaviours, next to the hand one\n"
     "  mutation_rates.png/.svg    p_hard and p_soft over generations\n"
     "  summary.csv, comparisons.csv\n"
     "\b\nExamples:\n"
     "  coevo plot outputs/\n"
+    "  coevo plot outputs/ --where structure.search=exact --where case=hand_learn\n"
+    "  coevo plot outputs/ --by case          (a panel per case, its variants in it)\n"
     "  coevo plot outputs/ --run outputs/evolve_learn/seed=3 --out figures/"
+)
+WHERE_HELP = (
+    "Only runs with KEY=VALUE: a config key (structure.search, ga.p_hard ...), task, case, "
+    "variant, seed or code_digest. Repeat to require several."
+)
+BY_HELP = (
+    "Panels of Fig. 3: variant (a panel per variant, the cases in it), case (a panel per case, "
+    "its variants in it), none, or a config key (a panel per value)."
 )
 
 
@@ -430,6 +442,10 @@ def plot(
     root: Annotated[
         Path, typer.Argument(metavar="DIR", help="A results folder (any tree of run folders).")
     ],
+    where: Annotated[
+        list[str] | None, typer.Option("--where", "-w", metavar="KEY=VALUE", help=WHERE_HELP)
+    ] = None,
+    by: Annotated[str, typer.Option("--by", metavar="KEY", help=BY_HELP)] = "variant",
     out: Annotated[
         Path | None, typer.Option("--out", "-o", help="Figures folder (default DIR/figures).")
     ] = None,
@@ -438,11 +454,13 @@ def plot(
     ] = None,
     dpi: Annotated[int, typer.Option("--dpi", min=30, max=600, help="PNG resolution.")] = 150,
 ) -> None:
-    from coevo.plots import PlotError, make_figures, print_report
+    from coevo.analysis import AnalysisError
+    from coevo.analysis.plot import make_figures
+    from coevo.analysis.terminal import print_report
 
     try:
-        report = make_figures(root, out=out, run=run, dpi=dpi)
-    except PlotError as exc:
+        report = make_figures(root, out=out, where=where or (), by=by, run=run, dpi=dpi)
+    except AnalysisError as exc:
         _fail(str(exc))
     print_report(report, out_console, warn=console)
 
@@ -498,6 +516,40 @@ def tasks_command(
     out_console.print(table)
     if failed:
         raise typer.Exit(1)
+
+
+REPORT_HELP = (
+    "Write one self-contained HTML page of the results below DIR, to send to a colleague: the "
+    "figures, the summary and the comparisons, each group's config and how it differs from the "
+    "paper's defaults, code digests, and the commands that reproduce the runs."
+)
+
+
+@app.command(help=REPORT_HELP)
+def report(
+    root: Annotated[
+        Path, typer.Argument(metavar="DIR", help="A results folder (any tree of run folders).")
+    ],
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", help="The HTML file (default DIR/report.html).")
+    ] = None,
+    where: Annotated[
+        list[str] | None, typer.Option("--where", "-w", metavar="KEY=VALUE", help=WHERE_HELP)
+    ] = None,
+    by: Annotated[str, typer.Option("--by", metavar="KEY", help=BY_HELP)] = "variant",
+    run: Annotated[
+        Path | None, typer.Option("--run", help="The run folder whose champion Fig. 4 shows.")
+    ] = None,
+    dpi: Annotated[int, typer.Option("--dpi", min=30, max=300, help="Figure resolution.")] = 90,
+) -> None:
+    from coevo.analysis import AnalysisError
+    from coevo.analysis.report import write_report
+
+    try:
+        path = write_report(root, out=out, where=where or (), by=by, run=run, dpi=dpi)
+    except AnalysisError as exc:
+        _fail(str(exc))
+    out_console.print(f"report: {path}")
 
 
 @app.command(help="Measure the kernel, a paper-size run and the speed-up over the reference.")

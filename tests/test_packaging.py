@@ -41,6 +41,7 @@ def test_wheel_contains_the_configs(wheel):
     for conf in (ROOT / "conf").rglob("*.yaml"):
         assert f"coevo/conf/{conf.relative_to(ROOT / 'conf').as_posix()}" in names
     assert "coevo/cli.py" in names
+    assert "coevo/analysis/templates/report.html.j2" in names  # coevo report's page
 
 
 def test_installed_wheel_composes_and_caches_outside_the_package(wheel, tmp_path):

@@ -1,0 +1,121 @@
+"""What the figures share: a matplotlib Figure without pyplot, line styles, the mutation-off
+marker, the fitness axis label, legends that sit outside the axes, and saving."""
+
+from __future__ import annotations
+
+import io
+import textwrap
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from coevo.results import write_atomic
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
+
+    from coevo.analysis.groups import Group
+
+# Line styles telling apart the variants drawn in one panel ("-" first). Dotted is kept for the
+# best trial.
+STYLES: tuple[Any, ...] = ("-", "--", "-.", (0, (5, 1.5, 1, 1.5, 1, 1.5)), (0, (8, 2)), (0, (3, 3)))
+LEGEND_CHAR_PT = 4.2  # rough width of a character of the legend's "small" font, in points
+
+
+def figure(**kwargs: Any) -> Figure:
+    """A Figure of its own (no pyplot state), drawn by the Agg backend when saved."""
+    from matplotlib.figure import Figure
+
+    kwargs.setdefault("layout", "constrained")
+    return Figure(**kwargs)
+
+
+def style(index: int) -> Any:
+    return STYLES[index % len(STYLES)]
+
+
+def wrap(text: str, width: int = 44) -> str:
+    return "\n".join(textwrap.wrap(text, width, break_on_hyphens=False)) or text
+
+
+def fitness_label(groups: Sequence[Group]) -> str:
+    """The fitness axis label, with the runs' own ``ga.fitness_episodes``."""
+    ks = sorted({g.fitness_episodes for g in groups if g.fitness_episodes is not None})
+    if not ks:
+        return "fitness (eq. 13)"
+    if len(ks) == 1:
+        last = "the last episode" if ks[0] == 1 else f"last {ks[0]} episodes"
+    else:
+        last = f"last K episodes (K = {', '.join(map(str, ks))})"
+    return f"fitness: mean team reward per step, {last} (eq. 13)"
+
+
+def mutation_offs(groups: Sequence[Group]) -> list[int]:
+    """The distinct ``ga.mutation_off_after`` of the evolving groups that switch mutation off."""
+    return sorted({g.mutation_off_after for g in groups if g.mutation_off_after is not None})
+
+
+def mark_mutation_off(ax: Any, offs: Sequence[int]) -> None:
+    """A dashed vertical line between the last generation bred with mutation and the first bred
+    without (gid ``mutation_off:<g>``)."""
+    for off in offs:
+        ax.axvline(off + 0.5, color="0.35", linestyle="--", linewidth=1, gid=f"mutation_off:{off}")
+
+
+def mutation_handle(offs: Sequence[int]) -> Any:
+    from matplotlib.lines import Line2D
+
+    after = ", ".join(str(o) for o in offs)
+    return Line2D(
+        [],
+        [],
+        color="0.35",
+        linestyle="--",
+        linewidth=1,
+        label=f"mutation off after generation {after} (ga.mutation_off_after)",
+    )
+
+
+def legend_below(fig: Figure, handles: Sequence[Any], title: str | None = None) -> Any:
+    """A legend in a row of its own below the axes (never over data or labels), with as many
+    columns as fit the figure's width."""
+    if not handles:
+        return None
+    longest = max(len(str(h.get_label())) for h in handles)
+    width_pt = fig.get_figwidth() * 72
+    ncol = int(max(1, min(len(handles), width_pt // (LEGEND_CHAR_PT * longest + 30))))
+    return fig.legend(
+        handles=list(handles),
+        loc="outside lower center",
+        ncol=ncol,
+        fontsize="small",
+        frameon=False,
+        title=title,
+        title_fontsize="small",
+    )
+
+
+def save(fig: Figure, out: Path, name: str, dpi: int = 150) -> list[Path]:
+    """``name.png`` and ``name.svg`` in ``out``, each written atomically; reproducible bytes (no
+    dates, fixed SVG ids)."""
+    import matplotlib
+
+    written = []
+    with matplotlib.rc_context({"svg.hashsalt": "coevo", "svg.fonttype": "none"}):
+        for ext, meta in (("png", {"Software": None}), ("svg", {"Date": None})):
+            path = out / f"{name}.{ext}"
+            write_atomic(
+                path,
+                lambda tmp, ext=ext, meta=meta: fig.savefig(
+                    tmp, format=ext, dpi=dpi, metadata=meta, bbox_inches="tight"
+                ),
+            )
+            written.append(path)
+    return written
+
+
+def png_bytes(fig: Figure, dpi: int = 100) -> bytes:
+    """The figure as PNG bytes (for the HTML report)."""
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=dpi, metadata={"Software": None}, bbox_inches="tight")
+    return buffer.getvalue()

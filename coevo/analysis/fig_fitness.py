@@ -1,0 +1,143 @@
+"""Fig. 3: the mean over seeds of each generation's mean fitness (eq 13), per group, in small
+multiples (:func:`coevo.analysis.groups.facets`)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+from coevo.analysis import draw
+from coevo.analysis.cases import case_label, case_short
+from coevo.analysis.groups import Group, Panel, common_changes, facets, grid
+from coevo.analysis.stats import bootstrap_ci
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
+
+TITLE = "Fig. 3: average fitness over generations (mean over seeds)"
+
+
+def seeds_line(panel: Panel) -> str:
+    """How many seeds the lines of a panel have (the usual number, then the exceptions), and
+    which lines have no band."""
+    counts = [g.n for g in panel.groups]
+    usual = max(set(counts), key=lambda n: (counts.count(n), n))
+    head = "1 run per line: no band" if usual == 1 else f"n = {usual} seeds per line"
+    one_case = len({g.case for g in panel.groups}) == 1
+    parts = []
+    for g in panel.groups:
+        if g.n == usual:
+            continue
+        line = panel.lines[g.key]
+        name = line if one_case and line else " ".join(filter(None, [case_short(g.case), line]))
+        parts.append(f"{name}: 1 run, no band" if g.n == 1 else f"{name}: {g.n}")
+    return "; ".join([head, *parts])
+
+
+def fitness_figure(
+    groups: Sequence[Group], by: str = "variant", band: str = "ci", title: str | None = None
+) -> Figure:
+    """Fig. 3 for the groups of one task. Per group: the mean over seeds of the generation mean
+    fitness (solid or the group's line style, gid ``mean:<key>``); a band (gid ``band:<key>``),
+    ``"ci"`` the 95 % percentile bootstrap interval of that mean over seeds, or ``"std"`` +-1
+    sample standard deviation (no band for one run); the mean over seeds of the best trial
+    (dotted, gid ``best:<key>``, drawn when every panel has one line per case); a dashed line after
+    each group's ``ga.mutation_off_after`` (gid ``mutation_off:<g>``). Panels (:func:`facets`):
+    one per variant by default; the legend is a row of its own below them."""
+    if band not in ("ci", "std"):
+        raise ValueError(f"band must be 'ci' or 'std', not {band!r}")
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    from matplotlib.ticker import MaxNLocator
+
+    panels = facets(groups, by)
+    rows, cols = grid(len(panels))
+    single = len(panels) == 1
+    size = (8.0, 5.6) if single else (4.3 * cols + 0.5, 3.2 * rows + 1.6)
+    fig = draw.figure(figsize=size)
+    same_length = len({g.last for g in groups}) == 1
+    # one y scale for all panels, so a case reads across them; by case, each panel its own scale
+    axes = fig.subplots(rows, cols, sharey=by != "case", sharex=same_length, squeeze=False)
+    draw_best = all(len({g.case for g in p.groups}) == len(p.groups) for p in panels)
+    banded = False
+    for ax, panel in zip(axes.flat, panels, strict=False):
+        for g in panel.groups:
+            gens, mean = g.matrix("fitness_mean")
+            centre = mean.mean(axis=0)
+            if g.n > 1:
+                if band == "ci":
+                    low, high = bootstrap_ci(mean)
+                else:
+                    sd = mean.std(axis=0, ddof=1)
+                    low, high = centre - sd, centre + sd
+                ax.fill_between(
+                    gens, low, high, color=g.colour, alpha=0.18, linewidth=0, gid=f"band:{g.key}"
+                )
+                banded = True
+            ax.plot(
+                gens,
+                centre,
+                color=g.colour,
+                linestyle=draw.style(panel.styles[g.key]),
+                linewidth=1.8,
+                gid=f"mean:{g.key}",
+                label=g.name,
+            )
+            if draw_best:
+                _, best = g.matrix("fitness_best")
+                ax.plot(
+                    gens,
+                    best.mean(axis=0),
+                    color=g.colour,
+                    linestyle=":",
+                    linewidth=1.4,
+                    gid=f"best:{g.key}",
+                )
+        draw.mark_mutation_off(ax, draw.mutation_offs(panel.groups))
+        heading = [draw.wrap(panel.title, 60 if single else 48)] if panel.title else []
+        ax.set_title("\n".join([*heading, seeds_line(panel)]), fontsize="small")
+        ax.set_xlim(0.5, max(g.last for g in panel.groups) + 0.5)
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.grid(alpha=0.3)
+    for ax in axes.flat[len(panels) :]:
+        ax.set_visible(False)
+    for i, ax in enumerate(axes.flat[: len(panels)]):
+        if i // cols == rows - 1 or i + cols >= len(panels):
+            ax.set_xlabel("generation")
+            ax.xaxis.set_tick_params(labelbottom=True)
+        if i % cols == 0:
+            ax.set_ylabel(draw.wrap(draw.fitness_label(groups), 60 if single else 40))
+    cases = list(dict.fromkeys(g.case for g in groups))
+    handles: list = [
+        Line2D([], [], color=_colour(groups, c), linewidth=2, label=case_label(c)) for c in cases
+    ]
+    styles = {}
+    for panel in panels:
+        for g in panel.groups:
+            if panel.lines[g.key]:
+                styles.setdefault(panel.styles[g.key], panel.lines[g.key])
+    handles += [
+        Line2D([], [], color="0.3", linestyle=draw.style(i), linewidth=1.6, label=label)
+        for i, label in sorted(styles.items())
+    ]
+    if draw_best:
+        handles.append(
+            Line2D([], [], color="0.3", linestyle=":", linewidth=1.4, label="mean best trial")
+        )
+    if banded:
+        what = "95 % bootstrap CI of the mean over seeds" if band == "ci" else "±1 s.d. over seeds"
+        handles.append(Patch(color="0.3", alpha=0.18, linewidth=0, label=f"shaded: {what}"))
+    offs = draw.mutation_offs(groups)
+    if offs:
+        handles.append(draw.mutation_handle(offs))
+    draw.legend_below(fig, handles)
+    caption = common_changes(groups)
+    heading = title or TITLE
+    if caption:
+        heading += "\n" + draw.wrap("all runs: " + ", ".join(caption), 110)
+    fig.suptitle(heading, fontsize="medium")
+    return fig
+
+
+def _colour(groups: Sequence[Group], case: str) -> str:
+    return next(g.colour for g in groups if g.case == case)

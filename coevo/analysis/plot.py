@@ -1,0 +1,330 @@
+"""What ``coevo plot`` does: a results folder in, figures and tables out.
+
+:func:`analyse` loads a tree (:func:`coevo.analysis.load.load`), keeps the runs ``--where``
+selects, groups them (task, case, variant), reads the learned structures, and computes the summary
+and the comparisons. :func:`build_figures` draws every figure of an analysis; :func:`make_figures`
+writes them (PNG and SVG) with ``summary.csv`` and ``comparisons.csv``. Every figure function
+takes loaded data and returns a :class:`matplotlib.figure.Figure`, so tests can inspect what is
+drawn. numpy, scipy and matplotlib warnings are silenced: what the user needs to know is in the
+``warnings`` lines (one per skipped run)."""
+
+from __future__ import annotations
+
+import contextlib
+import importlib
+import os
+import warnings as _warnings
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import pandas as pd
+
+from coevo import results as R
+from coevo.analysis import AnalysisError
+from coevo.analysis.cases import case_label
+from coevo.analysis.groups import Group, check_by, make_groups, tasks_of
+from coevo.analysis.load import Results, final_structures, load, read_parquet, skip_reason
+from coevo.analysis.stats import compare, summarise
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
+
+FIGURES = ("fig3_fitness", "final_fitness", "fig4_trajectory", "structures", "mutation_rates")
+
+
+@contextlib.contextmanager
+def quiet() -> Iterator[None]:
+    """No numpy, scipy or matplotlib warning reaches the terminal."""
+    import logging
+
+    log = logging.getLogger("matplotlib")
+    level = log.level
+    log.setLevel(logging.ERROR)
+    try:
+        with _warnings.catch_warnings(), np.errstate(all="ignore"):
+            _warnings.simplefilter("ignore")
+            yield
+    finally:
+        log.setLevel(level)
+
+
+@dataclass
+class Analysis:
+    """A results tree read, selected and grouped, with its statistics."""
+
+    root: Path
+    results: Results
+    groups: list[Group]
+    summary: pd.DataFrame
+    comparisons: pd.DataFrame
+    by: str = "variant"
+    where: list[str] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
+
+    @property
+    def tasks(self) -> list[str]:
+        return tasks_of(self.groups)
+
+    @property
+    def runs(self) -> int:
+        return sum(g.n for g in self.groups)
+
+    @property
+    def skipped(self) -> int:
+        return sum(w.startswith("skipped ") for w in self.warnings)
+
+    def of(self, task: str) -> list[Group]:
+        return [g for g in self.groups if g.task == task]
+
+
+def analyse(root: Path | str, where: Sequence[str] = (), by: str = "variant") -> Analysis:
+    """Load, select, group and summarise; AnalysisError (one line) for a folder with no usable
+    run, a bad ``--where`` or ``--by``."""
+    root = Path(root)
+    with quiet():
+        results = load(root)
+        warnings = list(results.warnings)
+        if where:
+            results = results.where(*where)
+        groups = make_groups(results, warnings)
+        if not groups:
+            raise AnalysisError(f"no usable runs under {root}: {warnings[-1] if warnings else ''}")
+        check_by(by, groups)
+        _attach_structures(groups, warnings)
+        summary = summarise(groups)
+        comparisons = compare(groups)
+    return Analysis(root, results, groups, summary, comparisons, by, list(where), warnings)
+
+
+def _attach_structures(groups: Sequence[Group], warnings: list[str]) -> None:
+    """Each learning group's final structures, pooled over its seeds (a run whose trials cannot
+    be read is left out of them, with a warning)."""
+    for g in groups:
+        if not g.learn:
+            continue
+        counts = []
+        for path in g.runs["path"]:
+            try:
+                counts.append(final_structures(Path(path) / "trials.parquet", g.last))
+            except ValueError as exc:
+                warnings.append(f"structures: left out {path}: {exc}")
+        if counts:
+            g.structures = pd.concat(counts).groupby(level=0).sum().sort_index()
+
+
+# --------------------------------------------------------------------------- the trajectory
+
+
+@dataclass
+class Champion:
+    """A run whose final champion the trajectory figure replays."""
+
+    path: Path
+    task: str
+    config: dict
+    title: str
+
+
+def check_run(run: Path | str) -> Champion:
+    """The ``--run`` folder as a Champion; AnalysisError (one line) unless it is a complete,
+    readable run folder."""
+    run = Path(run)
+    if not run.is_dir():
+        raise AnalysisError(f"--run {run} does not exist")
+    complete, _ = R.find_runs(run)
+    if not any(r.path.resolve() == run.resolve() for r in complete):
+        marked = any((run / n).exists() for n in (R.CONFIG, R.MANIFEST, R.FAILED))
+        why = skip_reason(run) if marked else "no config.yaml or manifest.json in it"
+        raise AnalysisError(f"--run {run} is not a complete run folder: {why}")
+    try:
+        one = load(run)
+    except AnalysisError as exc:
+        reason = str(exc).split(": ", 2)[-1]
+        raise AnalysisError(f"--run {run}: {reason}") from None
+    row = one.runs.iloc[0]
+    name = case_label(row["case"]) + (f" [{row['variant']}]" if row["variant"] else "")
+    return Champion(run, row["task"], one.config(row["config_hash"]), _title(name, row))
+
+
+def _title(name: str, row: Any) -> str:
+    mean = row["final_fitness_mean"]
+    fitness = f" (final mean fitness {mean:+.3f})" if mean is not None else ""
+    return (
+        f"Fig. 4: {name}, seed {row['seed']}{fitness}\n"
+        "champion (best trial of the last generation) replayed for one episode"
+    )
+
+
+def _champions(analysis: Analysis, task: str) -> list[Champion]:
+    """The runs to try for a task's trajectory figure: the seeds of its first group (the first
+    case in the paper's order, its defaults first), best final mean fitness first."""
+    first = analysis.of(task)[0]
+    order = sorted(range(first.n), key=lambda i: (-first.final()[i], first.seeds[i]))
+    out = []
+    for i in order:
+        row = first.runs.iloc[i]
+        config = analysis.results.config(row["config_hash"])
+        row = {**row.to_dict(), "final_fitness_mean": float(first.final()[i])}
+        out.append(Champion(Path(row["path"]), task, config, _title(first.name, row)))
+    return out
+
+
+def trajectory_function(task_name: str) -> Callable[..., Figure] | None:
+    """The task's trajectory figure (``Task.figure``, ``"module:function"``), or None."""
+    from coevo import tasks
+
+    task = tasks.get(task_name)
+    if task.figure is None:
+        return None
+    module, _, name = task.figure.partition(":")
+    return getattr(importlib.import_module(module), name)
+
+
+def trajectory_figure(
+    analysis: Analysis, task: str, run: Champion | None, warnings: list[str]
+) -> Figure | None:
+    """The task's trajectory figure of ``run`` (if given and of this task) or of the best seed
+    that can be drawn (a warning for each that cannot); None for a task without one."""
+    from coevo import tasks
+
+    try:
+        draw = trajectory_function(task)
+    except (tasks.TaskError, ImportError, AttributeError) as exc:
+        warnings.append(f"no trajectory figure for task {task}: {exc}")
+        return None
+    if draw is None:
+        return None
+    chosen = run is not None and run.task == task
+    candidates = [run] if chosen else _champions(analysis, task)
+    for champion in candidates:
+        try:
+            frame = read_parquet(champion.path / "trajectory.parquet").to_pandas()
+            champion_data = R.read_json(champion.path / R.CHAMPION) or {}
+            structures = champion_data.get("structures")
+            return draw(frame, champion.config, structures, champion.title)
+        except (ValueError, KeyError, TypeError) as exc:
+            if chosen:
+                raise AnalysisError(f"--run {champion.path}: {exc}") from None
+            warnings.append(f"Fig. 4: {champion.path}: {exc}; trying the next best seed")
+    warnings.append(f"Fig. 4: no run of task {task} has a trajectory that can be drawn")
+    return None
+
+
+# --------------------------------------------------------------------------- figures
+
+
+def build_figures(
+    analysis: Analysis, run: Champion | None = None, warnings: list[str] | None = None
+) -> list[tuple[str, str, Figure]]:
+    """(file stem, task, figure) for every figure of every task. A tree of one task gets the
+    paper's names (``fig3_fitness``); several tasks get ``fig3_fitness_<task>``. AnalysisError if
+    ``run`` cannot be drawn."""
+    from coevo import tasks
+    from coevo.analysis.fig_final import final_figure
+    from coevo.analysis.fig_fitness import TITLE, fitness_figure
+    from coevo.analysis.fig_mutation import mutation_figure
+    from coevo.analysis.fig_structures import structures_figure
+
+    warnings = analysis.warnings if warnings is None else warnings
+    several = len(analysis.tasks) > 1
+    out = []
+    with quiet():
+        for task in analysis.tasks:
+            groups = analysis.of(task)
+            suffix = f"_{task}" if several else ""
+            prefix = f"{task}: " if several else ""
+            fig3 = fitness_figure(groups, by=analysis.by, title=prefix + TITLE)
+            out.append(("fig3_fitness" + suffix, task, fig3))
+            final = final_figure(groups, title=prefix + "Final fitness per group")
+            out.append(("final_fitness" + suffix, task, final))
+            fig4 = trajectory_figure(analysis, task, run, warnings)
+            if fig4 is not None:
+                out.append(("fig4_trajectory" + suffix, task, fig4))
+            try:
+                description = tasks.get(task)
+            except tasks.TaskError:
+                description = None
+            if description is not None and any(g.learn for g in groups):
+                try:
+                    fig = structures_figure(groups, description)
+                    out.append(("structures" + suffix, task, fig))
+                except ValueError as exc:  # structures that are not orders of its behaviours
+                    warnings.append(f"structures: no figure for task {task}: {exc}")
+            if any(g.evolve for g in groups):
+                out.append(("mutation_rates" + suffix, task, mutation_figure(groups)))
+    return out
+
+
+@dataclass
+class PlotReport:
+    """What :func:`make_figures` did."""
+
+    files: list[Path]  # every file written
+    summary: pd.DataFrame  # what summary.csv holds
+    comparisons: pd.DataFrame  # what comparisons.csv holds
+    warnings: list[str]  # one line each (skipped runs, figures that could not be drawn ...)
+    runs: int  # complete runs used
+    skipped: int  # run folders skipped (incomplete, failed, corrupt, duplicate)
+    out: Path
+    analysis: Analysis | None = None
+
+
+def prepare_out(out: Path) -> Path:
+    """Create the output folder; AnalysisError (one line) if it cannot be created or written."""
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise AnalysisError(f"--out {out} cannot be created: {exc.strerror or exc}") from None
+    if not os.access(out, os.W_OK):
+        raise AnalysisError(f"--out {out} cannot be written")
+    return out
+
+
+def _write_csv(frame: pd.DataFrame, path: Path) -> Path:
+    R.write_atomic(path, lambda tmp: frame.to_csv(tmp, index=False))
+    return path
+
+
+def make_figures(
+    root: Path | str,
+    out: Path | str | None = None,
+    where: Sequence[str] = (),
+    by: str = "variant",
+    run: Path | str | None = None,
+    dpi: int = 150,
+) -> PlotReport:
+    """Read every run below ``root`` (those ``where`` selects), and write the figures (PNG and
+    SVG), ``summary.csv`` and ``comparisons.csv`` into ``out`` (default ``root/figures``).
+    ``by``: the facet of Fig. 3; ``run``: the run folder of the trajectory figure (default: the best
+    seed of the first case present, at its defaults); ``dpi``: of the PNG files. AnalysisError
+    (one line) for a missing folder, no usable run, a bad ``where``, ``by`` or ``run``, or an
+    unwritable ``out``; nothing is written then."""
+    from coevo.analysis import draw
+
+    root = Path(root)
+    analysis = analyse(root, where, by)
+    champion = check_run(run) if run is not None else None
+    figures = build_figures(analysis, champion)  # all drawn before anything is written
+    out = prepare_out(Path(out) if out is not None else root / "figures")
+    files: list[Path] = []
+    try:
+        with quiet():
+            for name, _, fig in figures:
+                files += draw.save(fig, out, name, dpi)
+        files.append(_write_csv(analysis.summary, out / "summary.csv"))
+        files.append(_write_csv(analysis.comparisons, out / "comparisons.csv"))
+    except OSError as exc:
+        raise AnalysisError(f"cannot write into {out}: {exc.strerror or exc}") from None
+    return PlotReport(
+        files,
+        analysis.summary,
+        analysis.comparisons,
+        analysis.warnings,
+        analysis.runs,
+        analysis.skipped,
+        out,
+        analysis,
+    )

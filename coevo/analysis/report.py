@@ -1,0 +1,353 @@
+"""``coevo report``: one self-contained HTML page of a results tree, to send to a colleague.
+
+The page holds the figures (inline PNG, as ``data:`` URIs), the final-fitness table and the
+differences of every family, the summary and comparison tables, each group's config and its
+difference from the paper's defaults, its runs, code digests and coevo versions, and the commands
+that recreate the runs. It links to nothing: no scripts, style sheets, fonts or images outside
+the file. It is rendered by Jinja2 with autoescaping on, so text from a results folder (config
+values, paths, warnings) is always shown as text, never read as markup."""
+
+from __future__ import annotations
+
+import base64
+import datetime as _dt
+import math
+import shlex
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from coevo import __version__, code_digest
+from coevo import results as R
+from coevo.analysis import AnalysisError
+from coevo.analysis.cases import CASE_ORDER, case_colour, case_label, case_short
+from coevo.analysis.groups import Group, common_changes
+from coevo.analysis.plot import Analysis, analyse, build_figures, check_run, quiet
+from coevo.analysis.stats import seed_list
+from coevo.analysis.terminal import DIFFERENCES, family_lines, matrix
+
+TEMPLATE = "report.html.j2"
+CAPTIONS = {
+    "fig3_fitness": (
+        "Fig. 3. The mean over seeds of each generation's mean trial fitness (eq. 13), {by}. "
+        "Shaded: the 95 % bootstrap confidence interval of that mean (none for one run); "
+        "dotted: the mean best trial; dashed vertical line: mutation switches off "
+        "(ga.mutation_off_after)."
+    ),
+    "final_fitness": (
+        "The final generation's mean fitness of every group: a dot per seed, the mean over seeds "
+        "(diamond) and its 95 % bootstrap confidence interval (bar). Groups with the same numbers "
+        "seed by seed share a row."
+    ),
+    "fig4_trajectory": (
+        "Fig. 4. One episode of a final champion (the best trial of the last generation), "
+        "replayed with its learned structures frozen: heights, tilt, and the behaviour in control "
+        "of each robot at each step."
+    ),
+    "structures": (
+        "Learned structures: the share of the final generation's robots (all robots of all trials, "
+        "pooled over seeds) whose final structure puts each behaviour in each layer, next to the "
+        "hand-designed structure."
+    ),
+    "mutation_rates": (
+        "The mutation rates p_hard (eq. 17) and p_soft (eq. 18) over generations, mean over seeds; "
+        "the value at generation g is the rate that bred generation g's population."
+    ),
+}
+_BY = {
+    "variant": "one panel per variant, the cases in it",
+    "case": "one panel per case, its variants in it",
+    "none": "all groups in one panel",
+}
+SUMMARY_SHOWN = [
+    ("label", "group"),
+    ("seeds", "runs"),
+    ("final_mean", "final mean"),
+    ("final_std", "s.d."),
+    ("final_ci_low", "CI low"),
+    ("final_ci_high", "CI high"),
+    ("final_best_mean", "best trial (mean)"),
+    ("last6_mean", "last 6 gens"),
+    ("best_trial", "best trial"),
+    ("best_seed", "seed"),
+    ("best_generation", "gen."),
+    ("gen_to_90", "gen. to 90 %"),
+    ("same_as", "same numbers as"),
+    ("note", "note"),
+]
+COMPARISONS_SHOWN = [
+    ("a", "a"),
+    ("b", "b"),
+    ("test", "test"),
+    ("n_a", "n a"),
+    ("n_b", "n b"),
+    ("diff", "mean a - b"),
+    ("p", "p"),
+    ("p_holm", "p Holm"),
+    ("rank_biserial_paired", "r (paired)"),
+    ("a12", "A12"),
+    ("hedges_g", "Hedges g"),
+    ("note", "note"),
+]
+_P_COLUMNS = {"p", "p_holm", "p_mwu", "p_welch", "p_wilcoxon"}
+
+
+def number(value: Any, column: str = "") -> str:
+    """A table cell: p-values in scientific notation below 0.001, other floats to 4 decimals,
+    integers as they are, missing values as an en dash."""
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "–"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if hasattr(value, "item"):  # numpy and pandas scalars
+        value = value.item()
+    if isinstance(value, float):
+        if column in _P_COLUMNS and 0 < value < 1e-3:
+            return f"{value:.2e}"
+        return f"{value:.4f}"
+    try:
+        import pandas as pd
+
+        if value is pd.NA:
+            return "–"
+    except ImportError:  # pragma: no cover
+        pass
+    return str(value)
+
+
+def table(frame, shown: Sequence[tuple[str, str]]) -> dict:
+    """``{"columns": [...], "rows": [[cell, ...], ...]}`` of some columns of a frame."""
+    columns = [c for c, _ in shown if c in frame.columns]
+    return {
+        "columns": [name for c, name in shown if c in frame.columns],
+        "keys": columns,
+        "rows": [[number(row[c], c) for c in columns] for _, row in frame.iterrows()],
+    }
+
+
+# --------------------------------------------------------------------------- groups
+
+
+def differences(g: Group) -> list[tuple[str, str, str]] | None:
+    """(key, value, paper default) for every key of the group's config that is not at the
+    case's default (seed aside); None when the defaults are unknown (a task not installed)."""
+    if g.defaults is None:
+        return None
+    ours, theirs = R.flatten(g.config), R.flatten(g.defaults)
+    missing = object()
+    return [
+        (k, R.format_value(v), R.format_value(theirs[k]) if k in theirs else "(none)")
+        for k, v in ours.items()
+        if k != "seed" and theirs.get(k, missing) != v
+    ]
+
+
+def overrides(g: Group, analysis: Analysis) -> list[str]:
+    """The overrides that make the group's config from its case's defaults (the words of the
+    manifest when the defaults are unknown), without case, seed and the task."""
+    diff = differences(g)
+    if diff is not None:
+        own = {"case", "simulator.name", "behaviours.kind", "structure.mode"}
+        return [f"{k}={v}" for k, v, _ in diff if k not in own]
+    manifest = analysis.results.manifest(g.runs["config_hash"].iloc[0])
+    words = manifest.get("overrides") or []
+    return [w for w in words if R.override_key(w) not in ("seed", "seeds", "case", "simulator")]
+
+
+def seeds_spec(seeds: Sequence[int]) -> str:
+    """The seeds for ``seeds=``: ``0-29`` when contiguous, else ``0,2,5``."""
+    seeds = sorted(seeds)
+    if len(seeds) > 1 and seeds == list(range(seeds[0], seeds[-1] + 1)):
+        return f"{seeds[0]}-{seeds[-1]}"
+    return ",".join(map(str, seeds))
+
+
+def _ignored(g: Group) -> set[str]:
+    from coevo.effective import ignored
+
+    try:
+        return set(ignored(g.config))
+    except (KeyError, TypeError):  # a config of another shape: every key counts
+        return set()
+
+
+def commands(analysis: Analysis) -> list[str]:
+    """Command lines that recreate the groups' runs: groups of a task with the same seeds share
+    one ``coevo sweep`` when their overrides agree on every key each of them uses (a key a case
+    ignores, such as ``ga.population`` in a hand-designed case, does not split them: the sweep
+    folds it); ``case=`` is left out when it covers the four cases; a group of one run is a
+    ``coevo run``."""
+    merged: list[dict] = []  # task, seeds, words {key: word}, cases, ignored sets
+    for g in analysis.groups:
+        words = {R.override_key(w): w for w in overrides(g, analysis)}
+        skip, seeds = _ignored(g), seeds_spec(g.seeds)
+        for m in merged:
+            if m["task"] != g.task or m["seeds"] != seeds or g.case in m["cases"]:
+                continue
+            agree = all(m["words"].get(k, w) == w for k, w in words.items())
+            ours = all(k in words or k in skip for k in m["words"])
+            theirs = all(k in m["words"] or k in s for k in words for s in m["skips"])
+            if agree and ours and theirs:
+                m["words"].update(words)
+                m["cases"].append(g.case)
+                m["skips"].append(skip)
+                break
+        else:
+            merged.append(
+                {"task": g.task, "seeds": seeds, "words": words, "cases": [g.case], "skips": [skip]}
+            )
+    lines = []
+    for m in merged:
+        cases, seeds = m["cases"], m["seeds"]
+        words = ["coevo"]
+        if len(cases) == 1 and seeds.isdigit():
+            words += ["run", f"case={cases[0]}", f"seed={seeds}"]
+        else:
+            words.append("sweep")
+            if sorted(cases) != sorted(CASE_ORDER):
+                words.append("case=" + ",".join(cases))
+            words.append(f"seeds={seeds}")
+        if m["task"] != "lifting":
+            words.append(f"simulator={m['task']}")
+        words += list(m["words"].values())
+        lines.append(" ".join(shlex.quote(w) for w in words))
+    return lines
+
+
+def _counts(values) -> str:
+    counts = values.astype(str).value_counts()
+    return ", ".join(f"{v} ({n} run{'s' * (n != 1)})" for v, n in counts.items())
+
+
+def group_info(g: Group, analysis: Analysis) -> dict:
+    flat = {k: R.format_value(v) for k, v in R.flatten(g.config).items() if k != "seed"}
+    return {
+        "key": g.key,
+        "name": g.name,
+        "task": g.task,
+        "colour": case_colour(g.case),
+        "case": case_label(g.case),
+        "label": g.label,
+        "runs": g.n,
+        "seeds": seed_list(g.seeds),
+        "same_as": g.same_as,
+        "differences": differences(g),
+        "config": sorted(flat.items()),
+        "digests": _counts(g.runs["code_digest"]),
+        "versions": _counts(g.runs["coevo_version"]),
+        "folder": str(Path(g.runs["path"].iloc[0]).parent),
+    }
+
+
+# --------------------------------------------------------------------------- the page
+
+
+def render(analysis: Analysis, figures: Sequence[tuple[str, str, Any]], dpi: int = 90) -> str:
+    """The HTML page of an analysis and its figures ((stem, task, Figure) triples)."""
+    from importlib.resources import files
+
+    from jinja2 import Environment, StrictUndefined
+
+    from coevo.analysis import draw
+
+    env = Environment(
+        autoescape=True, undefined=StrictUndefined, trim_blocks=True, lstrip_blocks=True
+    )
+    template = env.from_string((files("coevo.analysis") / "templates" / TEMPLATE).read_text())
+    by = _BY.get(analysis.by, f"one panel per value of {analysis.by}")
+    images = []
+    with quiet():
+        for stem, task, fig in figures:
+            kind = next((k for k in CAPTIONS if stem.startswith(k)), stem)
+            png = base64.b64encode(draw.png_bytes(fig, dpi)).decode("ascii")
+            images.append(
+                {
+                    "id": stem,
+                    "task": task,
+                    "caption": CAPTIONS.get(kind, "").format(by=by),
+                    "src": f"data:image/png;base64,{png}",
+                }
+            )
+    tasks = []
+    for task in analysis.tasks:
+        mine = analysis.of(task)
+        tasks.append(
+            {
+                "name": task,
+                "matrix": matrix(analysis.summary, task, analysis.comparisons),
+                "lines": family_lines(analysis.summary, analysis.comparisons, task),
+                "common": common_changes(mine),
+                "figures": [f for f in images if f["task"] == task],
+            }
+        )
+    runs = analysis.results.runs
+    families = []
+    for (task, family, within), rows in analysis.comparisons.groupby(
+        ["task", "family", "within"], sort=False
+    ):
+        named = {g.key: g for g in analysis.of(task)}
+        if family == "cases":
+            label = next((g.label for g in named.values() if g.variant == within), "")
+            title = f"{task}: the cases of {label or 'the runs'}"
+            rows = rows.assign(
+                a=[case_short(named[k].case) for k in rows["a"]],
+                b=[case_short(named[k].case) for k in rows["b"]],
+            )
+        else:
+            title = f"{task}: the variants of {case_label(within)}"
+            rows = rows.assign(
+                a=[named[k].label for k in rows["a"]], b=[named[k].label for k in rows["b"]]
+            )
+        families.append({"title": title, "table": table(rows, COMPARISONS_SHOWN)})
+    context = {
+        "title": f"coevo results: {analysis.root}",
+        "root": str(analysis.root),
+        "generated": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
+        "coevo": {"version": __version__, "digest": code_digest()},
+        "runs": analysis.runs,
+        "skipped": analysis.skipped,
+        "groups_count": len(analysis.groups),
+        "where": analysis.where,
+        "by": by,
+        "digests": _counts(runs["code_digest"]),
+        "versions": _counts(runs["coevo_version"]),
+        "tasks": tasks,
+        "differences": DIFFERENCES,
+        "summary": table(analysis.summary, SUMMARY_SHOWN),
+        "families": families,
+        "groups": [group_info(g, analysis) for g in analysis.groups],
+        "commands": commands(analysis),
+        "warnings": analysis.warnings,
+    }
+    return template.render(**context)
+
+
+def write_report(
+    root: Path | str,
+    out: Path | str | None = None,
+    where: Sequence[str] = (),
+    by: str = "variant",
+    run: Path | str | None = None,
+    dpi: int = 90,
+) -> Path:
+    """Analyse the runs below ``root`` (see :func:`coevo.analysis.plot.make_figures` for
+    ``where``, ``by`` and ``run``) and write the page to ``out`` (default ``root/report.html``),
+    atomically. AnalysisError (one line) for bad input or an unwritable ``out``; nothing is
+    written then."""
+    root = Path(root)
+    analysis = analyse(root, where, by)
+    champion = check_run(run) if run is not None else None
+    out = Path(out) if out is not None else root / "report.html"
+    if out.is_dir():
+        raise AnalysisError(f"--out {out} is a folder; give the HTML file to write")
+    try:
+        R.check_writable(out.parent)
+    except R.ResultsError as exc:
+        raise AnalysisError(str(exc)) from None
+    html = render(analysis, build_figures(analysis, champion), dpi)
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        R.write_text(out, html)
+    except OSError as exc:
+        raise AnalysisError(f"--out {out} cannot be written: {exc.strerror or exc}") from None
+    return out

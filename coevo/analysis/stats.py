@@ -1,0 +1,340 @@
+"""Statistics over seeds: bootstrap intervals, the summary of every group, and the pairwise tests
+within families (README, "Statistical choices", says why each is done so).
+
+The unit is the seed: a run gives one number per generation. A **family** is a set of groups whose
+pairwise comparisons mean something together: the cases of one variant of a task, or the variants
+of one case of a task. Pairs that differ in both case and variant, or belong to different tasks,
+are never compared. Within a family every pair is tested once, and Holm's adjustment covers the
+family's tests. Two groups with the same seeds are paired by seed (common random numbers: the same
+seed gives both the same random streams) and compared by the Wilcoxon signed-rank test on the
+per-seed differences; other pairs by the Mann-Whitney U test. A group of one run gets no interval
+and no test."""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Sequence
+
+import numpy as np
+import pandas as pd
+
+from coevo.analysis.groups import Group, case_families, label_order, tasks_of
+
+LEVEL = 0.95  # confidence level of every interval
+RESAMPLES = 2000  # bootstrap resamples
+BOOTSTRAP_SEED = 0  # fixed, so the same results give the same intervals
+LAST_K = 6  # "mean over the last 6 generations": the generations bred without mutation
+REACH = 0.9  # "first reaches 90 % of its final level"
+ALPHA = 0.05  # what the terminal and the report call a difference
+ONE_RUN = "one run: no CI, no band, no test"
+
+
+def bootstrap_ci(
+    values: np.ndarray,
+    level: float = LEVEL,
+    resamples: int = RESAMPLES,
+    seed: int = BOOTSTRAP_SEED,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Percentile bootstrap interval of the mean over axis 0 (the seeds).
+
+    ``values`` has shape (seeds,) or (seeds, generations). The seeds are resampled with
+    replacement ``resamples`` times (rows jointly, with ``numpy.random.default_rng(seed)``: the
+    indices are ``rng.integers(0, n, size=(resamples, n))``); the interval is the
+    ``(1-level)/2`` and ``(1+level)/2`` quantiles (numpy's default linear interpolation) of the
+    resampled means. With one seed there is no interval: NaN."""
+    values = np.asarray(values, dtype=float)
+    n = values.shape[0]
+    if n < 2:
+        nan = np.full(values.shape[1:], np.nan)
+        return nan, nan.copy()
+    rng = np.random.default_rng(seed)
+    idx = rng.integers(0, n, size=(resamples, n))
+    means = values[idx].mean(axis=1)
+    low, high = np.quantile(means, [(1 - level) / 2, (1 + level) / 2], axis=0)
+    return low, high
+
+
+def generation_to_reach(
+    curve: np.ndarray, generations: np.ndarray, share: float = REACH, noise: float = 0.0
+) -> int | None:
+    """The first generation at which ``curve`` has covered ``share`` of its way from its first
+    value to its last: the first g with curve(g) - curve(1) >= share * (curve(G) - curve(1)).
+
+    Fitness (eq 13) starts negative and may end near zero, so "90 % of the final level" is taken
+    relative to the starting level rather than as a ratio to the final value. A curve that does
+    not rise by more than ``noise`` (the seed-to-seed spread of its final value) is flat: there is
+    no generation to report (None), as for the hand-designed cases."""
+    curve = np.asarray(curve, dtype=float)
+    rise = curve[-1] - curve[0]
+    if not rise > max(noise, 0.0):
+        return None
+    reached = np.flatnonzero(curve - curve[0] >= share * rise)
+    return int(generations[reached[0]])
+
+
+def seed_list(seeds: Sequence[int]) -> str:
+    """``[0, 1, 2, 5]`` as ``"0-2,5"``."""
+    seeds = sorted(seeds)
+    parts, start = [], None
+    for i, s in enumerate(seeds):
+        if start is None:
+            start = s
+        if i + 1 == len(seeds) or seeds[i + 1] != s + 1:
+            parts.append(str(start) if start == s else f"{start}-{s}")
+            start = None
+    return ",".join(parts)
+
+
+SUMMARY_COLUMNS = [
+    "case",
+    "variant",
+    "label",
+    "seeds",
+    "generations",
+    "final_mean",
+    "final_std",
+    "final_ci_low",
+    "final_ci_high",
+    "final_best_mean",
+    "last6_mean",
+    "best_trial",
+    "best_seed",
+    "best_generation",
+    "gen_to_90",
+    "task",
+    "variant_label",
+    "seed_list",
+    "same_as",
+    "note",
+    "code_digest",
+    "coevo_version",
+]
+
+
+def summarise(groups: Sequence[Group]) -> pd.DataFrame:
+    """One row per group, over its seeds (README, ``summary.csv``, says what each column is):
+
+    - ``final_mean``: mean over seeds of the final generation's mean trial fitness (eq 13);
+      ``final_std`` the sample standard deviation over seeds; ``final_ci_low``/``_high`` its 95 %
+      percentile bootstrap interval (:func:`bootstrap_ci`, the band of Fig. 3 at the last
+      generation); NaN for one run;
+    - ``final_best_mean``: mean over seeds of the final generation's best trial (the dotted line);
+    - ``last6_mean``: mean over seeds of each seed's mean over its last 6 generations;
+    - ``best_trial`` with ``best_seed``, ``best_generation``: the best single trial of the group;
+    - ``gen_to_90``: :func:`generation_to_reach` on the curve of Fig. 3 (mean over seeds); empty
+      when the curve rises by no more than ``final_std`` (flat, as the hand cases)."""
+    rows = []
+    for g in groups:
+        gens, mean = g.matrix("fitness_mean")
+        _, best = g.matrix("fitness_best")
+        final = mean[:, -1]
+        low, high = bootstrap_ci(final)
+        spread = float(final.std(ddof=1)) if len(final) > 1 else math.nan
+        i, j = np.unravel_index(np.nanargmax(best), best.shape)
+        rows.append(
+            {
+                "case": g.case,
+                "variant": g.variant,
+                "label": g.name,
+                "seeds": g.n,
+                "generations": int(gens[-1]),
+                "final_mean": float(final.mean()),
+                "final_std": spread,
+                "final_ci_low": float(low),
+                "final_ci_high": float(high),
+                "final_best_mean": float(best[:, -1].mean()),
+                "last6_mean": float(mean[:, -min(LAST_K, mean.shape[1]) :].mean(axis=1).mean()),
+                "best_trial": float(best[i, j]),
+                "best_seed": int(g.seeds[i]),
+                "best_generation": int(gens[j]),
+                "gen_to_90": generation_to_reach(
+                    mean.mean(axis=0), gens, noise=0.0 if math.isnan(spread) else spread
+                ),
+                "task": g.task,
+                "variant_label": g.label,
+                "seed_list": seed_list(g.seeds),
+                "same_as": g.same_as or "",
+                "note": ONE_RUN if g.n < 2 else "",
+                "code_digest": " ".join(sorted({str(d) for d in g.runs["code_digest"]})),
+                "coevo_version": " ".join(sorted({str(v) for v in g.runs["coevo_version"]})),
+            }
+        )
+    frame = pd.DataFrame(rows, columns=SUMMARY_COLUMNS)
+    frame["gen_to_90"] = frame["gen_to_90"].astype("Int64")  # empty for flat curves
+    return frame
+
+
+def holm(pvalues: Sequence[float]) -> np.ndarray:
+    """Holm-Bonferroni adjusted p-values (NaN stays NaN and is not counted)."""
+    p = np.asarray(pvalues, dtype=float)
+    out = np.full_like(p, np.nan)
+    ok = np.flatnonzero(~np.isnan(p))
+    m = len(ok)
+    order = ok[np.argsort(p[ok], kind="stable")]
+    running = 0.0
+    for rank, i in enumerate(order):
+        running = max(running, min(1.0, (m - rank) * p[i]))
+        out[i] = running
+    return out
+
+
+def wilcoxon(d: np.ndarray) -> dict[str, float]:
+    """The Wilcoxon signed-rank test of paired differences ``d`` (two-sided). Zero differences
+    are dropped (``zero_method="wilcox"``); ``scipy.stats.wilcoxon`` gives the exact p when at
+    most 50 differences remain and none tie, all sign flips when ties or zeros leave at most 13,
+    else the normal approximation. Returns ``n_pairs`` (non-zero differences), ``W`` (the sum of
+    the ranks of the positive differences, W+), ``p_wilcoxon`` and ``rank_biserial_paired``
+    ((W+ - W-) / (W+ + W-), in [-1, 1])."""
+    from scipy import stats
+
+    d = np.asarray(d, dtype=float)
+    d = d[d != 0]
+    if len(d) == 0:
+        return {
+            "n_pairs": 0,
+            "W": math.nan,
+            "p_wilcoxon": math.nan,
+            "rank_biserial_paired": math.nan,
+        }
+    ranks = stats.rankdata(np.abs(d))
+    plus, minus = float(ranks[d > 0].sum()), float(ranks[d < 0].sum())
+    p = float(stats.wilcoxon(d, zero_method="wilcox", alternative="two-sided").pvalue)
+    return {
+        "n_pairs": len(d),
+        "W": plus,
+        "p_wilcoxon": min(p, 1.0),
+        "rank_biserial_paired": (plus - minus) / (plus + minus),
+    }
+
+
+COMPARISON_COLUMNS = [
+    "a",
+    "b",
+    "n_a",
+    "n_b",
+    "mean_a",
+    "mean_b",
+    "diff",
+    "U",
+    "p_mwu",
+    "p_holm",
+    "a12",
+    "rank_biserial",
+    "t_welch",
+    "p_welch",
+    "hedges_g",
+    "task",
+    "family",
+    "within",
+    "case_a",
+    "variant_a",
+    "case_b",
+    "variant_b",
+    "test",
+    "paired",
+    "n_pairs",
+    "W",
+    "p_wilcoxon",
+    "rank_biserial_paired",
+    "p",
+    "note",
+]
+
+
+def families(groups: Sequence[Group]) -> list[tuple[str, str, str, list[Group]]]:
+    """(task, family, within, members) for every family of two or more groups: ``"cases"`` of
+    one variant (:func:`coevo.analysis.groups.case_families`; ``within`` = the anchor's variant,
+    ``""`` for the defaults), then ``"variants"`` of one case (``within`` = the case)."""
+    out = []
+    for task in tasks_of(groups):
+        mine = [g for g in groups if g.task == task]
+        for anchor, members in sorted(case_families(mine), key=lambda f: label_order(f[0].label)):
+            out.append((task, "cases", anchor.variant, members))
+        for case in dict.fromkeys(g.case for g in mine):
+            members = [g for g in mine if g.case == case]
+            if len(members) > 1:
+                out.append((task, "variants", case, members))
+    return out
+
+
+def compare(groups: Sequence[Group]) -> pd.DataFrame:
+    """Every pair (a, b) of every family (:func:`families`), compared on the per-seed final
+    generation mean fitness. README, ``comparisons.csv``, says what each column is. In short:
+    ``p`` is the p-value of ``test`` (``wilcoxon`` when a and b have the same seeds, else
+    ``mannwhitney``), ``p_holm`` is ``p`` with Holm's adjustment within the family; the
+    Mann-Whitney U, Welch t and Hedges' g columns are computed for every tested pair; pairs with a
+    one-run group, or of groups with the same numbers seed by seed, get no test (``note``)."""
+    rows = []
+    for task, family, within, members in families(groups):
+        start = len(rows)
+        for i, a in enumerate(members):
+            for b in members[i + 1 :]:
+                rows.append({"task": task, "family": family, "within": within, **_pair(a, b)})
+        p = [r["p"] for r in rows[start:]]
+        for r, adjusted in zip(rows[start:], holm(p), strict=True):
+            r["p_holm"] = float(adjusted)
+    return pd.DataFrame(rows, columns=COMPARISON_COLUMNS)
+
+
+def _root(g: Group) -> str:
+    return g.same_as or g.key
+
+
+def _pair(a: Group, b: Group) -> dict:
+    """The comparison of two groups (see :func:`compare`)."""
+    from scipy import stats
+
+    x, y = a.final(), b.final()
+    na, nb = len(x), len(y)
+    row: dict = {
+        "a": a.key,
+        "b": b.key,
+        "n_a": na,
+        "n_b": nb,
+        "mean_a": float(x.mean()),
+        "mean_b": float(y.mean()),
+        "diff": float(x.mean() - y.mean()),
+        "case_a": a.case,
+        "variant_a": a.variant,
+        "case_b": b.case,
+        "variant_b": b.variant,
+        "paired": a.seeds == b.seeds,
+        "test": "",
+        "note": "",
+        "p": math.nan,
+    }
+    nan = ("U", "p_mwu", "a12", "rank_biserial", "t_welch", "p_welch", "hedges_g", "W")
+    row.update(dict.fromkeys((*nan, "p_wilcoxon", "rank_biserial_paired"), math.nan))
+    row["n_pairs"] = 0
+    if na < 2 or nb < 2:
+        which = "a and b" if na < 2 and nb < 2 else ("a" if na < 2 else "b")
+        row["note"] = f"one run in {which}: no test"
+        return row
+    if _root(a) == _root(b):
+        row["note"] = "same numbers seed by seed: no test"
+        return row
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore")
+        u, p_mwu = stats.mannwhitneyu(x, y, alternative="two-sided")
+        t, p_welch = stats.ttest_ind(x, y, equal_var=False)
+        pooled = math.sqrt(((na - 1) * x.var(ddof=1) + (nb - 1) * y.var(ddof=1)) / (na + nb - 2))
+        d = (x.mean() - y.mean()) / pooled if pooled > 0 else math.nan
+        row.update(
+            U=float(u),
+            p_mwu=float(p_mwu),
+            a12=float(u) / (na * nb),
+            rank_biserial=2 * float(u) / (na * nb) - 1,
+            t_welch=float(t),
+            p_welch=float(p_welch),
+            hedges_g=float(d * (1 - 3 / (4 * (na + nb) - 9))),
+        )
+        if row["paired"]:
+            row.update(wilcoxon(x - y))
+            if row["n_pairs"] == 0:
+                row["note"] = "equal at every seed: no test"
+            else:
+                row.update(test="wilcoxon", p=row["p_wilcoxon"])
+        else:
+            row.update(test="mannwhitney", p=row["p_mwu"])
+    return row

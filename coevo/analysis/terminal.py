@@ -1,0 +1,223 @@
+"""The summary ``coevo plot`` prints: per task, a table of the final fitness (variants x cases)
+and one line per family ordering its groups, with the differences that hold. The full tables are
+in ``summary.csv`` and ``comparisons.csv``."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from typing import TYPE_CHECKING
+
+import pandas as pd
+
+from coevo.analysis.cases import case_short
+from coevo.analysis.groups import common_changes, label_order
+from coevo.analysis.stats import ALPHA
+
+if TYPE_CHECKING:  # pragma: no cover
+    from rich.console import Console
+
+    from coevo.analysis.plot import PlotReport
+
+MAX_WARNINGS = 10
+DIFFERENCES = (
+    "Differences (final-generation mean fitness; neighbours: '>' Holm-adjusted p < "
+    f"{ALPHA:g} within the family, '~' not; paired Wilcoxon on common seeds, else Mann-Whitney)"
+)
+
+
+def _key(case: str, variant: str) -> str:
+    return f"{case} [{variant}]" if variant else case
+
+
+def _p(x: float) -> str:
+    if x is None or math.isnan(x):
+        return "-"
+    return f"{x:.1e}" if x < 1e-3 else f"{x:.3f}"
+
+
+def variants_of(summary: pd.DataFrame, task: str) -> list[str]:
+    """The variants (labels) of a task, defaults first (the order of :func:`label_order`). A
+    label names only keys its case uses, so the cases of one sweep share a row even when a key
+    of the sweep means nothing in some of them (the hand-designed cases ignore ``ga.*``)."""
+    s = summary[summary["task"] == task]
+    return sorted(dict.fromkeys(s["variant_label"]), key=label_order)
+
+
+def letters(summary: pd.DataFrame, task: str) -> dict[str, str]:
+    """Variant label -> its row letter ``(a)``, ``(b)`` ... in the table of a task with several
+    variants; empty with one."""
+    variants = variants_of(summary, task)
+    if len(variants) < 2:
+        return {}
+    return {v: f"({chr(ord('a') + i)})" if i < 26 else f"({i})" for i, v in enumerate(variants)}
+
+
+def _label_of(summary: pd.DataFrame, task: str, variant: str) -> str:
+    s = summary[(summary["task"] == task) & (summary["variant"] == variant)]
+    return str(s["variant_label"].iloc[0]) if len(s) else variant
+
+
+def _members(comparisons: pd.DataFrame | None, task: str, summary: pd.DataFrame) -> dict:
+    """Variant label -> the group keys of its family of cases (from ``comparisons``)."""
+    out: dict[str, set[str]] = {}
+    if comparisons is None or comparisons.empty:
+        return out
+    c = comparisons[(comparisons["task"] == task) & (comparisons["family"] == "cases")]
+    for within, rows in c.groupby("within", sort=False):
+        out[_label_of(summary, task, within)] = {*rows["a"], *rows["b"]}
+    return out
+
+
+def matrix(summary: pd.DataFrame, task: str, comparisons: pd.DataFrame | None = None) -> dict:
+    """The final-fitness table of a task: one row per variant (lettered when there are several),
+    one column per case, each cell the final mean fitness over seeds with its 95 % bootstrap
+    interval (``= (b)`` when the group has the same numbers seed by seed as the group of row (b);
+    ``(1 run)`` without an interval). Returns ``title``, ``caption``, ``columns`` and ``rows``
+    (lists of strings, the variant first). A case whose group is the control of a row's family
+    without carrying its label (a fixed structure in a row of search settings) shows ``= (x)``,
+    the row that holds its numbers."""
+    s = summary[summary["task"] == task]
+    keyed = {_key(r.case, r.variant): r for r in s.itertuples(index=False)}
+    by_label: dict[str, object] = {}
+    for r in s.itertuples(index=False):  # first group of a case under a label
+        by_label.setdefault(_key(r.case, r.variant_label), r)
+    cases = list(dict.fromkeys(s["case"]))
+    variants = variants_of(summary, task)
+    names = {v: v for v in variants}
+    letter = letters(summary, task)
+    family = _members(comparisons, task, summary)
+    usual = int(s["seeds"].mode().max())  # the most common number of seeds
+    caption = f"n = {usual} seeds per cell" + (
+        "" if (s["seeds"] == usual).all() else " unless shown"
+    )
+    if letter:
+        caption += "; '= (x)': the same numbers seed by seed as in row (x)"
+    rows = []
+    for variant in variants:
+        cells = []
+        for case in cases:
+            r = by_label.get(_key(case, variant))
+            shared = [keyed[k] for k in family.get(variant, ()) if k in keyed]
+            control = next((x for x in shared if x.case == case), None)
+            if r is None and control is not None and control.variant_label in letter:
+                cells.append(f"= {letter[control.variant_label]}")
+            elif r is None:
+                cells.append("")
+            elif r.same_as and r.same_as in keyed:
+                cells.append(f"= {letter[keyed[r.same_as].variant_label]}")
+            elif r.seeds < 2:
+                cells.append(f"{r.final_mean:.3f} (1 run)")
+            else:
+                extra = "" if r.seeds == usual else f" n={r.seeds}"
+                cells.append(
+                    f"{r.final_mean:.3f} [{r.final_ci_low:.3f}, {r.final_ci_high:.3f}]{extra}"
+                )
+        name = names[variant] or "all runs"
+        rows.append([f"{letter[variant]} {name}" if letter else name, *cells])
+    return {
+        "title": f"{task}: final-generation mean fitness, mean over seeds [95 % bootstrap CI]",
+        "caption": caption,
+        "columns": ["variant", *(case_short(c) for c in cases)],
+        "rows": rows,
+    }
+
+
+def fitness_table(summary: pd.DataFrame, task: str, comparisons: pd.DataFrame | None = None):
+    """:func:`matrix` as a rich Table."""
+    from rich.markup import escape
+    from rich.table import Table
+
+    m = matrix(summary, task, comparisons)
+    t = Table(title=m["title"], caption=m["caption"], title_justify="left", caption_justify="left")
+    width = max(len(row[0]) for row in m["rows"])
+    t.add_column(m["columns"][0], min_width=min(width, 34), overflow="fold")
+    for name in m["columns"][1:]:
+        t.add_column(name, justify="right")
+    for row in m["rows"]:
+        t.add_row(*[escape(c) for c in row])
+    return t
+
+
+def family_lines(summary: pd.DataFrame, comparisons: pd.DataFrame, task: str) -> list[str]:
+    """One line per family of the task: its groups (variants by their row letter in
+    :func:`matrix`) from the highest final mean to the lowest; between neighbours ``>`` when
+    their Holm-adjusted p is below 0.05, ``~`` when not, ``=`` for the same numbers seed by
+    seed, ``?`` when one of them has a single run (no test)."""
+    s = summary[summary["task"] == task]
+    rows = {_key(r.case, r.variant): r for r in s.itertuples(index=False)}
+    c = comparisons[comparisons["task"] == task]
+    pairs = {}
+    for r in c.itertuples(index=False):
+        pairs[(r.a, r.b)] = pairs[(r.b, r.a)] = r
+    letter = letters(summary, task)
+    lines = []
+    for (family, within), members in c.groupby(["family", "within"], sort=False):
+        keys = list(dict.fromkeys([*members["a"], *members["b"]]))
+        keys.sort(key=lambda k: -rows[k].final_mean)
+
+        def name(k: str, family: str = family) -> str:
+            r = rows[k]
+            if family == "cases":
+                return case_short(r.case)
+            return letter.get(r.variant_label) or r.variant_label
+
+        def root(k: str) -> str:
+            return rows[k].same_as or k
+
+        text = f"{name(keys[0])} {rows[keys[0]].final_mean:.3f}"
+        for prev, k in itertools.pairwise(keys):
+            if root(prev) == root(k):
+                text += f" = {name(k)}"
+                continue
+            r = pairs[(prev, k)]
+            if r.note and not r.test:
+                relation, p = "?", " (1 run: no test)" if "one run" in r.note else ""
+            else:
+                relation = ">" if r.p_holm < ALPHA else "~"
+                p = f" (p {_p(r.p_holm)})"
+            text += f" {relation} {name(k)} {rows[k].final_mean:.3f}{p}"
+        if family == "cases":
+            label = _label_of(summary, task, within)
+            head = f"cases of {letter[label]}" if label in letter else "cases"
+        else:
+            head = f"variants of {case_short(within)}"
+        lines.append(f"{head}: {text}")
+    return lines
+
+
+def print_report(report: PlotReport, console: Console, warn: Console | None = None) -> None:
+    """Per task the final-fitness table and the family lines on ``console``, then the warnings
+    (at most 10 shown) on ``warn`` (default: ``console``), then what was written."""
+    from rich.markup import escape
+
+    warn = warn or console
+    summary, comparisons = report.summary, report.comparisons
+    for task in dict.fromkeys(summary["task"]):
+        s = summary[summary["task"] == task]
+        cases, variants = s["case"].nunique(), s["variant_label"].nunique()
+        console.print(
+            f"[bold]{escape(task)}[/]: {int(s['seeds'].sum())} runs in {len(s)} groups "
+            f"({cases} case{'s' * (cases != 1)} x {variants} variant{'s' * (variants != 1)})"
+        )
+        if report.analysis is not None:
+            common = common_changes(report.analysis.of(task))
+            if common:  # what no label names: the same in every run, not the defaults
+                console.print(escape("all runs: " + ", ".join(common)), soft_wrap=True)
+        console.print(fitness_table(summary, task, comparisons))
+        lines = family_lines(summary, comparisons, task)
+        if lines:
+            console.print(DIFFERENCES + ":", soft_wrap=True)
+            for line in lines:
+                console.print("  " + escape(line), soft_wrap=True)
+    for line in report.warnings[:MAX_WARNINGS]:
+        warn.print(f"[yellow]warning:[/] {escape(line)}", highlight=False, soft_wrap=True)
+    if len(report.warnings) > MAX_WARNINGS:
+        warn.print(f"[yellow]warning:[/] ... and {len(report.warnings) - MAX_WARNINGS} more")
+    console.print(
+        escape(
+            f"{report.runs} runs used, {report.skipped} skipped; {len(report.files)} files in "
+            f"{report.out} (full tables: summary.csv, comparisons.csv)"
+        ),
+        soft_wrap=True,
+    )

@@ -1,0 +1,135 @@
+"""The lifting task's trajectory figure (the paper's Fig. 4): one episode of a champion, as
+``coevo plot`` draws it through ``TASK.figure``. Imported only to draw (matplotlib)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
+
+from coevo.tasks.lifting import TASK, LiftingConf
+
+NONE = "none"  # no layer acts: the velocity stays as it was
+NONE_COLOUR = "#dddddd"
+# Robot lines: kept apart from the behaviour colours of the strip.
+ROBOT_STYLES = (("black", "-"), ("#8c564b", "--"), ("#17becf", "-."))
+COLUMNS = ("step", "robot", "z", "tilt", "controlling")
+
+
+def trajectory_arrays(frame: pd.DataFrame) -> dict[str, np.ndarray]:
+    """From a trajectory table: ``steps`` (S+1,), ``z`` (robots, S+1), ``tilt`` (S+1,),
+    ``controlling`` (robots, S+1) behaviour names. ValueError if a column is missing."""
+    missing = [c for c in COLUMNS if c not in frame.columns]
+    if missing or frame.empty:
+        raise ValueError(f"trajectory.parquet lacks {', '.join(missing) or 'rows'}")
+    frame = frame.sort_values(["step", "robot"])
+    z = frame.pivot(index="robot", columns="step", values="z")
+    ctrl = frame.pivot(index="robot", columns="step", values="controlling")
+    tilt = frame.groupby("step")["tilt"].first()
+    return {
+        "steps": z.columns.to_numpy(),
+        "z": z.to_numpy(dtype=float),
+        "tilt": tilt.to_numpy(dtype=float),
+        "controlling": ctrl.to_numpy(dtype=object),
+    }
+
+
+def _label(name: str) -> str:
+    return f"{name} ({TASK.abbreviation(name)})" if name in TASK.behaviours else name
+
+
+def trajectory_figure(
+    frame: pd.DataFrame,
+    config: dict,
+    structures: list[list[str]] | None,
+    title: str,
+) -> Figure:
+    """Fig. 4: one episode of a champion (``frame``: its ``trajectory.parquet``). Top: each
+    robot's height z (gid ``z:<robot>``) with the goal height ``simulator.z_goal`` (gid
+    ``z_goal``); middle: the tilt in degrees (gid ``tilt``) with ``simulator.tau0`` (gid ``tau0``);
+    bottom: one strip per robot coloured by its controlling behaviour at each step (an image of
+    behaviour codes: the index in the hand order, ``n`` for none; gid ``controlling``).
+    ``structures``: each robot's structure (highest layer first, from ``champion.json``), written
+    at the right of its strip (gid ``structures``)."""
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+    from matplotlib.patches import Patch
+
+    simulator = config.get("simulator") if isinstance(config.get("simulator"), dict) else {}
+    defaults = LiftingConf()
+    z_goal = float(simulator.get("z_goal", defaults.z_goal))
+    tau0 = float(simulator.get("tau0", defaults.tau0))
+    a = trajectory_arrays(frame)
+    steps, z, tilt, ctrl = a["steps"], a["z"], a["tilt"], a["controlling"]
+    names = [*TASK.hand_order, NONE]
+    code = {name: i for i, name in enumerate(names)}
+    codes = np.vectorize(lambda s: code.get(str(s), len(TASK.hand_order)), otypes=[int])(ctrl)
+    colours = [TASK.colour(n) for n in TASK.hand_order] + [NONE_COLOUR]
+
+    fig = Figure(figsize=(8, 7.5), layout="constrained")
+    ax_z, ax_t, ax_c = fig.subplots(3, 1, sharex=True, height_ratios=[3, 2, 1])
+    for r in range(z.shape[0]):
+        colour, style = ROBOT_STYLES[r % len(ROBOT_STYLES)]
+        ax_z.plot(
+            steps,
+            z[r],
+            color=colour,
+            linestyle=style,
+            linewidth=1.8,
+            gid=f"z:{r}",
+            label=f"robot {r}",
+        )
+    ax_z.axhline(
+        z_goal,
+        color="tab:red",
+        linestyle=":",
+        linewidth=1.5,
+        gid="z_goal",
+        label=f"goal height z = {z_goal:g}",
+    )
+    ax_z.set_ylabel("height z")
+    ax_z.legend(loc="lower right", fontsize="small")
+    ax_z.grid(alpha=0.3)
+    ax_t.plot(steps, tilt, color="0.2", linewidth=1.8, gid="tilt", label="tilt")
+    ax_t.axhline(
+        tau0, color="tab:red", linestyle=":", linewidth=1.5, gid="tau0", label=f"τ0 = {tau0:g}°"
+    )
+    ax_t.set_ylabel("tilt τ (degrees)")
+    ax_t.legend(loc="upper right", fontsize="small")
+    ax_t.grid(alpha=0.3)
+    ax_c.imshow(
+        codes,
+        aspect="auto",
+        interpolation="nearest",
+        cmap=ListedColormap(colours),
+        norm=BoundaryNorm(np.arange(len(names) + 1) - 0.5, len(names)),
+        extent=(steps[0] - 0.5, steps[-1] + 0.5, z.shape[0] - 0.5, -0.5),
+        gid="controlling",
+    )
+    ax_c.set_yticks(range(z.shape[0]), [f"robot {r}" for r in range(z.shape[0])])
+    ax_c.set_xlabel("step")
+    used = [n for n in names if (codes == code[n]).any()]
+    fig.legend(
+        handles=[Patch(color=colours[code[n]], label=_label(n)) for n in used],
+        loc="outside lower center",
+        ncol=len(used),
+        fontsize="small",
+        frameon=False,
+    )
+    heading = "controlling behaviour"
+    if structures:
+        ax_s = ax_c.twinx()
+        ax_s.set_gid("structures")
+        ax_s.set_ylim(ax_c.get_ylim())
+        short = [">".join(TASK.abbreviation(n) for n in s) for s in _lists(structures)]
+        ax_s.set_yticks(range(len(short)), short, fontsize=8)
+        heading += " (right: each robot's structure, highest layer first)"
+    ax_c.set_title(heading, fontsize="small", loc="left")
+    fig.suptitle(title or "Fig. 4: a sample trajectory", fontsize="medium")
+    return fig
+
+
+def _lists(structures: Sequence) -> list[list[str]]:
+    """Structures as lists of names (``"A>B"`` strings are accepted too)."""
+    return [s.split(">") if isinstance(s, str) else list(s) for s in structures]

@@ -1,0 +1,164 @@
+"""coevo.analysis.plot: what ``coevo plot`` writes, which champion Fig. 4 shows, trees of several
+tasks, tasks without a trajectory figure, and bad input (one line, nothing written)."""
+
+from __future__ import annotations
+
+import dataclasses
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from synthetic_runs import add_damage, make_run, make_tree
+
+from coevo import tasks
+from coevo.analysis import AnalysisError
+from coevo.analysis.plot import FIGURES, _champions, analyse, build_figures, make_figures
+
+
+@pytest.fixture(scope="module")
+def tree(tmp_path_factory) -> Path:
+    root = make_tree(tmp_path_factory.mktemp("results"))
+    add_damage(root)
+    return root
+
+
+@pytest.fixture(scope="module")
+def report(tree: Path):
+    return make_figures(tree, dpi=30)
+
+
+def test_make_figures_writes_every_file(tree: Path, report) -> None:
+    out = tree / "figures"
+    names = {p.name for p in report.files}
+    for stem in FIGURES:
+        assert {f"{stem}.png", f"{stem}.svg"} <= names
+        assert (out / f"{stem}.png").read_bytes()[:4] == b"\x89PNG"
+        assert (out / f"{stem}.svg").read_text().lstrip().startswith("<?xml")
+    assert {"summary.csv", "comparisons.csv"} <= names and len(names) == 12
+    assert all(p.parent == out and p.exists() for p in report.files)
+    assert not [p for p in out.iterdir() if p.name.startswith(".")]  # no temporary files left
+    assert (report.runs, report.skipped, len(report.warnings)) == (8, 3, 3)
+    csv = pd.read_csv(out / "summary.csv").set_index("case")
+    assert csv.loc["evolve_learn", "final_mean"] == pytest.approx(0.5)
+    assert csv.loc["evolve_learn", "gen_to_90"] == 6
+    assert list(csv.reset_index().columns) == list(report.summary.columns)
+    numeric = report.summary.select_dtypes("number").columns
+    np.testing.assert_allclose(csv.reset_index()[numeric], report.summary[numeric].astype(float))
+    assert len(pd.read_csv(out / "comparisons.csv")) == 3
+
+
+def test_fig4_shows_the_best_seed_of_the_first_case(tree: Path) -> None:
+    analysis = analyse(tree)
+    first = _champions(analysis, "lifting")[0]
+    assert first.path.name == "seed=2" and first.path.parent.parent.name == "evolve_learn"
+    assert "1) beh. evolution & str. learning, seed 2 (final mean fitness +0.600)" in first.title
+
+
+def test_run_option_chooses_fig4(tree: Path, tmp_path: Path) -> None:
+    single = tmp_path / "single"
+    source = next((tree / "hand_fixed").rglob("seed=1"))
+    shutil.copytree(source, single / "hand_fixed" / "seed=1")
+    run = next((tree / "hand_learn").rglob("seed=0"))
+    rep = make_figures(single, out=tmp_path / "out", run=run, dpi=30)
+    assert rep.runs == 1 and rep.comparisons.empty and (tmp_path / "out" / "summary.csv").exists()
+    assert {p.parent for p in rep.files} == {tmp_path / "out"}
+    svg = (tmp_path / "out" / "fig4_trajectory.svg").read_text()  # text kept as text in the SVG
+    assert "hand-designed beh. &amp; str. learning" in svg
+    assert "seed 0 (final mean fitness +0.800)" in svg
+    assert "SD&gt;St&gt;HU&gt;DGF&gt;PM" in svg  # robot 0's structure, from champion.json
+
+
+def test_fig4_falls_back_when_the_best_trajectory_is_unusable(tmp_path: Path) -> None:
+    for seed in range(3):
+        make_run(tmp_path, "evolve_learn", seed)
+    best = next(tmp_path.rglob("seed=2"))
+    pd.DataFrame({"step": [0]}).to_parquet(best / "trajectory.parquet")  # readable, wrong columns
+    analysis = analyse(tmp_path)
+    figures = build_figures(analysis)
+    assert "fig4_trajectory" in [name for name, _, _ in figures]
+    assert len(analysis.warnings) == 1
+    assert "seed=2" in analysis.warnings[0] and "next best seed" in analysis.warnings[0]
+    fig4 = next(fig for name, _, fig in figures if name == "fig4_trajectory")
+    assert "seed 1" in fig4._suptitle.get_text()
+
+
+def test_a_task_without_a_trajectory_figure_gets_none(tree: Path, monkeypatch) -> None:
+    plain = dataclasses.replace(tasks.get("lifting"), figure=None)
+    monkeypatch.setattr(tasks, "get", lambda name: plain)
+    names = [name for name, _, _ in build_figures(analyse(tree))]
+    assert "fig4_trajectory" not in names and "fig3_fitness" in names
+
+
+def test_tasks_are_never_drawn_or_compared_together(tmp_path: Path) -> None:
+    make_tree(tmp_path)
+    for seed in range(2):
+        path = make_run(tmp_path / "other", "hand_fixed", seed)
+        config = yaml.safe_load((path / "config.yaml").read_text())
+        config["simulator"]["name"] = "othertask"
+        (path / "config.yaml").write_text(yaml.safe_dump(config))
+        manifest = path / "manifest.json"
+        manifest.write_text(manifest.read_text().replace('"config_hash": "', '"config_hash": "o'))
+    rep = make_figures(tmp_path, dpi=30)
+    names = {p.name for p in rep.files}
+    assert {"fig3_fitness_lifting.png", "fig3_fitness_othertask.png"} <= names
+    assert "fig4_trajectory_lifting.png" in names and "fig4_trajectory_othertask.png" not in names
+    assert any("othertask" in w for w in rep.warnings)  # not installed: no trajectory figure
+    assert set(rep.summary["task"]) == {"lifting", "othertask"}
+    for row in rep.comparisons.itertuples(index=False):
+        assert row.task == "lifting"  # othertask has one group: nothing to compare it with
+
+
+def test_structures_that_do_not_fit_the_task_are_a_warning(tree: Path, monkeypatch) -> None:
+    other = dataclasses.replace(
+        tasks.get("lifting"),
+        behaviours=("A", "B"),
+        hand_order=("A", "B"),
+        abbreviations=(),
+        colours=(),
+    )
+    monkeypatch.setattr(tasks, "get", lambda name: other)
+    analysis = analyse(tree)
+    monkeypatch.setattr("coevo.analysis.plot.trajectory_figure", lambda *a: None)
+    names = [name for name, _, _ in build_figures(analysis)]
+    assert "structures" not in names
+    assert any(w.startswith("structures:") for w in analysis.warnings)
+
+
+# --------------------------------------------------------------------------- bad input
+
+
+def _one_line_error(root: Path, **kwargs) -> str:
+    with pytest.raises(AnalysisError) as info:
+        make_figures(root, **kwargs)
+    message = str(info.value)
+    assert "\n" not in message and message
+    return message
+
+
+def test_bad_run_option(tree: Path, tmp_path: Path) -> None:
+    out = tmp_path / "o"
+    assert "does not exist" in _one_line_error(tree, run=tmp_path / "nope", out=out)
+    message = _one_line_error(tree, run=tree / "evolve_learn" / "seed=9", out=out)
+    assert "not a complete run folder: failed" in message
+    bad = next((tree / "hand_fixed").rglob("seed=7"))
+    assert "trials.parquet is unreadable" in _one_line_error(tree, run=bad, out=out)
+    assert not out.exists()
+
+
+def test_out_not_writable(tree: Path, tmp_path: Path) -> None:
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    assert "cannot be created" in _one_line_error(tree, out=blocker / "figures")
+
+
+def test_no_complete_runs(tmp_path: Path) -> None:
+    assert "no run folders" in _one_line_error(tmp_path)
+    run = tmp_path / "evolve_learn" / "seed=0"
+    run.mkdir(parents=True)
+    (run / "config.yaml").write_text("seed: 0\n")
+    message = _one_line_error(tmp_path)
+    assert "no complete runs" in message and "incomplete" in message
+    assert not (tmp_path / "figures").exists()

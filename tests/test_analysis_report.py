@@ -1,0 +1,168 @@
+"""``coevo report``: the page renders, links nothing outside itself, escapes what comes from a
+results folder, shows the numbers of summary.csv, and the commands that recreate the runs; and a
+real browser lays it out (skipped without chromium)."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+from html.parser import HTMLParser
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from synthetic_runs import make_run, make_tree
+
+from coevo.analysis.plot import analyse, build_figures, make_figures
+from coevo.analysis.report import SUMMARY_SHOWN, commands, number, render, write_report
+
+
+class _Tables(HTMLParser):
+    """The cells of the table with a given id, row by row."""
+
+    def __init__(self, table_id: str) -> None:
+        super().__init__()
+        self.table_id, self.inside, self.rows, self.cell = table_id, False, [], None
+
+    def handle_starttag(self, tag, attrs):
+        if tag == "table" and dict(attrs).get("id") == self.table_id:
+            self.inside = True
+        elif self.inside and tag == "tr":
+            self.rows.append([])
+        elif self.inside and tag == "td":
+            self.cell = ""
+
+    def handle_endtag(self, tag):
+        if tag == "table":
+            self.inside = False
+        elif self.inside and tag == "td":
+            self.rows[-1].append(self.cell)
+            self.cell = None
+
+    def handle_data(self, data):
+        if self.cell is not None:
+            self.cell += data
+
+
+def summary_cells(html: str) -> list[list[str]]:
+    parser = _Tables("summary-table")
+    parser.feed(html)
+    return [row for row in parser.rows if row]
+
+
+def read_summary(path: Path) -> pd.DataFrame:
+    frame = pd.read_csv(path, dtype={"gen_to_90": "Int64"})
+    text = ["label", "variant", "variant_label", "same_as", "note"]
+    frame[text] = frame[text].astype(object).fillna("")
+    return frame
+
+
+@pytest.fixture(scope="module")
+def tree(tmp_path_factory) -> Path:
+    root = make_tree(tmp_path_factory.mktemp("results"))
+    make_run(root, "hand_learn", 0, {"structure.candidates": 5}, shift=0.1)
+    return root
+
+
+@pytest.fixture(scope="module")
+def page(tree: Path) -> str:
+    path = write_report(tree, dpi=40)
+    assert path == tree / "report.html"
+    return path.read_text()
+
+
+def _outside_data_uris(html: str) -> str:
+    return re.sub(r"data:image/png;base64,[A-Za-z0-9+/=]+", "", html)
+
+
+def test_page_is_self_contained(page: str) -> None:
+    assert page.startswith("<!DOCTYPE html>") and page.rstrip().endswith("</html>")
+    rest = _outside_data_uris(page)
+    assert "http" not in rest and "<script" not in rest and "<link" not in rest
+    assert "url(" not in rest and "@import" not in rest
+    sources = re.findall(r'src="([^"]*)"', page)
+    assert len(sources) == 5 and all(s.startswith("data:image/png;base64,") for s in sources)
+    hrefs = re.findall(r'href="([^"]*)"', page)
+    assert hrefs and all(h.startswith("#") for h in hrefs)  # only links within the page
+
+
+def test_page_numbers_equal_summary_csv(tree: Path, page: str, tmp_path: Path) -> None:
+    make_figures(tree, out=tmp_path, dpi=40)
+    summary = read_summary(tmp_path / "summary.csv")
+    cells = summary_cells(page)
+    columns = [c for c, _ in SUMMARY_SHOWN]
+    assert len(cells) == len(summary) == 4
+    for row, (_, expected) in zip(cells, summary.iterrows(), strict=True):
+        assert row == [number(expected[c], c) for c in columns]
+    assert "0.5000" in cells[0]  # evolve_learn's final mean, by hand: (0.4 + 0.5 + 0.6) / 3
+
+
+def test_page_has_configs_differences_and_commands(tree: Path, page: str) -> None:
+    assert "structure.candidates" in page and "paper default" in page
+    assert "code digest" in page and "synthetic (9 runs)" in page
+    lines = commands(analyse(tree))
+    settings = "ga.generations=8 ga.fitness_episodes=3 ga.mutation_off_after=6"
+    assert lines == [
+        f"coevo sweep case=evolve_learn,hand_fixed seeds=0-2 {settings}",
+        f"coevo sweep case=hand_learn seeds=0-1 {settings}",
+        f"coevo run case=hand_learn seed=0 structure.candidates=5 {settings}",
+    ]
+    for line in lines:
+        assert line in page
+
+
+def test_text_from_a_results_folder_is_escaped(tmp_path: Path) -> None:
+    make_run(tmp_path, "hand_fixed", 0)
+    make_run(tmp_path, "hand_fixed", 1, {"ga.sampling": "<script>alert(1)</script>"})
+    analysis = analyse(tmp_path)
+    html = render(analysis, build_figures(analysis), dpi=30)
+    assert "<script>alert" not in html
+    assert "&lt;script&gt;alert(1)&lt;/script&gt;" in html
+
+
+def test_report_to_a_folder_is_an_error(tree: Path, tmp_path: Path) -> None:
+    from coevo.analysis import AnalysisError
+
+    with pytest.raises(AnalysisError, match="is a folder"):
+        write_report(tree, out=tmp_path)
+
+
+@pytest.mark.skipif(shutil.which("chromium") is None, reason="chromium is not installed")
+def test_a_real_browser_lays_the_page_out(page: str, tmp_path: Path) -> None:
+    """Headless chromium with its network features off loads the page; the screenshot has the
+    page's content (not a blank or an error page)."""
+    import matplotlib.image as mpimg
+
+    html = tmp_path / "report.html"
+    html.write_text(page)
+    shot = tmp_path / "shot.png"
+    profile = tempfile.mkdtemp(dir=tmp_path)
+    done = subprocess.run(
+        [
+            "chromium",
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            f"--user-data-dir={profile}",
+            f"--screenshot={shot}",
+            "--window-size=1400,3000",
+            html.as_uri(),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={**os.environ, "HOME": str(tmp_path)},
+    )
+    assert shot.exists(), done.stderr
+    image = mpimg.imread(shot)
+    assert image.shape[:2] == (3000, 1400)
+    dark = (image[..., :3].mean(axis=2) < 0.5).mean()
+    assert 0.005 < dark < 0.5  # text and figures on a white page

@@ -1,0 +1,79 @@
+"""What ``coevo plot`` prints: per task a table of variants x cases and one line per family,
+worked out by hand on a synthetic tree; warnings one line each, at most ten."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import pytest
+from rich.console import Console
+from synthetic_runs import make_run, make_tree
+
+from coevo.analysis.plot import make_figures
+from coevo.analysis.terminal import family_lines, matrix, print_report
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    root = make_tree(tmp_path_factory.mktemp("results"))
+    for seed in (0, 1):  # 0.1 above the defaults on both seeds
+        make_run(root, "hand_learn", seed, {"structure.search": "exact"}, shift=0.1)
+    for seed in (0, 1, 2):  # a key hand_fixed uses, yet the same numbers seed by seed
+        make_run(root, "hand_fixed", seed, {"simulator.dt": 0.01})
+    return make_figures(root, out=Path(root) / "figures", dpi=30)
+
+
+def test_matrix_by_hand(report) -> None:
+    m = matrix(report.summary, "lifting")
+    assert m["columns"] == ["variant", "1) evolve_learn", "3) hand_learn", "4) hand_fixed"]
+    # bootstrap of [0.8, 0.7]: resampled means 0.7, 0.75, 0.8 with 1/4, 1/2, 1/4
+    assert m["rows"] == [
+        [
+            "(a) defaults",
+            "0.500 [0.400, 0.600]",
+            "0.750 [0.700, 0.800] n=2",
+            "1.000 [0.900, 1.100]",
+        ],
+        ["(b) simulator.dt=0.01", "", "", "= (a)"],
+        ["(c) structure.search=exact", "", "0.850 [0.800, 0.900] n=2", ""],
+    ]
+    assert m["caption"].startswith("n = 3 seeds per cell unless shown")
+
+
+def test_family_lines_by_hand(report) -> None:
+    # cases of (a): evolve_learn vs hand_learn, other seeds: Mann-Whitney p = 2/10; vs
+    # hand_fixed, the same seeds: Wilcoxon on d = -0.6, -0.6, -0.3, p = 2/8; hand_learn vs
+    # hand_fixed: p = 2/10. Holm over the three: 0.6 each. hand_learn (c) vs (a): d = 0.1, 0.1,
+    # p = 2/4 (its family's only test).
+    assert family_lines(report.summary, report.comparisons, "lifting") == [
+        "cases of (a): 4) hand_fixed 1.000 ~ 3) hand_learn 0.750 (p 0.600) ~ 1) evolve_learn "
+        "0.500 (p 0.600)",
+        # hand_fixed ignores the search: the control of (c) too (seeds 0-1 vs 0-2: Mann-Whitney)
+        "cases of (c): 4) hand_fixed 1.000 ~ 3) hand_learn 0.850 (p 0.236)",
+        "variants of 3) hand_learn: (c) 0.850 ~ (a) 0.750 (p 0.500)",
+        "variants of 4) hand_fixed: (a) 1.000 = (b)",
+    ]
+
+
+def test_print_report(report) -> None:
+    console = Console(record=True, width=120)
+    print_report(report, console)
+    text = console.export_text()
+    assert text.startswith("lifting: 13 runs in 5 groups (3 cases x 3 variants)\n")
+    assert text.splitlines()[1] == (
+        "all runs: ga.generations=8, ga.fitness_episodes=3, ga.mutation_off_after=6"
+    )
+    assert "Holm-adjusted p < 0.05 within the family" in text
+    assert "13 runs used, 0 skipped; 12 files in" in text
+    assert len(text.splitlines()) < 25
+
+
+def test_warnings_one_line_each_at_most_ten(report) -> None:
+    many = dataclasses.replace(report, warnings=[f"skipped /r/{i}: failed" for i in range(12)])
+    out, err = Console(record=True, width=200), Console(record=True, width=200)
+    print_report(many, out, warn=err)
+    lines = err.export_text().splitlines()
+    assert lines[:10] == [f"warning: skipped /r/{i}: failed" for i in range(10)]
+    assert lines[10:] == ["warning: ... and 2 more"]
+    assert "warning" not in out.export_text()
