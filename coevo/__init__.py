@@ -31,8 +31,17 @@ def _digest(names: tuple[str, ...]) -> str:
 
 
 def code_digest() -> str:
-    """A hash of coevo's science sources: results made by other code are recomputed."""
-    return _digest(_SCIENCE_SOURCES)
+    """A hash of what runs in coevo's science sources (comments, docstrings and formatting
+    aside): results made by other code are recomputed."""
+    global _code_digest
+    if _code_digest is None:
+        from coevo.digest import source_digest
+
+        _code_digest = source_digest(Path(__file__).resolve().parent, _SCIENCE_SOURCES)
+    return _code_digest
+
+
+_code_digest: str | None = None
 
 
 def _numba_cache_dir() -> str:
