@@ -17,10 +17,11 @@ $(STAMP): pyproject.toml
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
-# A real, small sweep of the four cases (5 seeds, paper-size runs), then the figures.
+# A real, small sweep of the four cases (5 seeds, paper-size runs), then the figures, in demo/
+# (its own tree, git-ignored: never mixed with your runs in outputs/).
 demo: $(STAMP)
-	$(BIN)/coevo sweep seeds=0-4 --out outputs/demo
-	$(BIN)/coevo plot outputs/demo
+	$(BIN)/coevo sweep seeds=0-4 --out demo
+	$(BIN)/coevo plot demo
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -47,7 +47,7 @@ app = typer.Typer(
     help="Hybrid behaviour co-evolution and structure learning (Farahmand et al.): run the "
     "paper's experiments, sweep them, plot them.",
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,
     rich_markup_mode=None,
     context_settings={"help_option_names": ["-h", "--help"]},
 )
@@ -102,10 +102,16 @@ def run(
     ] = None,
     out: Annotated[Path, typer.Option("--out", "-o", help="Results folder.")] = Path("outputs"),
     force: Annotated[
-        bool, typer.Option("--force", help="Redo the run even if its folder is complete.")
+        bool,
+        typer.Option(
+            "--force",
+            help="Redo the run even if its folder is complete (or holds "
+            "another config, or is unreadable).",
+        ),
     ] = False,
     cfg: Annotated[
-        bool, typer.Option("--cfg", help="Print the composed config and exit (like Hydra's).")
+        bool,
+        typer.Option("--cfg", help="Print the composed config and exit (Hydra's --cfg job)."),
     ] = False,
     threads: Annotated[
         int, typer.Option("--threads", "-t", min=0, help="Numba threads (0: all cores).")
@@ -118,6 +124,8 @@ def run(
 
     overrides = list(overrides or [])
     try:
+        if cfg:
+            overrides = _cfg_target(overrides)
         _check_run_overrides(overrides)
         composed = compose(overrides)
     except (UsageError, ConfigError) as exc:
@@ -129,32 +137,69 @@ def run(
         return
     config = to_dict(composed)
     job = make_job(config, overrides, out, case_defaults([config["case"]])[config["case"]])
-    state = results.status(job.path, job.hash)
-    if state == "complete" and not force:
-        out_console.print(f"already complete: {job.path} (use --force to redo it)")
-        return
-    if state == "mismatch" and not force:
-        _fail(f"{job.path} holds the results of another config; use --force to replace them")
-    if state == "stale":
-        console.print(f"{job.path} was made by other coevo code: redoing it")
     try:
         results.check_writable(out)
     except results.ResultsError as exc:
         _fail(str(exc))
     try:
-        manifest = _run_with_progress(job, threads, quiet)
+        done = _run_with_progress(job, threads, quiet, force)
     except RunBusy as exc:
         _fail(str(exc), code=1)
-    _print_summary(job, manifest)
+    except results.ResultsError as exc:
+        _fail(str(exc))
+    except KeyboardInterrupt:
+        kept = "the run it held before" if (job.path / results.MANIFEST).exists() else "no run"
+        console.print(
+            f"[bold red]interrupted[/]: {escape(str(job.path))} is as it was: {kept}",
+            soft_wrap=True,
+        )
+        raise typer.Exit(130) from None
+    except OSError as exc:  # e.g. a full disk while writing the tables
+        what = "the disk is full" if results.disk_full(exc) else "cannot write"
+        _fail(
+            f"{what} ({exc.strerror or exc}) while writing {job.path}; it is as it was before: "
+            "fix that and run the same command again",
+            code=1,
+        )
+    if not done.computed:
+        out_console.print(f"already complete: {job.path} (use --force to redo it)")
+        return
+    _print_summary(job, done.manifest)
 
 
-def _run_with_progress(job, threads: int, quiet: bool) -> dict:
+def _cfg_target(overrides: list[str]) -> list[str]:
+    """Hydra spells it ``--cfg job``: drop that word (``all`` too) from the overrides."""
+    words = [o for o in overrides if o in ("job", "all", "hydra")]
+    if "hydra" in words:
+        raise UsageError("--cfg hydra: coevo has no Hydra run config; use --cfg or --cfg job")
+    return [o for o in overrides if o not in ("job", "all")]
+
+
+def _announce(job, state: str) -> None:
+    """Say why a folder is (re)done, before the work starts."""
+    from coevo import results
+
+    if state == "stale":
+        console.print(
+            f"{escape(str(job.path))} was made by other coevo code: redoing it", soft_wrap=True
+        )
+    elif state in ("damaged", "mismatch", "unreadable"):
+        why = results.explain(job.path, state).split("; use --force")[0]
+        console.print(f"{escape(why)}: redoing it", soft_wrap=True)
+
+
+def _run_with_progress(job, threads: int, quiet: bool, force: bool):
+    """Run the job with a progress bar. Throughput, in the bar as in the summary: robot-steps
+    simulated so far / wall time since the run started."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from coevo.jobs import execute
 
+    def announce(state: str) -> None:
+        _announce(job, state)
+
     if quiet:
-        return execute(job, threads=threads or None)
+        return execute(job, force=force, threads=threads or None, on_state=announce)
     columns = (
         TextColumn("[bold]{task.description}"),
         BarColumn(),
@@ -163,22 +208,36 @@ def _run_with_progress(job, threads: int, quiet: bool) -> dict:
         TextColumn("{task.fields[sps]:.1f} M robot-steps/s"),
         TimeElapsedColumn(),
     )
-    with Progress(*columns, console=console) as progress:
+    progress = Progress(*columns, console=console)
+    task, started, steps = None, 0.0, 0.0
+
+    def on_state(state: str) -> None:
+        nonlocal task, started
+        announce(state)
+        progress.start()
         g = job.config["ga"]["generations"]
-        task = progress.add_task(
-            f"{job.config['case']} seed={job.config['seed']}", total=g, mean=0, best=0, sps=0
+        name = f"{job.config['case']} seed={job.config['seed']}"
+        task = progress.add_task(name, total=g, mean=0, best=0, sps=0)
+        started = time.perf_counter()
+
+    def on_generation(row: dict) -> None:
+        nonlocal steps
+        steps += row["robot_steps_per_s"] * row["seconds"]  # this generation's robot-steps
+        progress.update(
+            task,
+            advance=1,
+            mean=row["fitness_mean"],
+            best=row["fitness_best"],
+            sps=steps / max(time.perf_counter() - started, 1e-9) / 1e6,
         )
 
-        def on_generation(row: dict) -> None:
-            progress.update(
-                task,
-                advance=1,
-                mean=row["fitness_mean"],
-                best=row["fitness_best"],
-                sps=row["robot_steps_per_s"] / 1e6,
-            )
-
-        return execute(job, threads=threads or None, on_generation=on_generation)
+    try:
+        return execute(
+            job, force=force, threads=threads or None, on_generation=on_generation,
+            on_state=on_state,
+        )  # fmt: skip
+    finally:
+        progress.stop()
 
 
 def _print_summary(job, manifest: dict) -> None:
@@ -187,7 +246,7 @@ def _print_summary(job, manifest: dict) -> None:
         f"{manifest['case']} seed={manifest['seed']}: final mean fitness "
         f"{manifest['final_fitness_mean']:+.4f}, best trial {manifest['final_fitness_best']:+.4f}; "
         f"{t['robot_steps'] / 1e6:.1f} M robot-steps in {t['seconds']:.2f} s "
-        f"({t['robot_steps_per_s'] / 1e6:.0f} M/s)"
+        f"({t['robot_steps_per_s'] / 1e6:.1f} M robot-steps/s)"
     )
     out_console.print(f"results: {job.path}")
 
@@ -239,7 +298,7 @@ def sweep(
 
     from coevo import results
     from coevo.config import ConfigError
-    from coevo.sweep import SweepError, check_scheduler, plan
+    from coevo.sweep import SweepError, SweepStopped, check_scheduler, decide, plan, states_of
 
     if backend not in ("loky", "dask"):
         _fail(f"--backend {backend} is unknown; choose one of: loky, dask")
@@ -250,32 +309,38 @@ def sweep(
         planned = plan(list(overrides or []), out)
     except (ConfigError, SweepError) as exc:
         _fail(str(exc))
-    states = [results.status(j.path, j.hash) for j in planned]
+    states = states_of(planned)
     if dry_run:
         _print_plan(planned, states)
         return
-    clash = next((j for j, s in zip(planned, states, strict=True) if s == "mismatch"), None)
-    if clash is not None and not force:
-        _fail(f"{clash.path} holds the results of another config; use --force or another --out")
     try:
+        todo = decide(planned, states, force)
         results.check_writable(out)
         if scheduler:
             check_scheduler(scheduler)
     except (results.ResultsError, SweepError) as exc:
         _fail(str(exc))
-    todo = [j for j, s in zip(planned, states, strict=True) if force or s != "complete"]
     if len(todo) < len(planned):
         console.print(f"{len(planned) - len(todo)} of {len(planned)} runs already complete")
-    if stale := states.count("stale"):
-        console.print(f"{stale} runs were made by other coevo code: redoing them")
+    for state in ("stale", "damaged"):
+        if n := states.count(state):
+            why = "were made by other coevo code" if state == "stale" else "are damaged"
+            console.print(f"{n} runs {why}: redoing them")
     t0 = time.perf_counter()
     try:
-        outcomes = _sweep_with_progress(todo, jobs, backend, scheduler, threads, quiet)
+        outcomes = _sweep_with_progress(todo, jobs, backend, scheduler, threads, quiet, force)
     except SweepError as exc:
         _fail(str(exc))
+    except SweepStopped as exc:
+        _fail(str(exc), code=1)
     wall = time.perf_counter() - t0
     failed = [o for o in outcomes if not o.ok]
     _print_sweep_summary(planned, outcomes, wall)
+    computed = sum(o.computed for o in outcomes)
+    out_console.print(
+        f"{len(planned)} runs: {computed} computed now, {len(planned) - computed - len(failed)} "
+        f"complete already or by another process, {len(failed)} failed"
+    )
     for o in failed:
         console.print(
             f"[bold red]failed:[/] {escape(f'{o.label}: {o.error} ({o.path})')}", soft_wrap=True
@@ -285,7 +350,7 @@ def sweep(
         raise typer.Exit(1)
 
 
-def _sweep_with_progress(todo, jobs, backend, scheduler, threads, quiet):
+def _sweep_with_progress(todo, jobs, backend, scheduler, threads, quiet, force):
     from rich.progress import (
         BarColumn,
         MofNCompleteColumn,
@@ -297,7 +362,13 @@ def _sweep_with_progress(todo, jobs, backend, scheduler, threads, quiet):
 
     from coevo.sweep import execute
 
-    kwargs = dict(n_jobs=jobs, backend=backend, scheduler=scheduler, threads=threads or None)
+    def on_wait(n: int) -> None:
+        console.print(f"waiting for {n} run(s) that another coevo process is writing")
+
+    kwargs = dict(
+        n_jobs=jobs, backend=backend, scheduler=scheduler, threads=threads or None, force=force,
+        on_wait=on_wait,
+    )  # fmt: skip
     if quiet or not todo:
         try:
             return execute(todo, **kwargs)
@@ -358,7 +429,8 @@ def _print_plan(planned, states) -> None:
 
 
 def _print_sweep_summary(planned, outcomes, wall: float) -> None:
-    """Per case (and variant): runs, failures, mean final fitness over seeds, time."""
+    """Per case (and variant): complete runs, failed runs, mean +- std of the final fitness over
+    the complete runs, their summed run time."""
     import statistics
 
     from rich.table import Table
@@ -380,22 +452,28 @@ def _print_sweep_summary(planned, outcomes, wall: float) -> None:
             if o is not None and not o.ok:
                 failed += 1
                 continue
+            if results.status(job.path, job.hash) != "complete":
+                continue
             manifest = results.read_json(job.path / results.MANIFEST) or {}
-            if "final_fitness_mean" in manifest:
-                finals.append(manifest["final_fitness_mean"])
-                seconds += manifest.get("timings", {}).get("seconds", 0.0)
-        spread = statistics.stdev(finals) if len(finals) > 1 else 0.0
-        fitness = f"{statistics.mean(finals):+.4f} +- {spread:.4f}" if finals else "-"
-        table.add_row(case, var, str(len(members)), str(failed), fitness, f"{seconds:.1f} s")
+            finals.append(manifest["final_fitness_mean"])
+            seconds += manifest.get("timings", {}).get("seconds", 0.0)
+        fitness = "-"
+        if finals:
+            fitness = f"{statistics.mean(finals):+.4f}"
+            if len(finals) > 1:
+                fitness += f" +- {statistics.stdev(finals):.4f}"
+        table.add_row(case, var, str(len(finals)), str(failed), fitness, f"{seconds:.1f} s")
     out_console.print(table)
 
 
 PLOT_HELP = (
     "Draw the paper's figures and a statistical summary from the Parquet results of every run "
-    "folder below DIR (one run, a sweep, or several sweeps)."
+    "folder below DIR (one run, a sweep, or several sweeps). Damaged runs are skipped with a "
+    "warning; runs made by several versions of coevo's code get a warning too (pick one with "
+    "--digest)."
 )
 PLOT_EPILOG = (
-    "\b\nWrites into DIR/figures (or --out):\n"
+    "\b\nWrites into DIR/figures, or <DIR>-figures beside a single run folder (or --out):\n"
     "  fig3_fitness.png/.svg      Fig. 3: mean fitness over generations, per case and variant\n"
     "  fig4_trajectory.png/.svg   Fig. 4: one episode of a champion (--run, or the best seed)\n"
     "  structures.png/.svg        learned structures: layers x behaviours, next to the hand one\n"
@@ -403,6 +481,7 @@ PLOT_EPILOG = (
     "  summary.csv, comparisons.csv\n"
     "\b\nExamples:\n"
     "  coevo plot outputs/\n"
+    "  coevo plot outputs/ --where structure.search=exact --digest 93f3f62c0c7e\n"
     "  coevo plot outputs/ --run outputs/evolve_learn/seed=3 --out figures/"
 )
 
@@ -413,20 +492,77 @@ def plot(
         Path, typer.Argument(metavar="DIR", help="A results folder (any tree of run folders).")
     ],
     out: Annotated[
-        Path | None, typer.Option("--out", "-o", help="Figures folder (default DIR/figures).")
+        Path | None,
+        typer.Option(
+            "--out",
+            "-o",
+            help="Figures folder (default DIR/figures; beside a single run folder: <DIR>-figures).",
+        ),
     ] = None,
     run: Annotated[
         Path | None, typer.Option("--run", help="The run folder whose champion Fig. 4 shows.")
     ] = None,
+    where: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--where",
+            "-w",
+            metavar="KEY=VALUE",
+            help="Only runs whose config key "
+            "(e.g. structure.search) or code_digest has this value; repeatable.",
+        ),
+    ] = None,
+    digest: Annotated[
+        str | None,
+        typer.Option("--digest", help="Only runs made by this code digest (--where code_digest=)."),
+    ] = None,
     dpi: Annotated[int, typer.Option("--dpi", min=30, max=600, help="PNG resolution.")] = 150,
 ) -> None:
+    from coevo import results
     from coevo.plots import PlotError, make_figures, print_report
 
     try:
-        report = make_figures(root, out=out, run=run, dpi=dpi)
-    except PlotError as exc:
+        filters = results.parse_where([*(where or []), *([f"code_digest={digest}"] * bool(digest))])
+    except results.ResultsError as exc:
+        _fail(str(exc))
+    if out is None and any((root / n).exists() for n in (results.MANIFEST, results.CONFIG)):
+        out = root.parent / f"{root.name}-figures"  # never write into a run folder
+    try:
+        report = make_figures(root, out=out, run=run, dpi=dpi, where=filters)
+    except (PlotError, results.ResultsError) as exc:
         _fail(str(exc))
     print_report(report, out_console, warn=console)
+
+
+VERIFY_HELP = (
+    "Check every run folder below DIR against its manifest: each file's size and SHA-256. Lists "
+    "the damaged runs (the next sweep redoes them; plot skips them). Exit code 0: all complete "
+    "runs intact; 1: damaged runs found; 2: bad input."
+)
+
+
+@app.command(help=VERIFY_HELP)
+def verify(
+    root: Annotated[Path, typer.Argument(metavar="DIR", help="A results folder.")],
+) -> None:
+    from coevo import results
+
+    if not root.is_dir():
+        _fail(f"{root} {'is not a folder' if root.exists() else 'does not exist'}")
+    found = results.find_runs(root, hashes=True)
+    if not (found.complete or found.damaged or found.other):
+        _fail(f"no run folders under {root} (looked for <case>/seed=<k>/ folders)")
+    for path, why in found.damaged:
+        out_console.print(f"damaged: {path}: {why}", markup=False)
+    unchecked = sum(not isinstance(r.manifest.get("files"), dict) for r in found.complete)
+    note = f" ({unchecked} made by older coevo record no hashes)" if unchecked else ""
+    out_console.print(
+        f"{len(found.complete)} complete runs intact{note}, {len(found.damaged)} damaged, "
+        f"{len(found.other)} incomplete or failed"
+    )
+    if found.damaged:
+        console.print("damaged runs found: run the same sweep again to redo them")
+        raise typer.Exit(1)
 
 
 @app.command(help="Measure the kernel, a paper-size run and the speed-up over the reference.")
@@ -459,8 +595,16 @@ def main() -> None:
         sys.exit(getattr(exc, "exit_code", 2))
     except (KeyboardInterrupt, typer.Abort):
         console.print("[bold red]interrupted[/]")
-        sys.exit(130)
-    sys.exit(code if isinstance(code, int) else 0)
+        code = 130
+    code = code if isinstance(code, int) else 0
+    if code == 130:  # interrupted and reported: leave at once. The interpreter's shutdown can
+        # otherwise still die of the signal (exit status -2 instead of 130), as seen after numba
+        import os
+
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(130)
+    sys.exit(code)
 
 
 if __name__ == "__main__":

@@ -171,7 +171,7 @@ def compose_many(override_lists: Iterable[Sequence[str]]) -> list[DictConfig]:
                 cfg = hydra_compose(config_name="config", overrides=overrides)
             except Exception as exc:  # Hydra and OmegaConf errors: report the cause in one line
                 raise ConfigError(_explain(exc, overrides)) from None
-            validate(cfg)
+            validate(cfg, given={o.split("=", 1)[0].lstrip("+~") for o in overrides})
             out.append(cfg)
     GlobalHydra.instance().clear()
     return out
@@ -222,8 +222,18 @@ def _check(ok: bool, key: str, value: Any, allowed: str) -> None:
         raise ConfigError(f"{key}={value} is out of range: {allowed}")
 
 
-def validate(cfg: DictConfig | Config) -> None:
-    """Ranges and cross-field rules that the schema's types cannot express."""
+def _check_pair(ok: bool, key: str, value: Any, allowed: str, other: tuple, given) -> None:
+    """A rule between two keys: name ``key``, unless only the other one, ``(key, value,
+    allowed)``, was set by the user (``given``: the keys of the overrides)."""
+    if not ok and other[0] in given and key not in given:
+        raise ConfigError(f"{other[0]}={other[1]} is out of range: {other[2]}")
+    _check(ok, key, value, allowed)
+
+
+def validate(cfg: DictConfig | Config, given: Iterable[str] = ()) -> None:
+    """Ranges and cross-field rules that the schema's types cannot express. ``given``: the keys
+    the user set; a rule between two keys names the one the user set."""
+    given = set(given)
     c = cfg if isinstance(cfg, Config) else to_config(cfg, check=False)
     from coevo.tasks import TASKS
 
@@ -265,17 +275,21 @@ def validate(cfg: DictConfig | Config) -> None:
     _check(g.population >= 2, "ga.population", g.population, "must be >= 2")
     _check(g.trials >= 1, "ga.trials", g.trials, "must be >= 1")
     _check(g.episodes >= 1, "ga.episodes", g.episodes, "must be >= 1")
-    _check(
+    _check_pair(
         1 <= g.fitness_episodes <= g.episodes,
         "ga.fitness_episodes",
         g.fitness_episodes,
         f"must be in [1, ga.episodes={g.episodes}]",
+        ("ga.episodes", g.episodes, f"must be >= ga.fitness_episodes={g.fitness_episodes}"),
+        given,
     )
-    _check(
+    _check_pair(
         0 <= g.elites < g.population,
         "ga.elites",
         g.elites,
         f"must be in [0, ga.population={g.population})",
+        ("ga.population", g.population, f"must be > ga.elites={g.elites}"),
+        given,
     )
     for key in ("p_crossover", "p_hard", "p_soft"):
         value = getattr(g, key)
@@ -288,7 +302,14 @@ def validate(cfg: DictConfig | Config) -> None:
     _check(a.theta >= 0, "ga.adapt.theta", a.theta, "must be >= 0")
     _check(a.gamma >= 0, "ga.adapt.gamma", a.gamma, "must be >= 0")
     _check(a.l1 >= 1, "ga.adapt.l1", a.l1, "must be >= 1")
-    _check(a.l2 > a.l1, "ga.adapt.l2", a.l2, f"must be > ga.adapt.l1={a.l1}")
+    _check_pair(
+        a.l2 > a.l1,
+        "ga.adapt.l2",
+        a.l2,
+        f"must be > ga.adapt.l1={a.l1}",
+        ("ga.adapt.l1", a.l1, f"must be < ga.adapt.l2={a.l2}"),
+        given,
+    )
 
 
 def to_config(cfg: DictConfig | dict, check: bool = True) -> Config:

@@ -43,10 +43,12 @@ from coevo.results import (
     MANIFEST,
     TABLES,
     Run,
+    digest_warning,
     find_runs,
     flatten,
     format_value,
     read_json,
+    select,
     write_atomic,
 )
 
@@ -364,18 +366,22 @@ def _palette(n: int) -> list[str]:
     return [cmap(i % 20) for i in range(n)]
 
 
-def load_results(root: Path | str) -> Results:
-    """Every usable run below ``root``, grouped by case and variant (paper order). Incomplete,
-    failed, corrupt and duplicate runs are skipped with a warning each; PlotError if none is
-    left."""
+def load_results(root: Path | str, where: Sequence[tuple[str, str]] = ()) -> Results:
+    """Every usable run below ``root`` (matching ``where``, see :func:`coevo.results.select`),
+    grouped by case and variant (paper order). Incomplete, failed, damaged, corrupt and duplicate
+    runs are skipped with a warning each, runs of several code digests get one; PlotError if none
+    is left."""
     root = Path(root)
     if not root.exists():
         raise PlotError(f"{root} does not exist")
     if not root.is_dir():
         raise PlotError(f"{root} is not a folder")
-    complete, other = find_runs(root)
+    found = find_runs(root)
+    complete, other = select(found.complete, where), found.other
     warnings = [f"skipped {p}: {_skip_reason(p)}" for p in other]
-    skipped = len(other)
+    warnings += [f"skipped {p}: damaged ({why})" for p, why in found.damaged]
+    warnings += [w for w in [digest_warning(complete)] if w]
+    skipped = len(other) + len(found.damaged)
     loaded: list[RunData] = []
     for run in complete:
         try:
@@ -384,7 +390,9 @@ def load_results(root: Path | str) -> Results:
             warnings.append(f"skipped {run.path}: {exc}")
             skipped += 1
     if not loaded:
-        if not complete and not other:
+        if where and found.complete and not complete:
+            raise PlotError(f"no complete run under {root} matches --where {where}")
+        if not complete and not other and not found.damaged:
             raise PlotError(f"no run folders under {root} (looked for <case>/seed=<k>/ folders)")
         detail = f": {warnings[0].removeprefix('skipped ')}" if warnings else ""
         more = f" (and {skipped - 1} more)" if skipped > 1 else ""
@@ -965,7 +973,7 @@ def _fig4_source(
     else the best seed (highest final mean fitness) of the first case present in paper order."""
     if run is not None:
         run = Path(run)
-        complete, _ = find_runs(run) if run.is_dir() else ([], [])
+        complete = find_runs(run).complete if run.is_dir() else []
         match = [r for r in complete if r.path.resolve() == run.resolve()]
         if not match:
             if not run.is_dir():
@@ -1005,7 +1013,11 @@ def _fig4_title(label: str, data: RunData) -> str:
 
 
 def make_figures(
-    root: Path, out: Path | None = None, run: Path | None = None, dpi: int = 150
+    root: Path,
+    out: Path | None = None,
+    run: Path | None = None,
+    dpi: int = 150,
+    where: Sequence[tuple[str, str]] = (),
 ) -> PlotReport:
     """Read every run below ``root`` and write the four figures (PNG and SVG), ``summary.csv``
     and ``comparisons.csv`` into ``out`` (default ``root/figures``). ``run``: the run folder for
@@ -1013,7 +1025,7 @@ def make_figures(
     PNG files. PlotError (one line) for a missing folder, no usable run, an unusable ``run`` or an
     unwritable ``out``."""
     root = Path(root)
-    results = load_results(root)
+    results = load_results(root, where)
     warnings = list(results.warnings)
     traj, traj_config, title, traj_path = _fig4_source(results, run, warnings)
     out = Path(out) if out is not None else root / "figures"

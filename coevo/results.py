@@ -1,25 +1,33 @@
-"""Run folders: layout, atomic writes, completeness, and loading a tree of runs.
+"""Run folders: layout, durable writes, completeness, swaps, and loading a tree of runs.
 
 A run folder is ``<out>/<case>/[<variant>/]seed=<k>/`` and holds ``config.yaml``,
 ``overrides.yaml``, ``generations.parquet``, ``trials.parquet``, ``trajectory.parquet``,
-``champion.json`` and, written last, ``manifest.json``. Every file is written to a temporary name in
-the same folder and moved into place with ``os.replace``, so a folder without a manifest is
-incomplete (it is redone, never read) and a folder's files always come from one config: the manifest
-carries the config's hash."""
+``champion.json`` and, written last, ``manifest.json``, which records every other file's size and
+SHA-256. A run is built in a hidden sibling folder (``.seed=<k>.new-<pid>``): every file is written
+to a temporary name, flushed to disk (fsync) and moved into place, the folder is flushed, then the
+manifest is written and flushed, and only then is the new folder swapped in for the old one with
+renames, so that at every instant the folder holds either the complete old run or the complete new
+one. A folder without a manifest is incomplete (it is redone, never read); a folder whose files do
+not match its manifest is damaged."""
 
 from __future__ import annotations
 
+import ctypes
 import datetime as _dt
+import errno
+import glob
 import hashlib
 import json
 import os
 import re
+import shutil
+import tempfile
+from collections import Counter
 from collections.abc import Iterator, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import pandas as pd
 import yaml
 
 from coevo import __version__, code_digest
@@ -89,14 +97,28 @@ def run_dir(out: Path | str, case: str, seed: int, variant: str | None = None) -
 
 
 def write_atomic(path: Path, write) -> None:
-    """``write(tmp)`` to a temporary name in the same folder, then move it into place."""
+    """``write(tmp)`` to a temporary name in the same folder, flush it to disk (fsync), then move
+    it into place."""
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     try:
         write(tmp)
+        _fsync(tmp)
         os.replace(tmp, path)
     finally:
         if tmp.exists():
             tmp.unlink()
+
+
+def _fsync(path: Path) -> None:
+    """Flush a file, or a folder's entries, to disk (a no-op where the OS cannot)."""
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    except OSError as exc:  # some file systems cannot fsync a folder
+        if exc.errno not in (errno.EINVAL, errno.ENOTSUP, errno.EBADF):
+            raise
+    finally:
+        os.close(fd)
 
 
 def write_text(path: Path, text: str) -> None:
@@ -113,27 +135,96 @@ def load_yaml(path: Path) -> Any:
 
 
 def read_json(path: Path) -> dict | None:
+    """A JSON object, or None when the file is missing, unreadable or not an object."""
     try:
-        return json.loads(path.read_text())
+        data = json.loads(path.read_text())
     except (OSError, ValueError):
         return None
+    return data if isinstance(data, dict) else None
+
+
+def file_record(path: Path) -> dict:
+    """What a manifest records of a file: its size and SHA-256."""
+    digest = hashlib.sha256()
+    with path.open("rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return {"size": path.stat().st_size, "sha256": digest.hexdigest()}
+
+
+def damage(path: Path, manifest: dict, hashes: bool = False) -> str | None:
+    """Why a run folder's files do not match its manifest (sizes; with ``hashes`` also SHA-256),
+    or None when they match. A manifest that records no sizes (older coevo) cannot be checked."""
+    files = manifest.get("files")
+    if not isinstance(files, dict):
+        return None
+    for name, record in sorted(files.items()):
+        file = path / name
+        if not file.is_file():
+            return f"{name} is missing"
+        record = record if isinstance(record, dict) else {}
+        size = file.stat().st_size
+        if record.get("size") not in (None, size):
+            return f"{name} has {size} bytes, its manifest says {record['size']}"
+        if hashes and record.get("sha256") != file_record(file)["sha256"]:
+            return f"{name} does not match its SHA-256 in the manifest"
+    return None
+
+
+def other_code(manifest: dict) -> bool:
+    """Whether a manifest was written by other coevo code (another code digest or version)."""
+    return manifest.get("code_digest") != code_digest() or (
+        manifest.get("coevo_version", __version__) != __version__
+    )
+
+
+# The states of a run folder, and what a run or a sweep does with each (see :func:`status`).
+REDO = frozenset({"absent", "incomplete", "failed", "stale", "damaged"})  # (re)computed
+REFUSE = frozenset({"mismatch", "unreadable"})  # stop, unless --force
 
 
 def status(path: Path, config_hash: str) -> str:
-    """``absent``, ``complete`` (same config, same code), ``stale`` (same config, made by other
-    coevo code: its numbers may differ), ``incomplete`` (same config, or no config yet),
-    ``failed`` (same config, marked failed) or ``mismatch`` (the folder holds another config)."""
+    """The state of a run folder for a config:
+
+    - ``absent``; ``incomplete`` (no manifest yet, same config or none); ``failed`` (marked so);
+    - ``complete`` (same config, same code, every file the size its manifest says);
+    - ``stale`` (made by other coevo code, another digest or version, whatever its config: the
+      numbers may differ, and an upgrade may add config keys);
+    - ``damaged`` (same config and code, but a file is missing or has another size);
+    - ``unreadable`` (its manifest.json or config.yaml cannot be read: what it holds is unknown);
+    - ``mismatch`` (the folder holds another config, made by this code).
+    """
     if not path.exists():
         return "absent"
-    manifest = read_json(path / MANIFEST)
-    if manifest is not None:
+    if (path / MANIFEST).exists():
+        manifest = read_json(path / MANIFEST)
+        if manifest is None or manifest.get("status") != "complete":
+            return "unreadable"
+        if other_code(manifest):
+            return "stale"
         if manifest.get("config_hash") != config_hash:
             return "mismatch"
-        return "complete" if manifest.get("code_digest") == code_digest() else "stale"
-    stored = folder_hash(path)
-    if stored is not None and stored != config_hash:
-        return "mismatch"
+        return "damaged" if damage(path, manifest) else "complete"
+    if (path / CONFIG).exists():
+        stored = folder_hash(path)
+        if stored is None:
+            return "unreadable"
+        if stored != config_hash:
+            return "mismatch"
     return "failed" if (path / FAILED).exists() else "incomplete"
+
+
+def explain(path: Path, state: str) -> str:
+    """One line for the user: why a folder in state ``state`` is not simply (re)done."""
+    if state == "mismatch":
+        return f"{path} holds the results of another config; use --force to replace them"
+    if state == "unreadable":
+        what = MANIFEST if (path / MANIFEST).exists() else CONFIG
+        return f"{path} is damaged: its {what} is unreadable; use --force to replace it"
+    if state == "damaged":
+        manifest = read_json(path / MANIFEST) or {}
+        return f"{path} is damaged: {damage(path, manifest) or 'its files changed'}"
+    return f"{path} is {state}"
 
 
 def folder_hash(path: Path) -> str | None:
@@ -142,13 +233,16 @@ def folder_hash(path: Path) -> str | None:
 
     try:
         data = load_yaml(path / CONFIG)
-    except (OSError, yaml.YAMLError):
+    except (OSError, yaml.YAMLError, ValueError):
         return None
-    return config_hash(data) if isinstance(data, dict) else None
+    try:
+        return config_hash(data) if isinstance(data, dict) else None
+    except (TypeError, ValueError):  # not JSON-able: not a config of ours
+        return None
 
 
 def check_writable(out: Path | str) -> None:
-    """Raise ResultsError unless ``out`` could be created and written; creates nothing."""
+    """Raise ResultsError unless ``out`` could be created and written; leaves nothing behind."""
     out = Path(out).absolute()
     existing = out
     while not existing.exists() and existing != existing.parent:
@@ -157,10 +251,34 @@ def check_writable(out: Path | str) -> None:
         raise ResultsError(f"--out {out} cannot be written: {existing} is not a folder")
     if not os.access(existing, os.W_OK | os.X_OK):
         raise ResultsError(f"--out {out} cannot be written: {existing} is not writable")
+    try:  # os.access says yes to root everywhere, even in /proc: try it
+        os.rmdir(tempfile.mkdtemp(prefix=".coevo-probe-", dir=existing))
+    except OSError as exc:
+        raise ResultsError(f"--out {out} cannot be written: {existing}: {_reason(exc)}") from None
+
+
+def check_folder(path: Path) -> None:
+    """Raise ResultsError unless a run folder (if present) and its parent can be written, so
+    that a redo can build beside it and swap it out."""
+    for folder in (path, path.parent):
+        if folder.exists() and not os.access(folder, os.W_OK | os.X_OK):
+            raise ResultsError(f"{path} cannot be written: {folder} is read-only")
+
+
+def _reason(exc: OSError) -> str:
+    return exc.strerror or str(exc) or type(exc).__name__
+
+
+def disk_full(exc: BaseException) -> bool:
+    """Whether an error means the disk (or the user's quota) is full."""
+    if not isinstance(exc, OSError):
+        return False
+    return exc.errno in (errno.ENOSPC, errno.EDQUOT) or "No space left" in str(exc)
 
 
 def prepare(path: Path, config: dict, overrides: Sequence[str]) -> None:
-    """Claim a run folder for this config: clear what an earlier attempt left, write the config."""
+    """Make ``path`` a fresh folder for this config: clear what an earlier attempt left in it,
+    write the config. Jobs call it on the hidden build folder, never on a complete run."""
     path.mkdir(parents=True, exist_ok=True)
     for name in (MANIFEST, FAILED, CHAMPION, *(f"{t}.parquet" for t in TABLES)):
         (path / name).unlink(missing_ok=True)
@@ -170,17 +288,28 @@ def prepare(path: Path, config: dict, overrides: Sequence[str]) -> None:
     write_text(path / OVERRIDES, yaml.safe_dump(list(overrides)))
 
 
+def build_dir(path: Path) -> Path:
+    """The hidden sibling folder in which a new run of ``path`` is built."""
+    return path.with_name(f".{path.name}.new-{os.getpid()}")
+
+
 def write_run(path: Path, result, config: dict, config_hash: str, overrides: Sequence[str]) -> dict:
-    """Write a finished run's tables and champion into a folder claimed by :func:`prepare`, then the
-    manifest, last; returns the manifest."""
+    """Write a finished run's tables and champion into a folder made by :func:`prepare`, flush
+    them, then the manifest (sizes and SHA-256 of every file), last; returns the manifest."""
     for name in TABLES:
-        frame: pd.DataFrame = getattr(result, name)
+        frame = getattr(result, name)  # a pandas DataFrame
         write_atomic(path / f"{name}.parquet", lambda tmp, f=frame: f.to_parquet(tmp, index=False))
     write_json(path / CHAMPION, result.champion)
+    _fsync(path)
     last = result.generations.iloc[-1]
     timings = dict(result.timings)
     if timings.get("seconds"):
         timings["robot_steps_per_s"] = timings["robot_steps"] / timings["seconds"]
+    files = {
+        p.name: file_record(p)
+        for p in sorted(path.iterdir())
+        if p.is_file() and not p.name.startswith(".") and p.name != MANIFEST
+    }
     manifest = {
         "status": "complete",
         "coevo_version": __version__,
@@ -193,16 +322,77 @@ def write_run(path: Path, result, config: dict, config_hash: str, overrides: Seq
         "final_fitness_mean": float(last["fitness_mean"]),
         "final_fitness_best": float(last["fitness_best"]),
         "timings": timings,
-        "files": sorted(p.name for p in path.iterdir() if not p.name.startswith(".")),
+        "files": files,
     }
     write_json(path / MANIFEST, manifest)
+    _fsync(path)
     return manifest
 
 
+_RENAME_EXCHANGE = 2  # renameat2(2) flag (Linux >= 3.15)
+_AT_FDCWD = -100
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Swap two paths in one atomic step (Linux ``renameat2(RENAME_EXCHANGE)``); False where the
+    OS or the file system cannot."""
+    try:
+        renameat2 = ctypes.CDLL(None, use_errno=True).renameat2
+    except (AttributeError, OSError):
+        return False
+    if renameat2(_AT_FDCWD, os.fsencode(a), _AT_FDCWD, os.fsencode(b), _RENAME_EXCHANGE) == 0:
+        return True
+    code = ctypes.get_errno()
+    if code in (errno.EINVAL, errno.ENOSYS, errno.ENOTSUP, errno.ENOENT):
+        return False
+    raise OSError(code, os.strerror(code), str(b))
+
+
+def swap_in(new: Path, path: Path) -> None:
+    """Put the complete folder ``new`` at ``path`` and remove what was there. With
+    ``RENAME_EXCHANGE`` one of the two complete folders is at ``path`` at every instant; without
+    it (e.g. NFS) the old one is renamed away first, and a crash between the two renames leaves
+    the new run complete in ``new``, which :func:`clean_leftovers` moves into place."""
+    if path.exists() and _exchange(new, path):
+        old: Path | None = new
+    else:
+        old = None
+        if path.exists():
+            old = path.with_name(f".{path.name}.old-{os.getpid()}")
+            os.rename(path, old)
+        os.rename(new, path)
+    _fsync(path.parent)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def leftovers(path: Path) -> list[Path]:
+    """Hidden build or old folders beside ``path`` that a killed process left."""
+    base = f".{glob.escape(path.name)}"
+    return sorted(path.parent.glob(f"{base}.new-*")) + sorted(path.parent.glob(f"{base}.old-*"))
+
+
+def clean_leftovers(path: Path) -> None:
+    """Remove what killed processes left beside ``path`` (call it under the folder's lock); a
+    complete run left there by a crash in the middle of a swap is moved into place first."""
+    found = [p for p in leftovers(path) if p.is_dir()]
+    if found and not (path / MANIFEST).exists():
+        for candidate in found:
+            manifest = read_json(candidate / MANIFEST)
+            if manifest is not None and not damage(candidate, manifest):
+                swap_in(candidate, path)
+                break
+    for folder in found:
+        if folder.exists():
+            shutil.rmtree(folder, ignore_errors=True)
+
+
 def mark_failed(path: Path, error: str, overrides: Sequence[str], detail: str = "") -> None:
-    """Mark a folder as failed (no manifest, so it is redone next time)."""
+    """Mark a folder as failed (no manifest, so it is redone next time). A folder that holds a
+    run (a manifest) is left as it is: a failed redo never costs the old results."""
+    if (path / MANIFEST).exists():
+        return
     path.mkdir(parents=True, exist_ok=True)
-    (path / MANIFEST).unlink(missing_ok=True)
     record = {"status": "failed", "error": error, "overrides": list(overrides), "detail": detail}
     write_json(path / FAILED, record)
 
@@ -216,22 +406,93 @@ class Run:
     config: dict
 
 
-def find_runs(root: Path | str) -> tuple[list[Run], list[Path]]:
-    """Complete runs below ``root`` (sorted by path), and the run folders that are not complete."""
-    root = Path(root)
-    complete, other = [], []
-    for folder in sorted(_run_folders(root)):
+@dataclass
+class Found:
+    """The run folders below a root: complete ones, damaged ones (with the reason), and the
+    others (incomplete or failed). Unpacks as ``complete, others`` (damaged ones counted among
+    the others), as ``find_runs`` returned before damaged runs were told apart."""
+
+    complete: list[Run] = field(default_factory=list)
+    other: list[Path] = field(default_factory=list)
+    damaged: list[tuple[Path, str]] = field(default_factory=list)
+
+    def __iter__(self) -> Iterator[Any]:
+        yield self.complete
+        yield sorted([*self.other, *(p for p, _ in self.damaged)])
+
+
+def find_runs(root: Path | str, hashes: bool = False) -> Found:
+    """Every run folder below ``root`` (sorted by path), sorted into complete, damaged and other
+    ones. A complete run's files have the sizes its manifest records; ``hashes``: their SHA-256
+    too (what ``coevo verify`` checks)."""
+    found = Found()
+    for folder in sorted(_run_folders(Path(root))):
+        if not (folder / MANIFEST).exists():
+            found.other.append(folder)
+            continue
         manifest = read_json(folder / MANIFEST)
         if manifest is None or manifest.get("status") != "complete":
-            other.append(folder)
+            found.damaged.append((folder, f"{MANIFEST} is unreadable"))
             continue
         try:
             config = load_yaml(folder / CONFIG)
-        except (OSError, yaml.YAMLError):
-            other.append(folder)
+        except (OSError, yaml.YAMLError, ValueError):
+            found.damaged.append((folder, f"{CONFIG} is unreadable"))
             continue
-        complete.append(Run(folder, manifest, config))
-    return complete, other
+        reason = damage(folder, manifest, hashes=hashes)
+        if reason:
+            found.damaged.append((folder, reason))
+            continue
+        found.complete.append(Run(folder, manifest, config))
+    return found
+
+
+def digest_counts(runs: Sequence[Run]) -> Counter:
+    """How many runs each code digest made (None: a manifest that records none)."""
+    return Counter(r.manifest.get("code_digest") for r in runs)
+
+
+def digest_warning(runs: Sequence[Run]) -> str | None:
+    """One line when the runs were made by more than one version of coevo's code."""
+    counts = digest_counts(runs)
+    if len(counts) < 2:
+        return None
+    parts = ", ".join(f"{n} by {d or 'unknown'}" for d, n in counts.most_common())
+    return (
+        f"these runs were made by {len(counts)} versions of coevo's code ({parts}); pick one "
+        "with --digest DIGEST"
+    )
+
+
+def parse_where(items: Sequence[str]) -> list[tuple[str, str]]:
+    """``KEY=VALUE`` filters (flattened config keys such as ``structure.search``, or the
+    manifest's ``code_digest`` or ``coevo_version``); ResultsError for a malformed one."""
+    out = []
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise ResultsError(f"--where {item}: expected KEY=VALUE, e.g. structure.search=exact")
+        out.append((key.strip(), value.strip()))
+    return out
+
+
+_MANIFEST_KEYS = ("code_digest", "coevo_version")
+_MISSING = object()
+
+
+def select(runs: Sequence[Run], where: Sequence[tuple[str, str]]) -> list[Run]:
+    """The runs matching every ``(key, value)`` filter (values compared as override text)."""
+
+    def value(run: Run, key: str) -> Any:
+        if key in _MANIFEST_KEYS:
+            return run.manifest.get(key)
+        return flatten(run.config if isinstance(run.config, dict) else {}).get(key, _MISSING)
+
+    for key, _ in where:
+        if runs and all(value(r, key) is _MISSING for r in runs):
+            known = sorted({k for r in runs for k in flatten(r.config or {})} | set(_MANIFEST_KEYS))
+            raise ResultsError(f"--where {key}: no run has this key; keys: {', '.join(known)}")
+    return [r for r in runs if all(format_value(value(r, k)) == v for k, v in where)]
 
 
 def _run_folders(root: Path) -> Iterator[Path]:

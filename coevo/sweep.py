@@ -15,10 +15,11 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import decimal
 import io
+import math
 import os
 import re
-import traceback
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -69,7 +70,9 @@ def desugar_seeds(overrides: Sequence[str]) -> list[str]:
 
 
 def expand(overrides: Sequence[str]) -> list[list[str]]:
-    """The runs of a sweep: one list of single-value overrides per run, in cartesian order."""
+    """The runs of a sweep: one list of single-value overrides per run, in cartesian order.
+    SweepError for an empty sweep or one of more than MAX_RUNS runs, counted before any is
+    listed; ``glob(...)`` picks among a config group's options."""
     from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
     from hydra.core.override_parser.overrides_parser import OverridesParser
     from hydra.errors import HydraException
@@ -77,12 +80,76 @@ def expand(overrides: Sequence[str]) -> list[list[str]]:
     overrides = desugar_seeds(overrides)
     if not any(_key(o) == "case" for o in overrides):
         overrides = [ALL_CASES, *overrides]
+    parser = OverridesParser.create()
     try:
-        parsed = OverridesParser.create().parse_overrides(list(overrides))
+        parsed = [_unglob(o, parser) for o in parser.parse_overrides(list(overrides))]
+        last = {o.get_key_element(): o for o in parsed}  # a key given twice: the last one counts
+        sizes = {o.input_line: _size(o) for o in last.values()}
+        if empty := [line for line, n in sizes.items() if n == 0]:
+            raise SweepError(f"'{empty[0]}' has no values: the sweep would run nothing")
+        if (total := math.prod(sizes.values())) > MAX_RUNS:
+            raise SweepError(
+                f"the sweep has {total:,} runs, more than the {MAX_RUNS:,} coevo plans at once; "
+                "split it into smaller sweeps"
+            )
         batches = BasicSweeper.split_arguments(parsed, max_batch_size=None)
     except (HydraException, ValueError, TypeError) as exc:  # e.g. range(0,3,0)
+        if isinstance(exc, SweepError):
+            raise
         raise SweepError(" ".join(str(exc).split()) or type(exc).__name__) from None
     return [list(run) for run in batches[0]] if batches else [[]]
+
+
+MAX_RUNS = 100_000  # the largest sweep that is planned (every run composed and listed)
+
+
+def _size(override) -> int:
+    """The number of values of one override, counted without listing a range."""
+    from hydra.core.override_parser.types import RangeSweep
+
+    if not override.is_sweep_override():
+        return 1
+    if override.is_interval_sweep():
+        raise SweepError(
+            f"'{override.input_line}': interval() is a continuous range; coevo sweep takes "
+            "a,b,c, choice(...), range(...) and glob(...)"
+        )
+    value = override.value()
+    if isinstance(value, RangeSweep):
+        try:
+            start, stop, step = (decimal.Decimal(v) for v in (value.start, value.stop, value.step))
+            count = None if step == 0 else max(0, math.ceil((stop - start) / step))
+        except (ArithmeticError, ValueError, TypeError):
+            raise SweepError(f"'{override.input_line}': range() needs finite numbers") from None
+        if count is None:
+            raise SweepError(f"'{override.input_line}': range() arg 3 must not be zero (the step)")
+        return count
+    return sum(1 for _ in override.sweep_string_iterator())
+
+
+def _unglob(override, parser):
+    """A ``glob(...)`` sweep of a config group, as the list of the group's matching options."""
+    from hydra.core.override_parser.types import Glob
+
+    value = override.value() if override.is_sweep_override() else None
+    if not isinstance(value, Glob):
+        return override
+    from coevo.config import groups
+
+    options = groups()
+    key = override.key_or_group
+    if key not in options:
+        raise SweepError(
+            f"'{override.input_line}': glob() picks options of a config group; groups: "
+            f"{', '.join(options)}"
+        )
+    chosen = value.filter(options[key])
+    if not chosen:
+        raise SweepError(
+            f"'{override.input_line}' matches no option of {key}: {', '.join(options[key])}"
+        )
+    line = f"{override.get_key_element()}={','.join(chosen)}"
+    return parser.parse_overrides([line])[0]
 
 
 def _seed_of(run: Sequence[str]) -> int | None:
@@ -122,6 +189,29 @@ def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
     return jobs
 
 
+def states_of(jobs: Sequence[Job]) -> list[str]:
+    """The state of each job's folder (see :func:`coevo.results.status`)."""
+    from coevo import results
+
+    return [results.status(j.path, j.hash) for j in jobs]
+
+
+def decide(jobs: Sequence[Job], states: Sequence[str], force: bool = False) -> list[Job]:
+    """The resume policy, before any work: the jobs to send to the workers (all with ``force``,
+    else those not complete). ResultsError (one line) for a folder holding another config or an
+    unreadable one, unless ``force``. Each worker decides again under the folder's lock, so a run
+    another process finished meanwhile is skipped there."""
+    from coevo import results
+
+    if not force:
+        for job, state in zip(jobs, states, strict=True):
+            if state in results.REFUSE:
+                raise results.ResultsError(
+                    results.explain(job.path, state).replace("--force", "--force or another --out")
+                )
+    return [j for j, s in zip(jobs, states, strict=True) if force or s != "complete"]
+
+
 @dataclass
 class Outcome:
     """What a worker returns (small: it crosses process and network boundaries)."""
@@ -132,13 +222,26 @@ class Outcome:
     label: str
     ok: bool
     error: str = ""
+    computed: bool = False  # False: complete already (another process finished it meanwhile)
+    busy: bool = False  # another process holds the folder's lock
+    disk_full: bool = False  # the disk is full: the sweep stops
+
+
+class SweepStopped(RuntimeError):
+    """The sweep cannot go on (a full disk); the message is one line for the user."""
 
 
 def worker(
-    config: dict, overrides: list[str], path: str, threads: int, quiet: bool = True
+    config: dict,
+    overrides: list[str],
+    path: str,
+    threads: int,
+    quiet: bool = True,
+    force: bool = False,
 ) -> Outcome:
-    """Run one job; never raises for a failing run. ``quiet``: swallow anything printed (in a
-    worker process, where it would garble the parent's progress bar)."""
+    """Run one job; never raises for a failing run (the job marks it failed, under its lock).
+    ``quiet``: swallow anything printed (in a worker process, where it would garble the parent's
+    progress bar)."""
     from coevo import results
     from coevo.jobs import Job, RunBusy, execute
 
@@ -151,14 +254,13 @@ def worker(
         mute.enter_context(contextlib.redirect_stderr(sink))
     try:
         with mute:
-            execute(job, threads=threads)
-        outcome.ok = True
+            done = execute(job, threads=threads, force=force)
+        outcome.ok, outcome.computed = True, done.computed
     except RunBusy as exc:  # another sweep is writing it: leave the folder to that one
-        outcome.error = str(exc)
+        outcome.error, outcome.busy = str(exc), True
     except Exception as exc:
         outcome.error = f"{type(exc).__name__}: {exc}".splitlines()[0]
-        with contextlib.suppress(OSError):
-            results.mark_failed(job.path, outcome.error, overrides, traceback.format_exc())
+        outcome.disk_full = results.disk_full(exc)
     return outcome
 
 
@@ -238,21 +340,57 @@ def execute(
     backend: str = "loky",
     scheduler: str | None = None,
     threads: int | None = None,
+    force: bool = False,
     on_outcome: Callable[[Outcome], None] | None = None,
+    on_wait: Callable[[int], None] | None = None,
 ) -> list[Outcome]:
-    """Run ``jobs`` over joblib workers, calling ``on_outcome`` as each one finishes."""
-    from joblib import Parallel, delayed
+    """Run ``jobs`` over joblib workers, calling ``on_outcome`` as each one finishes.
+
+    A run whose folder another process is writing is left to it: once the other runs are done,
+    the sweep waits for those folders' locks (``on_wait(n)`` says how many) and sends them again,
+    so a run the other process finished is skipped and one it gave up on is computed. A lock held
+    by this very process cannot be waited for: such runs come back busy. A full disk stops the
+    sweep (SweepStopped) after the runs in flight."""
+    from coevo.jobs import holder, wait_free
 
     per_worker = threads_per_worker(n_jobs, threads) if not scheduler else (threads or 1)
-    outcomes = []
+    by_path = {str(j.path): j for j in jobs}
+    outcomes: list[Outcome] = []
+    pending = list(jobs)
     with _backend(backend, scheduler, n_jobs) as n:
-        if n == 1 and backend == "loky":  # in-process: same code path, no worker to start
-            stream = (worker(j.config, j.overrides, str(j.path), per_worker, False) for j in jobs)
-        else:
-            tasks = (delayed(worker)(j.config, j.overrides, str(j.path), per_worker) for j in jobs)
-            stream = Parallel(n_jobs=n, return_as="generator_unordered", batch_size=1)(tasks)
-        for outcome in stream:
-            outcomes.append(outcome)
-            if on_outcome is not None:
-                on_outcome(outcome)
+        while pending:
+            busy = []
+            stream = _stream(pending, n, backend, per_worker, force)
+            try:
+                for outcome in stream:
+                    if outcome.busy and holder(Path(outcome.path)) != os.getpid():
+                        busy.append(outcome)
+                        continue
+                    outcomes.append(outcome)
+                    if on_outcome is not None:
+                        on_outcome(outcome)
+                    if outcome.disk_full:
+                        raise SweepStopped(
+                            f"the disk is full ({outcome.error}); the sweep stopped, complete "
+                            "runs are kept: free some space and run the same command to resume"
+                        )
+            finally:
+                stream.close()
+            if busy and on_wait is not None:
+                on_wait(len(busy))
+            for outcome in busy:
+                wait_free(Path(outcome.path))
+            pending, force = [by_path[o.path] for o in busy], False
     return outcomes
+
+
+def _stream(jobs: Sequence[Job], n: int, backend: str, threads: int, force: bool):
+    """The outcomes of ``jobs`` as they finish: in this process for one loky job, else workers."""
+    from joblib import Parallel, delayed
+
+    if n == 1 and backend == "loky":  # in-process: same code path, no worker to start
+        return (worker(j.config, j.overrides, str(j.path), threads, False, force) for j in jobs)
+    tasks = (
+        delayed(worker)(j.config, j.overrides, str(j.path), threads, True, force) for j in jobs
+    )
+    return Parallel(n_jobs=n, return_as="generator_unordered", batch_size=1)(tasks)

@@ -32,7 +32,8 @@ def test_run_writes_a_complete_folder(out, small_overrides):
     assert r.exit_code == 0, r.output
     folder = out / "hand_learn" / ",".join(sorted(small_overrides)) / "seed=2"
     assert f"results: {folder}" in r.stdout
-    assert {p.name for p in folder.iterdir() if p.name.startswith(".")} == {".lock"}
+    assert {p.name for p in folder.iterdir() if p.name.startswith(".")} == set()
+    assert {p.name for p in folder.parent.iterdir() if p.name.startswith(".")} == {".seed=2.lock"}
     names = {p.name for p in folder.iterdir() if not p.name.startswith(".")}
     assert names == {
         "config.yaml",

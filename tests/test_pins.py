@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent / "pins"))
-import make_lifting_pins as pins  # noqa: E402
+import make_lifting_pins as pins
 
 PINNED = json.loads((Path(pins.__file__).parent / "lifting.json").read_text())
 

@@ -59,12 +59,17 @@ def pin(result) -> dict:
     """What is pinned of one run: the generation table as numbers, digests of the rest."""
     gen = result.generations.drop(columns=[c for c in TIMING if c in result.generations])
     gen = gen.drop(columns=["case", "seed"])
-    trial_cols = [*TRIAL_COLUMNS, *(c for c in result.trials if c.startswith(("ind_", "structure_")))]
+    trial_cols = [
+        *TRIAL_COLUMNS,
+        *(c for c in result.trials if c.startswith(("ind_", "structure_"))),
+    ]
     champion = {k: result.champion[k] for k in CHAMPION_KEYS}
     return {
         "generations": {c: gen[c].tolist() for c in gen},
         "trials": frame_digests(result.trials, trial_cols),
-        "trajectory": frame_digests(result.trajectory, [c for c in result.trajectory if c != "case"]),
+        "trajectory": frame_digests(
+            result.trajectory, [c for c in result.trajectory if c != "case"]
+        ),
         "champion": hashlib.sha256(json.dumps(champion, sort_keys=True).encode()).hexdigest(),
     }
 

@@ -1,0 +1,620 @@
+"""Results are never lost: redo by swap, durable writes, damaged and unreadable folders, races,
+mixed code versions, errors that used to trace back, a full disk, Ctrl-C (README: Reliability)."""
+
+from __future__ import annotations
+
+import errno
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from coevo import code_digest, jobs, results, sweep
+from coevo.cli import app
+from coevo.config import ConfigError, compose, to_dict
+
+runner = CliRunner()
+TINY = [
+    "ga.generations=2",
+    "ga.trials=6",
+    "ga.population=4",
+    "ga.episodes=3",
+    "ga.fitness_episodes=2",
+    "simulator.steps=15",
+]
+COEVO = [sys.executable, "-m", "coevo.cli"]
+
+
+def invoke(*args: str):
+    return runner.invoke(app, list(args))
+
+
+def snapshot(folder: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir()) if p.is_file()}
+
+
+def hidden_beside(folder: Path) -> list[str]:
+    """Hidden entries beside a run folder other than its lock file."""
+    return sorted(
+        p.name
+        for p in folder.parent.iterdir()
+        if p.name.startswith(".") and p.name != f".{folder.name}.lock"
+    )
+
+
+def make_stale(folder: Path) -> None:
+    """Make a complete run look as if older coevo code had made it."""
+    manifest = json.loads((folder / "manifest.json").read_text())
+    manifest["code_digest"] = "0" * 12
+    (folder / "manifest.json").write_text(json.dumps(manifest))
+
+
+def one_run(out: Path, *extra: str, case: str = "hand_fixed") -> Path:
+    r = invoke("run", f"case={case}", *TINY, *extra, "--out", str(out), "-q")
+    assert r.exit_code == 0, r.output
+    (folder,) = [m.parent for m in out.rglob("manifest.json") if f"{case}/" in m.as_posix()]
+    return folder
+
+
+# --------------------------------------------------------------------------- 1. redo by swap
+
+
+def test_a_failing_redo_keeps_the_old_run(tmp_path, monkeypatch):
+    import coevo.experiment
+
+    folder = one_run(tmp_path)
+    make_stale(folder)
+    before = snapshot(folder)
+    real = coevo.experiment.run
+
+    def crash(cfg, **kw):
+        real(cfg, **kw)
+        raise RuntimeError("simulated crash after the last generation")
+
+    monkeypatch.setattr(coevo.experiment, "run", crash)
+    r = invoke("run", "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q")
+    assert r.exit_code != 0
+    assert snapshot(folder) == before  # the old run, every byte of it
+    assert results.status(folder, results.folder_hash(folder)) == "stale"
+    assert hidden_beside(folder) == []  # the half-built new run is gone
+
+
+def test_a_killed_redo_keeps_the_old_run_and_the_next_attempt_cleans_up(tmp_path):
+    args = [
+        "run",
+        "case=evolve_learn",
+        "ga.generations=60",
+        "--out",
+        str(tmp_path),
+        "-q",
+        "-t",
+        "1",
+    ]
+    assert subprocess.run([*COEVO, *args], capture_output=True).returncode == 0
+    (folder,) = [m.parent for m in tmp_path.rglob("manifest.json")]
+    make_stale(folder)
+    before = snapshot(folder)
+    proc = subprocess.Popen([*COEVO, *args], stderr=subprocess.PIPE, start_new_session=True)
+    deadline = time.monotonic() + 120
+    while not (hidden_beside(folder) or not (folder / "manifest.json").exists()):
+        assert proc.poll() is None, proc.stderr.read().decode()
+        assert time.monotonic() < deadline
+        time.sleep(0.005)
+    time.sleep(0.2)  # well inside the run
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert snapshot(folder) == before
+    done = subprocess.run([*COEVO, *args], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert "was made by other coevo code: redoing it" in done.stderr
+    assert results.status(folder, results.folder_hash(folder)) == "complete"
+    assert hidden_beside(folder) == []
+
+
+def test_a_swap_without_rename_exchange_and_a_crash_between_its_renames(tmp_path, monkeypatch):
+    monkeypatch.setattr(results, "_exchange", lambda a, b: False)  # e.g. NFS
+    folder = one_run(tmp_path)
+    make_stale(folder)
+    assert invoke("run", "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q").exit_code == 0
+    assert results.status(folder, results.folder_hash(folder)) == "complete"
+    assert hidden_beside(folder) == []
+    # a crash between the two renames: the new run complete in its hidden folder, none in place
+    new = folder.with_name(".seed=0.new-999999")
+    os.rename(folder, new)
+    results.clean_leftovers(folder)
+    assert results.status(folder, results.folder_hash(folder)) == "complete"
+    assert hidden_beside(folder) == []
+
+
+def test_a_config_change_made_by_other_code_is_stale_not_a_mismatch(tmp_path):
+    folder = one_run(tmp_path)
+    h = results.folder_hash(folder)
+    manifest = json.loads((folder / "manifest.json").read_text())
+    assert results.status(folder, h) == "complete"
+    for change in ({"code_digest": "0" * 12}, {"coevo_version": "0.0.1"}):
+        older = {**manifest, **change, "config_hash": "as if the schema had fewer keys"}
+        (folder / "manifest.json").write_text(json.dumps(older))
+        assert results.status(folder, h) == "stale"
+    (folder / "manifest.json").write_text(json.dumps({**manifest, "config_hash": "other"}))
+    assert results.status(folder, h) == "mismatch"  # same code, another config
+
+
+# --------------------------------------------------------------------------- 2. durable writes
+
+
+def test_files_are_flushed_before_the_manifest_and_recorded_in_it(tmp_path, monkeypatch):
+    events: list[tuple[str, str]] = []
+    real_fsync, real_replace = os.fsync, os.replace
+
+    def fsync(fd):
+        events.append(("fsync", os.readlink(f"/proc/self/fd/{fd}")))
+        return real_fsync(fd)
+
+    def replace(a, b):
+        events.append(("replace", str(b)))
+        return real_replace(a, b)
+
+    monkeypatch.setattr(os, "fsync", fsync)
+    monkeypatch.setattr(os, "replace", replace)
+    folder = one_run(tmp_path)
+    manifest = json.loads((folder / "manifest.json").read_text())
+    names = sorted(p.name for p in folder.iterdir() if p.name != "manifest.json")
+    assert sorted(manifest["files"]) == names
+    for name in names:
+        record = results.file_record(folder / name)
+        assert manifest["files"][name] == record and record["size"] > 0
+    at = next(
+        i for i, (e, p) in enumerate(events) if e == "replace" and p.endswith("manifest.json")
+    )
+    before = events[:at]
+    build = Path(next(p for e, p in before if e == "replace")).parent
+    for name in names:  # every file flushed (as its temporary name) and moved in
+        assert any(e == "fsync" and Path(p).name.startswith(f".{name}.tmp-") for e, p in before)
+    last_data = max(i for i, (e, p) in enumerate(before) if e == "replace")
+    assert ("fsync", str(build)) in before[last_data:]  # the folder, after its files
+    after = events[at:]
+    assert any(e == "fsync" and ".manifest.json.tmp-" in p for e, p in events[at - 2 : at])
+    assert ("fsync", str(folder.parent)) in after  # the swap itself
+
+
+def test_a_truncated_table_is_damaged_verified_redone_and_skipped_by_plot(tmp_path):
+    out = tmp_path / "o"
+    args = ("sweep", "case=hand_fixed", "seeds=0-2", *TINY, "--out", str(out), "-j", "1", "-q")
+    assert invoke(*args).exit_code == 0
+    assert invoke("verify", str(out)).exit_code == 0
+    (victim,) = out.glob("hand_fixed/*/seed=1")
+    trials = victim / "trials.parquet"
+    trials.write_bytes(trials.read_bytes()[:100])  # a crash without fsync: the manifest survived
+    assert results.status(victim, results.folder_hash(victim)) == "damaged"
+    r = invoke("verify", str(out))
+    assert r.exit_code == 1
+    assert f"damaged: {victim}: trials.parquet has 100 bytes" in r.stdout
+    r = invoke("plot", str(out), "--out", str(tmp_path / "fig"))
+    assert r.exit_code == 0, r.output
+    assert f"skipped {victim}: damaged (trials.parquet has 100 bytes" in r.stderr
+    assert "2 runs used, 1 skipped" in r.stdout
+    r = invoke(*args)
+    assert r.exit_code == 0 and "1 runs are damaged: redoing them" in r.stderr
+    assert "2 of 3 runs already complete" in r.stderr
+    assert invoke("verify", str(out)).exit_code == 0
+    # the same size, another byte: only the hashes tell
+    data = bytearray(trials.read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    trials.write_bytes(bytes(data))
+    assert results.status(victim, results.folder_hash(victim)) == "complete"  # cheap check
+    r = invoke("verify", str(out))
+    assert r.exit_code == 1 and "trials.parquet does not match its SHA-256" in r.stdout
+
+
+def test_verify_bad_input(tmp_path):
+    for root in (tmp_path / "nope", tmp_path):
+        r = invoke("verify", str(root))
+        assert r.exit_code == 2 and len(r.stderr.strip().splitlines()) == 1
+
+
+# --------------------------------------------------------------------------- 3. unreadable
+
+
+@pytest.mark.parametrize("command", ["run", "sweep"])
+def test_an_unreadable_manifest_is_refused_unless_forced(tmp_path, command):
+    folder = one_run(tmp_path)
+    (folder / "manifest.json").write_text('{"status": "compl')  # cut short
+    before = snapshot(folder)
+    args = [command, "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q"]
+    r = invoke(*args, *(["seeds=0"] if command == "sweep" else []))
+    assert r.exit_code == 2, r.output
+    assert len(r.stderr.strip().splitlines()) == 1
+    assert f"{folder} is damaged: its manifest.json is unreadable" in r.stderr
+    assert snapshot(folder) == before
+    r = invoke(*args, *(["seeds=0"] if command == "sweep" else []), "--force")
+    assert r.exit_code == 0, r.output
+    assert results.status(folder, results.folder_hash(folder)) == "complete"
+
+
+def test_an_unreadable_config_is_not_overwritten_by_another_config(tmp_path):
+    folder = results.run_dir(tmp_path, "hand_fixed", 0, ",".join(sorted(TINY)))
+    folder.mkdir(parents=True)
+    (folder / "config.yaml").write_text("seed: [unclosed\n")
+    (folder / "notes.txt").write_text("someone's")
+    r = invoke("run", "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q")
+    assert r.exit_code == 2 and f"{folder} is damaged: its config.yaml is unreadable" in r.stderr
+    assert (folder / "config.yaml").read_text() == "seed: [unclosed\n"
+    assert (
+        invoke("run", "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q", "--force").exit_code
+        == 0
+    )
+
+
+# --------------------------------------------------------------------------- 4. races
+
+
+def test_a_worker_decides_again_under_the_lock(tmp_path):
+    planned = sweep.plan(["case=hand_fixed", "seeds=0-1", *TINY], tmp_path)
+    todo = sweep.decide(planned, sweep.states_of(planned))
+    assert len(todo) == 2
+    done = jobs.execute(todo[0])  # another process finishes run 0 meanwhile
+    assert done.computed
+    stamp = (todo[0].path / "manifest.json").stat().st_mtime_ns
+    outcomes = sweep.execute(todo, n_jobs=1)
+    assert [(o.ok, o.computed) for o in outcomes] == [(True, False), (True, True)]
+    assert (todo[0].path / "manifest.json").stat().st_mtime_ns == stamp
+
+
+def test_a_failure_is_marked_under_the_lock(tmp_path, monkeypatch):
+    import coevo.experiment
+
+    held = []
+
+    def mark(path, *args, **kw):
+        held.append(_locked(path))
+        return real_mark(path, *args, **kw)
+
+    real_mark = results.mark_failed
+    monkeypatch.setattr(results, "mark_failed", mark)
+    monkeypatch.setattr(coevo.experiment, "run", lambda cfg, **kw: 1 / 0)
+    r = invoke("sweep", "case=hand_fixed", "seeds=0", *TINY, "--out", str(tmp_path), "-j", "1")
+    assert r.exit_code == 1 and held == [True]
+
+
+def _locked(path: Path) -> bool:
+    import fcntl
+
+    fd = os.open(jobs.lock_path(path), os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return True
+    finally:
+        os.close(fd)
+    return False
+
+
+def test_two_sweeps_started_at_once_share_the_work(tmp_path):
+    out = tmp_path / "o"
+    args = [*COEVO, "sweep", "seeds=0-3", "ga.generations=12", "--out", str(out), "-j", "1", "-q"]
+    procs = [subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE) for _ in "ab"]
+    texts = [p.communicate(timeout=300) for p in procs]
+    for proc, (_, stderr) in zip(procs, texts, strict=True):
+        assert proc.returncode == 0, stderr.decode()
+        assert b"Traceback" not in stderr
+    computed = [int(re.search(rb"(\d+) computed now", s).group(1)) for s, _ in texts]
+    assert sum(computed) == 16  # every run computed once, by one of the two
+    assert len(list(out.rglob("manifest.json"))) == 16
+    assert subprocess.run([*COEVO, "verify", str(out)], capture_output=True).returncode == 0
+    assert not [p for p in out.rglob(".*") if ".new-" in p.name or ".old-" in p.name]
+
+
+# --------------------------------------------------------------------------- 5. code versions
+
+
+def test_plot_warns_about_mixed_code_and_picks_one_digest(tmp_path):
+    out = tmp_path / "o"
+    args = ("sweep", "case=hand_fixed", "seeds=0-2", *TINY, "--out", str(out), "-j", "1", "-q")
+    assert invoke(*args).exit_code == 0
+    (older,) = out.glob("hand_fixed/*/seed=2")
+    make_stale(older)
+    r = invoke("plot", str(out), "--out", str(tmp_path / "f1"))
+    assert r.exit_code == 0, r.output
+    warning = [line for line in r.stderr.splitlines() if "versions of coevo's code" in line]
+    assert len(warning) == 1
+    assert f"2 by {code_digest()}, 1 by 000000000000" in warning[0]
+    assert "3 runs used" in r.stdout
+    for pick in (["--digest", code_digest()], ["--where", f"code_digest={code_digest()}"]):
+        r = invoke("plot", str(out), "--out", str(tmp_path / "f2"), *pick)
+        assert r.exit_code == 0, r.output
+        assert "2 runs used" in r.stdout and "versions of coevo's code" not in r.stderr
+    r = invoke("plot", str(out), "--out", str(tmp_path / "f3"), "--where", "ga.trials=6")
+    assert r.exit_code == 0 and "3 runs used" in r.stdout
+    for bad, message in [
+        (["--where", "structure.search=exact"], "no complete run under"),
+        (["--where", "nonsense"], "expected KEY=VALUE"),
+        (["--where", "ga.nope=1"], "no run has this key"),
+    ]:
+        r = invoke("plot", str(out), "--out", str(tmp_path / "f4"), *bad)
+        assert r.exit_code == 2 and message in r.stderr, r.output
+        assert len(r.stderr.strip().splitlines()) == 1
+
+
+def test_results_select_filters_on_flattened_keys():
+    runs = [
+        results.Run(Path(str(i)), {"code_digest": d}, {"seed": i, "structure": {"search": s}})
+        for i, (d, s) in enumerate([("a", "exact"), ("b", "exact"), ("a", "stochastic")])
+    ]
+    pick = results.select(runs, results.parse_where(["structure.search=exact", "code_digest=a"]))
+    assert [r.path.name for r in pick] == ["0"]
+    assert results.digest_counts(runs) == {"a": 2, "b": 1}
+
+
+# --------------------------------------------------------------------------- 6. errors
+
+
+@pytest.mark.parametrize("command", ["run", "sweep"])
+def test_an_out_that_cannot_be_created_is_one_line(command):
+    done = subprocess.run(
+        [*COEVO, command, "case=hand_fixed", *TINY, "--out", "/proc/nope", "-q"],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 2, done.stderr
+    assert "Traceback" not in done.stderr and "failed" not in done.stderr
+    assert done.stderr.count("\n") == 1 and "--out /proc/nope cannot be written" in done.stderr
+
+
+def test_an_unusable_lock_is_one_line_before_any_work(tmp_path, monkeypatch):
+    import coevo.experiment
+
+    folder = one_run(tmp_path)
+    make_stale(folder)
+    (folder / ".lock").unlink(missing_ok=True)
+    (folder / ".lock").mkdir()  # where older coevo kept it
+    jobs.lock_path(folder).unlink()
+    jobs.lock_path(folder).mkdir()  # opening it fails, even for root
+    monkeypatch.setattr(coevo.experiment, "run", lambda cfg, **kw: pytest.fail("work started"))
+    r = invoke("run", "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q")
+    assert r.exit_code == 2 and len(r.stderr.strip().splitlines()) == 1, r.output
+    assert f"{folder} cannot be written: Is a directory" in r.stderr
+
+
+def test_a_read_only_run_folder_is_one_line_before_any_work(tmp_path, monkeypatch):
+    import coevo.experiment
+
+    folder = one_run(tmp_path)
+    make_stale(folder)
+    before = snapshot(folder)
+    real = os.access
+    monkeypatch.setattr(os, "access", lambda p, mode: Path(p) != folder and real(p, mode))
+    monkeypatch.setattr(coevo.experiment, "run", lambda cfg, **kw: pytest.fail("work started"))
+    r = invoke("run", "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q")
+    assert r.exit_code == 2 and len(r.stderr.strip().splitlines()) == 1, r.output
+    assert f"{folder} cannot be written: {folder} is read-only" in r.stderr
+    assert snapshot(folder) == before
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
+def test_a_chmod_read_only_run_folder(tmp_path):
+    folder = one_run(tmp_path)
+    make_stale(folder)
+    folder.chmod(0o555)
+    try:
+        r = invoke("run", "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q")
+    finally:
+        folder.chmod(0o755)
+    assert r.exit_code == 2 and "is read-only" in r.stderr
+
+
+def _full_disk_on(monkeypatch, name: str, after: int = 0):
+    """Make the ``after``-th and later writes of ``name`` fail as on a full disk."""
+    real = results.write_atomic
+    count = {"n": 0}
+
+    def write_atomic(path, write):
+        if path.name == name:
+            count["n"] += 1
+            if count["n"] > after:
+                raise OSError(errno.ENOSPC, "No space left on device", str(path))
+        return real(path, write)
+
+    monkeypatch.setattr(results, "write_atomic", write_atomic)
+
+
+def test_a_full_disk_during_a_run_is_one_line_and_keeps_the_old_run(tmp_path, monkeypatch):
+    folder = one_run(tmp_path)
+    make_stale(folder)
+    before = snapshot(folder)
+    _full_disk_on(monkeypatch, "trials.parquet")
+    r = invoke("run", "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q")
+    assert r.exit_code == 1, r.output
+    (error,) = [line for line in r.stderr.splitlines() if "Traceback" in line or "error" in line]
+    assert error.startswith("error: the disk is full (No space left on device) while writing")
+    assert snapshot(folder) == before and hidden_beside(folder) == []
+    monkeypatch.undo()
+    assert invoke("run", "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q").exit_code == 0
+
+
+def test_a_full_disk_during_a_sweep_stops_it_and_the_next_one_resumes(tmp_path, monkeypatch):
+    out = tmp_path / "o"
+    args = ("sweep", "case=hand_fixed", "seeds=0-3", *TINY, "--out", str(out), "-j", "1", "-q")
+    _full_disk_on(monkeypatch, "trials.parquet", after=1)  # the second run's write fails
+    r = invoke(*args)
+    assert r.exit_code == 1, r.output
+    assert r.stderr.count("\n") == 1 and "the disk is full" in r.stderr
+    assert "Traceback" not in r.output and "failed:" not in r.stderr
+    assert len(list(out.rglob("manifest.json"))) == 1  # the first run, kept
+    assert not [p for p in out.rglob(".*") if ".new-" in p.name]
+    monkeypatch.undo()
+    r = invoke(*args)
+    assert r.exit_code == 0 and "1 of 4 runs already complete" in r.stderr
+    assert invoke("verify", str(out)).exit_code == 0
+
+
+# --------------------------------------------------------------------------- issue 9
+
+
+def test_the_resume_policy_lives_in_jobs(tmp_path):
+    config = to_dict(compose(["case=hand_fixed", *TINY]))
+    job = jobs.make_job(config, TINY, tmp_path, jobs.case_defaults(["hand_fixed"])["hand_fixed"])
+    first = jobs.execute(job)
+    assert first.computed and first.state == "absent"
+    again = jobs.execute(job)
+    assert not again.computed and again.state == "complete"
+    assert again.manifest == first.manifest
+    assert jobs.execute(job, force=True).computed
+    other = jobs.Job({**config, "seed": 0, "ga": {**config["ga"], "trials": 7}}, [], job.path)
+    with pytest.raises(results.ResultsError, match="holds the results of another config"):
+        jobs.execute(other)
+    with pytest.raises(results.ResultsError, match="another --out"):
+        sweep.decide([other], sweep.states_of([other]))
+
+
+def test_ctrl_c_in_run_keeps_the_folder_as_it_was(tmp_path, monkeypatch):
+    import coevo.experiment
+
+    folder = one_run(tmp_path)
+    make_stale(folder)
+    before = snapshot(folder)
+
+    def interrupted(cfg, **kw):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(coevo.experiment, "run", interrupted)
+    r = invoke("run", "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q")
+    assert r.exit_code == 130
+    assert f"interrupted: {folder} is as it was: the run it held before" in r.stderr
+    assert snapshot(folder) == before and hidden_beside(folder) == []
+    r = invoke("run", "case=hand_learn", *TINY, "--out", str(tmp_path), "-q")
+    assert r.exit_code == 130 and "is as it was: no run" in r.stderr
+    assert not list(tmp_path.glob("hand_learn/*/seed=0"))
+
+
+def test_ctrl_c_in_a_real_run_exits_130(tmp_path):
+    args = [*COEVO, "run", "case=evolve_learn", "ga.generations=80", "--out", str(tmp_path)]
+    proc = subprocess.Popen(args, stderr=subprocess.PIPE, start_new_session=True)
+    deadline = time.monotonic() + 120
+    while not [p for p in tmp_path.rglob(".seed=0.new-*")]:
+        assert proc.poll() is None, proc.stderr.read().decode()
+        assert time.monotonic() < deadline
+        time.sleep(0.005)
+    time.sleep(0.1)
+    os.killpg(proc.pid, signal.SIGINT)
+    code = proc.wait(timeout=60)
+    err = proc.stderr.read().decode()
+    assert code == 130, err
+    assert "interrupted:" in err and "is as it was: no run" in err and "Traceback" not in err
+    assert not list(tmp_path.rglob("manifest.json")) and not list(tmp_path.rglob(".seed=0.new-*"))
+
+
+def test_cfg_job_is_hydras_spelling(tmp_path):
+    for args in (["--cfg", "job"], ["--cfg"], ["--cfg", "all"]):
+        r = invoke("run", *args, "case=hand_learn", "--out", str(tmp_path / "o"))
+        assert r.exit_code == 0, r.output
+        assert yaml.safe_load(r.stdout)["case"] == "hand_learn"
+    r = invoke("run", "--cfg", "hydra")
+    assert r.exit_code == 2 and "--cfg hydra" in r.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_shell_completion_is_offered():
+    done = subprocess.run([*COEVO, "--show-completion", "bash"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert "complete" in done.stdout and "coevo" in done.stdout
+    r = invoke("--help")
+    assert "--install-completion" in r.stdout
+
+
+def test_bar_and_summary_show_the_same_throughput(tmp_path):
+    r = invoke("run", "case=evolve_learn", "ga.generations=20", "--out", str(tmp_path))
+    assert r.exit_code == 0, r.output
+    bar = [float(x) for x in re.findall(r"([\d.]+) M robot-steps/s", r.stderr)]
+    (summary,) = re.findall(r"\(([\d.]+) M robot-steps/s\)", r.stdout)
+    assert bar and bar[-1] == pytest.approx(float(summary), rel=0.25)
+
+
+def test_the_sweep_summary_counts_complete_runs(tmp_path, monkeypatch):
+    import coevo.experiment
+
+    real = coevo.experiment.run
+
+    def flaky(cfg, **kw):
+        if cfg.seed == 1:
+            raise RuntimeError("simulated failure")
+        return real(cfg, **kw)
+
+    monkeypatch.setattr(coevo.experiment, "run", flaky)
+    r = invoke("sweep", "case=hand_fixed", "seeds=0-1", *TINY, "--out", str(tmp_path), "-j", "1")
+    assert r.exit_code == 1
+    (row,) = [line for line in r.stdout.splitlines() if "hand_fixed" in line]
+    cells = [c.strip() for c in row.strip("│| ").split("│")]
+    assert cells[2:4] == ["1", "1"]  # one complete run, one failed
+    assert re.fullmatch(r"[+-]\d\.\d{4}", cells[4])  # the mean of the one complete run
+
+
+def test_plot_of_a_run_folder_writes_beside_it(tmp_path):
+    folder = one_run(tmp_path, case="evolve_learn")
+    before = snapshot(folder)
+    r = invoke("plot", str(folder))
+    assert r.exit_code == 0, r.output
+    figures = folder.parent / "seed=0-figures"
+    assert (figures / "fig3_fitness.png").is_file()
+    assert snapshot(folder) == before and not (folder / "figures").exists()
+    assert invoke("verify", str(tmp_path)).exit_code == 0
+
+
+def test_make_demo_writes_its_own_tree():
+    makefile = (Path(__file__).resolve().parents[1] / "Makefile").read_text()
+    demo = makefile.split("\ndemo:")[1].split("\n\n")[0]
+    assert "--out demo" in demo and "plot demo" in demo and "outputs" not in demo
+    ignored = (Path(__file__).resolve().parents[1] / ".gitignore").read_text().split()
+    assert "demo/" in ignored
+
+
+# --------------------------------------------------------------------------- correctness
+
+
+def test_the_key_the_user_set_is_named():
+    with pytest.raises(ConfigError, match=r"^ga\.adapt\.l1=9 is out of range: must be < ga\.adapt"):
+        compose(["ga.adapt.l1=9"])
+    with pytest.raises(ConfigError, match=r"^ga\.adapt\.l2=3 is out of range"):
+        compose(["ga.adapt.l2=3"])
+    with pytest.raises(ConfigError, match=r"^ga\.adapt\.l2=5 is out of range"):
+        compose(["ga.adapt.l1=6", "ga.adapt.l2=5"])
+    with pytest.raises(
+        ConfigError, match=r"^ga\.population=2 is out of range: must be > ga\.elites"
+    ):
+        compose(["ga.population=2"])
+    with pytest.raises(
+        ConfigError, match=r"^ga\.episodes=5 is out of range: must be >= ga\.fitness"
+    ):
+        compose(["ga.episodes=5"])
+
+
+@pytest.mark.parametrize(
+    "overrides, message",
+    [
+        (["seed=range(5,5)"], "has no values: the sweep would run nothing"),
+        (["case=glob(nothing*)"], "matches no option of case"),
+        (["seeds=0-999999999"], "more than the 100,000 coevo plans at once"),
+        (["seed=range(0,1000000)", "ga.trials=1,2,3"], "12,000,000 runs"),
+        (["ga.p_hard=interval(0,1)"], "interval() is a continuous range"),
+        (["ga.p_hard=range(0,1,0.0)"], "must not be zero"),
+        (["structure.search=glob(*)"], "glob() picks options of a config group"),
+    ],
+)
+def test_empty_and_huge_sweeps_are_refused_at_once(tmp_path, overrides, message):
+    t0 = time.perf_counter()
+    r = invoke("sweep", *overrides, "--out", str(tmp_path / "o"), "--dry-run")
+    assert r.exit_code == 2 and message in r.stderr, r.output
+    assert len(r.stderr.strip().splitlines()) == 1
+    assert time.perf_counter() - t0 < 10
+
+
+def test_glob_sweeps_config_group_options():
+    runs = sweep.expand(["case=glob(hand_*)", "seed=0"])
+    assert runs == [["case=hand_fixed", "seed=0"], ["case=hand_learn", "seed=0"]]
