@@ -11,7 +11,7 @@ from __future__ import annotations
 import hashlib
 import json
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field, fields, is_dataclass
+from dataclasses import asdict, dataclass, field, fields, is_dataclass
 from enum import StrEnum
 from pathlib import Path
 from typing import Any, get_args, get_origin, get_type_hints
@@ -169,9 +169,12 @@ def compose_many(override_lists: Iterable[Sequence[str]]) -> list[DictConfig]:
             overrides = list(overrides)
             try:
                 cfg = hydra_compose(config_name="config", overrides=overrides)
+                # resolving interpolations (${...}) happens here, and can fail here too
+                validate(cfg, given={o.split("=", 1)[0].lstrip("+~") for o in overrides})
+            except ConfigError:
+                raise
             except Exception as exc:  # Hydra and OmegaConf errors: report the cause in one line
                 raise ConfigError(_explain(exc, overrides)) from None
-            validate(cfg, given={o.split("=", 1)[0].lstrip("+~") for o in overrides})
             out.append(cfg)
     GlobalHydra.instance().clear()
     return out
@@ -235,6 +238,11 @@ def validate(cfg: DictConfig | Config, given: Iterable[str] = ()) -> None:
     the user set; a rule between two keys names the one the user set."""
     given = set(given)
     c = cfg if isinstance(cfg, Config) else to_config(cfg, check=False)
+    if not isinstance(cfg, Config) and (missing := _missing(asdict(c), to_dict(cfg))):
+        raise ConfigError(
+            f"{missing} was deleted, but every key of the config is needed; set it instead "
+            f"({missing}=...)"
+        )
     from coevo.tasks import TASKS
 
     if c.simulator.name not in TASKS:
@@ -310,6 +318,16 @@ def validate(cfg: DictConfig | Config, given: Iterable[str] = ()) -> None:
         ("ga.adapt.l1", a.l1, f"must be < ga.adapt.l2={a.l2}"),
         given,
     )
+
+
+def _missing(full: dict, given: dict, prefix: str = "") -> str | None:
+    """The first key of ``full`` (a nested dict) absent from ``given``, dotted."""
+    for key, value in full.items():
+        if not isinstance(given, dict) or key not in given:
+            return f"{prefix}{key}"
+        if isinstance(value, dict) and (deeper := _missing(value, given[key], f"{prefix}{key}.")):
+            return deeper
+    return None
 
 
 def to_config(cfg: DictConfig | dict, check: bool = True) -> Config:

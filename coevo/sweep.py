@@ -84,7 +84,8 @@ def expand(overrides: Sequence[str]) -> list[list[str]]:
     try:
         parsed = [_unglob(o, parser) for o in parser.parse_overrides(list(overrides))]
         last = {o.get_key_element(): o for o in parsed}  # a key given twice: the last one counts
-        sizes = {o.input_line: _size(o) for o in last.values()}
+        parsed = list(last.values())  # (Hydra would list the earlier ones too, however large)
+        sizes = {o.input_line: _size(o) for o in parsed}
         if empty := [line for line, n in sizes.items() if n == 0]:
             raise SweepError(f"'{empty[0]}' has no values: the sweep would run nothing")
         if (total := math.prod(sizes.values())) > MAX_RUNS:
@@ -153,13 +154,17 @@ def _unglob(override, parser):
 
 
 def _seed_of(run: Sequence[str]) -> int | None:
+    """The run's seed when it is a plain integer (else it is composed like any other value)."""
     for o in run:
-        if _key(o) == "seed":
-            text = _value(o)
-            if not re.fullmatch(r"\d+", text):
-                raise SweepError(f"seed={text} is not a valid seed: seeds are integers >= 0")
-            return int(text)
+        if o.split("=", 1)[0] == "seed" and re.fullmatch(r"\d+", _value(o)):
+            return int(_value(o))
     return None
+
+
+def _base(run: Sequence[str]) -> tuple[str, ...]:
+    """The overrides of a run but a plain seed: runs that differ by seed share one composition."""
+    seed = _seed_of(run)
+    return tuple(o for o in run if seed is None or o.split("=", 1)[0] != "seed")
 
 
 def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
@@ -170,12 +175,12 @@ def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
     runs = expand(overrides)
     bases: dict[tuple[str, ...], int] = {}
     for run in runs:
-        bases.setdefault(tuple(o for o in run if _key(o) != "seed"), len(bases))
+        bases.setdefault(_base(run), len(bases))
     configs = [to_dict(c) for c in compose_many(list(bases))]
     defaults = case_defaults(c["case"] for c in configs)
     jobs, seen = [], {}
     for run in runs:
-        config = copy.deepcopy(configs[bases[tuple(o for o in run if _key(o) != "seed")]])
+        config = copy.deepcopy(configs[bases[_base(run)]])
         seed = _seed_of(run)
         if seed is not None:
             config["seed"] = seed
@@ -209,7 +214,13 @@ def decide(jobs: Sequence[Job], states: Sequence[str], force: bool = False) -> l
                 raise results.ResultsError(
                     results.explain(job.path, state).replace("--force", "--force or another --out")
                 )
-    return [j for j, s in zip(jobs, states, strict=True) if force or s != "complete"]
+    # a complete run with a hidden leftover beside it (a crash right after its swap) goes to a
+    # worker too, which cleans it under the lock and skips the run
+    return [
+        j
+        for j, s in zip(jobs, states, strict=True)
+        if force or s != "complete" or results.leftovers(j.path)
+    ]
 
 
 @dataclass

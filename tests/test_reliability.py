@@ -134,6 +134,19 @@ def test_a_swap_without_rename_exchange_and_a_crash_between_its_renames(tmp_path
     assert hidden_beside(folder) == []
 
 
+def test_a_leftover_beside_a_complete_run_is_cleaned_by_the_next_sweep(tmp_path):
+    args = ("sweep", "case=hand_fixed", "seeds=0", *TINY, "--out", str(tmp_path), "-j", "1", "-q")
+    assert invoke(*args).exit_code == 0
+    (folder,) = tmp_path.glob("hand_fixed/*/seed=0")
+    before = snapshot(folder)
+    leftover = folder.with_name(".seed=0.new-999999")  # a crash right after the swap
+    leftover.mkdir()
+    (leftover / "trials.parquet").write_text("the old run")
+    r = invoke(*args)
+    assert r.exit_code == 0 and "0 computed now" in r.stdout
+    assert hidden_beside(folder) == [] and snapshot(folder) == before
+
+
 def test_a_config_change_made_by_other_code_is_stale_not_a_mismatch(tmp_path):
     folder = one_run(tmp_path)
     h = results.folder_hash(folder)
@@ -618,3 +631,21 @@ def test_empty_and_huge_sweeps_are_refused_at_once(tmp_path, overrides, message)
 def test_glob_sweeps_config_group_options():
     runs = sweep.expand(["case=glob(hand_*)", "seed=0"])
     assert runs == [["case=hand_fixed", "seed=0"], ["case=hand_learn", "seed=0"]]
+
+
+def test_a_key_given_twice_counts_once_and_its_first_sweep_is_never_listed():
+    code = (
+        "from coevo.sweep import expand\n"
+        "print(len(expand(['case=hand_fixed', 'ga.trials=range(0,10**12)'.replace('10**12', "
+        "str(10**12)), 'ga.trials=5', 'seed=0,1'])))\n"
+    )
+
+    def limit():  # a regression must not take the machine's memory with it
+        import resource
+
+        resource.setrlimit(resource.RLIMIT_AS, (2 * 2**30, 2 * 2**30))
+
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=60, preexec_fn=limit
+    )
+    assert done.returncode == 0 and done.stdout.split() == ["2"], done.stderr
