@@ -317,9 +317,10 @@ def test_option_combinations_never_trace_back(command, data):
             argv.insert(1, "--bogus")  # never a real benchmark
         if command in ("run", "sweep") and data.draw(st.booleans()):
             argv[1:1] = ["--out", paths.get(r := data.draw(st.sampled_from([*ROOTS, ""])), r)]
-        before = sorted(p.name for p in Path(tmp).rglob("*"))
+        before = sorted(p.name for p in Path(tmp).rglob("*")), sorted(os.listdir())
         check(argv)
-        assert sorted(p.name for p in Path(tmp).rglob("*")) == before  # nothing written
+        after = sorted(p.name for p in Path(tmp).rglob("*")), sorted(os.listdir())
+        assert after == before, argv  # nothing written, here or in the working folder
 
 
 @pytest.mark.parametrize(
