@@ -11,7 +11,7 @@ from __future__ import annotations
 import hashlib
 import json
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field, fields, is_dataclass
+from dataclasses import asdict, dataclass, field, fields, is_dataclass
 from enum import StrEnum
 from pathlib import Path
 from typing import Any, get_args, get_origin, get_type_hints
@@ -176,10 +176,13 @@ def compose_many(override_lists: Iterable[Sequence[str]]) -> list[DictConfig]:
             overrides = list(overrides)
             try:
                 cfg = hydra_compose(config_name="config", overrides=overrides)
+                # resolving interpolations (${...}) happens here, and can fail here too
+                _task_defaults(cfg)
+                validate(cfg, given={o.split("=", 1)[0].lstrip("+~") for o in overrides})
+            except ConfigError:
+                raise
             except Exception as exc:  # Hydra and OmegaConf errors: report the cause in one line
                 raise ConfigError(_explain(exc, overrides)) from None
-            _task_defaults(cfg)
-            validate(cfg)
             out.append(cfg)
     GlobalHydra.instance().clear()
     return out
@@ -245,9 +248,24 @@ def _check(ok: bool, key: str, value: Any, allowed: str) -> None:
         raise ConfigError(f"{key}={value} is out of range: {allowed}")
 
 
-def validate(cfg: DictConfig | Config) -> None:
-    """Ranges and cross-field rules that the schema's types cannot express."""
+def _check_pair(ok: bool, key: str, value: Any, allowed: str, other: tuple, given) -> None:
+    """A rule between two keys: name ``key``, unless only the other one, ``(key, value,
+    allowed)``, was set by the user (``given``: the keys of the overrides)."""
+    if not ok and other[0] in given and key not in given:
+        raise ConfigError(f"{other[0]}={other[1]} is out of range: {other[2]}")
+    _check(ok, key, value, allowed)
+
+
+def validate(cfg: DictConfig | Config, given: Iterable[str] = ()) -> None:
+    """Ranges and cross-field rules that the schema's types cannot express. ``given``: the keys
+    the user set; a rule between two keys names the one the user set."""
+    given = set(given)
     c = cfg if isinstance(cfg, Config) else to_config(cfg, check=False)
+    if not isinstance(cfg, Config) and (missing := _missing(asdict(c), to_dict(cfg))):
+        raise ConfigError(
+            f"{missing} was deleted, but every key of the config is needed; set it instead "
+            f"({missing}=...)"
+        )
     task = _task(c.simulator.name)
     s, st, g, a = c.simulator, c.structure, c.ga, c.ga.adapt
     _check(c.seed >= 0, "seed", c.seed, "must be >= 0")
@@ -277,17 +295,21 @@ def validate(cfg: DictConfig | Config) -> None:
     _check(g.population >= 2, "ga.population", g.population, "must be >= 2")
     _check(g.trials >= 1, "ga.trials", g.trials, "must be >= 1")
     _check(g.episodes >= 1, "ga.episodes", g.episodes, "must be >= 1")
-    _check(
+    _check_pair(
         1 <= g.fitness_episodes <= g.episodes,
         "ga.fitness_episodes",
         g.fitness_episodes,
         f"must be in [1, ga.episodes={g.episodes}]",
+        ("ga.episodes", g.episodes, f"must be >= ga.fitness_episodes={g.fitness_episodes}"),
+        given,
     )
-    _check(
+    _check_pair(
         0 <= g.elites < g.population,
         "ga.elites",
         g.elites,
         f"must be in [0, ga.population={g.population})",
+        ("ga.population", g.population, f"must be > ga.elites={g.elites}"),
+        given,
     )
     for key in ("p_crossover", "p_hard", "p_soft"):
         value = getattr(g, key)
@@ -300,7 +322,24 @@ def validate(cfg: DictConfig | Config) -> None:
     _check(a.theta >= 0, "ga.adapt.theta", a.theta, "must be >= 0")
     _check(a.gamma >= 0, "ga.adapt.gamma", a.gamma, "must be >= 0")
     _check(a.l1 >= 1, "ga.adapt.l1", a.l1, "must be >= 1")
-    _check(a.l2 > a.l1, "ga.adapt.l2", a.l2, f"must be > ga.adapt.l1={a.l1}")
+    _check_pair(
+        a.l2 > a.l1,
+        "ga.adapt.l2",
+        a.l2,
+        f"must be > ga.adapt.l1={a.l1}",
+        ("ga.adapt.l1", a.l1, f"must be < ga.adapt.l2={a.l2}"),
+        given,
+    )
+
+
+def _missing(full: dict, given: dict, prefix: str = "") -> str | None:
+    """The first key of ``full`` (a nested dict) absent from ``given``, dotted."""
+    for key, value in full.items():
+        if not isinstance(given, dict) or key not in given:
+            return f"{prefix}{key}"
+        if isinstance(value, dict) and (deeper := _missing(value, given[key], f"{prefix}{key}.")):
+            return deeper
+    return None
 
 
 def to_config(cfg: DictConfig | dict, check: bool = True) -> Config:

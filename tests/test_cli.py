@@ -35,7 +35,8 @@ def test_run_writes_a_complete_folder(out, small_overrides):
     folder = out / "hand_learn" / ",".join(counted) / "seed=2"
     assert f"results: {folder}" in r.stdout
     assert "note: ga.population=4 is ignored: case hand_learn runs the hand-designed" in r.output
-    assert {p.name for p in folder.iterdir() if p.name.startswith(".")} == {".lock"}
+    assert {p.name for p in folder.iterdir() if p.name.startswith(".")} == set()
+    assert {p.name for p in folder.parent.iterdir() if p.name.startswith(".")} == {".seed=2.lock"}
     names = {p.name for p in folder.iterdir() if not p.name.startswith(".")}
     assert names == {
         "config.yaml",

@@ -54,8 +54,10 @@ def load(root: Path | str) -> Results:
         raise AnalysisError(f"{root} does not exist")
     if not root.is_dir():
         raise AnalysisError(f"{root} is not a folder")
-    complete, other = R.find_runs(root)
+    found = R.find_runs(root)
+    complete, other = found.complete, found.other
     skipped = [(p, skip_reason(p)) for p in other]
+    skipped += [(p, f"damaged ({why}); the next sweep redoes it") for p, why in found.damaged]
     rows: list[dict] = []
     configs: dict[str, dict] = {}
     manifests: dict[str, dict] = {}
@@ -75,7 +77,7 @@ def load(root: Path | str) -> Results:
         configs[row["config_hash"]] = run.config
         manifests[row["config_hash"]] = run.manifest
     if not rows:
-        if not complete and not other:
+        if not complete and not other and not found.damaged:
             raise AnalysisError(
                 f"no run folders under {root} (looked for <case>/seed=<k>/ folders)"
             )
