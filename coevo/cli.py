@@ -46,6 +46,7 @@ RUN_EPILOG = (
     + _groups_help()
 )
 
+
 def _patch_completion() -> None:
     """``--show-completion``/``--install-completion`` write for the shell detected from the
     process tree (Typer's way), else ``$SHELL``, else bash: the script is shown wherever coevo is
@@ -237,6 +238,7 @@ def _interruptible():
     if threading.current_thread() is not threading.main_thread():
         yield hit
         return
+
     def unraisable(info) -> None:  # the swallowed interrupt is reported by us, not traced
         if not isinstance(info.exc_value, KeyboardInterrupt):
             hook(info)
