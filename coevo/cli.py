@@ -143,16 +143,17 @@ def run(
     ] = 0,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
 ) -> None:
-    from coevo import results
-    from coevo.config import ConfigError, compose, to_dict
-    from coevo.jobs import RunBusy, case_defaults, defaults_key, make_job
+    from coevo.config import ConfigError, compose, compose_with_defaults, to_dict
 
     overrides = list(overrides or [])
     try:
         if cfg:
             overrides = _cfg_target(overrides)
         _check_run_overrides(overrides)
-        composed = compose(overrides)
+        if cfg:  # the config only: no defaults to compare with, no results, no kernel
+            composed = compose(overrides)
+        else:  # one Hydra initialisation for the config and its case's defaults
+            (composed,), defaults = compose_with_defaults([overrides])
     except (UsageError, ConfigError) as exc:
         _fail(str(exc))
     if cfg:
@@ -160,9 +161,11 @@ def run(
 
         out_console.print(OmegaConf.to_yaml(composed), end="", markup=False)
         return
+    from coevo import results
+    from coevo.jobs import RunBusy, defaults_key, make_job
+
     config = to_dict(composed)
-    key = defaults_key(config)
-    job = make_job(config, overrides, out, case_defaults([key])[key])
+    job = make_job(config, overrides, out, defaults[defaults_key(config)])
     try:
         results.check_writable(out)
     except results.ResultsError as exc:

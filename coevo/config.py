@@ -164,28 +164,62 @@ def compose(overrides: Sequence[str] = ()) -> DictConfig:
 
 def compose_many(override_lists: Iterable[Sequence[str]]) -> list[DictConfig]:
     """Compose and validate several configs with one Hydra initialisation."""
+    return _compose(override_lists, defaults=False)[0]
+
+
+def compose_with_defaults(
+    override_lists: Iterable[Sequence[str]],
+) -> tuple[list[DictConfig], dict[tuple[str, str], dict]]:
+    """:func:`compose_many`, and in the same Hydra initialisation (it costs a third of a
+    second) the default config, as a plain dict, of every (case, task) among them."""
+    return _compose(override_lists, defaults=True)
+
+
+_CASE_ONLY = {"case", "simulator", "seed"}
+
+
+def _key_of(override: str) -> str:
+    """The key an override sets (``+``/``~`` forms included: they count as other keys)."""
+    return override.split("=", 1)[0]
+
+
+def _compose(
+    override_lists: Iterable[Sequence[str]], defaults: bool
+) -> tuple[list[DictConfig], dict[tuple[str, str], dict]]:
     from hydra import compose as hydra_compose
     from hydra import initialize_config_dir
     from hydra.core.global_hydra import GlobalHydra
 
     _register_schema()
     GlobalHydra.instance().clear()
-    out = []
+    out: list[DictConfig] = []
+    made: dict[tuple[str, str], dict] = {}
+
+    def one(overrides: list[str]) -> DictConfig:
+        try:
+            cfg = hydra_compose(config_name="config", overrides=overrides)
+            # resolving interpolations (${...}) happens here, and can fail here too
+            _task_defaults(cfg)
+            validate(cfg, given={o.split("=", 1)[0].lstrip("+~") for o in overrides})
+        except ConfigError:
+            raise
+        except Exception as exc:  # Hydra and OmegaConf errors: report the cause in one line
+            raise ConfigError(_explain(exc, overrides)) from None
+        return cfg
+
     with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3", job_name="coevo"):
         for overrides in override_lists:
-            overrides = list(overrides)
-            try:
-                cfg = hydra_compose(config_name="config", overrides=overrides)
-                # resolving interpolations (${...}) happens here, and can fail here too
-                _task_defaults(cfg)
-                validate(cfg, given={o.split("=", 1)[0].lstrip("+~") for o in overrides})
-            except ConfigError:
-                raise
-            except Exception as exc:  # Hydra and OmegaConf errors: report the cause in one line
-                raise ConfigError(_explain(exc, overrides)) from None
+            cfg = one(list(overrides))
             out.append(cfg)
+            if defaults and all(_key_of(o) in _CASE_ONLY for o in overrides):
+                # only case, task and seed set: this is its case's default config (the seed
+                # is no part of a run's variant), no need to compose it again
+                made.setdefault((str(cfg.case), str(cfg.simulator.name)), to_dict(cfg))
+        if defaults:
+            for key in sorted({(str(c.case), str(c.simulator.name)) for c in out} - set(made)):
+                made[key] = to_dict(one([f"case={key[0]}", f"simulator={key[1]}"]))
     GlobalHydra.instance().clear()
-    return out
+    return out, made
 
 
 def _task(name: str):

@@ -20,7 +20,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
-import pandas as pd
 
 from coevo import tasks
 from coevo.agent.behaviours import greedy_activity, hand_q_tables, percept_masks, stack_activity
@@ -39,15 +38,37 @@ GENERATION_COLUMNS = [
 ]  # fmt: skip
 
 
+Columns = dict[str, np.ndarray]  # a table: ordered columns of equal length (2-D: a list column)
+
+
 @dataclass
 class RunResult:
-    """The tables of one run (see the README for every column)."""
+    """The tables of one run (see the README for every column), as columns: a run needs no
+    pandas (0.3 s of imports); :attr:`generations`, :attr:`trials` and :attr:`trajectory` give
+    them as DataFrames."""
 
-    generations: pd.DataFrame
-    trials: pd.DataFrame
-    trajectory: pd.DataFrame
+    tables: dict[str, Columns]  # "generations", "trials", "trajectory"
     champion: dict
     timings: dict = field(default_factory=dict)
+
+    @property
+    def generations(self):
+        return frame(self.tables["generations"])
+
+    @property
+    def trials(self):
+        return frame(self.tables["trials"])
+
+    @property
+    def trajectory(self):
+        return frame(self.tables["trajectory"])
+
+
+def frame(columns: Columns):
+    """A table as a pandas DataFrame (a 2-D column becomes a column of 1-D arrays)."""
+    import pandas as pd
+
+    return pd.DataFrame({k: list(v) if np.ndim(v) == 2 else v for k, v in columns.items()})
 
 
 ProgressFn = Callable[[dict], None]
@@ -83,19 +104,23 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
         members, tables = _behaviour_sets(pools if evolve else None, hand, rng["draws"], g)
         activity = stack_activity([greedy_activity(q) for q in tables], width)  # eq (16)
         masks = percept_masks(activity, state_of_percept)
-        draws = draw_lifetimes(rng, task, sim, g.trials, g.episodes, st.candidates)
-        k0 = time.perf_counter()
-        life = evaluate(
+        learn, exact = st.mode == Mode.learned, st.search == Search.exact
+        draws = draw_lifetimes(
+            rng,
             task,
             sim,
-            masks,
-            draws,
-            alpha,
-            learn=st.mode == Mode.learned,
-            fixed=fixed,
+            g.trials,
+            g.episodes,
+            st.candidates,
+            learn=learn,
+            exact=exact,
             epsilon=st.epsilon,
-            exact=st.search == Search.exact,
-        )
+        )  # fmt: skip  (only the draws this lifetime uses: no number changes)
+        k0 = time.perf_counter()
+        life = evaluate(
+            task, sim, masks, draws, alpha,
+            learn=learn, fixed=fixed, epsilon=st.epsilon, exact=exact,
+        )  # fmt: skip
         kernel_seconds += time.perf_counter() - k0
         fitness = trial_fitness(life.episode_reward, g.fitness_episodes)  # eq (13)
         fbar.append(float(fitness.mean()))
@@ -139,13 +164,13 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
         "kernel_seconds": kernel_seconds,
         "robot_steps": g.generations * steps_per_generation,
     }
-    return RunResult(
-        _with_keys(cfg, pd.DataFrame(rows, columns=GENERATION_COLUMNS)),
-        _with_keys(cfg, _trials_frame(history, g.trials, task, names)),
-        _with_keys(cfg, trajectory),
-        champion,
-        timings,
-    )
+    generations = {c: np.array([row[c] for row in rows]) for c in GENERATION_COLUMNS}
+    tables = {
+        "generations": _with_keys(cfg, generations),
+        "trials": _with_keys(cfg, _trials_table(history, g.trials, task, names)),
+        "trajectory": _with_keys(cfg, trajectory),
+    }
+    return RunResult(tables, champion, timings)
 
 
 @dataclass(frozen=True)
@@ -190,17 +215,18 @@ def _generation_row(m: int, fitness: np.ndarray, final: np.ndarray, names: _Name
     }
 
 
-def _with_keys(cfg: Config, frame: pd.DataFrame) -> pd.DataFrame:
-    frame.insert(0, "seed", cfg.seed)
-    frame.insert(0, "case", cfg.case)
-    return frame
+def _with_keys(cfg: Config, table: Columns) -> Columns:
+    """``case`` and ``seed`` first."""
+    n = len(next(iter(table.values())))
+    keys = {"case": np.full(n, cfg.case, dtype=object), "seed": np.full(n, cfg.seed, np.int64)}
+    return {**keys, **table}
 
 
-def _trials_frame(history: dict[str, list[np.ndarray]], trials: int, task, names) -> pd.DataFrame:
+def _trials_table(history: dict[str, list[np.ndarray]], trials: int, task, names) -> Columns:
     members = np.concatenate(history["members"])
     final = np.concatenate(history["final"])
     generations = len(history["fitness"])
-    data: dict[str, object] = {
+    data: Columns = {
         "generation": np.repeat(np.arange(1, generations + 1), trials),
         "trial": np.tile(np.arange(trials), generations),
     }
@@ -209,8 +235,8 @@ def _trials_frame(history: dict[str, list[np.ndarray]], trials: int, task, names
     data["fitness"] = np.concatenate(history["fitness"])
     for i in range(final.shape[1]):
         data[f"structure_r{i}"] = names.structures[final[:, i]]
-    data["episode_reward"] = list(np.concatenate(history["ep"]))
-    return pd.DataFrame(data)
+    data["episode_reward"] = np.concatenate(history["ep"])  # (rows, episodes): a list column
+    return data
 
 
 def _champion(cfg, task, names, tables, masks, members, fitness, life):
@@ -242,7 +268,7 @@ def _champion(cfg, task, names, tables, masks, members, fitness, life):
     layer = rec["ctrl"]  # (steps, R) controlling layer, -1 for none
     behaviour = perms[structures][np.arange(robots), np.maximum(layer, 0)]
     behaviour = np.where(layer >= 0, behaviour, -1)
-    data: dict[str, object] = {
+    data: Columns = {
         "step": np.repeat(np.arange(steps), robots),
         "robot": np.tile(np.arange(robots), steps),
     }
@@ -251,9 +277,7 @@ def _champion(cfg, task, names, tables, masks, members, fitness, life):
     data["layer"] = layer.ravel()
     data["controlling"] = names.control[behaviour.ravel()]
     data["reward"] = rec["reward"].ravel()
-    trajectory = pd.DataFrame(data)
-    if task.trajectory is not None:
-        trajectory = task.trajectory(trajectory, cfg.simulator)
+    trajectory = task.trajectory(data, cfg.simulator) if task.trajectory is not None else data
     replayed = {
         name: np.asarray(a)[0, 0].tolist() for name, a in zip(task.world, world, strict=False)
     }

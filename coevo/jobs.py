@@ -180,9 +180,16 @@ def tag(result, job: Job) -> None:
     """Give every table the run's identity beside ``case`` and ``seed``: ``variant`` (the folder
     segment, "" for a case's defaults) and ``config_hash``, so that the tables of a whole tree
     concatenate into one tidy frame."""
-    for frame in (result.generations, result.trials, result.trajectory):
-        frame.insert(2, "variant", job.variant or "")
-        frame.insert(3, "config_hash", job.hash)
+    import numpy as np
+
+    for name, table in result.tables.items():
+        columns = list(table.items())
+        n = len(columns[0][1])
+        ids = [
+            ("variant", np.full(n, job.variant or "", dtype=object)),
+            ("config_hash", np.full(n, job.hash, dtype=object)),
+        ]
+        result.tables[name] = dict(columns[:2] + ids + columns[2:])
 
 
 def _mark_failed(job: Job, exc: Exception) -> None:

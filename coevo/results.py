@@ -303,12 +303,14 @@ def build_dir(path: Path) -> Path:
 def write_run(path: Path, result, config: dict, config_hash: str, overrides: Sequence[str]) -> dict:
     """Write a finished run's tables and champion into a folder made by :func:`prepare`, flush
     them, then the manifest (sizes and SHA-256 of every file), last; returns the manifest."""
+    import pyarrow.parquet as pq
+
     for name in TABLES:
-        frame = getattr(result, name)  # a pandas DataFrame
-        write_atomic(path / f"{name}.parquet", lambda tmp, f=frame: f.to_parquet(tmp, index=False))
+        table = arrow_table(result.tables[name])
+        write_atomic(path / f"{name}.parquet", lambda tmp, t=table: pq.write_table(t, tmp))
     write_json(path / CHAMPION, result.champion)
     _fsync(path)
-    last = result.generations.iloc[-1]
+    last = {k: v[-1] for k, v in result.tables["generations"].items()}
     timings = dict(result.timings)
     if timings.get("seconds"):
         timings["robot_steps_per_s"] = timings["robot_steps"] / timings["seconds"]
@@ -334,6 +336,40 @@ def write_run(path: Path, result, config: dict, config_hash: str, overrides: Seq
     write_json(path / MANIFEST, manifest)
     _fsync(path)
     return manifest
+
+
+def arrow_table(columns: dict):
+    """A run's table (ordered NumPy columns; a 2-D one is a list column) as a pyarrow Table with
+    the schema pandas' ``to_parquet`` wrote. Built from the arrays' buffers: ``pa.array`` would
+    import pandas (0.3 s) to check its input's type, and a run needs no pandas."""
+    import pyarrow as pa
+
+    return pa.Table.from_arrays([_arrow_array(v) for v in columns.values()], names=list(columns))
+
+
+def _arrow_array(values):
+    import numpy as np
+    import pyarrow as pa
+
+    values = np.asarray(values)
+    if values.ndim == 2:  # a list column: one list of ``width`` values per row
+        rows, width = values.shape
+        offsets = np.arange(0, rows * width + 1, width, dtype=np.int32)
+        return pa.ListArray.from_arrays(_arrow_array(offsets), _arrow_array(values.ravel()))
+    n = len(values)
+    if values.dtype == object or values.dtype.kind == "U":  # as pandas writes strings
+        data = [str(v).encode() for v in values]
+        offsets = np.zeros(n + 1, np.int64)
+        np.cumsum([len(d) for d in data], out=offsets[1:])
+        buffers = [None, pa.py_buffer(offsets), pa.py_buffer(b"".join(data))]
+        return pa.Array.from_buffers(pa.large_string(), n, buffers)
+    if values.dtype == np.bool_:
+        bits = np.packbits(values, bitorder="little")
+        return pa.Array.from_buffers(pa.bool_(), n, [None, pa.py_buffer(bits)])
+    if values.dtype.kind in "iuf":
+        data = pa.py_buffer(np.ascontiguousarray(values))
+        return pa.Array.from_buffers(pa.from_numpy_dtype(values.dtype), n, [None, data])
+    return pa.array(values)
 
 
 _RENAME_EXCHANGE = 2  # renameat2(2) flag (Linux >= 3.15)

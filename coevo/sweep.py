@@ -24,8 +24,8 @@ from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from coevo.config import CASES, compose_many, to_dict
-from coevo.jobs import Job, case_defaults, defaults_key, make_job
+from coevo.config import CASES, compose_with_defaults, to_dict
+from coevo.jobs import Job, defaults_key, make_job
 from coevo.results import override_key as _key
 
 ALL_CASES = "case=" + ",".join(CASES)
@@ -176,8 +176,8 @@ def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
     bases: dict[tuple[str, ...], int] = {}
     for run in runs:
         bases.setdefault(_base(run), len(bases))
-    configs = [to_dict(c) for c in compose_many(list(bases))]
-    defaults = case_defaults(defaults_key(c) for c in configs)
+    composed, defaults = compose_with_defaults(list(bases))  # one Hydra initialisation
+    configs = [to_dict(c) for c in composed]
     jobs: list[Job] = []
     seen: dict[Path, Job] = {}
     for run in runs:

@@ -73,7 +73,10 @@ def test_common_random_numbers_across_cases(runs, monkeypatch):
     for case in ("evolve_fixed", "hand_learn", "hand_fixed"):
         for (_, mine), (_, ref) in zip(seen[case], seen["evolve_learn"], strict=True):
             assert np.array_equal(mine.world[0], ref.world[0])
-            assert np.array_equal(mine.candidates, ref.candidates)
+            if case == "hand_learn":  # the search draws of every learning case
+                assert np.array_equal(mine.candidates, ref.candidates)
+            else:  # a fixed structure searches nothing: its search draws are skipped
+                assert mine.candidates.size == 0 and ref.candidates.size > 0
     first = [seen[c][0][0] for c in ("evolve_learn", "evolve_fixed")]
     assert np.array_equal(*first)  # same initial pools, same draws: the same behaviour sets
     assert not np.array_equal(seen["evolve_learn"][0][0], seen["hand_learn"][0][0])

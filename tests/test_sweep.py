@@ -166,9 +166,18 @@ def _start(out: Path, quiet: bool = True) -> subprocess.Popen:
     )  # fmt: skip
 
 
+def _complete(out: Path) -> list[Path]:
+    """The manifests of swapped-in runs (not of a run still being built in a hidden folder)."""
+    return [
+        m
+        for m in out.rglob("manifest.json")
+        if not any(part.startswith(".") for part in m.relative_to(out).parts)
+    ]
+
+
 def _wait_for_first_run(proc: subprocess.Popen, out: Path, timeout: float = 120) -> None:
     deadline = time.monotonic() + timeout
-    while not list(out.rglob("manifest.json")):
+    while not _complete(out):
         assert proc.poll() is None, proc.stderr.read().decode()
         assert time.monotonic() < deadline
         time.sleep(0.02)
@@ -212,7 +221,7 @@ def test_ctrl_c_stops_keeps_finished_runs_and_exits_nonzero(tmp_path, quiet):
     code = proc.wait(timeout=60)
     assert code == 130 and time.monotonic() - t0 < 30
     err = proc.stderr.read().decode()
-    done = len(list(out.rglob("manifest.json")))
+    done = len(_complete(out))
     assert f"interrupted: {done} of 16 runs finished and kept" in err
     deadline = time.monotonic() + 10
     while _group_alive(proc.pid) and time.monotonic() < deadline:  # the workers stop too

@@ -74,7 +74,7 @@ class Task:
     trace: tuple[str, ...]  # per-robot values `record` writes for the trajectory
     world: tuple[str, ...] = ()  # names of the arrays draw_world returns (the champion's replay)
     reference: str | None = None  # module of the plain scalar version (coevo.reference)
-    trajectory: Callable[[Any, Any], Any] | None = None  # (frame, P) -> frame: units, columns
+    trajectory: Callable[[Any, Any], Any] | None = None  # (columns, P) -> columns: units, extras
     check: Callable[[Any], None] | None = None  # P -> raise ValueError(one line) if unusable
     figure: str | None = None  # "module:function" drawing one episode (trajectory figure)
     abbreviations: tuple[str, ...] = ()  # short behaviour names for figures

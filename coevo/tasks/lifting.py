@@ -164,12 +164,16 @@ def tilt_deg(z: np.ndarray, side: float) -> np.ndarray:
     return np.degrees(np.arctan(np.hypot(gx, gy)))
 
 
-def trajectory(frame, p: LiftingConf):
-    """The replayed episode's table: heights, integer velocities and the tilt in degrees."""
-    frame["v"] = frame["v"].astype(np.int64)
-    at = frame.columns.get_loc("slope")
-    frame.insert(at, "tilt", np.degrees(np.arctan(frame.pop("slope").to_numpy())))
-    return frame
+def trajectory(columns: dict[str, np.ndarray], p: LiftingConf) -> dict[str, np.ndarray]:
+    """The replayed episode's table: heights, integer velocities and the tilt in degrees (in
+    the slope's place)."""
+    out = {}
+    for name, values in columns.items():
+        if name == "slope":
+            out["tilt"] = np.degrees(np.arctan(values))
+        else:
+            out[name] = values.astype(np.int64) if name == "v" else values
+    return out
 
 
 TASK = Task(

@@ -150,13 +150,17 @@ def draw_world(rng: np.random.Generator, trials: int, episodes: int, p: Navigati
     )
 
 
-def trajectory(frame, p: NavigationConf):
+def trajectory(columns: dict[str, np.ndarray], p: NavigationConf) -> dict[str, np.ndarray]:
     """The replayed episode's table: integer cells and headings, and whether each robot is at the
-    goal."""
-    for column in ("x", "y", "heading", "distance"):
-        frame[column] = frame[column].astype(np.int64)
-    frame.insert(frame.columns.get_loc("distance") + 1, "at_goal", frame["distance"] == 0)
-    return frame
+    goal (after the distance)."""
+    out = {}
+    for name, values in columns.items():
+        if name in ("x", "y", "heading", "distance"):
+            values = values.astype(np.int64)
+        out[name] = values
+        if name == "distance":
+            out["at_goal"] = values == 0
+    return out
 
 
 TASK = Task(

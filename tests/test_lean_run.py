@@ -1,0 +1,62 @@
+"""A run process stays lean (issue 11): no pandas and no scipy.linalg (numba's BLAS probe) in
+``coevo run``, one Hydra initialisation for a config and its case's defaults, tables written from
+their columns with the schema and values pandas wrote."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pyarrow.parquet as pq
+
+from coevo import results
+from coevo.config import compose_many, compose_with_defaults, to_dict
+
+
+def test_a_run_imports_no_pandas_and_no_scipy_linalg(tmp_path: Path, small_overrides) -> None:
+    code = (
+        "import sys\nfrom coevo.cli import main\n"
+        f"sys.argv = ['coevo', 'run', 'case=evolve_learn', *{list(small_overrides)!r}, "
+        f"'--out', {str(tmp_path)!r}, '-q']\n"
+        "try:\n    main()\nexcept SystemExit:\n    pass\n"
+        "print([m for m in ('pandas', 'scipy.linalg') if m in sys.modules])\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip().splitlines()[-1] == "[]", done.stdout
+    assert list(tmp_path.rglob("manifest.json"))
+
+
+def test_the_defaults_come_with_the_configs() -> None:
+    lists = [["case=hand_fixed", "seed=3"], ["case=evolve_learn", "ga.trials=7"]]
+    configs, defaults = compose_with_defaults(lists)
+    assert [to_dict(c) for c in configs] == [to_dict(c) for c in compose_many(lists)]
+    want = compose_many([["case=hand_fixed"], ["case=evolve_learn"]])
+    assert set(defaults) == {("hand_fixed", "lifting"), ("evolve_learn", "lifting")}
+    got = defaults[("evolve_learn", "lifting")]
+    assert got == to_dict(want[1]) and got["ga"]["trials"] != 7  # the case's, not the run's
+    taken = defaults[("hand_fixed", "lifting")]  # reused from the run: all but the seed equal
+    assert {**taken, "seed": 0} == to_dict(want[0])
+
+
+def test_tables_are_written_as_pandas_wrote_them(tmp_path: Path) -> None:
+    columns = {
+        "case": np.full(3, "hand_fixed", dtype=object),
+        "seed": np.array([0, 0, 0], np.int64),
+        "name": np.array(["A>B", "é>Ω", ""]),
+        "x": np.array([1.5, np.nan, -0.0]),
+        "flag": np.array([True, False, True]),
+        "small": np.array([1, -2, 3], np.int32),
+        "episode_reward": np.arange(6, dtype=float).reshape(3, 2),
+    }
+    pq.write_table(results.arrow_table(columns), tmp_path / "a.parquet")
+    frame = pd.DataFrame({k: list(v) if v.ndim == 2 else v for k, v in columns.items()})
+    frame.to_parquet(tmp_path / "b.parquet", index=False)
+    a, b = pd.read_parquet(tmp_path / "a.parquet"), pd.read_parquet(tmp_path / "b.parquet")
+    pd.testing.assert_frame_equal(a, b)
+    schema_a = pq.read_schema(tmp_path / "a.parquet").remove_metadata()
+    assert schema_a.equals(pq.read_schema(tmp_path / "b.parquet").remove_metadata())
+    assert [list(r) for r in a["episode_reward"]] == [[0.0, 1.0], [2.0, 3.0], [4.0, 5.0]]
