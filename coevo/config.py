@@ -55,6 +55,17 @@ class Sampling(StrEnum):
     balanced = "balanced"
 
 
+class Credit(StrEnum):
+    shared = "shared"  # eq (14): every behaviour of a trial gets the trial's fitness
+    lifetime = "lifetime"  # blended with the rewards received while the behaviour controlled
+    optimistic = "optimistic"  # an individual's fitness is the best trial it joined
+
+
+class Prior(StrEnum):
+    none = "none"  # every newborn robot starts with V = 0 (the paper)
+    inherited = "inherited"  # newborns start from the previous generation's best learned V
+
+
 @dataclass
 class BehavioursConf:
     kind: Kind = Kind.evolved  # evolved Q-tables, or the hand-designed Table 2
@@ -69,6 +80,8 @@ class StructureConf:
     alpha0: float = 0.1  # alpha_e = alpha0 * alpha_decay ** e
     alpha_decay: float = 0.99
     order: list[str] | None = None  # the fixed structure, highest first; None: the task's hand one
+    prior: Prior = Prior.none  # newborns' initial V: zero, or inherited (README, Beyond the paper)
+    prior_weight: float = 1.0  # inherited: V0 = prior_weight * the inherited table
 
 
 @dataclass
@@ -96,6 +109,8 @@ class GAConf:
     init_sigma: float = 1.0  # N(0, init_sigma^2) initial and hard-mutation tables
     sampling: Sampling = Sampling.random  # trial draws
     mutation_off_after: int = 34  # last generation bred with mutation
+    credit: Credit = Credit.shared  # per-behaviour fitness: shared (eq 14), lifetime, optimistic
+    credit_weight: float = 0.5  # lifetime: weight of the behaviour's own rewards in its credit
     adapt: AdaptConf = field(default_factory=AdaptConf)
 
 
@@ -267,6 +282,7 @@ def validate(cfg: DictConfig | Config) -> None:
     _check(0 <= st.epsilon <= 1, "structure.epsilon", st.epsilon, "must be in [0, 1]")
     _check(0 < st.alpha0 <= 1, "structure.alpha0", st.alpha0, "must be in (0, 1]")
     _check(0 < st.alpha_decay <= 1, "structure.alpha_decay", st.alpha_decay, "must be in (0, 1]")
+    _check(st.prior_weight >= 0, "structure.prior_weight", st.prior_weight, "must be >= 0")
     behaviours = task.behaviours
     if st.order is not None and sorted(st.order) != sorted(behaviours):
         raise ConfigError(
@@ -294,6 +310,7 @@ def validate(cfg: DictConfig | Config) -> None:
         _check(0 <= value <= 1, f"ga.{key}", value, "a probability must be in [0, 1]")
     _check(g.soft_scale >= 0, "ga.soft_scale", g.soft_scale, "must be >= 0")
     _check(g.init_sigma > 0, "ga.init_sigma", g.init_sigma, "must be > 0")
+    _check(0 <= g.credit_weight <= 1, "ga.credit_weight", g.credit_weight, "must be in [0, 1]")
     _check(g.mutation_off_after >= 0, "ga.mutation_off_after", g.mutation_off_after, "must be >= 0")
     _check(0 < a.eta <= 1, "ga.adapt.eta", a.eta, "must be in (0, 1]")
     _check(a.kappa >= 1, "ga.adapt.kappa", a.kappa, "must be >= 1")

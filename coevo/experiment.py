@@ -25,9 +25,15 @@ import pandas as pd
 from coevo import tasks
 from coevo.agent.behaviours import greedy_activity, hand_q_tables, percept_masks, stack_activity
 from coevo.agent.structure import alpha_schedule, permutations, structure_index
-from coevo.config import Config, Kind, Mode, Search
-from coevo.evolution.fitness import share_fitness, trial_fitness
+from coevo.config import Config, Credit, Kind, Mode, Prior, Search
+from coevo.evolution.fitness import (
+    lifetime_credit,
+    optimistic_fitness,
+    share_fitness,
+    trial_fitness,
+)
 from coevo.evolution.pools import breed, draw_trials, init_pools
+from coevo.evolution.prior import inherited_prior, inject_candidate, prior_structure
 from coevo.evolution.schedule import fitness_derivative, mutation_on, mutation_rate_step
 from coevo.lifetime import draw_lifetimes, evaluate, replay, set_threads
 from coevo.streams import generation_streams, stream
@@ -68,6 +74,10 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
     alpha = alpha_schedule(st.alpha0, st.alpha_decay, g.episodes)
     steps_per_generation = g.trials * g.episodes * task.robots * sim.steps
     names = _names(task, perms)
+    learn = st.mode == Mode.learned
+    inherit = learn and st.prior == Prior.inherited  # structure.prior (README, Beyond the paper)
+    tally = evolve and g.credit == Credit.lifetime  # ga.credit=lifetime needs the kernel's tally
+    prior_table: np.ndarray | None = None  # the inherited table for the next generation
 
     pools = init_pools(stream(cfg.seed, "init"), g.population, states, g.init_sigma)
     hand = hand_q_tables(task.hand_activity(sim), states)
@@ -84,6 +94,12 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
         activity = stack_activity([greedy_activity(q) for q in tables], width)  # eq (16)
         masks = percept_masks(activity, state_of_percept)
         draws = draw_lifetimes(rng, task, sim, g.trials, g.episodes, st.candidates)
+        prior = None
+        if prior_table is not None:  # newborns start from the previous generation's tables
+            shape = (g.trials, task.robots, task.n, task.n)
+            prior = np.broadcast_to(st.prior_weight * prior_table, shape)
+            if st.search == Search.stochastic:
+                inject_candidate(draws.candidates, prior_structure(prior_table, perms))
         k0 = time.perf_counter()
         life = evaluate(
             task,
@@ -91,13 +107,17 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
             masks,
             draws,
             alpha,
-            learn=st.mode == Mode.learned,
+            learn=learn,
             fixed=fixed,
             epsilon=st.epsilon,
             exact=st.search == Search.exact,
+            prior=prior,
+            credit_window=g.fitness_episodes if tally else None,
         )
         kernel_seconds += time.perf_counter() - k0
         fitness = trial_fitness(life.episode_reward, g.fitness_episodes)  # eq (13)
+        if inherit:
+            prior_table = inherited_prior(life.values, fitness)
         fbar.append(float(fitness.mean()))
         final = life.structures[:, -1, :]  # (T, R) structure of each robot's last episode
         for key, value in zip(history, (members, fitness, final, life.episode_reward), strict=True):
@@ -113,10 +133,11 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
                 d = fitness_derivative(fbar, m, a.l1, a.l2)
                 rates = [mutation_rate_step(p, d, a.eta, a.theta, a.kappa, a.gamma) for p in rates]
             mutate = mutation_on(m + 1, g.mutation_off_after)
+            credit = _credit(g, members, fitness, life)
             pools = [
                 breed(
                     pool,
-                    share_fitness(members[:, b], fitness, g.population),  # eq (14)
+                    credit[b],
                     rng["breed"],
                     elites=g.elites,
                     p_crossover=g.p_crossover,
@@ -146,6 +167,19 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
         champion,
         timings,
     )
+
+
+def _credit(g, members: np.ndarray, fitness: np.ndarray, life) -> list[np.ndarray]:
+    """Each pool's individual fitness (``ga.credit``): eq (14) on the trial fitness (``shared``), on
+    each behaviour's blended lifetime credit (``lifetime``), or the best trial joined
+    (``optimistic``)."""
+    n = members.shape[1]
+    if g.credit == Credit.optimistic:
+        return [optimistic_fitness(members[:, b], fitness, g.population) for b in range(n)]
+    if g.credit == Credit.lifetime:
+        per = lifetime_credit(fitness, life.credit_sum, life.credit_steps, g.credit_weight)
+        return [share_fitness(members[:, b], per[:, b], g.population) for b in range(n)]
+    return [share_fitness(members[:, b], fitness, g.population) for b in range(n)]  # eq (14)
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,8 @@ soft_scale: 0.1         # sigma = soft_scale * ||Q||_F in soft mutation (eq 18)
 init_sigma: 1.0         # initial and hard-mutation tables ~ N(0, init_sigma^2)
 sampling: random        # trial draws: random (uniform with replacement) or balanced
 mutation_off_after: 34  # last generation bred with mutation
+credit: shared          # per-behaviour fitness: shared (eq 14), lifetime or optimistic (README, Beyond the paper)
+credit_weight: 0.5      # lifetime: weight of a behaviour's own rewards in its credit
 adapt:                  # mutation-rate adaptation (eqs 26-27)
   eta: 0.95
   theta: 0.2
