@@ -430,6 +430,157 @@ def plot(
     print_report(report, out_console, warn=console)
 
 
+OPTIMUM_HELP = (
+    "The yardstick: the best trial fitness (eq 13) any behaviour set reaches under a config, by "
+    "exhaustive search over every combination of greedy activity tables (or a large uniform "
+    "sample when there are too many), screened on common draws, then the best re-evaluated on "
+    "fresh draws until the winner's standard error is below --target-se. Writes "
+    "DIR/optimum.json and DIR/optimum.parquet.\n\n"
+    "OVERRIDES as for run: the case (or structure.*) picks a fixed or a learned structure, "
+    "simulator=NAME the task; seed=N the draws."
+)
+OPTIMUM_EPILOG = (
+    "\b\nExamples:\n"
+    "  coevo optimum case=evolve_fixed --out outputs/optimum/fixed\n"
+    "  coevo optimum case=evolve_learn --out outputs/optimum/learned\n"
+    "  coevo optimum simulator=navigation case=hand_fixed --out outputs/optimum/navigation"
+)
+
+
+@app.command(help=OPTIMUM_HELP, epilog=OPTIMUM_EPILOG)
+def optimum(
+    overrides: Annotated[
+        list[str] | None, typer.Argument(help="Hydra overrides, e.g. case=evolve_fixed")
+    ] = None,
+    out: Annotated[
+        Path, typer.Option("--out", "-o", help="Folder for optimum.json/.parquet.")
+    ] = ...,
+    screen_trials: Annotated[
+        int | None, typer.Option(help="Lifetimes per set in the screen [fixed 8, learned 1].")
+    ] = None,
+    refine: Annotated[int, typer.Option(help="Classes kept after the screen.")] = 4096,
+    refine_trials: Annotated[
+        int | None, typer.Option(help="Lifetimes per class in the refine stage [64, 16].")
+    ] = None,
+    top: Annotated[int, typer.Option(help="Classes kept after the refine stage.")] = 256,
+    select_trials: Annotated[
+        int | None, typer.Option(help="Lifetimes per class in the select stage [512, 128].")
+    ] = None,
+    target_se: Annotated[float, typer.Option(help="The winner's standard error, at most.")] = 0.001,
+    max_trials: Annotated[
+        int, typer.Option(help="The confirm stage's lifetimes, at most.")
+    ] = 400_000,
+    exhaustive_limit: Annotated[
+        int, typer.Option(help="Search every set when there are at most this many.")
+    ] = 2**22,
+    sample: Annotated[int, typer.Option(help="Otherwise, sets drawn uniformly.")] = 2**20,
+    force: Annotated[bool, typer.Option("--force", help="Redo it even if DIR holds it.")] = False,
+    threads: Annotated[
+        int, typer.Option("--threads", "-t", min=0, help="Numba threads (0: all cores).")
+    ] = 0,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+) -> None:
+    from dataclasses import asdict
+
+    from coevo import code_digest, results
+    from coevo.config import ConfigError, compose, to_config, to_dict
+    from coevo.optimum import JSON_NAME, OptimumError, Procedure
+
+    overrides = list(overrides or [])
+    proc = Procedure(
+        screen_trials=screen_trials,
+        refine=refine,
+        refine_trials=refine_trials,
+        top=top,
+        select_trials=select_trials,
+        target_se=target_se,
+        max_trials=max_trials,
+        exhaustive_limit=exhaustive_limit,
+        sample=sample,
+    )
+    try:
+        _check_run_overrides(overrides)
+        composed = compose(overrides)
+        cfg = to_config(composed)
+        proc = proc.resolved(cfg.structure.mode.value == "learned")
+        proc.check()
+        results.check_writable(out)
+    except (UsageError, ConfigError, OptimumError, results.ResultsError) as exc:
+        _fail(str(exc))
+    config = to_dict(composed)
+    existing = results.read_json(out / JSON_NAME)
+    if existing is not None and not force:
+        same = existing.get("config") == config and existing.get("procedure") == asdict(proc)
+        if same and existing.get("code_digest") == code_digest():
+            out_console.print(f"already complete: {out / JSON_NAME} (use --force to redo it)")
+            return
+        if not same:
+            _fail(
+                f"{out / JSON_NAME} holds the optimum of another config or other options; "
+                "use --force or another --out"
+            )
+        console.print(f"{out / JSON_NAME} was made by other coevo code: redoing it")
+    if threads:
+        from coevo.lifetime import set_threads
+
+        set_threads(threads)
+    summary = _optimum_with_progress(cfg, proc, out, quiet)
+    _print_optimum(summary, out)
+
+
+def _optimum_with_progress(cfg, proc, out: Path, quiet: bool) -> dict:
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    from coevo import optimum
+
+    if quiet:
+        result = optimum.search(cfg, proc)
+    else:
+        columns = (
+            TextColumn("[bold]{task.description:<8}"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("eta"),
+            TimeRemainingColumn(),
+            TimeElapsedColumn(),
+        )
+        with Progress(*columns, console=console) as progress:
+            bars: dict[str, int] = {}
+
+            def on_progress(stage: str, done: int, total: int) -> None:
+                if stage not in bars:
+                    bars[stage] = progress.add_task(stage, total=total)
+                progress.update(bars[stage], completed=done, total=total)
+
+            result = optimum.search(cfg, proc, on_progress)
+    optimum.write(out, result)
+    return result.summary
+
+
+def _print_optimum(s: dict, out: Path) -> None:
+    how = "every" if s["exhaustive"] else "a uniform sample of"
+    out_console.print(
+        f"optimum of {s['task']} ({s['structure_mode']} structure): {s['best_fitness']:+.4f} "
+        f"+- {s['best_se']:.4f} (SE, {s['best_trials']} fresh lifetimes); hand set "
+        f"{s['hand_fitness']:+.4f}, best - hand {s['best_minus_hand']:+.4f} +- "
+        f"{s['best_minus_hand_se']:.4f}"
+    )
+    out_console.print(
+        f"searched {how} {s['sets_searched']:,} behaviour sets ({s['phenotype_classes']:,} "
+        f"classes) in {s['seconds']:.1f} s, {s['robot_steps'] / 1e9:.2f} G robot-steps"
+    )
+    for name, table in s["best_behaviours"].items():
+        out_console.print(f"  {name}: {''.join(map(str, table))}")
+    out_console.print(f"results: {out / 'optimum.json'}")
+
+
 TASKS_HELP = (
     "List the tasks coevo can run: built in, and from installed packages (entry-point group "
     "coevo.tasks; see docs/adding-a-task.md). With --check, run each task's conformance check: "
