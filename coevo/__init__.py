@@ -15,7 +15,7 @@ __version__ = "0.1.0"
 # only, so a function calling into an edited helper in another module would load stale code: the
 # cache folder is named after a hash of all of them instead. (A task's generated kernel module is
 # named after a hash of its own sources: coevo.lifetime.kernel_for.)
-_KERNEL_SOURCES = ("kernel.py", "lifetime.py", "tasks", "agent")
+_KERNEL_SOURCES = ("kernel.py", "lifetime.py", "tasks", "agent", "evolution")
 # Everything that decides a run's numbers: a results folder made by other code is stale.
 _SCIENCE_SOURCES = (
     "kernel.py",
@@ -62,6 +62,16 @@ def _numba_cache_dir() -> str:
     folder = os.path.join(cache_root(), f"numba-{__version__}-{_digest(_KERNEL_SOURCES)}")
     os.makedirs(folder, exist_ok=True)
     return folder
+
+
+def __getattr__(name: str):
+    """``coevo.load(DIR)``: imported on first use, so that ``import coevo`` stays cheap (no
+    pandas, no pyarrow)."""
+    if name == "load":
+        from coevo.analysis.load import load
+
+        return load
+    raise AttributeError(f"module 'coevo' has no attribute {name!r}")
 
 
 if not os.environ.get("NUMBA_CACHE_DIR"):

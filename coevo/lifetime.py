@@ -23,7 +23,7 @@ from types import ModuleType
 import numba
 import numpy as np
 
-from coevo.agent.structure import permutations
+from coevo.agent.structure import permutations, value_offsets
 from coevo.tasks.contract import Task
 
 MAX_BLOCK = 64  # trials a kernel block steps together (the batch width of the task's functions)
@@ -62,19 +62,32 @@ class Lifetimes:
 
 def draw_lifetimes(
     rngs: dict[str, np.random.Generator], task: Task, params, trials: int, episodes: int,
-    candidates: int,
+    candidates: int, *, learn: bool = True, exact: bool | None = None,
+    epsilon: float | None = None,
 ) -> Draws:  # fmt: skip
     """Draw a batch's randomness, each kind from its own stream (common random numbers: the task's
-    draws do not depend on the search settings, nor the candidates on the task)."""
+    draws do not depend on the search settings, nor the candidates on the task).
+
+    Draws a lifetime cannot use are skipped (zeros in their place): all but the task's with a
+    fixed structure, the candidates with the exact search (``exact=True``), the tie-breaks with
+    the stochastic one (``exact=False``), the exploration draws when ``epsilon=0``. Each kind
+    comes from its own stream, so skipping one changes no other number. ``None``: draw it."""
     shape = (trials, episodes, task.robots)
     n_structures = math.factorial(task.n)
     world = task.draw_world(rngs["world"], trials, episodes, params)
+    search = learn and exact is not True
+    ties = learn and exact is not False
+    explore = learn and epsilon != 0.0
     return Draws(
         world=tuple(np.ascontiguousarray(a) for a in world),
-        candidates=rngs["search"].integers(0, n_structures, (*shape, candidates), dtype=np.int64),
-        tie_u=rngs["ties"].random(shape),
-        eps_u=rngs["explore"].random(shape),
-        eps_pick=rngs["explore"].integers(0, n_structures, shape, dtype=np.int64),
+        candidates=rngs["search"].integers(0, n_structures, (*shape, candidates), dtype=np.int64)
+        if search
+        else np.zeros((*shape, 0), np.int64),
+        tie_u=rngs["ties"].random(shape) if ties else np.zeros(shape),
+        eps_u=rngs["explore"].random(shape) if explore else np.zeros(shape),
+        eps_pick=rngs["explore"].integers(0, n_structures, shape, dtype=np.int64)
+        if explore
+        else np.zeros(shape, np.int64),
     )
 
 
@@ -105,7 +118,7 @@ def evaluate(
     kernel = kernel_for(task)
     T, E, R = draws.tie_u.shape
     n = task.n
-    values = np.zeros((T, R, n, n)) if prior is None else np.array(prior, dtype=np.float64)
+    values = np.zeros((T, R, n, n)) if prior is None else np.array(prior, np.float64, order="C")
     out = Lifetimes(
         episode_reward=np.zeros((T, E)),
         structures=np.zeros((T, E, R), dtype=np.int64),
@@ -115,11 +128,12 @@ def evaluate(
     )
     window = E - (credit_window or 0)
     kernel.evaluate(
-        _block(T), np.ascontiguousarray(masks, dtype=np.int64), draws.world, draws.candidates,
+        _block(T), np.ascontiguousarray(masks, dtype=np.uint8), draws.world, draws.candidates,
         draws.tie_u, draws.eps_u, draws.eps_pick, bool(learn), _fixed(fixed, R), float(epsilon),
         bool(exact), np.ascontiguousarray(alpha, dtype=np.float64), permutations(n),
-        task.kernel_params(params), int(params.steps), window, credit_window is not None,
-        out.episode_reward, out.structures, out.values, out.credit_sum, out.credit_steps,
+        value_offsets(n), task.kernel_params(params), int(params.steps), window,
+        credit_window is not None, out.episode_reward, out.structures, out.values,
+        out.credit_sum, out.credit_steps,
     )  # fmt: skip
     return out
 
@@ -140,10 +154,11 @@ def replay(task: Task, params, mask: np.ndarray, structures, world: tuple) -> di
     ep_reward = np.zeros((1, 1))
     shape = (1, 1, R)
     kernel.lifetimes(
-        0, 1, np.ascontiguousarray(np.asarray(mask)[None], dtype=np.int64),
+        0, 1, np.ascontiguousarray(np.asarray(mask)[None], dtype=np.uint8),
         tuple(np.ascontiguousarray(a) for a in world), np.zeros((*shape, 1), np.int64),
         np.zeros(shape), np.ones(shape), np.zeros(shape, np.int64), False, _fixed(structures, R),
-        0.0, False, np.zeros(1), permutations(n), task.kernel_params(params), S, 1, False,
+        0.0, False, np.zeros(1), permutations(n), value_offsets(n), task.kernel_params(params),
+        S, 1, False,
         ep_reward, np.zeros(shape, np.int64), np.zeros((1, R, n, n)), np.zeros((1, n)),
         np.zeros((1, n), np.int64), trace, ctrl, reward,
     )  # fmt: skip

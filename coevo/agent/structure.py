@@ -49,7 +49,7 @@ def zero_order_update(value: float, a: float, r: float, controls: bool) -> float
     return (1.0 - a) * value + a * r * (1.0 if controls else 0.0)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def structure_value(V: np.ndarray, perms: np.ndarray, p: int) -> float:
     """Eq (8) with the folded values of eq (11): sum_l V[l, T(l)] for structure ``perms[p]``."""
     total = 0.0
@@ -58,30 +58,51 @@ def structure_value(V: np.ndarray, perms: np.ndarray, p: int) -> float:
     return total
 
 
-@njit(cache=True)
-def stochastic_search(V: np.ndarray, perms: np.ndarray, candidates: np.ndarray) -> int:
-    """The paper's search: the first strict maximum of eq (8) among the candidate structures."""
+@cache
+def value_offsets(n: int) -> np.ndarray:
+    """``offsets[p, l] = l * n + T_p(l)``: where structure p's layer-l pair sits in a robot's V
+    table flattened row by row, ``(n!, n)``; read-only."""
+    perms = permutations(n)
+    table = np.arange(n, dtype=np.int64) * n + perms
+    table.flags.writeable = False
+    return table
+
+
+@njit(cache=True, inline="always")
+def flat_value(V_flat: np.ndarray, offsets: np.ndarray, p: int) -> float:
+    """Eq (8) for structure p from the flattened V: the same additions as
+    :func:`structure_value`, in the same order (layer 0 first; 0 + x is x, so it starts there)."""
+    total = V_flat[offsets[p, 0]]
+    for layer in range(1, offsets.shape[1]):
+        total += V_flat[offsets[p, layer]]
+    return total
+
+
+@njit(cache=True, inline="always")
+def stochastic_search(V_flat: np.ndarray, offsets: np.ndarray, candidates: np.ndarray) -> int:
+    """The paper's search: the first strict maximum of eq (8) among the candidate structures.
+    ``V_flat`` is the robot's V flattened row by row, ``offsets`` from :func:`value_offsets`."""
     best = candidates[0]
-    best_value = structure_value(V, perms, best)
+    best_value = flat_value(V_flat, offsets, best)
     for c in range(1, candidates.shape[0]):
-        value = structure_value(V, perms, candidates[c])
+        value = flat_value(V_flat, offsets, candidates[c])
         if value > best_value:
             best, best_value = candidates[c], value
     return best
 
 
-@njit(cache=True)
-def exact_search(V: np.ndarray, perms: np.ndarray, tie_u: float, values: np.ndarray) -> int:
+@njit(cache=True, inline="always")
+def exact_search(V_flat: np.ndarray, offsets: np.ndarray, tie_u: float, values) -> int:
     """The optimum of eq (8) over all structures; ties broken uniformly by ``tie_u`` in [0, 1).
 
     Exhaustive over the n! structures (``values`` is scratch space of that length), which solves
     the same linear assignment problem (layers x behaviours) as
     ``scipy.optimize.linear_sum_assignment`` (see :func:`assignment_optimum`).
     """
-    n_structures = perms.shape[0]
+    n_structures = offsets.shape[0]
     best_value = -np.inf
     for p in range(n_structures):
-        values[p] = structure_value(V, perms, p)
+        values[p] = flat_value(V_flat, offsets, p)
         if values[p] > best_value:
             best_value = values[p]
     ties = 0
@@ -97,10 +118,10 @@ def exact_search(V: np.ndarray, perms: np.ndarray, tie_u: float, values: np.ndar
     return 0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def choose_structure(
-    V: np.ndarray,
-    perms: np.ndarray,
+    V_flat: np.ndarray,
+    offsets: np.ndarray,
     candidates: np.ndarray,
     tie_u: float,
     eps_u: float,
@@ -109,12 +130,13 @@ def choose_structure(
     exact: bool,
     values: np.ndarray,
 ) -> int:
-    """A robot's structure for the next episode (eq 4): epsilon-greedy over the chosen search."""
+    """A robot's structure for the next episode (eq 4): epsilon-greedy over the chosen search;
+    ``V_flat`` its V flattened row by row, ``values`` scratch space of n!."""
     if eps_u < epsilon:
         return eps_pick
     if exact:
-        return exact_search(V, perms, tie_u, values)
-    return stochastic_search(V, perms, candidates)
+        return exact_search(V_flat, offsets, tie_u, values)
+    return stochastic_search(V_flat, offsets, candidates)
 
 
 def assignment_optimum(V: np.ndarray) -> tuple[float, np.ndarray]:
