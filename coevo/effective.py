@@ -22,7 +22,8 @@ from typing import Any
 EVOLUTION_KEYS = (
     "ga.population", "ga.elites", "ga.p_crossover", "ga.p_hard", "ga.p_soft", "ga.soft_scale",
     "ga.init_sigma", "ga.sampling", "ga.mutation_off_after", "ga.adapt.eta", "ga.adapt.theta",
-    "ga.adapt.kappa", "ga.adapt.gamma", "ga.adapt.l1", "ga.adapt.l2",
+    "ga.adapt.kappa", "ga.adapt.gamma", "ga.adapt.l1", "ga.adapt.l2", "ga.credit",
+    "ga.credit_weight",
 )  # fmt: skip
 # Keys that only act through mutation (eqs 17, 18 and the rate adaptation 26, 27).
 MUTATION_KEYS = (
@@ -32,7 +33,7 @@ MUTATION_KEYS = (
 # Keys of structure learning: they only act when the structure is learned.
 LEARNING_KEYS = (
     "structure.search", "structure.candidates", "structure.epsilon", "structure.alpha0",
-    "structure.alpha_decay",
+    "structure.alpha_decay", "structure.prior", "structure.prior_weight",
 )  # fmt: skip
 
 
@@ -76,6 +77,11 @@ def ignored(config: dict) -> dict[str, str]:
                 out[key] = "structure.epsilon=1 draws every episode's structure at random"
         elif st["search"] == "exact":
             out["structure.candidates"] = "structure.search=exact tries every structure"
+    # The options beyond the paper (README, Beyond the paper): each weight acts only with its rule.
+    if st.get("prior", "none") != "inherited":
+        out.setdefault("structure.prior_weight", "structure.prior is not inherited")
+    if ga.get("credit", "shared") != "lifetime":
+        out.setdefault("ga.credit_weight", "ga.credit is not lifetime")
     return out
 
 

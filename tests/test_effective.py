@@ -37,6 +37,10 @@ ALTERNATIVE = {  # a value for every foldable key that differs from BASE's
     "structure.alpha0": 0.9,
     "structure.alpha_decay": 0.5,
     "structure.order": "[PushMore,Stop,SlowDown,HurryUp,DontGoFast]",
+    "ga.credit": "lifetime",
+    "ga.credit_weight": 0.25,
+    "structure.prior": "inherited",
+    "structure.prior_weight": 0.5,
 }
 SETTINGS = [  # (case, extra overrides): every rule of coevo.effective.ignored is met once
     ("hand_fixed", []),
@@ -46,6 +50,9 @@ SETTINGS = [  # (case, extra overrides): every rule of coevo.effective.ignored i
     ("evolve_learn", ["structure.search=exact"]),
     ("evolve_learn", ["structure.epsilon=1.0"]),
     ("evolve_fixed", ["ga.mutation_off_after=0"]),
+    # the options beyond the paper, where only the case folds their weight
+    ("hand_learn", ["ga.credit=lifetime"]),
+    ("evolve_fixed", ["structure.prior=inherited"]),
 ]
 TIMING = ["seconds", "robot_steps_per_s"]
 # Where a rate-adaptation key acts at all (eq 27 takes a branch only past its thresholds): gamma
@@ -59,6 +66,8 @@ WHERE_IT_COUNTS = {
     "ga.adapt.l1": ["ga.adapt.gamma=100", "ga.adapt.theta=1.0"],
     "ga.adapt.l2": ["ga.adapt.gamma=100"],
     "structure.alpha_decay": ["structure.search=exact"],
+    "ga.credit_weight": ["ga.credit=lifetime"],
+    "structure.prior_weight": ["structure.prior=inherited"],
 }
 
 
