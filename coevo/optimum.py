@@ -604,9 +604,14 @@ def find_optimum(root: Path | str, config: dict) -> dict | None:
     """The ``optimum.json`` below ``root`` (any depth) whose config has the same :func:`identity`
     as ``config`` (a resolved config dict, e.g. a run's ``config.yaml``), or None. Among several,
     an exhaustive search first, then the smallest ``best_se``. The dict gets a ``path`` key."""
+    return match_optimum(scan_optima(root), config)
+
+
+def scan_optima(root: Path | str) -> list[dict]:
+    """Every readable ``optimum.json`` below ``root`` (hidden folders skipped), each with its
+    ``path``, in path order: what :func:`match_optimum` chooses from (read once for many runs)."""
     from coevo.results import read_json
 
-    want = _canonical(identity(config))
     found = []
     for dirpath, dirnames, filenames in os.walk(root):
         dirnames[:] = sorted(d for d in dirnames if not d.startswith("."))
@@ -616,15 +621,22 @@ def find_optimum(root: Path | str, config: dict) -> dict | None:
         data = read_json(path)
         if not isinstance(data, dict) or "best_fitness" not in data or "config" not in data:
             continue
+        found.append({**data, "path": str(path)})
+    return found
+
+
+def match_optimum(optima: list[dict], config: dict) -> dict | None:
+    """The optimum of :func:`scan_optima`'s list with the same :func:`identity` as ``config``:
+    an exhaustive search first, then the smallest ``best_se``, then the path; None if none."""
+    want = _canonical(identity(config))
+    same = []
+    for data in optima:
         try:
-            same = _canonical(identity(data["config"])) == want
+            if _canonical(identity(data["config"])) == want:
+                same.append(data)
         except (KeyError, TypeError, AttributeError, tasks.TaskError):
             continue
-        if same:
-            found.append({**data, "path": str(path)})
-    if not found:
+    if not same:
         return None
-    found.sort(
-        key=lambda d: (not d.get("exhaustive", False), d.get("best_se", math.inf), d["path"])
-    )
-    return found[0]
+    same.sort(key=lambda d: (not d.get("exhaustive", False), d.get("best_se", math.inf), d["path"]))
+    return same[0]

@@ -265,3 +265,69 @@ def test_find_optimum_reads_a_runs_config_yaml(tmp_path, small_overrides):
     fake(tmp_path / "opt", ["case=evolve_fixed", "simulator.steps=20"], 0.7)
     assert optimum.find_optimum(tmp_path, config)["best_fitness"] == 0.7
     assert optimum.find_optimum(tmp_path / "runs", config) is None
+
+
+# --- the optimum in coevo plot --------------------------------------------------------------------
+
+
+def test_plot_draws_the_optimum_and_the_summary_gives_the_share(tmp_path, small_overrides):
+    """A tiny tree: the four cases x 2 seeds, and tiny optima of the fixed and of the learned
+    structure (a sample of the sets) beside them. Fig. 3 draws each optimum once per panel, the
+    summary gives each case's final fitness as a fraction of its own, and the terminal says it."""
+    from coevo.analysis.plot import analyse, build_figures
+
+    tree = tmp_path / "tree"
+    runs = ["sweep", "seeds=0-1", *small_overrides, "--out", str(tree / "runs"), "-j", "1", "-q"]
+    r = CliRunner().invoke(app, runs)
+    assert r.exit_code == 0, r.output
+    extra = [*QUICK_CLI, "--exhaustive-limit", "4096", "--sample", "200"]
+    made = {}
+    for name, case in (("fixed", "evolve_fixed"), ("learned", "hand_learn")):
+        out = tree / "optimum" / name
+        r = invoke(f"case={case}", *small_overrides, "--out", str(out), *extra)
+        assert r.exit_code == 0, r.output
+        made[name] = json.loads((out / "optimum.json").read_text())
+    # one of another config: never used
+    other = ["case=evolve_fixed", "simulator.steps=10", "ga.fitness_episodes=1"]
+    assert invoke(*other, "--out", str(tree / "optimum" / "other"), *extra).exit_code == 0
+
+    r = CliRunner().invoke(app, ["plot", str(tree)])
+    assert r.exit_code == 0, r.output
+    summary = pd.read_csv(tree / "figures" / "summary.csv").set_index("case")
+    for case, name in (("evolve_learn", "learned"), ("evolve_fixed", "fixed"),
+                       ("hand_learn", "learned"), ("hand_fixed", "fixed")):  # fmt: skip
+        row = summary.loc[case]
+        assert row["optimum"] == pytest.approx(made[name]["best_fitness"])
+        assert row["optimum_se"] == pytest.approx(made[name]["best_se"])
+        assert row["final_of_optimum"] == pytest.approx(row["final_mean"] / row["optimum"])
+        assert f"{100 * row['final_of_optimum']:.1f} %" in r.stdout
+    assert "share of the optimum of the config" in " ".join(r.stdout.split())
+
+    analysis = analyse(tree)
+    assert "optimum" not in " ".join(analysis.warnings)  # its folders are no runs
+    (fig3,) = [fig for name, _, fig in build_figures(analysis) if name == "fig3_fitness"]
+    (ax,) = [a for a in fig3.axes if a.get_visible()]
+    lines = {ln.get_gid(): ln for ln in ax.get_lines() if str(ln.get_gid()).startswith("optimum:")}
+    want = {f"optimum:{tree / 'optimum' / n / 'optimum.json'}": made[n] for n in made}
+    assert set(lines) == set(want)
+    for gid, data in want.items():
+        assert set(lines[gid].get_ydata()) == {data["best_fitness"]}
+    texts = " ".join(t.get_text() for t in ax.texts)
+    assert f"optimum, fixed structure: {made['fixed']['best_fitness']:.3f}" in texts
+    assert f"learned structure (stochastic search): {made['learned']['best_fitness']:.3f}" in texts
+    assert ax.get_ylim()[1] > max(d["best_fitness"] for d in made.values())  # the ceiling shows
+    legend = " ".join(t.get_text() for lg in fig3.legends for t in lg.get_texts())
+    assert "the optimum of the config" in legend
+
+
+def test_plot_without_an_optimum_has_no_ceiling(tmp_path, small_overrides):
+    from coevo.analysis.plot import analyse, build_figures
+
+    r = CliRunner().invoke(app, ["run", "case=hand_fixed", *small_overrides, "--out",
+                                 str(tmp_path), "-q"])  # fmt: skip
+    assert r.exit_code == 0
+    analysis = analyse(tmp_path)
+    assert analysis.summary["optimum"].isna().all()
+    assert analysis.summary["final_of_optimum"].isna().all()
+    (fig3,) = [fig for name, _, fig in build_figures(analysis) if name == "fig3_fitness"]
+    assert not [ln for ax in fig3.axes for ln in ax.get_lines() if "optimum" in str(ln.get_gid())]

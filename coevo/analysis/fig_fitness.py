@@ -42,8 +42,11 @@ def fitness_figure(
     ``"ci"`` the 95 % percentile bootstrap interval of that mean over seeds, or ``"std"`` +-1
     sample standard deviation (no band for one run); the mean over seeds of the best trial
     (dotted, gid ``best:<key>``, drawn when every panel has one line per case); a dashed line after
-    each group's ``ga.mutation_off_after`` (gid ``mutation_off:<g>``). Panels (:func:`facets`):
-    one per variant by default; the legend is a row of its own below them."""
+    each group's ``ga.mutation_off_after`` (gid ``mutation_off:<g>``); and, as a ceiling, a
+    dash-dot line at each group's optimum (``coevo optimum`` of its config, found in the tree:
+    ``Group.optimum``), one per distinct optimum of a panel (gid ``optimum:<path>``), labelled
+    with its value and structure. Panels (:func:`facets`): one per variant by default; the legend
+    is a row of its own below them."""
     if band not in ("ci", "std"):
         raise ValueError(f"band must be 'ci' or 'std', not {band!r}")
     from matplotlib.lines import Line2D
@@ -59,7 +62,7 @@ def fitness_figure(
     # one y scale for all panels, so a case reads across them; by case, each panel its own scale
     axes = fig.subplots(rows, cols, sharey=by != "case", sharex=same_length, squeeze=False)
     draw_best = all(len({g.case for g in p.groups}) == len(p.groups) for p in panels)
-    banded = False
+    banded = ceilings = False
     for ax, panel in zip(axes.flat, panels, strict=False):
         for g in panel.groups:
             gens, mean = g.matrix("fitness_mean")
@@ -93,6 +96,7 @@ def fitness_figure(
                     linewidth=1.4,
                     gid=f"best:{g.key}",
                 )
+        ceilings = _draw_optima(ax, panel.groups) or ceilings
         draw.mark_mutation_off(ax, draw.mutation_offs(panel.groups))
         heading = [draw.wrap(panel.title, 60 if single else 48)] if panel.title else []
         ax.set_title("\n".join([*heading, seeds_line(panel)]), fontsize="small")
@@ -124,6 +128,10 @@ def fitness_figure(
         handles.append(
             Line2D([], [], color="0.3", linestyle=":", linewidth=1.4, label="mean best trial")
         )
+    if ceilings:
+        handles.append(
+            Line2D([], [], **OPTIMUM_STYLE, label="the optimum of the config (coevo optimum)")
+        )
     if banded:
         what = "95 % bootstrap CI of the mean over seeds" if band == "ci" else "±1 s.d. over seeds"
         handles.append(Patch(color="0.3", alpha=0.18, linewidth=0, label=f"shaded: {what}"))
@@ -137,6 +145,40 @@ def fitness_figure(
         heading += "\n" + draw.wrap("all runs: " + ", ".join(caption), 110)
     fig.suptitle(heading, fontsize="medium")
     return fig
+
+
+OPTIMUM_STYLE = {"color": "0.1", "linestyle": "-.", "linewidth": 1.1}
+
+
+def optimum_name(optimum: dict) -> str:
+    """``optimum, fixed structure 1.146`` or ``optimum, learned (stochastic search) 1.128``."""
+    st = (optimum.get("config") or {}).get("structure") or {}
+    if st.get("mode") == "fixed":
+        kind = "fixed structure"
+    else:
+        kind = f"learned structure ({st.get('search', 'stochastic')} search)"
+    return f"optimum, {kind}: {float(optimum['best_fitness']):.3f}"
+
+
+def _draw_optima(ax, groups: Sequence[Group]) -> bool:
+    """The distinct optima of a panel's groups as horizontal lines with a label at the left edge
+    (the highest above its line, the others below); whether there was any."""
+    optima = {g.optimum["path"]: g.optimum for g in groups if g.optimum is not None}
+    ranked = sorted(optima.values(), key=lambda o: -float(o["best_fitness"]))
+    for i, optimum in enumerate(ranked):
+        value = float(optimum["best_fitness"])
+        ax.axhline(value, **OPTIMUM_STYLE, gid=f"optimum:{optimum['path']}")
+        ax.annotate(
+            optimum_name(optimum),
+            (0.01, value),
+            xycoords=("axes fraction", "data"),
+            xytext=(0, 2 if i == 0 else -2),
+            textcoords="offset points",
+            va="bottom" if i == 0 else "top",
+            fontsize="x-small",
+            color="0.1",
+        )
+    return bool(ranked)
 
 
 def _colour(groups: Sequence[Group], case: str) -> str:

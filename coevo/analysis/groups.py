@@ -50,6 +50,7 @@ class Group:
     label: str = ""  # the variant as told apart from the other groups of the task
     same_as: str | None = None  # key of an earlier group of the case with the same numbers
     structures: pd.Series | None = None  # final structure -> robots, pooled over seeds
+    optimum: dict | None = None  # the optimum.json of its config in the tree (coevo optimum)
     flat: dict = field(default_factory=dict)  # the config flattened, without identity keys
     relevant: dict = field(default_factory=dict)  # ``flat`` without the keys the case ignores
 

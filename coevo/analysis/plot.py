@@ -94,6 +94,7 @@ def analyse(root: Path | str, where: Sequence[str] = (), by: str = "variant") ->
             raise AnalysisError(f"no usable runs under {root}: {warnings[-1] if warnings else ''}")
         check_by(by, groups)
         _attach_structures(groups, warnings)
+        _attach_optima(root, groups)
         summary = summarise(groups)
         comparisons = compare(groups)
     return Analysis(root, results, groups, summary, comparisons, by, list(where), warnings)
@@ -113,6 +114,18 @@ def _attach_structures(groups: Sequence[Group], warnings: list[str]) -> None:
                 warnings.append(f"structures: left out {path}: {exc}")
         if counts:
             g.structures = pd.concat(counts).groupby(level=0).sum().sort_index()
+
+
+def _attach_optima(root: Path, groups: Sequence[Group]) -> None:
+    """Each group's optimum: the ``optimum.json`` below ``root`` of the same config
+    (:func:`coevo.optimum.find_optimum`; the tree is read once for all groups)."""
+    from coevo.optimum import match_optimum, scan_optima
+
+    optima = scan_optima(root)
+    if not optima:
+        return
+    for g in groups:
+        g.optimum = match_optimum(optima, g.config)
 
 
 # --------------------------------------------------------------------------- the trajectory

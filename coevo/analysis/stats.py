@@ -102,6 +102,9 @@ SUMMARY_COLUMNS = [
     "best_seed",
     "best_generation",
     "gen_to_90",
+    "optimum",
+    "optimum_se",
+    "final_of_optimum",
     "task",
     "variant_label",
     "seed_list",
@@ -123,7 +126,10 @@ def summarise(groups: Sequence[Group]) -> pd.DataFrame:
     - ``last6_mean``: mean over seeds of each seed's mean over its last 6 generations;
     - ``best_trial`` with ``best_seed``, ``best_generation``: the best single trial of the group;
     - ``gen_to_90``: :func:`generation_to_reach` on the curve of Fig. 3 (mean over seeds); empty
-      when the curve rises by no more than ``final_std`` (flat, as the hand cases)."""
+      when the curve rises by no more than ``final_std`` (flat, as the hand cases);
+    - ``optimum``, ``optimum_se``: the ``best_fitness`` and ``best_se`` of the group's optimum
+      (``coevo optimum``, :func:`coevo.optimum.find_optimum` in the tree) and ``final_of_optimum``
+      = ``final_mean / optimum``; empty without one."""
     rows = []
     for g in groups:
         gens, mean = g.matrix("fitness_mean")
@@ -151,6 +157,7 @@ def summarise(groups: Sequence[Group]) -> pd.DataFrame:
                 "gen_to_90": generation_to_reach(
                     mean.mean(axis=0), gens, noise=0.0 if math.isnan(spread) else spread
                 ),
+                **_of_optimum(g, float(final.mean())),
                 "task": g.task,
                 "variant_label": g.label,
                 "seed_list": seed_list(g.seeds),
@@ -163,6 +170,17 @@ def summarise(groups: Sequence[Group]) -> pd.DataFrame:
     frame = pd.DataFrame(rows, columns=SUMMARY_COLUMNS)
     frame["gen_to_90"] = frame["gen_to_90"].astype("Int64")  # empty for flat curves
     return frame
+
+
+def _of_optimum(g: Group, final_mean: float) -> dict:
+    if g.optimum is None:
+        return {"optimum": math.nan, "optimum_se": math.nan, "final_of_optimum": math.nan}
+    best = float(g.optimum["best_fitness"])
+    return {
+        "optimum": best,
+        "optimum_se": float(g.optimum.get("best_se", math.nan)),
+        "final_of_optimum": final_mean / best if best != 0 else math.nan,
+    }
 
 
 def holm(pvalues: Sequence[float]) -> np.ndarray:

@@ -73,10 +73,12 @@ def matrix(summary: pd.DataFrame, task: str, comparisons: pd.DataFrame | None = 
     """The final-fitness table of a task: one row per variant (lettered when there are several),
     one column per case, each cell the final mean fitness over seeds with its 95 % bootstrap
     interval (``= (b)`` when the group has the same numbers seed by seed as the group of row (b);
-    ``(1 run)`` without an interval). Returns ``title``, ``caption``, ``columns`` and ``rows``
-    (lists of strings, the variant first). A case whose group is the control of a row's family
-    without carrying its label (a fixed structure in a row of search settings) shows ``= (x)``,
-    the row that holds its numbers."""
+    ``(1 run)`` without an interval). When an ``optimum.json`` of some group's config is in the
+    tree, each row is followed by one ``of the optimum``: each cell's share of its optimum
+    (``96.0 %``; empty without one). Returns ``title``, ``caption``,
+    ``columns`` and ``rows`` (lists of strings, the variant first). A case whose group is the
+    control of a row's family without carrying its label (a fixed structure in a row of search
+    settings) shows ``= (x)``, the row that holds its numbers."""
     s = summary[summary["task"] == task]
     keyed = {_key(r.case, r.variant): r for r in s.itertuples(index=False)}
     by_label: dict[str, object] = {}
@@ -93,9 +95,13 @@ def matrix(summary: pd.DataFrame, task: str, comparisons: pd.DataFrame | None = 
     )
     if letter:
         caption += "; '= (x)': the same numbers seed by seed as in row (x)"
+    ceiling = "final_of_optimum" in s and s["final_of_optimum"].notna().any()
+    if ceiling:
+        caption += "; 'of the optimum': the final mean as a share of the optimum of the config"
+        caption += " (coevo optimum, found in the tree)"
     rows = []
     for variant in variants:
-        cells = []
+        cells, shares = [], []
         for case in cases:
             r = by_label.get(_key(case, variant))
             shared = [keyed[k] for k in family.get(variant, ()) if k in keyed]
@@ -113,14 +119,25 @@ def matrix(summary: pd.DataFrame, task: str, comparisons: pd.DataFrame | None = 
                 cells.append(
                     f"{r.final_mean:.3f} [{r.final_ci_low:.3f}, {r.final_ci_high:.3f}]{extra}"
                 )
+            shares.append(_share(r) if r is not None and not cells[-1].startswith("=") else "")
         name = names[variant] or "all runs"
         rows.append([f"{letter[variant]} {name}" if letter else name, *cells])
+        if ceiling:
+            rows.append(["  of the optimum", *shares])
     return {
         "title": f"{task}: final-generation mean fitness, mean over seeds [95 % bootstrap CI]",
         "caption": caption,
         "columns": ["variant", *(case_short(c) for c in cases)],
         "rows": rows,
     }
+
+
+def _share(row) -> str:
+    """``96.0 %``: the final mean as a fraction of the group's optimum; empty without one."""
+    share = getattr(row, "final_of_optimum", math.nan)
+    if share is None or math.isnan(share):
+        return ""
+    return f"{100 * share:.1f} %"
 
 
 def fitness_table(summary: pd.DataFrame, task: str, comparisons: pd.DataFrame | None = None):
