@@ -118,7 +118,7 @@ def evaluate(
     kernel = kernel_for(task)
     T, E, R = draws.tie_u.shape
     n = task.n
-    values = np.zeros((T, R, n, n)) if prior is None else np.array(prior, dtype=np.float64)
+    values = np.zeros((T, R, n, n)) if prior is None else np.array(prior, np.float64, order="C")
     out = Lifetimes(
         episode_reward=np.zeros((T, E)),
         structures=np.zeros((T, E, R), dtype=np.int64),
