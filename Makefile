@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test demo lint format bench clean
+.PHONY: install test demo lint format bench mutation clean
 
 install: $(STAMP)
 
@@ -30,8 +30,15 @@ format: $(STAMP)
 	$(BIN)/ruff format .
 	$(BIN)/ruff check --fix .
 
+# Mutation testing with mutmut (docs/mutation.md); slow, so not part of `make test` or CI. One
+# child process (the machine is shared); MUTANTS narrows the run, e.g. MUTANTS='coevo.evolution*'.
+MUTANTS ?=
+mutation: $(STAMP)
+	$(BIN)/mutmut run --max-children 1 $(MUTANTS)
+	$(BIN)/mutmut results
+
 bench: $(STAMP)
 	$(BIN)/coevo bench
 
 clean:
-	rm -rf $(VENV) dist build .pytest_cache .ruff_cache
+	rm -rf $(VENV) dist build .pytest_cache .ruff_cache mutants
