@@ -7,7 +7,6 @@ import pandas as pd
 import pytest
 from conftest import small_config
 
-from coevo.evolution.schedule import fitness_derivative, mutation_rate_step
 from coevo.experiment import run
 
 TIMING = ["seconds", "robot_steps_per_s"]
@@ -114,13 +113,21 @@ def test_mutation_rates_adapt_then_switch_off(monkeypatch):
         "ga.adapt.gamma=0.5",
     )
     g = run(cfg).generations
-    p, fbar, expected = 0.2, list(g["fitness_mean"]), [0.2]
-    for m in range(1, 8):  # the rate that bred generation m + 1 (eqs 26, 27)
+    f = [None, *g["fitness_mean"]]  # f[k]: mean trial fitness of generation k
+    p, expected = 0.2, [0.2]
+    for m in range(1, 8):  # the rate that bred generation m + 1, worked out by hand
         if m >= 3:
-            p = mutation_rate_step(p, fitness_derivative(fbar, m, 1, 2), 0.95, 0.0, 1.06, 0.5)
+            # eq (26), L1 = 1, L2 = 2: (f(m-1) + f(m) - (f(m-2) + f(m-1) + f(m))) / |f(m)|
+            d = -f[m - 2] / abs(f[m])
+            # eq (27), theta = 0, gamma = 0.5: degrading (D < 0) or stagnating (|D| < 0.5)
+            if d < 0:
+                p = 0.95 * p
+            elif abs(d) < 0.5:
+                p = min(1.0, 1.06 * p)
         expected.append(p if m + 1 <= 6 else 0.0)
     assert g["p_hard"].tolist() == pytest.approx(expected)
     assert g["p_hard"].iloc[5] != 0.2  # it did adapt
+    assert g["p_soft"].tolist() == pytest.approx([x * 0.5 / 0.2 for x in expected])
     # what breeding really used: five pools after each of generations 1..7, and never mutation
     # for the populations of generations 7 and 8
     assert len(bred) == 5 * 7

@@ -77,7 +77,7 @@ def test_structure_value_eq_8():
     assert structure_value(V, p) == 2 + (5 + 4) + (10 + 3) + (15 + 1) + (20 + 0)
     # the kernel reads the same pairs through flat offsets l * 5 + T(l)
     assert OFFSETS[p].tolist() == [2, 9, 13, 16, 20]
-    assert flat_value(V.ravel(), OFFSETS, p) == structure_value(V, p)
+    assert flat_value(V.ravel(), OFFSETS, p) == 2 + 9 + 13 + 16 + 20
 
 
 def test_stochastic_search_keeps_first_strict_maximum():
@@ -113,9 +113,18 @@ def test_exact_search_breaks_ties_uniformly():
 
 def test_choose_structure_epsilon_and_modes():
     V = np.zeros((5, 5))
-    V[1, 3] = 2.0
-    cands = np.array([0, 1, 2])
+    V[1, 3] = 2.0  # behaviour 3 in layer 1 is worth 2; every structure without it is worth 0
+    good = structure_index([0, 3, 1, 2, 4])
+    cands = np.array([0, 1, good, 2])
     assert choose_structure(V, cands, 0.3, 0.05, 77, 0.1, False) == 77  # explore: u < eps
-    assert choose_structure(V, cands, 0.3, 0.5, 77, 0.1, False) == stochastic_search(V, cands)
-    assert choose_structure(V, cands, 0.3, 0.5, 77, 0.1, True) == exact_search(V, 0.3)
-    assert PERMS[choose_structure(V, cands, 0.3, 0.5, 77, 0.0, True), 1] == 3
+    assert choose_structure(V, cands, 0.3, 0.1, 77, 0.1, False) == good  # u = eps: no
+    assert choose_structure(V, cands, 0.3, 0.5, 77, 0.1, False) == good  # best candidate
+    assert choose_structure(V, cands[:2], 0.3, 0.5, 77, 0.1, False) == 0  # a tie: the first
+    # exact: the 24 structures with behaviour 3 in layer 1 tie at 2; tie_u = 0.3 takes the 8th
+    # (int(0.3 * 24) = 7) in lexicographic order: 0>3>1>2>4, 0>3>1>4>2, 0>3>2>1>4, 0>3>2>4>1,
+    # 0>3>4>1>2, 0>3>4>2>1, 1>3>0>2>4, 1>3>0>4>2
+    assert PERMS[choose_structure(V, cands, 0.3, 0.5, 77, 0.1, True)].tolist() == [1, 3, 0, 4, 2]
+    assert PERMS[choose_structure(V, cands, 0.0, 0.5, 77, 0.0, True)].tolist() == [0, 3, 1, 2, 4]
+    assert PERMS[choose_structure(V, cands, 0.99, 0.5, 77, 0.0, True)].tolist() == [4, 3, 2, 1, 0]
+    assert choose_structure(V, cands, 0.3, 0.999, 77, 1.0, True) == 77  # epsilon 1: always
+    assert choose_structure(V, cands, 0.3, 0.0, 77, 0.0, False) == good  # epsilon 0: never

@@ -108,7 +108,7 @@ def run_one(name: str, tests: list[str]) -> tuple[bool, list[str]]:
             )
         apply(copy, MUTANTS[name])
         env = {**os.environ, "PYTHONPATH": str(copy)}
-        cmd = [sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", "-rf"]
+        cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rf"]
         done = subprocess.run(
             [*cmd, *tests], cwd=copy, env=env, capture_output=True, text=True, check=False
         )
