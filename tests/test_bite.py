@@ -479,3 +479,35 @@ def test_hand_design_trajectory_reaches_the_goal_level_and_bounded():
     assert tilt[-1] < 5.0  # level at the end (below tau0)
     assert (np.diff(z, axis=0) >= 0).all()
     assert (t.query("step > 0")["controlling"] != "none").all()  # PushMore always acts
+
+
+# --- mutmut's survivors in coevo/evolution (docs/mutation.md) ------------------------------------
+
+
+def test_eq_27_thresholds_are_strict():
+    kw = dict(eta=0.95, theta=0.2, kappa=1.06, gamma=0.01)
+    from coevo.evolution.schedule import mutation_rate_step
+
+    assert mutation_rate_step(0.2, -0.2, **kw) == 0.2  # D = -theta: not degrading (D < -theta)
+    assert mutation_rate_step(0.2, 0.01, **kw) == 0.2  # |D| = gamma: not stagnating (|D| < gamma)
+    assert mutation_rate_step(0.2, -0.01, **kw) == 0.2
+    assert mutation_rate_step(0.2, -0.2000001, **kw) == pytest.approx(0.19)
+
+
+def test_eq_26_refuses_early_generations_with_a_message_naming_the_bound():
+    from coevo.evolution.schedule import fitness_derivative
+
+    with pytest.raises(ValueError, match=r"^eq \(26\) needs m >= L2 \+ 1 = 10, got m = 9$"):
+        fitness_derivative([1.0] * 9, 9, 5, 9)
+
+
+@pytest.mark.parametrize("fn", BREEDINGS, ids=["numba", "reference"])
+def test_breeding_an_integer_pool_gives_real_children(fn):
+    # a pool given as integers (a hand-made pool) breeds as reals: eq (19) is not truncated
+    kw = dict(elites=0, p_crossover=1.0, p_hard=0.0, p_soft=0.0, soft_scale=0.1, init_sigma=1.0)
+    pool = one_hot_pool(40).astype(np.int64)
+    fitness = np.arange(40)  # integer fitness too
+    children = fn(pool, fitness, np.random.default_rng(2), **kw)
+    real = fn(pool.astype(float), fitness.astype(float), np.random.default_rng(2), **kw)
+    assert children.dtype == np.float64 and np.array_equal(children, real)
+    assert ((children > 0) & (children < 1)).any()
