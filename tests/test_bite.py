@@ -511,3 +511,17 @@ def test_breeding_an_integer_pool_gives_real_children(fn):
     real = fn(pool.astype(float), fitness.astype(float), np.random.default_rng(2), **kw)
     assert children.dtype == np.float64 and np.array_equal(children, real)
     assert ((children > 0) & (children < 1)).any()
+
+
+# --- mutmut's survivors in coevo/agent ----------------------------------------------------------
+
+
+def test_activity_tables_batch_and_stack_as_bytes():
+    from coevo.agent.behaviours import activity_to_q, stack_activity
+
+    q = activity_to_q(np.array([[1, 0, 1], [0, 0, 1]], np.uint8))  # a batch of two tables
+    assert q.shape == (2, 3, 2) and q.dtype == np.float64
+    assert q[0].tolist() == [[1.0, 0.0], [0.0, 1.0], [1.0, 0.0]]
+    out = stack_activity([np.ones((2, 1), np.uint8), np.zeros((2, 3), np.uint8)])
+    assert out.dtype == np.uint8 and out.shape == (2, 2, 3)
+    assert out[:, 0].tolist() == [[1, 0, 0], [1, 0, 0]] and not out[:, 1].any()
