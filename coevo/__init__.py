@@ -46,7 +46,8 @@ def code_digest() -> str:
     if _code_digest is None:
         from coevo.digest import source_digest
 
-        _code_digest = source_digest(Path(__file__).resolve().parent, _SCIENCE_SOURCES)
+        memo = Path(cache_root()) / "digest-trees.json"
+        _code_digest = source_digest(Path(__file__).resolve().parent, _SCIENCE_SOURCES, memo)
     return _code_digest
 
 

@@ -5,6 +5,7 @@ written."""
 from __future__ import annotations
 
 import contextlib
+import re
 import signal
 import sys
 import threading
@@ -102,8 +103,18 @@ def _main(
     pass
 
 
+_PLAIN = re.compile(r"[A-Za-z_][\w.]*=[\w.+-]*")  # key=value with nothing to parse in it
+
+
 def _check_run_overrides(overrides: list[str]) -> None:
-    """``run`` takes single values only: no sweeps, no ``seeds=``."""
+    """``run`` takes single values only: no sweeps, no ``seeds=``. Plain ``key=value`` words
+    need no parser (Hydra's costs 0.1 s to import)."""
+    plain = [o for o in overrides if _PLAIN.fullmatch(o)]
+    if len(plain) == len(overrides):
+        for o in plain:
+            if o.split("=", 1)[0] == "seeds":
+                raise UsageError(f"'{o}': seeds= is a sweep axis; use seed=N with run")
+        return
     from hydra.core.override_parser.overrides_parser import OverridesParser
     from hydra.errors import OverrideParseException
 

@@ -201,6 +201,10 @@ def _key_of(override: str) -> str:
 def _compose(
     override_lists: Iterable[Sequence[str]], defaults: bool
 ) -> tuple[list[DictConfig], dict[tuple[str, str], dict]]:
+    override_lists = [list(o) for o in override_lists]
+    cached = _cached(override_lists, defaults)
+    if cached is not None:  # every composition made before by the same configs and code
+        return cached
     from hydra import compose as hydra_compose
     from hydra import initialize_config_dir
     from hydra.core.global_hydra import GlobalHydra
@@ -234,7 +238,113 @@ def _compose(
             for key in sorted({(str(c.case), str(c.simulator.name)) for c in out} - set(made)):
                 made[key] = to_dict(one([f"case={key[0]}", f"simulator={key[1]}"]))
     GlobalHydra.instance().clear()
+    _store(override_lists, out, made)
     return out, made
+
+
+# --------------------------------------------------------------------------- composition cache
+# A Hydra composition costs 0.07-0.1 s, and its import and initialisation 0.25 s more: most of a
+# ``--cfg``, ``--dry-run`` or short run. A composition that involves no interpolation is a pure
+# function of its overrides, the conf/ files, this module and the tasks' parameter classes, so it
+# is kept in coevo's cache folder under a hash of all of them and read back as a plain config.
+# COEVO_COMPOSE_CACHE=0 turns it off.
+
+
+def _cache_folder() -> Path:
+    import os
+
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "coevo" / "compose"
+
+
+_SOURCES: str | None = None
+
+
+def _sources() -> str:
+    """A hash of everything a composition depends on but its overrides."""
+    global _SOURCES
+    if _SOURCES is None:
+        import sys
+
+        from coevo import __version__, tasks
+
+        h = hashlib.sha256(__version__.encode())
+        root = conf_dir()
+        for f in sorted(root.rglob("*.yaml")):
+            h.update(f.relative_to(root).as_posix().encode() + b"\0" + f.read_bytes())
+        files = {Path(__file__)}
+        for name in tasks.names():
+            try:
+                params = tasks.get(name).params
+            except tasks.TaskError:
+                continue
+            files.add(Path(sys.modules[params.__module__].__file__ or ""))
+            h.update(name.encode())
+        for f in sorted(files):
+            h.update(f.read_bytes() if f.is_file() else str(f).encode())
+        _SOURCES = h.hexdigest()
+    return _SOURCES
+
+
+def _entry(overrides: Sequence[str]) -> Path | None:
+    import os
+
+    if os.environ.get("COEVO_COMPOSE_CACHE") == "0" or any("$" in o for o in overrides):
+        return None
+    key = hashlib.sha256((_sources() + json.dumps(list(overrides))).encode()).hexdigest()
+    return _cache_folder() / f"{key[:32]}.json"
+
+
+def _read(overrides: Sequence[str]) -> dict | None:
+    path = _entry(overrides)
+    if path is None:
+        return None
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    return data if isinstance(data, dict) else None
+
+
+def _cached(override_lists: list[list[str]], defaults: bool):
+    """The compositions (and defaults) from the cache, or None unless every one is there."""
+    out, made = [], {}
+    for overrides in override_lists:
+        data = _read(overrides)
+        if data is None:
+            return None
+        out.append(OmegaConf.create(data))
+    if defaults:
+        for case, task in sorted({(str(c.case), str(c.simulator.name)) for c in out}):
+            data = _read([f"case={case}", f"simulator={task}"])
+            if data is None:
+                return None
+            made[(case, task)] = data
+    return out, made
+
+
+def _store(override_lists: list[list[str]], out: list[DictConfig], made: dict) -> None:
+    """Keep the compositions (and defaults), unless one involves an interpolation, whose value
+    may depend on more than the files (``${oc.env:...}``). Best effort: it is a cache."""
+    import os
+    import tempfile
+
+    if any("${" in OmegaConf.to_yaml(c) for c in out):  # unresolved: interpolations show
+        return
+    pairs = [(o, to_dict(c)) for o, c in zip(override_lists, out, strict=True)]
+    pairs += [([f"case={c}", f"simulator={t}"], d) for (c, t), d in made.items()]
+    for overrides, cfg in pairs:
+        path = _entry(overrides)
+        if path is None:
+            continue
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+            with os.fdopen(fd, "w") as f:
+                json.dump(cfg, f)
+            os.replace(tmp, path)
+        except OSError:
+            return
 
 
 def _task(name: str):

@@ -28,16 +28,53 @@ def _is_docstring(statement: ast.stmt) -> bool:
     )
 
 
-def source_digest(root: Path | str, names: Iterable[str]) -> str:
+def source_digest(root: Path | str, names: Iterable[str], memo: Path | None = None) -> str:
     """12 hex digits over the ``*.py`` files named (files, or folders: their ``*.py``, not
-    recursive) below ``root``, in name order."""
+    recursive) below ``root``, in name order. ``memo``: a JSON file remembering each file's
+    normalised tree by the SHA-256 of its bytes (parsing every source costs 0.15 s a process)."""
     root = Path(root)
+    known = _load(memo)
+    fresh = dict(known)
     digest = hashlib.sha256()
     for name in names:
         path = root / name
         for file in sorted(path.glob("*.py")) if path.is_dir() else [path]:
             if file.is_file():
+                data = file.read_bytes()
+                key = hashlib.sha256(data).hexdigest()
+                if key not in fresh:
+                    tree = normalised(data.decode("utf-8")).encode()
+                    fresh[key] = hashlib.sha256(tree).hexdigest()
                 digest.update(f"{file.relative_to(root).as_posix()}\0".encode())
-                digest.update(normalised(file.read_text(encoding="utf-8")).encode())
+                digest.update(fresh[key].encode())
                 digest.update(b"\0")
+    if memo is not None and fresh != known:
+        _save(memo, fresh)
     return digest.hexdigest()[:12]
+
+
+def _load(memo: Path | None) -> dict[str, str]:
+    import json
+
+    if memo is None:
+        return {}
+    try:
+        data = json.loads(memo.read_text())
+    except (OSError, ValueError):
+        return {}
+    return data if isinstance(data, dict) and len(data) < 10_000 else {}
+
+
+def _save(memo: Path, data: dict[str, str]) -> None:
+    import json
+    import os
+    import tempfile
+
+    try:
+        memo.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=memo.parent, suffix=".tmp")
+        with os.fdopen(fd, "w") as f:
+            json.dump(data, f)
+        os.replace(tmp, memo)
+    except OSError:
+        pass  # a cache: best effort

@@ -60,3 +60,45 @@ def test_tables_are_written_as_pandas_wrote_them(tmp_path: Path) -> None:
     schema_a = pq.read_schema(tmp_path / "a.parquet").remove_metadata()
     assert schema_a.equals(pq.read_schema(tmp_path / "b.parquet").remove_metadata())
     assert [list(r) for r in a["episode_reward"]] == [[0.0, 1.0], [2.0, 3.0], [4.0, 5.0]]
+
+
+def test_cached_compositions_equal_fresh_ones(tmp_path: Path, monkeypatch) -> None:
+    from coevo import config
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    lists = [
+        ["case=hand_learn", "ga.trials=7"],
+        ["case=evolve_fixed", "simulator=navigation", "seed=4"],
+        ["structure.order=[Stop,SlowDown,HurryUp,DontGoFast,PushMore]", "case=evolve_fixed"],
+    ]
+    first, d1 = compose_with_defaults(lists)  # composed by Hydra, then kept
+    assert len(list((tmp_path / "coevo" / "compose").glob("*.json"))) == len(lists) + 3
+    monkeypatch.setattr("hydra.compose", None)  # a second call must not need Hydra
+    again, d2 = compose_with_defaults(lists)
+    assert [to_dict(c) for c in again] == [to_dict(c) for c in first] and d1 == d2
+    monkeypatch.setenv("COEVO_COMPOSE_CACHE", "0")  # off: composed again (and Hydra is gone)
+    try:
+        compose_with_defaults(lists)
+    except Exception as exc:  # noqa: BLE001  (Hydra was replaced by None above)
+        assert "NoneType" in str(exc) or isinstance(exc, TypeError | ImportError)
+    else:
+        raise AssertionError("COEVO_COMPOSE_CACHE=0 still read the cache")
+    monkeypatch.undo()
+    assert config._entry(["ga.trials=${ga.episodes}"]) is None  # interpolations: never kept
+
+
+def test_a_changed_conf_file_is_composed_again(tmp_path: Path, monkeypatch) -> None:
+    import shutil
+
+    from coevo import config
+
+    conf = tmp_path / "conf"
+    shutil.copytree(config.conf_dir(), conf)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    monkeypatch.setattr(config, "conf_dir", lambda: conf)
+    monkeypatch.setattr(config, "_SOURCES", None)
+    assert to_dict(compose_many([["case=hand_fixed"]])[0])["ga"]["trials"] == 100
+    yaml = conf / "ga" / "paper.yaml"
+    yaml.write_text(yaml.read_text().replace("trials: 100", "trials: 90"))
+    monkeypatch.setattr(config, "_SOURCES", None)  # a new process sees the new files
+    assert to_dict(compose_many([["case=hand_fixed"]])[0])["ga"]["trials"] == 90
