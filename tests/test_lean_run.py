@@ -79,7 +79,7 @@ def test_cached_compositions_equal_fresh_ones(tmp_path: Path, monkeypatch) -> No
     monkeypatch.setenv("COEVO_COMPOSE_CACHE", "0")  # off: composed again (and Hydra is gone)
     try:
         compose_with_defaults(lists)
-    except Exception as exc:  # noqa: BLE001  (Hydra was replaced by None above)
+    except Exception as exc:  # Hydra was replaced by None above
         assert "NoneType" in str(exc) or isinstance(exc, TypeError | ImportError)
     else:
         raise AssertionError("COEVO_COMPOSE_CACHE=0 still read the cache")
