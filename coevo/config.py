@@ -295,14 +295,37 @@ def _entry(overrides: Sequence[str]) -> Path | None:
     return _cache_folder() / f"{key[:32]}.json"
 
 
-def _read(overrides: Sequence[str]) -> dict | None:
-    path = _entry(overrides)
+def cache_get(words: Sequence[str]) -> Any:
+    """What :func:`cache_put` kept under ``words`` (and the current sources), else None."""
+    path = _entry(words)
     if path is None:
         return None
     try:
-        data = json.loads(path.read_text())
+        return json.loads(path.read_text())
     except (OSError, ValueError):
         return None
+
+
+def cache_put(words: Sequence[str], value: Any) -> None:
+    """Keep a JSON ``value`` that is a pure function of ``words`` and the sources (best effort)."""
+    import os
+    import tempfile
+
+    path = _entry(words)
+    if path is None:
+        return
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+        with os.fdopen(fd, "w") as f:
+            json.dump(value, f)
+        os.replace(tmp, path)
+    except OSError:
+        pass
+
+
+def _read(overrides: Sequence[str]) -> dict | None:
+    data = cache_get(overrides)
     return data if isinstance(data, dict) else None
 
 
@@ -325,26 +348,13 @@ def _cached(override_lists: list[list[str]], defaults: bool):
 
 def _store(override_lists: list[list[str]], out: list[DictConfig], made: dict) -> None:
     """Keep the compositions (and defaults), unless one involves an interpolation, whose value
-    may depend on more than the files (``${oc.env:...}``). Best effort: it is a cache."""
-    import os
-    import tempfile
-
+    may depend on more than the files (``${oc.env:...}``)."""
     if any("${" in OmegaConf.to_yaml(c) for c in out):  # unresolved: interpolations show
         return
     pairs = [(o, to_dict(c)) for o, c in zip(override_lists, out, strict=True)]
     pairs += [([f"case={c}", f"simulator={t}"], d) for (c, t), d in made.items()]
     for overrides, cfg in pairs:
-        path = _entry(overrides)
-        if path is None:
-            continue
-        try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-            with os.fdopen(fd, "w") as f:
-                json.dump(cfg, f)
-            os.replace(tmp, path)
-        except OSError:
-            return
+        cache_put(overrides, cfg)
 
 
 def _task(name: str):

@@ -72,7 +72,21 @@ def desugar_seeds(overrides: Sequence[str]) -> list[str]:
 def expand(overrides: Sequence[str]) -> list[list[str]]:
     """The runs of a sweep: one list of single-value overrides per run, in cartesian order.
     SweepError for an empty sweep or one of more than MAX_RUNS runs, counted before any is
-    listed; ``glob(...)`` picks among a config group's options."""
+    listed; ``glob(...)`` picks among a config group's options. A sweep expanded before (by the
+    same conf/ files and code) is read from the composition cache (:mod:`coevo.config`): Hydra's
+    parser costs 0.1 s to load."""
+    from coevo.config import cache_get, cache_put
+
+    word = ["#expand", str(MAX_RUNS), *overrides]
+    runs = cache_get(word)
+    if isinstance(runs, list):
+        return runs
+    runs = _expand(overrides)
+    cache_put(word, runs)
+    return runs
+
+
+def _expand(overrides: Sequence[str]) -> list[list[str]]:
     from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
     from hydra.core.override_parser.overrides_parser import OverridesParser
     from hydra.errors import HydraException

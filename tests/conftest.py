@@ -3,6 +3,12 @@ on disk, so later processes and CLI subprocesses load it instead of compiling)."
 
 from __future__ import annotations
 
+import os
+
+# The suite composes thousands of configs (the property tests): none goes into the user's
+# composition cache. tests/test_lean_run.py turns it on where it tests it.
+os.environ["COEVO_COMPOSE_CACHE"] = "0"
+
 import numpy as np
 import pytest
 

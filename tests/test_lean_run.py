@@ -66,6 +66,7 @@ def test_cached_compositions_equal_fresh_ones(tmp_path: Path, monkeypatch) -> No
     from coevo import config
 
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.delenv("COEVO_COMPOSE_CACHE")  # the suite runs with it off
     lists = [
         ["case=hand_learn", "ga.trials=7"],
         ["case=evolve_fixed", "simulator=navigation", "seed=4"],
@@ -83,8 +84,13 @@ def test_cached_compositions_equal_fresh_ones(tmp_path: Path, monkeypatch) -> No
         assert "NoneType" in str(exc) or isinstance(exc, TypeError | ImportError)
     else:
         raise AssertionError("COEVO_COMPOSE_CACHE=0 still read the cache")
-    monkeypatch.undo()
+    monkeypatch.delenv("COEVO_COMPOSE_CACHE")
     assert config._entry(["ga.trials=${ga.episodes}"]) is None  # interpolations: never kept
+    sweep_words = ["seeds=0-2", "case=hand_fixed,hand_learn"]
+    from coevo.sweep import expand
+
+    runs = expand(sweep_words)  # expanded by Hydra's parser, then kept
+    assert expand(sweep_words) == runs and len(runs) == 6
 
 
 def test_a_changed_conf_file_is_composed_again(tmp_path: Path, monkeypatch) -> None:
@@ -95,6 +101,7 @@ def test_a_changed_conf_file_is_composed_again(tmp_path: Path, monkeypatch) -> N
     conf = tmp_path / "conf"
     shutil.copytree(config.conf_dir(), conf)
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    monkeypatch.delenv("COEVO_COMPOSE_CACHE")
     monkeypatch.setattr(config, "conf_dir", lambda: conf)
     monkeypatch.setattr(config, "_SOURCES", None)
     assert to_dict(compose_many([["case=hand_fixed"]])[0])["ga"]["trials"] == 100
