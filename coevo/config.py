@@ -268,7 +268,11 @@ def _sources() -> str:
 
         from coevo import __version__, tasks
 
+        from importlib.metadata import version
+
         h = hashlib.sha256(__version__.encode())
+        for dist in ("hydra-core", "omegaconf"):  # their upgrades may compose differently
+            h.update(version(dist).encode())
         root = conf_dir()
         for f in sorted(root.rglob("*.yaml")):
             h.update(f.relative_to(root).as_posix().encode() + b"\0" + f.read_bytes())
