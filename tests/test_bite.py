@@ -525,3 +525,49 @@ def test_activity_tables_batch_and_stack_as_bytes():
     out = stack_activity([np.ones((2, 1), np.uint8), np.zeros((2, 3), np.uint8)])
     assert out.dtype == np.uint8 and out.shape == (2, 2, 3)
     assert out[:, 0].tolist() == [[1, 0, 0], [1, 0, 0]] and not out[:, 1].any()
+
+
+# --------------------------------------------------------------------------- timings, threads,
+# and the draws a run makes (mutmut's survivors in experiment.run)
+
+
+def test_the_run_counts_its_robot_steps_and_times_its_kernel(monkeypatch):
+    """robot_steps = G * T * E * R * S exactly; kernel_seconds adds up every generation's kernel
+    call (a clock that ticks 1 per reading: each call is two readings apart)."""
+    cfg = small_config("hand_learn")
+    ticks = iter(range(10**6))
+    monkeypatch.setattr(ex.time, "perf_counter", lambda: float(next(ticks)))
+    t = ex.run(cfg).timings
+    g, sim = cfg.ga, cfg.simulator
+    assert t["robot_steps"] == g.generations * g.trials * g.episodes * 3 * sim.steps
+    assert t["kernel_seconds"] == g.generations  # 1 tick per kernel call, summed
+    assert 0 < t["kernel_seconds"] < t["seconds"]
+
+
+def test_the_run_uses_the_threads_it_is_given():
+    import numba
+
+    before = numba.get_num_threads()
+    try:
+        ex.run(small_config("hand_fixed"), threads=1)
+        assert numba.get_num_threads() == 1
+    finally:
+        numba.set_num_threads(before)
+
+
+@pytest.mark.parametrize(
+    ("case", "overrides", "empty"),
+    [
+        ("hand_fixed", (), {"candidates", "tie_u", "eps_u", "eps_pick"}),  # nothing is learned
+        ("hand_learn", (), {"tie_u", "eps_u", "eps_pick"}),  # stochastic, epsilon 0
+        ("hand_learn", ("structure.search=exact",), {"candidates", "eps_u", "eps_pick"}),
+        ("hand_learn", ("structure.epsilon=0.2",), {"tie_u"}),
+    ],
+)
+def test_a_run_draws_only_what_its_lifetimes_use(case, overrides, empty):
+    """The draws a lifetime cannot use are not drawn (zeros, or no candidates, in their place)."""
+    _, calls = spied(case, *overrides)
+    draws = calls["evaluate"][0]["draws"]
+    names = ("candidates", "tie_u", "eps_u", "eps_pick")
+    skipped = {k for k in names if not getattr(draws, k).any()}
+    assert skipped == empty
