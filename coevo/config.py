@@ -265,10 +265,9 @@ def _sources() -> str:
     global _SOURCES
     if _SOURCES is None:
         import sys
+        from importlib.metadata import version
 
         from coevo import __version__, tasks
-
-        from importlib.metadata import version
 
         h = hashlib.sha256(__version__.encode())
         for dist in ("hydra-core", "omegaconf"):  # their upgrades may compose differently
@@ -301,31 +300,19 @@ def _entry(overrides: Sequence[str]) -> Path | None:
 
 def cache_get(words: Sequence[str]) -> Any:
     """What :func:`cache_put` kept under ``words`` (and the current sources), else None."""
+    from coevo import _cache
+
     path = _entry(words)
-    if path is None:
-        return None
-    try:
-        return json.loads(path.read_text())
-    except (OSError, ValueError):
-        return None
+    return None if path is None else _cache.read(path)
 
 
 def cache_put(words: Sequence[str], value: Any) -> None:
     """Keep a JSON ``value`` that is a pure function of ``words`` and the sources (best effort)."""
-    import os
-    import tempfile
+    from coevo import _cache
 
     path = _entry(words)
-    if path is None:
-        return
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-        with os.fdopen(fd, "w") as f:
-            json.dump(value, f)
-        os.replace(tmp, path)
-    except OSError:
-        pass
+    if path is not None:
+        _cache.write(path, value)
 
 
 def _read(overrides: Sequence[str]) -> dict | None:

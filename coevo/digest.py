@@ -54,27 +54,13 @@ def source_digest(root: Path | str, names: Iterable[str], memo: Path | None = No
 
 
 def _load(memo: Path | None) -> dict[str, str]:
-    import json
+    from coevo import _cache
 
-    if memo is None:
-        return {}
-    try:
-        data = json.loads(memo.read_text())
-    except (OSError, ValueError):
-        return {}
+    data = None if memo is None else _cache.read(memo)
     return data if isinstance(data, dict) and len(data) < 10_000 else {}
 
 
 def _save(memo: Path, data: dict[str, str]) -> None:
-    import json
-    import os
-    import tempfile
+    from coevo import _cache
 
-    try:
-        memo.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=memo.parent, suffix=".tmp")
-        with os.fdopen(fd, "w") as f:
-            json.dump(data, f)
-        os.replace(tmp, memo)
-    except OSError:
-        pass  # a cache: best effort
+    _cache.write(memo, data)
