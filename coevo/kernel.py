@@ -17,10 +17,13 @@ would recompile in every process).
 Array shapes: T trials, E episodes, R robots, K stochastic-search candidates, n behaviours (and
 layers), n! structures, P joint percepts, S steps, B trials in a block.
 
-Who controls is decided by table look-up: at the start of an episode each robot's structure turns
-into a table from the activity mask (one bit a behaviour) to ``layer * 16 + behaviour`` of the
-controlling layer (-1: none), and, when the task has at most ``DIRECT`` joint percepts, straight
-from the percept to that code; int8 tables, so that a block's tables stay in the L1 cache.
+Who controls is decided by table look-up: every structure's subsumption table, from the activity
+mask (one bit a behaviour) to ``layer * 16 + behaviour`` of the controlling layer (-1: none), is
+tabulated once (:func:`coevo.agent.subsumption.controller_codes`, ``codes`` (n!, 2**n)); at the
+start of an episode each robot's row of it is mapped, when the task has at most ``DIRECT`` joint
+percepts, straight from the percept to that code; int8 tables, so that a block's tables stay in
+the L1 cache. The stochastic search is :func:`coevo.agent.structure.stochastic_search` written
+with selects instead of branches (the same first strict maximum).
 """
 
 from __future__ import annotations
@@ -28,8 +31,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from coevo.agent.structure import choose_structure
-from coevo.agent.subsumption import controller_table
+from coevo.agent.structure import exact_search, flat_value
 from coevo.tasks import lifting_kernel as task  # coevo:task
 
 DIRECT = 1024  # joint percepts up to which each robot's episode table maps percepts directly
@@ -38,15 +40,16 @@ DIRECT = 1024  # joint percepts up to which each robot's episode table maps perc
 @njit(cache=True, error_model="numpy")
 def lifetimes(
     lo, hi, masks, world, cand, tie_u, eps_u, eps_pick, learn, fixed, epsilon, exact, alpha,
-    perms, offsets, p, steps, window, tally, ep_reward, structures, V, credit_sum, credit_steps,
-    trace, trace_ctrl, trace_reward,
+    perms, offsets, codes, p, steps, window, tally, ep_reward, structures, V, credit_sum,
+    credit_steps, trace, trace_ctrl, trace_reward,
 ):  # fmt: skip
     """The lifetimes of trials ``lo .. hi-1``.
 
     Inputs: ``masks`` (T, P) uint8 activity bit masks of each trial's behaviour set; ``world``
     the task's draws; ``cand`` (T, E, R, K); ``tie_u``, ``eps_u``, ``eps_pick`` (T, E, R);
-    ``fixed`` (R,) the structures used when not learning; ``alpha`` (E,); ``perms`` (n!, n) and
-    ``offsets`` (n!, n) (:func:`coevo.agent.structure.value_offsets`).
+    ``fixed`` (R,) the structures used when not learning; ``alpha`` (E,); ``perms`` (n!, n),
+    ``offsets`` (n!, n) (:func:`coevo.agent.structure.value_offsets`) and ``codes`` (n!, 2**n)
+    (:func:`coevo.agent.subsumption.controller_codes`).
     Outputs, written in place: ``ep_reward`` (T, E) mean team reward per step of each episode,
     ``structures`` (T, E, R), ``V`` (T, R, n, n) each robot's Zero-Order table (its initial
     values on entry). With ``tally``, from episode ``window`` on, ``credit_sum`` and
@@ -61,13 +64,12 @@ def lifetimes(
     n = perms.shape[1]
     masks_n = 1 << n
     P = masks.shape[1]
+    K = cand.shape[3]
     direct = P <= DIRECT
     state = task.new_state(B)
     layer_behaviour = np.empty((R, B, n), np.int64)  # T_i(l) of every robot in this episode
     # percept (direct) or activity mask -> layer * 16 + behaviour of the controller, or -1
     code = np.empty((R, B, P if direct else masks_n), np.int8)
-    table = np.empty(masks_n, np.int64)
-    by_mask = np.empty(masks_n, np.int8)
     scratch = np.empty(perms.shape[0])
     w = np.empty((R, n, B))  # V[l, T(l)] of every robot during an episode
     percept = np.empty((R, B), np.int64)
@@ -79,25 +81,34 @@ def lifetimes(
     for e in range(E):
         for b in range(B):
             t = lo + b
+            mask_row = masks[t]
             for i in range(R):  # each robot picks its structure for the episode (eq 4, 8)
                 if learn:
-                    q = choose_structure(
-                        V[t, i].reshape(n * n), offsets, cand[t, e, i], tie_u[t, e, i],
-                        eps_u[t, e, i], eps_pick[t, e, i], epsilon, exact, scratch,
-                    )  # fmt: skip
+                    V_flat = V[t, i].reshape(n * n)
+                    if eps_u[t, e, i] < epsilon:
+                        q = eps_pick[t, e, i]
+                    elif exact:
+                        q = exact_search(V_flat, offsets, tie_u[t, e, i], scratch)
+                    else:  # the first strict maximum among the candidates, branch-free
+                        cands = cand[t, e, i]
+                        q = cands[0]
+                        best = flat_value(V_flat, offsets, q)
+                        for c in range(1, K):
+                            qc = cands[c]
+                            value = flat_value(V_flat, offsets, qc)
+                            better = value > best
+                            q = qc if better else q
+                            best = value if better else best
                 else:
                     q = fixed[i]
                 structures[t, e, i] = q
                 for layer in range(n):
                     layer_behaviour[i, b, layer] = perms[q, layer]
                     w[i, layer, b] = V[t, i, layer, perms[q, layer]]
-                controller_table(layer_behaviour[i, b], table)  # subsumption, once per episode
-                for m in range(masks_n):
-                    c = table[m]
-                    by_mask[m] = c * 16 + layer_behaviour[i, b, c] if c >= 0 else -1
+                by_mask = codes[q]  # subsumption of structure q, tabulated once per call
                 if direct:
-                    for q in range(P):
-                        code[i, b, q] = by_mask[masks[t, q]]
+                    for x in range(P):
+                        code[i, b, x] = by_mask[mask_row[x]]
                 else:
                     code[i, b, :] = by_mask
             total[b] = 0.0
@@ -154,7 +165,8 @@ def lifetimes(
 @njit(cache=True, parallel=True, error_model="numpy")
 def evaluate(
     block, masks, world, cand, tie_u, eps_u, eps_pick, learn, fixed, epsilon, exact, alpha,
-    perms, offsets, p, steps, window, tally, ep_reward, structures, V, credit_sum, credit_steps,
+    perms, offsets, codes, p, steps, window, tally, ep_reward, structures, V, credit_sum,
+    credit_steps,
 ):  # fmt: skip
     """Every trial's lifetime, in blocks of ``block`` trials spread over numba's threads."""
     T = masks.shape[0]
@@ -162,6 +174,6 @@ def evaluate(
     for j in prange((T + block - 1) // block):
         lifetimes(
             j * block, min(T, (j + 1) * block), masks, world, cand, tie_u, eps_u, eps_pick,
-            learn, fixed, epsilon, exact, alpha, perms, offsets, p, steps, window, tally, ep_reward,
-            structures, V, credit_sum, credit_steps, no_trace, no_int, np.empty((0, 0)),
+            learn, fixed, epsilon, exact, alpha, perms, offsets, codes, p, steps, window, tally,
+            ep_reward, structures, V, credit_sum, credit_steps, no_trace, no_int, np.empty((0, 0)),
         )  # fmt: skip

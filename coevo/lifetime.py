@@ -24,6 +24,7 @@ import numba
 import numpy as np
 
 from coevo.agent.structure import permutations, value_offsets
+from coevo.agent.subsumption import controller_codes
 from coevo.tasks.contract import Task
 
 MAX_BLOCK = 64  # trials a kernel block steps together (the batch width of the task's functions)
@@ -131,8 +132,8 @@ def evaluate(
         _block(T), np.ascontiguousarray(masks, dtype=np.uint8), draws.world, draws.candidates,
         draws.tie_u, draws.eps_u, draws.eps_pick, bool(learn), _fixed(fixed, R), float(epsilon),
         bool(exact), np.ascontiguousarray(alpha, dtype=np.float64), permutations(n),
-        value_offsets(n), task.kernel_params(params), int(params.steps), window,
-        credit_window is not None, out.episode_reward, out.structures, out.values,
+        value_offsets(n), controller_codes(n), task.kernel_params(params), int(params.steps),
+        window, credit_window is not None, out.episode_reward, out.structures, out.values,
         out.credit_sum, out.credit_steps,
     )  # fmt: skip
     return out
@@ -157,7 +158,8 @@ def replay(task: Task, params, mask: np.ndarray, structures, world: tuple) -> di
         0, 1, np.ascontiguousarray(np.asarray(mask)[None], dtype=np.uint8),
         tuple(np.ascontiguousarray(a) for a in world), np.zeros((*shape, 1), np.int64),
         np.zeros(shape), np.ones(shape), np.zeros(shape, np.int64), False, _fixed(structures, R),
-        0.0, False, np.zeros(1), permutations(n), value_offsets(n), task.kernel_params(params),
+        0.0, False, np.zeros(1), permutations(n), value_offsets(n), controller_codes(n),
+        task.kernel_params(params),
         S, 1, False,
         ep_reward, np.zeros(shape, np.int64), np.zeros((1, R, n, n)), np.zeros((1, n)),
         np.zeros((1, n), np.int64), trace, ctrl, reward,

@@ -35,3 +35,19 @@ def test_controller_table_for_other_numbers_of_behaviours():
         for mask in range(len(table)):
             active = [layer for layer, b in enumerate(order) if (mask >> b) & 1]
             assert table[mask] == (active[0] if active else -1)
+
+
+def test_controller_codes_tabulate_every_structure():
+    """codes[p, mask] = layer * 16 + behaviour of the highest active layer of structure p, or -1."""
+    from coevo.agent.structure import permutations
+    from coevo.agent.subsumption import controller_codes
+
+    for n in (2, 4, 5):
+        codes = controller_codes(n)
+        perms = permutations(n)
+        assert codes.shape == (len(perms), 1 << n) and codes.dtype == np.int8
+        for p, order in enumerate(perms):
+            for mask in range(1 << n):
+                active = [layer for layer, b in enumerate(order) if (mask >> b) & 1]
+                want = active[0] * 16 + order[active[0]] if active else -1
+                assert codes[p, mask] == want

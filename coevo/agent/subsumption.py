@@ -7,6 +7,8 @@ layer is active the robot's velocity is left unchanged and no layer is credited 
 
 from __future__ import annotations
 
+from functools import cache
+
 import numpy as np
 from numba import njit
 
@@ -26,3 +28,21 @@ def controller_table(structure: np.ndarray, out: np.ndarray) -> None:
     behaviours): a per-episode lookup table."""
     for mask in range(out.shape[0]):
         out[mask] = subsumption_controller(mask, structure)
+
+
+@cache
+def controller_codes(n: int) -> np.ndarray:
+    """``codes[p, mask]`` = ``layer * 16 + behaviour`` of the layer controlling structure p
+    (a row of :func:`coevo.agent.structure.permutations`) under the activity bit mask, or -1 when
+    no layer is active: every structure's subsumption table, ``(n!, 2**n)`` int8; read-only."""
+    from coevo.agent.structure import permutations
+
+    perms = permutations(n)
+    codes = np.full((perms.shape[0], 1 << n), -1, dtype=np.int8)
+    for p, structure in enumerate(perms):
+        for mask in range(1 << n):
+            layer = subsumption_controller.py_func(mask, structure)
+            if layer >= 0:
+                codes[p, mask] = layer * 16 + structure[layer]
+    codes.flags.writeable = False
+    return codes
