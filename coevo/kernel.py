@@ -92,13 +92,22 @@ def lifetimes(
                     else:  # the first strict maximum among the candidates, branch-free
                         cands = cand[t, e, i]
                         q = cands[0]
-                        best = flat_value(V_flat, offsets, q)
-                        for c in range(1, K):
-                            qc = cands[c]
-                            value = flat_value(V_flat, offsets, qc)
-                            better = value > best
-                            q = qc if better else q
-                            best = value if better else best
+                        if n == 5:  # the paper's five behaviours: the sum unrolled
+                            best = _value5(V_flat, offsets, q)
+                            for c in range(1, K):
+                                qc = cands[c]
+                                value = _value5(V_flat, offsets, qc)
+                                better = value > best
+                                q = qc if better else q
+                                best = value if better else best
+                        else:
+                            best = flat_value(V_flat, offsets, q)
+                            for c in range(1, K):
+                                qc = cands[c]
+                                value = flat_value(V_flat, offsets, qc)
+                                better = value > best
+                                q = qc if better else q
+                                best = value if better else best
                 else:
                     q = fixed[i]
                 structures[t, e, i] = q
@@ -160,6 +169,14 @@ def lifetimes(
             for i in range(R):
                 for layer in range(n):
                     V[t, i, layer, layer_behaviour[i, b, layer]] = w[i, layer, b]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _value5(V_flat, offsets, p):
+    """:func:`coevo.agent.structure.flat_value` for five layers, unrolled: the same additions in
+    the same order."""
+    o = offsets[p]
+    return V_flat[o[0]] + V_flat[o[1]] + V_flat[o[2]] + V_flat[o[3]] + V_flat[o[4]]
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
