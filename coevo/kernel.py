@@ -69,14 +69,19 @@ def lifetimes(
     state = task.new_state(B)
     layer_behaviour = np.empty((R, B, n), np.int64)  # T_i(l) of every robot in this episode
     # percept (direct) or activity mask -> layer * 16 + behaviour of the controller, or -1
-    code = np.empty((R, B, P if direct else masks_n), np.int8)
+    width = P if direct else masks_n
+    code = np.empty((R, B, width), np.int8)
     scratch = np.empty(perms.shape[0])
-    w = np.empty((R, n, B))  # V[l, T(l)] of every robot during an episode
+    w = np.empty((n, R * B))  # V[l, T(l)] of every robot during an episode, [l, i * B + b]
     percept = np.empty((R, B), np.int64)
     ctrl = np.empty((R, B), np.int64)
     behaviour = np.empty((R, B), np.int64)
     reward = np.empty((R, B))
     total = np.empty(B)
+    team = np.empty(B)
+    code_flat = code.reshape(code.size)
+    percept_flat, ctrl_flat = percept.reshape(R * B), ctrl.reshape(R * B)
+    behaviour_flat, reward_flat = behaviour.reshape(R * B), reward.reshape(R * B)
     tracing = trace.shape[0] > 0
     for e in range(E):
         for b in range(B):
@@ -113,7 +118,7 @@ def lifetimes(
                 structures[t, e, i] = q
                 for layer in range(n):
                     layer_behaviour[i, b, layer] = perms[q, layer]
-                    w[i, layer, b] = V[t, i, layer, perms[q, layer]]
+                    w[layer, i * B + b] = V[t, i, layer, perms[q, layer]]
                 by_mask = codes[q]  # subsumption of structure q, tabulated once per call
                 if direct:
                     for x in range(P):
@@ -133,24 +138,31 @@ def lifetimes(
             # every robot perceives the state after step k-1 (SPEC 1.4) ...
             task.perceive(state, world, lo, e, p, percept)
             # ... and the highest active layer controls (subsumption); none active: -1
-            for i in range(R):
-                for b in range(B):
-                    q = percept[i, b]
-                    cd = np.int64(code[i, b, q] if direct else code[i, b, masks[lo + b, q]])
-                    ctrl[i, b] = cd >> 4
-                    behaviour[i, b] = (cd & 15) | (cd >> 63)
+            if direct:  # one pass over every robot of every trial: (R, B) arrays flat
+                for j in range(R * B):
+                    cd = np.int64(code_flat[j * width + percept_flat[j]])
+                    ctrl_flat[j] = cd >> 4
+                    behaviour_flat[j] = (cd & 15) | (cd >> 63)
+            else:
+                for i in range(R):
+                    for b in range(B):
+                        cd = np.int64(code[i, b, masks[lo + b, percept[i, b]]])
+                        ctrl[i, b] = cd >> 4
+                        behaviour[i, b] = (cd & 15) | (cd >> 63)
             task.step(state, world, lo, e, k, p, behaviour, reward)
+            team[:] = 0.0  # the team's reward: mean over robots (loops over trials inside)
+            for i in range(R):
+                reward_i = reward[i]
+                for b in range(B):
+                    team[b] += reward_i[b]
             for b in range(B):
-                team = 0.0
-                for i in range(R):
-                    team += reward[i, b]
-                total[b] += team / R  # the team's reward: mean over robots
+                total[b] += team[b] / R
             if learn:  # eq (12) for every pair of the structure, as one pass that vectorises
-                for i in range(R):
-                    for layer in range(n):
-                        for b in range(B):
-                            hit = a * reward[i, b] if ctrl[i, b] == layer else 0.0
-                            w[i, layer, b] = keep * w[i, layer, b] + hit
+                for layer in range(n):
+                    w_l = w[layer]
+                    for j in range(R * B):
+                        hit = a * reward_flat[j] if ctrl_flat[j] == layer else 0.0
+                        w_l[j] = keep * w_l[j] + hit
             if count:
                 for i in range(R):
                     for b in range(B):
@@ -168,7 +180,7 @@ def lifetimes(
             ep_reward[t, e] = total[b] / steps
             for i in range(R):
                 for layer in range(n):
-                    V[t, i, layer, layer_behaviour[i, b, layer]] = w[i, layer, b]
+                    V[t, i, layer, layer_behaviour[i, b, layer]] = w[layer, i * B + b]
 
 
 @njit(cache=True, inline="always", error_model="numpy")
