@@ -27,7 +27,7 @@ from coevo.agent.structure import permutations, value_offsets
 from coevo.agent.subsumption import controller_codes
 from coevo.tasks.contract import Task
 
-MAX_BLOCK = 64  # trials a kernel block steps together (the batch width of the task's functions)
+MAX_BLOCK = 128  # most trials a kernel block steps together (below it, each task's Task.block)
 
 
 @dataclass
@@ -92,9 +92,10 @@ def draw_lifetimes(
     )
 
 
-def _block(trials: int) -> int:
-    """Trials per block: equal blocks, at least one per thread, at most MAX_BLOCK trials."""
-    blocks = max(numba.get_num_threads(), -(-trials // MAX_BLOCK))
+def _block(trials: int, limit: int = MAX_BLOCK) -> int:
+    """Trials per block: equal blocks, at least one per thread, at most ``limit`` and MAX_BLOCK
+    trials."""
+    blocks = max(numba.get_num_threads(), -(-trials // max(1, min(limit, MAX_BLOCK))))
     return max(1, -(-trials // blocks))
 
 
@@ -129,7 +130,8 @@ def evaluate(
     )
     window = E - (credit_window or 0)
     kernel.evaluate(
-        _block(T), np.ascontiguousarray(masks, dtype=np.uint8), draws.world, draws.candidates,
+        _block(T, task.block), np.ascontiguousarray(masks, dtype=np.uint8), draws.world,
+        draws.candidates,
         draws.tie_u, draws.eps_u, draws.eps_pick, bool(learn), _fixed(fixed, R), float(epsilon),
         bool(exact), np.ascontiguousarray(alpha, dtype=np.float64), permutations(n),
         value_offsets(n), controller_codes(n), task.kernel_params(params), int(params.steps),

@@ -81,6 +81,7 @@ class Task:
     colours: tuple[str, ...] = ()  # one colour a behaviour, for figures
     description: str = ""
     extra: dict = field(default_factory=dict)  # anything else a task wants to carry
+    block: int = 64  # most trials a kernel block steps together (measure: the best is per task)
 
     @property
     def n(self) -> int:

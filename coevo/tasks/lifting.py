@@ -180,6 +180,7 @@ TASK = Task(
     name="lifting",
     params=LiftingConf,
     kernel="coevo.tasks.lifting_kernel",
+    block=128,  # measured: a paper-size generation (100 trials) in one block is the fastest
     robots=ROBOTS,
     behaviours=BEHAVIOURS,
     actions=("v + dv", "min(v, v_max)", "v = 0", "min(v + dv, v_max)", "max(v - dv, 0)"),
