@@ -116,10 +116,12 @@ def lifetimes(
                 else:
                     q = fixed[i]
                 structures[t, e, i] = q
+                uq = np.uint64(q)  # unsigned indices: no wrap-around of negative ones
                 for layer in range(n):
-                    layer_behaviour[i, b, layer] = perms[q, layer]
-                    w[layer, i * B + b] = V[t, i, layer, perms[q, layer]]
-                by_mask = codes[q]  # subsumption of structure q, tabulated once per call
+                    beh = perms[uq, layer]
+                    layer_behaviour[i, b, layer] = beh
+                    w[layer, i * B + b] = V[t, i, layer, np.uint64(beh)]
+                by_mask = codes[uq]  # subsumption of structure q, tabulated once per call
                 if direct:
                     for x in range(P):
                         code[i, b, x] = by_mask[mask_row[x]]
@@ -140,7 +142,7 @@ def lifetimes(
             # ... and the highest active layer controls (subsumption); none active: -1
             if direct:  # one pass over every robot of every trial: (R, B) arrays flat
                 for j in range(R * B):
-                    cd = np.int64(code_flat[j * width + percept_flat[j]])
+                    cd = np.int64(code_flat[np.uint64(j * width + percept_flat[j])])
                     ctrl_flat[j] = cd >> 4
                     behaviour_flat[j] = (cd & 15) | (cd >> 63)
             else:
@@ -180,15 +182,21 @@ def lifetimes(
             ep_reward[t, e] = total[b] / steps
             for i in range(R):
                 for layer in range(n):
-                    V[t, i, layer, layer_behaviour[i, b, layer]] = w[layer, i * B + b]
+                    V[t, i, layer, np.uint64(layer_behaviour[i, b, layer])] = w[layer, i * B + b]
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _value5(V_flat, offsets, p):
     """:func:`coevo.agent.structure.flat_value` for five layers, unrolled: the same additions in
     the same order."""
-    o = offsets[p]
-    return V_flat[o[0]] + V_flat[o[1]] + V_flat[o[2]] + V_flat[o[3]] + V_flat[o[4]]
+    o = offsets[np.uint64(p)]  # unsigned indices: no wrap-around of negative ones to compute
+    return (
+        V_flat[np.uint64(o[0])]
+        + V_flat[np.uint64(o[1])]
+        + V_flat[np.uint64(o[2])]
+        + V_flat[np.uint64(o[3])]
+        + V_flat[np.uint64(o[4])]
+    )
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
