@@ -141,8 +141,10 @@ def lifetimes(
             task.perceive(state, world, lo, e, p, percept)
             # ... and the highest active layer controls (subsumption); none active: -1
             if direct:  # one pass over every robot of every trial: (R, B) arrays flat
-                for j in range(R * B):
-                    cd = np.int64(code_flat[np.uint64(j * width + percept_flat[j])])
+                for j in range(R * B):  # the gather alone (scalar) ...
+                    ctrl_flat[j] = code_flat[np.uint64(j * width + percept_flat[j])]
+                for j in range(R * B):  # ... and the decoding, in a loop that vectorises
+                    cd = ctrl_flat[j]
                     ctrl_flat[j] = cd >> 4
                     behaviour_flat[j] = (cd & 15) | (cd >> 63)
             else:

@@ -113,7 +113,7 @@ def reset(state, world, t0, e, p) -> None:
         g[b] = tilt_slope(z[0, b], z[1, b], z[2, b], p.side)  # tan(tau(0))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def perceive(state, world, t0, e, p, out) -> None:
     """Each robot's joint percept ((bucket * 2 + at_goal) * 3 + rank) * 2 + tilted, from the
     state after the previous step (SPEC 1.4); ranks 0 lowest .. 2 highest, ties by index."""
@@ -128,7 +128,7 @@ def perceive(state, world, t0, e, p, out) -> None:
         out2[b] = percept(v2[b], z2[b], rank2, tilted, p.z_goal, p.v_max)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def step(state, world, t0, e, k, p, behaviour, reward) -> None:
     """Step k: the controlling behaviours set v(k), z moves by v(k) dt, and each robot gets
     reward (20) = the team terms (21) + (22) and its own (23), (24), (25)."""
