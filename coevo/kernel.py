@@ -154,13 +154,18 @@ def lifetimes(
                         ctrl[i, b] = cd >> 4
                         behaviour[i, b] = (cd & 15) | (cd >> 63)
             task.step(state, world, lo, e, k, p, behaviour, reward)
-            team[:] = 0.0  # the team's reward: mean over robots (loops over trials inside)
-            for i in range(R):
-                reward_i = reward[i]
+            if R == 3:  # the team's reward: mean over robots, one loop over trials
+                r0, r1, r2 = reward[0], reward[1], reward[2]
                 for b in range(B):
-                    team[b] += reward_i[b]
-            for b in range(B):
-                total[b] += team[b] / R
+                    total[b] += (0.0 + r0[b] + r1[b] + r2[b]) / R
+            else:  # the same additions (0.0 first), loops over trials inside
+                team[:] = 0.0
+                for i in range(R):
+                    reward_i = reward[i]
+                    for b in range(B):
+                        team[b] += reward_i[b]
+                for b in range(B):
+                    total[b] += team[b] / R
             if learn:  # eq (12) for every pair of the structure, as one pass that vectorises
                 for layer in range(n):
                     w_l = w[layer]
