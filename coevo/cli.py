@@ -26,7 +26,7 @@ out_console = Console(highlight=False, soft_wrap=True, width=None if sys.stdout.
 
 def _groups_help() -> str:
     try:
-        from coevo.config import groups
+        from coevo.conf_files import groups
 
         lines = [f"  {g}: {', '.join(opts)}" for g, opts in groups().items()]
     except Exception:  # the help must render even when conf/ is broken

@@ -18,6 +18,7 @@ from typing import Any, get_args, get_origin, get_type_hints
 
 from omegaconf import DictConfig, OmegaConf
 
+from coevo.conf_files import ConfigError, conf_dir, groups  # noqa: F401  (re-exported)
 from coevo.tasks.contract import SimulatorConf
 from coevo.tasks.lifting import HAND_ORDER as _LIFTING_ORDER
 
@@ -29,10 +30,6 @@ CASES = {
     "hand_learn": ("hand", "learned"),
     "hand_fixed": ("hand", "fixed"),
 }
-
-
-class ConfigError(ValueError):
-    """A configuration that cannot run; the message is one line for the user."""
 
 
 class Kind(StrEnum):
@@ -123,25 +120,6 @@ class Config:
     behaviours: BehavioursConf = field(default_factory=BehavioursConf)
     structure: StructureConf = field(default_factory=StructureConf)
     ga: GAConf = field(default_factory=GAConf)
-
-
-def conf_dir() -> Path:
-    """The ``conf/`` folder: inside the package when installed from a wheel, else the checkout's."""
-    here = Path(__file__).resolve().parent
-    for candidate in (here / "conf", here.parent / "conf"):
-        if (candidate / "config.yaml").is_file():
-            return candidate
-    raise ConfigError(f"coevo's config folder conf/ was not found next to {here}")
-
-
-def groups() -> dict[str, list[str]]:
-    """Config groups and their options, read from ``conf/``."""
-    root = conf_dir()
-    return {
-        d.name: sorted(p.stem for p in d.glob("*.yaml"))
-        for d in sorted(root.iterdir())
-        if d.is_dir() and any(d.glob("*.yaml"))
-    }
 
 
 _registered: set[str] = set()
