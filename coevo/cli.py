@@ -520,21 +520,38 @@ def _interrupted(todo) -> NoReturn:
 
 
 def _print_plan(planned, states) -> None:
+    """The planned runs, a row per case, variant and state, with their seeds (``0-29``) and the
+    folder they go to; then the count per state."""
     from collections import Counter
 
     from rich.table import Table
 
+    rows: dict[tuple, list] = {}
+    for job, state in zip(planned, states, strict=True):
+        key = (job.config["case"], job.variant or "", state, str(job.path.parent))
+        rows.setdefault(key, []).append(job.config["seed"])
     table = Table(title=f"{len(planned)} runs")
-    for col in ("#", "case", "seed", "variant", "state", "folder"):
-        table.add_column(col)
-    for i, (job, state) in enumerate(zip(planned, states, strict=True)):
-        rest = job.variant or ""
-        table.add_row(
-            str(i), job.config["case"], str(job.config["seed"]), rest, state, str(job.path)
-        )
+    for col in ("runs", "case", "seeds", "state"):
+        table.add_column(col, justify="right" if col == "runs" else "left")
+    table.add_column("folders (the variant's segment names what differs)", overflow="fold")
+    for (case, _, state, parent), seeds in rows.items():
+        folders = f"{parent}/seed=<k>" if len(seeds) > 1 else f"{parent}/seed={seeds[0]}"
+        table.add_row(str(len(seeds)), case, _ranges(seeds), state, folders)
     out_console.print(table)
     counts = Counter(states)
     out_console.print(", ".join(f"{n} {s}" for s, n in sorted(counts.items())))
+
+
+def _ranges(values: list[int]) -> str:
+    """``0-4,7,9-11``: sorted integers as runs of consecutive ones."""
+    values = sorted(set(values))
+    parts, start = [], 0
+    for i in range(1, len(values) + 1):
+        if i == len(values) or values[i] != values[i - 1] + 1:
+            a, b = values[start], values[i - 1]
+            parts.append(str(a) if a == b else f"{a}-{b}")
+            start = i
+    return ",".join(parts)
 
 
 def _print_sweep_summary(planned, outcomes, wall: float) -> None:

@@ -109,6 +109,16 @@ def test_dry_run_lists_runs_and_writes_nothing(tmp_path):
     r = sweep("seeds=0-1", *TINY, "--out", str(out), "--dry-run")
     assert r.exit_code == 0 and "8 absent" in r.stdout
     assert not out.exists()
+    rows = [line for line in r.stdout.splitlines() if "absent" in line and "0-1" in line]
+    assert len(rows) == 4  # a row per case, with its seeds 0-1
+    assert "seed=<k>" in r.stdout.replace("\n", "").replace("│", "").replace(" ", "")
+
+
+def test_seed_ranges_read_as_typed():
+    from coevo.cli import _ranges
+
+    assert _ranges([3, 0, 1, 2, 7, 9, 10, 11, 9]) == "0-3,7,9-11"
+    assert _ranges([5]) == "5" and _ranges(list(range(30))) == "0-29"
 
 
 def test_workers_resume_and_give_identical_tables(tmp_path):
