@@ -208,9 +208,8 @@ def _credit(g, members: np.ndarray, fitness: np.ndarray, life) -> list[np.ndarra
 
 @dataclass(frozen=True)
 class _Names:
-    """Display names of a task's behaviours, structures and controlling behaviours."""
+    """Display names of a task's structures and controlling behaviours."""
 
-    behaviours: tuple[str, ...]
     structures: np.ndarray  # (n!,) "A>B>C" for every structure, highest layer first
     control: np.ndarray  # (n + 1,) behaviour names, then "none" (index -1)
 
@@ -218,7 +217,6 @@ class _Names:
 def _names(task: Task, perms: np.ndarray) -> _Names:
     b = task.behaviours
     return _Names(
-        b,
         np.array([">".join(b[i] for i in perm) for perm in perms]),
         np.array([*b, "none"]),
     )

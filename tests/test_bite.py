@@ -535,13 +535,23 @@ def test_the_run_counts_its_robot_steps_and_times_its_kernel(monkeypatch):
     """robot_steps = G * T * E * R * S exactly; kernel_seconds adds up every generation's kernel
     call (a clock that ticks 1 per reading: each call is two readings apart)."""
     cfg = small_config("hand_learn")
-    ticks = iter(range(10**6))
+    ticks = iter(range(10**6, 2 * 10**6))  # a clock far from 0: a sum instead of a difference shows
     monkeypatch.setattr(ex.time, "perf_counter", lambda: float(next(ticks)))
-    t = ex.run(cfg).timings
+    seen: list[dict] = []
+    result = ex.run(cfg, on_generation=seen.append)
+    t = result.timings
     g, sim = cfg.ga, cfg.simulator
-    assert t["robot_steps"] == g.generations * g.trials * g.episodes * 3 * sim.steps
+    per_generation = g.trials * g.episodes * 3 * sim.steps
+    assert t["robot_steps"] == g.generations * per_generation
     assert t["kernel_seconds"] == g.generations  # 1 tick per kernel call, summed
-    assert 0 < t["kernel_seconds"] < t["seconds"]
+    assert 0 < t["kernel_seconds"] < t["seconds"] < 1000
+    table = result.generations
+    assert ((table["seconds"] > 0) & (table["seconds"] < 1000)).all()
+    assert np.array_equal(table["robot_steps_per_s"], per_generation / table["seconds"])
+    # every generation's row goes to on_generation, with the number of generations
+    assert [r["generation"] for r in seen] == list(range(1, g.generations + 1))
+    assert all(r["generations"] == g.generations for r in seen)
+    assert [r["fitness_mean"] for r in seen] == table["fitness_mean"].tolist()
 
 
 def test_the_run_uses_the_threads_it_is_given():
