@@ -358,10 +358,21 @@ def _arrow_array(values):
         return pa.ListArray.from_arrays(_arrow_array(offsets), _arrow_array(values.ravel()))
     n = len(values)
     if values.dtype == object or values.dtype.kind == "U":  # as pandas writes strings
-        data = [str(v).encode() for v in values]
+        # a table repeats few strings (case, variant, structures): encode each distinct one once
+        if n and (values == values[0]).all():  # a constant column (case, variant, hash)
+            one = str(values[0]).encode()
+            offsets = np.arange(n + 1, dtype=np.int64) * len(one)
+            buffers = [None, pa.py_buffer(offsets), pa.py_buffer(one * n)]
+            return pa.Array.from_buffers(pa.large_string(), n, buffers)
+        index: dict = {}
+        inverse = np.fromiter(
+            (index.setdefault(v, len(index)) for v in values.tolist()), np.int64, n
+        )
+        encoded = [str(v).encode() for v in index]
         offsets = np.zeros(n + 1, np.int64)
-        np.cumsum([len(d) for d in data], out=offsets[1:])
-        buffers = [None, pa.py_buffer(offsets), pa.py_buffer(b"".join(data))]
+        np.cumsum(np.array([len(e) for e in encoded], np.int64)[inverse], out=offsets[1:])
+        data = b"".join([encoded[i] for i in inverse.tolist()])
+        buffers = [None, pa.py_buffer(offsets), pa.py_buffer(data)]
         return pa.Array.from_buffers(pa.large_string(), n, buffers)
     if values.dtype == np.bool_:
         bits = np.packbits(values, bitorder="little")
