@@ -261,7 +261,9 @@ def check_writable(out: Path | str) -> None:
     try:  # os.access says yes to root everywhere, even in /proc: try it
         os.rmdir(tempfile.mkdtemp(prefix=".coevo-probe-", dir=existing))
     except OSError as exc:
-        raise ResultsError(f"--out {out} cannot be written: {existing}: {_reason(exc)}") from None
+        raise ResultsError(
+            f"--out {out} cannot be written: {existing} takes no new folder ({_reason(exc)})"
+        ) from None
 
 
 def check_folder(path: Path) -> None:
