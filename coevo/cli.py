@@ -164,7 +164,7 @@ def run(
         if cfg:  # the config only: no defaults to compare with, no results, no kernel
             composed = compose(overrides)
         else:  # one Hydra initialisation for the config and its case's defaults
-            (composed,), defaults = compose_with_defaults([overrides])
+            (composed,), defaults = compose_with_defaults([overrides], plain=True)
     except (UsageError, ConfigError) as exc:
         _fail(str(exc))
     if cfg:
@@ -975,5 +975,39 @@ def main() -> None:
     sys.exit(code)
 
 
+def entry() -> NoReturn:
+    """The console script (and ``python -m coevo.cli``): :func:`main`, then :func:`_leave`."""
+    try:
+        main()
+        code: object = 0
+    except SystemExit as exc:
+        code = exc.code
+    if code is not None and not isinstance(code, int):  # sys.exit("message"), as Python does
+        print(code, file=sys.stderr)
+        code = 1
+    _leave(code or 0)
+
+
+def _leave(code: int) -> NoReturn:
+    """Exit with ``code`` without the interpreter's teardown of every module (0.2 s once numba is
+    loaded): flush the streams, run the atexit handlers (joblib's executors, coverage, ...), leave.
+    While another non-daemon thread runs, exit the ordinary way, which waits for it."""
+    import atexit
+    import os
+
+    sys.stdout.flush()
+    sys.stderr.flush()
+    others = [t for t in threading.enumerate() if t is not threading.main_thread()]
+    if any(t.is_alive() and not t.daemon for t in others):
+        sys.exit(code)
+    run_exitfuncs = getattr(atexit, "_run_exitfuncs", None)
+    if run_exitfuncs is None:  # not CPython
+        sys.exit(code)
+    run_exitfuncs()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
+
+
 if __name__ == "__main__":
-    main()
+    entry()

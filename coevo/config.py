@@ -14,13 +14,14 @@ from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass, field, fields, is_dataclass
 from enum import StrEnum
 from pathlib import Path
-from typing import Any, get_args, get_origin, get_type_hints
-
-from omegaconf import DictConfig, OmegaConf
+from typing import TYPE_CHECKING, Any, get_args, get_origin, get_type_hints
 
 from coevo.conf_files import ConfigError, conf_dir, groups  # noqa: F401  (re-exported)
 from coevo.tasks.contract import SimulatorConf
 from coevo.tasks.lifting import HAND_ORDER as _LIFTING_ORDER
+
+if TYPE_CHECKING:  # OmegaConf is imported where it is used: a run from the cache needs none
+    from omegaconf import DictConfig
 
 HAND_ORDER = list(_LIFTING_ORDER)  # the paper's hand structure (lifting), highest first
 # The paper's four cases (Fig. 3): case -> (behaviours.kind, structure.mode).
@@ -161,11 +162,12 @@ def compose_many(override_lists: Iterable[Sequence[str]]) -> list[DictConfig]:
 
 
 def compose_with_defaults(
-    override_lists: Iterable[Sequence[str]],
-) -> tuple[list[DictConfig], dict[tuple[str, str], dict]]:
+    override_lists: Iterable[Sequence[str]], plain: bool = False
+) -> tuple[list, dict[tuple[str, str], dict]]:
     """:func:`compose_many`, and in the same Hydra initialisation (it costs a third of a
-    second) the default config, as a plain dict, of every (case, task) among them."""
-    return _compose(override_lists, defaults=True)
+    second) the default config, as a plain dict, of every (case, task) among them. With
+    ``plain`` the configs are plain dicts too (from the cache, without importing OmegaConf)."""
+    return _compose(override_lists, defaults=True, plain=plain)
 
 
 _CASE_ONLY = {"case", "simulator", "seed"}
@@ -177,10 +179,10 @@ def _key_of(override: str) -> str:
 
 
 def _compose(
-    override_lists: Iterable[Sequence[str]], defaults: bool
-) -> tuple[list[DictConfig], dict[tuple[str, str], dict]]:
+    override_lists: Iterable[Sequence[str]], defaults: bool, plain: bool = False
+) -> tuple[list, dict[tuple[str, str], dict]]:
     override_lists = [list(o) for o in override_lists]
-    cached = _cached(override_lists, defaults)
+    cached = _cached(override_lists, defaults, plain)
     if cached is not None:  # every composition made before by the same configs and code
         return cached
     from hydra import compose as hydra_compose
@@ -217,7 +219,7 @@ def _compose(
                 made[key] = to_dict(one([f"case={key[0]}", f"simulator={key[1]}"]))
     GlobalHydra.instance().clear()
     _store(override_lists, out, made)
-    return out, made
+    return ([to_dict(c) for c in out] if plain else out), made
 
 
 # --------------------------------------------------------------------------- composition cache
@@ -298,26 +300,34 @@ def _read(overrides: Sequence[str]) -> dict | None:
     return data if isinstance(data, dict) else None
 
 
-def _cached(override_lists: list[list[str]], defaults: bool):
-    """The compositions (and defaults) from the cache, or None unless every one is there."""
-    out, made = [], {}
+def _cached(override_lists: list[list[str]], defaults: bool, plain: bool = False):
+    """The compositions (and defaults) from the cache, or None unless every one is there;
+    DictConfigs, or with ``plain`` the plain dicts."""
+    found = []
     for overrides in override_lists:
         data = _read(overrides)
         if data is None:
             return None
-        out.append(OmegaConf.create(data))
+        found.append(data)
+    made = {}
     if defaults:
-        for case, task in sorted({(str(c.case), str(c.simulator.name)) for c in out}):
+        for case, task in sorted({(str(c["case"]), str(c["simulator"]["name"])) for c in found}):
             data = _read([f"case={case}", f"simulator={task}"])
             if data is None:
                 return None
             made[(case, task)] = data
-    return out, made
+    if plain:
+        return found, made
+    from omegaconf import OmegaConf
+
+    return [OmegaConf.create(data) for data in found], made
 
 
 def _store(override_lists: list[list[str]], out: list[DictConfig], made: dict) -> None:
     """Keep the compositions (and defaults), unless one involves an interpolation, whose value
     may depend on more than the files (``${oc.env:...}``)."""
+    from omegaconf import OmegaConf
+
     if any("${" in OmegaConf.to_yaml(c) for c in out):  # unresolved: interpolations show
         return
     pairs = [(o, to_dict(c)) for o, c in zip(override_lists, out, strict=True)]
@@ -368,6 +378,8 @@ def _explain(exc: BaseException, overrides: Sequence[str]) -> str:
 
 
 def _known_keys_hint(key: str) -> str:
+    from omegaconf import DictConfig, OmegaConf
+
     node: Any = OmegaConf.structured(Config)
     parts = key.split(".")[:-1]
     for part in parts:
@@ -487,7 +499,12 @@ def to_config(cfg: DictConfig | dict, check: bool = True) -> Config:
 
     Missing keys take the schema's defaults; an unknown key or a value of the wrong type is a
     ConfigError. (A plain conversion: OmegaConf's structured merge costs ~50 ms a run.)"""
-    data = OmegaConf.to_container(cfg, resolve=True) if isinstance(cfg, DictConfig) else cfg
+    if isinstance(cfg, dict):
+        data = cfg
+    else:
+        from omegaconf import OmegaConf
+
+        data = OmegaConf.to_container(cfg, resolve=True)
     if isinstance(data, dict) and "simulator" not in data:  # the paper's task, with its defaults
         data = {**data, "simulator": {"name": "lifting"}}
     out = _build(Config, data, "")
@@ -539,8 +556,13 @@ def _convert(kind: Any, value: Any, key: str) -> Any:
     raise ConfigError(f"{key}={value!r} must be of type {kind.__name__}")
 
 
-def to_dict(cfg: DictConfig | Config) -> dict[str, Any]:
-    """The plain, resolved dict of a config (enums as strings): what is hashed, saved and sent."""
+def to_dict(cfg: DictConfig | Config | dict) -> dict[str, Any]:
+    """The plain, resolved dict of a config (enums as strings): what is hashed, saved and sent
+    (a plain dict, as :func:`compose_with_defaults` gives with ``plain``, is one already)."""
+    if isinstance(cfg, dict):
+        return cfg
+    from omegaconf import OmegaConf
+
     node = OmegaConf.structured(cfg) if isinstance(cfg, Config) else cfg
     out = OmegaConf.to_container(node, resolve=True, enum_to_str=True)
     assert isinstance(out, dict)

@@ -210,14 +210,20 @@ def _value5(V_flat, offsets, p):
 def evaluate(
     block, masks, world, cand, tie_u, eps_u, eps_pick, learn, fixed, epsilon, exact, alpha,
     perms, offsets, codes, p, steps, window, tally, ep_reward, structures, V, credit_sum,
-    credit_steps,
+    credit_steps, trace, trace_ctrl, trace_reward,
 ):  # fmt: skip
-    """Every trial's lifetime, in blocks of ``block`` trials spread over numba's threads."""
+    """Every trial's lifetime, in blocks of ``block`` trials spread over numba's threads. A
+    non-empty ``trace`` records the first episode of trial 0 (see :func:`lifetimes`): the one
+    compiled entry point serves runs and replays alike."""
     T = masks.shape[0]
-    no_trace, no_int = np.empty((0, 0, 0)), np.empty((0, 0), np.int64)
+    no_trace, no_int, no_float = trace[:0], trace_ctrl[:0], trace_reward[:0]
     for j in prange((T + block - 1) // block):
+        if j == 0:
+            rec, rec_ctrl, rec_reward = trace, trace_ctrl, trace_reward
+        else:
+            rec, rec_ctrl, rec_reward = no_trace, no_int, no_float
         lifetimes(
             j * block, min(T, (j + 1) * block), masks, world, cand, tie_u, eps_u, eps_pick,
             learn, fixed, epsilon, exact, alpha, perms, offsets, codes, p, steps, window, tally,
-            ep_reward, structures, V, credit_sum, credit_steps, no_trace, no_int, np.empty((0, 0)),
+            ep_reward, structures, V, credit_sum, credit_steps, rec, rec_ctrl, rec_reward,
         )  # fmt: skip

@@ -136,7 +136,8 @@ def evaluate(
         bool(exact), np.ascontiguousarray(alpha, dtype=np.float64), permutations(n),
         value_offsets(n), controller_codes(n), task.kernel_params(params), int(params.steps),
         window, credit_window is not None, out.episode_reward, out.structures, out.values,
-        out.credit_sum, out.credit_steps,
+        out.credit_sum, out.credit_steps, np.zeros((0, R, 0)), np.zeros((0, R), np.int64),
+        np.zeros((0, R)),
     )  # fmt: skip
     return out
 
@@ -156,8 +157,8 @@ def replay(task: Task, params, mask: np.ndarray, structures, world: tuple) -> di
     ctrl, reward = np.zeros((S + 1, R), np.int64), np.zeros((S + 1, R))
     ep_reward = np.zeros((1, 1))
     shape = (1, 1, R)
-    kernel.lifetimes(
-        0, 1, np.ascontiguousarray(np.asarray(mask)[None], dtype=np.uint8),
+    kernel.evaluate(
+        1, np.ascontiguousarray(np.asarray(mask)[None], dtype=np.uint8),
         tuple(np.ascontiguousarray(a) for a in world), np.zeros((*shape, 1), np.int64),
         np.zeros(shape), np.ones(shape), np.zeros(shape, np.int64), False, _fixed(structures, R),
         0.0, False, np.zeros(1), permutations(n), value_offsets(n), controller_codes(n),

@@ -8,7 +8,6 @@ mask per joint percept (bit ``b`` set when behaviour ``b`` is active there)."""
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 ACT, NO_ACTION = 0, 1
 
@@ -44,18 +43,13 @@ def percept_masks(activity: np.ndarray, state_of_percept: np.ndarray) -> np.ndar
     """Bit masks of active behaviours per joint percept, ``(T, n, width)`` -> ``(T, percepts)``.
 
     Bit ``b`` of ``mask[t, p]`` is behaviour b's activity in its own state M_b(p)
-    (``state_of_percept[b, p]``).
+    (``state_of_percept[b, p]``). (NumPy, as fast here as a compiled loop, and one compiled
+    function fewer for every process to load.)
     """
-    activity = np.ascontiguousarray(activity, dtype=np.uint8)
-    return _masks(activity, np.ascontiguousarray(state_of_percept, dtype=np.int64))
-
-
-@njit(cache=True)
-def _masks(activity: np.ndarray, state_of_percept: np.ndarray) -> np.ndarray:
-    trials, n, _ = activity.shape
-    mask = np.zeros((trials, state_of_percept.shape[1]), dtype=np.int64)
-    for t in range(trials):
-        for b in range(n):
-            for p in range(state_of_percept.shape[1]):
-                mask[t, p] |= np.int64(activity[t, b, state_of_percept[b, p]]) << b
-    return mask
+    activity = np.asarray(activity, dtype=np.uint8)
+    state_of_percept = np.asarray(state_of_percept, dtype=np.intp)
+    n = state_of_percept.shape[0]
+    kind = np.min_scalar_type((1 << n) - 1)
+    chosen = activity[:, np.arange(n)[:, None], state_of_percept].astype(kind)  # (T, n, P)
+    chosen <<= np.arange(n, dtype=kind)[:, None]
+    return np.bitwise_or.reduce(chosen, axis=1).astype(np.int64)
