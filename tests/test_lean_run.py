@@ -19,7 +19,8 @@ from coevo.config import compose_many, compose_with_defaults, to_dict
 def test_a_run_imports_no_pandas_and_no_scipy_linalg(tmp_path: Path, small_overrides) -> None:
     code = (  # entry() leaves without the interpreter's teardown, after the atexit handlers
         "import atexit, sys\nfrom coevo.cli import entry\n"
-        "atexit.register(lambda: print([m for m in ('pandas', 'scipy.linalg') if m in sys.modules]))\n"
+        "lean = lambda: print([m for m in ('pandas', 'scipy.linalg') if m in sys.modules])\n"
+        "atexit.register(lean)\n"
         f"sys.argv = ['coevo', 'run', 'case=evolve_learn', *{list(small_overrides)!r}, "
         f"'--out', {str(tmp_path)!r}, '-q']\n"
         "entry()\n"
