@@ -136,6 +136,12 @@ def write_json(path: Path, data: Any) -> None:
     write_text(path, json.dumps(data, indent=2, sort_keys=False) + "\n")
 
 
+def dump_yaml(data: Any) -> str:
+    """YAML text of plain data, keys in their order, with libyaml's C emitter when there is one
+    (the same text as PyYAML's own, in a quarter of the time)."""
+    return yaml.dump(data, Dumper=getattr(yaml, "CSafeDumper", yaml.SafeDumper), sort_keys=False)
+
+
 def load_yaml(path: Path) -> Any:
     """A YAML file, with libyaml's C loader when there is one."""
     return yaml.load(path.read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
@@ -293,8 +299,8 @@ def prepare(path: Path, config: dict, overrides: Sequence[str]) -> None:
         (path / name).unlink(missing_ok=True)
     for stale in path.glob(".*.tmp-*"):  # left by a process killed while writing
         stale.unlink(missing_ok=True)
-    write_text(path / CONFIG, yaml.safe_dump(config, sort_keys=False))
-    write_text(path / OVERRIDES, yaml.safe_dump(list(overrides)))
+    write_text(path / CONFIG, dump_yaml(config))
+    write_text(path / OVERRIDES, dump_yaml(list(overrides)))
 
 
 def build_dir(path: Path) -> Path:
@@ -305,11 +311,9 @@ def build_dir(path: Path) -> Path:
 def write_run(path: Path, result, config: dict, config_hash: str, overrides: Sequence[str]) -> dict:
     """Write a finished run's tables and champion into a folder made by :func:`prepare`, flush
     them, then the manifest (sizes and SHA-256 of every file), last; returns the manifest."""
-    import pyarrow.parquet as pq
-
     for name in TABLES:
         table = arrow_table(result.tables[name])
-        write_atomic(path / f"{name}.parquet", lambda tmp, t=table: pq.write_table(t, tmp))
+        write_atomic(path / f"{name}.parquet", lambda tmp, t=table: write_parquet(t, tmp))
     write_json(path / CHAMPION, result.champion)
     _fsync(path)
     last = {k: v[-1] for k, v in result.tables["generations"].items()}
@@ -338,6 +342,17 @@ def write_run(path: Path, result, config: dict, config_hash: str, overrides: Seq
     write_json(path / MANIFEST, manifest)
     _fsync(path)
     return manifest
+
+
+def write_parquet(table, path: Path) -> None:
+    """Write a table to Parquet, dictionary-encoding its string columns only: the float columns
+    (fitness, the episode rewards) hardly repeat, and trying costs half the write."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    strings = [f.name for f in table.schema if pa.types.is_large_string(f.type)]
+    strings += [f.name for f in table.schema if pa.types.is_string(f.type)]
+    pq.write_table(table, path, use_dictionary=strings)
 
 
 def arrow_table(columns: dict):

@@ -53,7 +53,7 @@ def test_tables_are_written_as_pandas_wrote_them(tmp_path: Path) -> None:
         "small": np.array([1, -2, 3], np.int32),
         "episode_reward": np.arange(6, dtype=float).reshape(3, 2),
     }
-    pq.write_table(results.arrow_table(columns), tmp_path / "a.parquet")
+    results.write_parquet(results.arrow_table(columns), tmp_path / "a.parquet")
     frame = pd.DataFrame({k: list(v) if v.ndim == 2 else v for k, v in columns.items()})
     frame.to_parquet(tmp_path / "b.parquet", index=False)
     a, b = pd.read_parquet(tmp_path / "a.parquet"), pd.read_parquet(tmp_path / "b.parquet")
@@ -61,6 +61,21 @@ def test_tables_are_written_as_pandas_wrote_them(tmp_path: Path) -> None:
     schema_a = pq.read_schema(tmp_path / "a.parquet").remove_metadata()
     assert schema_a.equals(pq.read_schema(tmp_path / "b.parquet").remove_metadata())
     assert [list(r) for r in a["episode_reward"]] == [[0.0, 1.0], [2.0, 3.0], [4.0, 5.0]]
+    meta = pq.ParquetFile(tmp_path / "a.parquet").metadata.row_group(0)
+    dictionary = {
+        meta.column(i).path_in_schema: "RLE_DICTIONARY" in meta.column(i).encodings
+        for i in range(meta.num_columns)
+    }  # only the string columns are dictionary-encoded (trying the floats costs half a write)
+    assert dictionary["case"] and dictionary["name"] and not dictionary["x"]
+    assert not dictionary["seed"] and not dictionary["episode_reward.list.element"]
+
+
+def test_yaml_is_the_text_pyyaml_writes() -> None:
+    import yaml
+
+    configs = compose_many([["case=evolve_learn"], ["case=hand_fixed", "simulator=navigation"]])
+    for data in [*(to_dict(c) for c in configs), ["ga.trials=7", "x='a: b'"], {"é": [1.5, None]}]:
+        assert results.dump_yaml(data) == yaml.safe_dump(data, sort_keys=False)
 
 
 def test_cached_compositions_equal_fresh_ones(tmp_path: Path, monkeypatch) -> None:
@@ -78,6 +93,9 @@ def test_cached_compositions_equal_fresh_ones(tmp_path: Path, monkeypatch) -> No
     monkeypatch.setattr("hydra.compose", None)  # a second call must not need Hydra
     again, d2 = compose_with_defaults(lists)
     assert [to_dict(c) for c in again] == [to_dict(c) for c in first] and d1 == d2
+    plain, d3 = compose_with_defaults(lists, plain=True)  # as dicts, as `coevo run` takes them
+    assert all(type(c) is dict for c in plain) and plain == [to_dict(c) for c in first]
+    assert d3 == d1
     monkeypatch.setenv("COEVO_COMPOSE_CACHE", "0")  # off: composed again (and Hydra is gone)
     try:
         compose_with_defaults(lists)
