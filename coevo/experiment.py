@@ -81,7 +81,9 @@ ProgressFn = Callable[[dict], None]
 
 
 def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | None = None):
-    """Run one experiment; ``on_generation`` receives a small dict after every generation."""
+    """Run one experiment; ``on_generation`` receives a small dict after every generation
+    (``generation``, ``generations``, ``fitness_mean``, ``fitness_best``, ``p_hard``, ``p_soft``,
+    ``seconds``, ``robot_steps_per_s``); the other statistics are computed once at the end."""
     started = time.perf_counter()
     if threads is not None:
         set_threads(threads)
@@ -143,10 +145,10 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
         if inherit:
             prior_table = inherited_prior(life.values, fitness)
         fbar.append(float(fitness.mean()))
+        row = {"generation": m, "fitness_mean": fbar[-1], "fitness_best": float(fitness.max())}
         final = life.structures[:, -1, :]  # (T, R) structure of each robot's last episode
         for key, value in zip(history, (members, fitness, final, life.episode_reward), strict=True):
             history[key].append(value)
-        row = _generation_row(m, fitness, final, names)
         # the rates that bred this population (row 1: the initial rates)
         bred = [r if mutation_on(m, g.mutation_off_after) else 0.0 for r in rates]
         row["p_hard"], row["p_soft"] = bred if evolve else (math.nan, math.nan)
@@ -184,7 +186,11 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
         "kernel_seconds": kernel_seconds,
         "robot_steps": g.generations * steps_per_generation,
     }
-    generations = {c: np.array([row[c] for row in rows]) for c in GENERATION_COLUMNS}
+    stats = _generation_stats(np.stack(history["fitness"]), np.stack(history["final"]), names)
+    generations = {
+        c: stats[c] if c in stats else np.array([row[c] for row in rows])
+        for c in GENERATION_COLUMNS
+    }
     tables = {
         "generations": _with_keys(cfg, generations),
         "trials": _with_keys(cfg, _trials_table(history, g.trials, task, names)),
@@ -232,17 +238,19 @@ def _behaviour_sets(pools, hand, rng: np.random.Generator, g) -> tuple[np.ndarra
     return members, [pool[members[:, b]] for b, pool in enumerate(pools)]
 
 
-def _generation_row(m: int, fitness: np.ndarray, final: np.ndarray, names: _Names) -> dict:
-    counts = np.bincount(final.ravel(), minlength=len(names.structures))
+def _generation_stats(fitness: np.ndarray, final: np.ndarray, names: _Names) -> Columns:
+    """The generation table's statistics of every generation at once: ``fitness`` (G, T) trial
+    fitness, ``final`` (G, T, R) each robot's structure in its last episode."""
+    G, T = fitness.shape
+    S = len(names.structures)
+    keys = final.reshape(G, -1) + S * np.arange(G)[:, None]  # (generation, structure) pairs
+    counts = np.bincount(keys.ravel(), minlength=G * S).reshape(G, S)
     return {
-        "generation": m,
-        "fitness_mean": float(fitness.mean()),
-        "fitness_std": float(fitness.std(ddof=1)) if fitness.size > 1 else 0.0,
-        "fitness_best": float(fitness.max()),
-        "fitness_min": float(fitness.min()),
-        "fitness_median": float(np.median(fitness)),
-        "structure_mode": names.structures[int(counts.argmax())],
-        "structure_share": float(counts.max() / final.size),
+        "fitness_std": fitness.std(axis=1, ddof=1) if T > 1 else np.zeros(G),
+        "fitness_min": fitness.min(axis=1),
+        "fitness_median": np.median(fitness, axis=1),
+        "structure_mode": names.structures[counts.argmax(axis=1)],
+        "structure_share": counts.max(axis=1) / final[0].size,
     }
 
 

@@ -24,7 +24,7 @@ from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from coevo.config import CASES, compose_with_defaults, to_dict
+from coevo.config import CASES, compose_with_defaults
 from coevo.jobs import Job, defaults_key, make_job
 from coevo.results import override_key as _key
 
@@ -190,8 +190,7 @@ def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
     bases: dict[tuple[str, ...], int] = {}
     for run in runs:
         bases.setdefault(_base(run), len(bases))
-    composed, defaults = compose_with_defaults(list(bases))  # one Hydra initialisation
-    configs = [to_dict(c) for c in composed]
+    configs, defaults = compose_with_defaults(list(bases), plain=True)  # one Hydra init
     jobs: list[Job] = []
     seen: dict[Path, Job] = {}
     for run in runs:
