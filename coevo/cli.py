@@ -17,7 +17,7 @@ import typer
 from rich.console import Console
 from rich.markup import escape
 
-from coevo import __version__
+from coevo import __version__, _typer
 
 # Piped output (no terminal) gets 120 columns rather than rich's 80, so tables stay readable.
 console = Console(stderr=True, highlight=False, width=None if sys.stderr.isatty() else 120)
@@ -68,6 +68,7 @@ def _patch_completion() -> None:
 
 _patch_completion()  # typer imported both modules already: this costs nothing
 
+_typer.install()  # plain option values without pydantic (60-80 ms of every command)
 app = typer.Typer(
     name="coevo",
     help="Hybrid behaviour co-evolution and structure learning (Farahmand et al.): run the "

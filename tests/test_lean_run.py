@@ -4,6 +4,7 @@ their columns with the schema and values pandas wrote."""
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -16,18 +17,28 @@ from coevo import results
 from coevo.config import compose_many, compose_with_defaults, to_dict
 
 
-def test_a_run_imports_no_pandas_and_no_scipy_linalg(tmp_path: Path, small_overrides) -> None:
+def test_a_run_imports_no_pandas_scipy_linalg_pydantic_or_omegaconf(
+    tmp_path: Path, small_overrides
+) -> None:
+    """A run needs none of them: not pandas (tables from columns), not scipy.linalg (numba's
+    BLAS probe), not pydantic (typer's coercion, coevo._typer), not OmegaConf (once its config
+    is in the composition cache: the second run)."""
     code = (  # entry() leaves without the interpreter's teardown, after the atexit handlers
         "import atexit, sys\nfrom coevo.cli import entry\n"
-        "lean = lambda: print([m for m in ('pandas', 'scipy.linalg') if m in sys.modules])\n"
-        "atexit.register(lean)\n"
+        "heavy = ('pandas', 'scipy.linalg', 'pydantic', 'omegaconf')\n"
+        "atexit.register(lambda: print([m for m in heavy if m in sys.modules]))\n"
         f"sys.argv = ['coevo', 'run', 'case=evolve_learn', *{list(small_overrides)!r}, "
-        f"'--out', {str(tmp_path)!r}, '-q']\n"
+        f"'--out', {str(tmp_path / 'out')!r}, '-q', '--force']\n"
         "entry()\n"
     )
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-    assert done.returncode == 0, done.stderr
-    assert done.stdout.strip().splitlines()[-1] == "[]", done.stdout
+    env = {k: v for k, v in os.environ.items() if k != "COEVO_COMPOSE_CACHE"}  # the cache on
+    env["XDG_CACHE_HOME"] = str(tmp_path / "cache")
+    seen = []
+    for _ in range(2):  # composed by Hydra and kept, then read from the cache
+        done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+        assert done.returncode == 0, done.stderr
+        seen.append(done.stdout.strip().splitlines()[-1])
+    assert seen == ["['omegaconf']", "[]"], seen
     assert list(tmp_path.rglob("manifest.json"))
 
 
