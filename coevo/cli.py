@@ -990,20 +990,21 @@ def entry() -> NoReturn:
 
 
 def _leave(code: int) -> NoReturn:
-    """Exit with ``code`` without the interpreter's teardown of every module (0.2 s once numba is
-    loaded): flush the streams, run the atexit handlers (joblib's executors, coverage, ...), leave.
-    While another non-daemon thread runs, exit the ordinary way, which waits for it."""
+    """Exit with ``code`` the way the interpreter does, but for its teardown of every module
+    (0.2 s once numba is loaded): flush the streams, run threading's exit hooks and wait for the
+    non-daemon threads (joblib's executors stop their workers there), run the atexit handlers
+    (coverage, temporary folders, ...), then leave. Where these hooks are not there (not
+    CPython), exit the ordinary way."""
     import atexit
     import os
 
+    shutdown = getattr(threading, "_shutdown", None)
+    run_exitfuncs = getattr(atexit, "_run_exitfuncs", None)
+    if shutdown is None or run_exitfuncs is None:
+        sys.exit(code)
     sys.stdout.flush()
     sys.stderr.flush()
-    others = [t for t in threading.enumerate() if t is not threading.main_thread()]
-    if any(t.is_alive() and not t.daemon for t in others):
-        sys.exit(code)
-    run_exitfuncs = getattr(atexit, "_run_exitfuncs", None)
-    if run_exitfuncs is None:  # not CPython
-        sys.exit(code)
+    shutdown()
     run_exitfuncs()
     sys.stdout.flush()
     sys.stderr.flush()

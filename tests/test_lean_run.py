@@ -139,3 +139,29 @@ def test_a_changed_conf_file_is_composed_again(tmp_path: Path, monkeypatch) -> N
     yaml.write_text(yaml.read_text().replace("trials: 100", "trials: 90"))
     monkeypatch.setattr(config, "_SOURCES", None)  # a new process sees the new files
     assert to_dict(compose_many([["case=hand_fixed"]])[0])["ga"]["trials"] == 90
+
+
+def test_the_console_script_stops_its_workers_and_runs_atexit(tmp_path: Path) -> None:
+    """entry() leaves without the interpreter's teardown, but as the interpreter does the rest:
+    joblib's executor stops its workers (threading's exit hooks), atexit handlers run, the exit
+    code is the command's."""
+    code = (
+        "import atexit, os, sys\nfrom coevo.cli import entry\n"
+        "def bye():\n"
+        "    from joblib.externals.loky import process_executor as pe\n"
+        "    print('workers stopped' if pe._global_shutdown else 'workers left', flush=True)\n"
+        "atexit.register(bye)\n"
+        "sys.argv = ['coevo', 'sweep', 'seeds=0-1', 'ga.generations=1', 'ga.trials=4',\n"
+        "            'ga.population=4', 'ga.episodes=2', 'ga.fitness_episodes=1',\n"
+        f"            'simulator.steps=5', '--jobs', '2', '-q', '--out', {str(tmp_path)!r}]\n"
+        "entry()\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip().splitlines()[-1] == "workers stopped", done.stdout
+    bad = subprocess.run(
+        [sys.executable, "-c", "from coevo.cli import entry; import sys; "
+         "sys.argv = ['coevo', 'run', 'case=nope']; entry()"],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert bad.returncode == 2 and bad.stderr.count("\n") == 1, bad.stderr
