@@ -166,7 +166,24 @@ def lifetimes(
                         team[b] += reward_i[b]
                 for b in range(B):
                     total[b] += team[b] / R
-            if learn:  # eq (12) for every pair of the structure, as one pass that vectorises
+            if learn and n == 5:  # eq (12), the paper's five layers in one pass that vectorises
+                # (each robot's controller and a * r loaded and computed once, not once a layer;
+                # the hits as selects before any store, which LLVM keeps branch-free)
+                w0, w1, w2, w3, w4 = w[0], w[1], w[2], w[3], w[4]
+                for j in range(R * B):
+                    cd = ctrl_flat[j]
+                    ar = a * reward_flat[j]
+                    h0 = ar if cd == 0 else 0.0
+                    h1 = ar if cd == 1 else 0.0
+                    h2 = ar if cd == 2 else 0.0
+                    h3 = ar if cd == 3 else 0.0
+                    h4 = ar if cd == 4 else 0.0
+                    w0[j] = keep * w0[j] + h0
+                    w1[j] = keep * w1[j] + h1
+                    w2[j] = keep * w2[j] + h2
+                    w3[j] = keep * w3[j] + h3
+                    w4[j] = keep * w4[j] + h4
+            elif learn:  # eq (12) for every pair of the structure, as one pass that vectorises
                 for layer in range(n):
                     w_l = w[layer]
                     for j in range(R * B):
