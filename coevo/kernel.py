@@ -83,6 +83,13 @@ def lifetimes(
     percept_flat, ctrl_flat = percept.reshape(R * B), ctrl.reshape(R * B)
     behaviour_flat, reward_flat = behaviour.reshape(R * B), reward.reshape(R * B)
     tracing = trace.shape[0] > 0
+    # each structure's five offsets packed in one word, a byte each (they are < 25): a candidate
+    # is then two loads and some shifts, not six loads, before its five values
+    packed = np.zeros(perms.shape[0], np.uint64)
+    if n == 5:
+        for q in range(perms.shape[0]):
+            for layer in range(n):
+                packed[q] |= np.uint64(offsets[q, layer]) << np.uint64(8 * layer)
     for e in range(E):
         for b in range(B):
             t = lo + b
@@ -98,10 +105,10 @@ def lifetimes(
                         cands = cand[t, e, i]
                         q = cands[0]
                         if n == 5:  # the paper's five behaviours: the sum unrolled
-                            best = _value5(V_flat, offsets, q)
+                            best = _value5(V_flat, packed, q)
                             for c in range(1, K):
                                 qc = cands[c]
-                                value = _value5(V_flat, offsets, qc)
+                                value = _value5(V_flat, packed, qc)
                                 better = value > best
                                 q = qc if better else q
                                 best = value if better else best
@@ -210,16 +217,17 @@ def lifetimes(
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _value5(V_flat, offsets, p):
+def _value5(V_flat, packed, p):
     """:func:`coevo.agent.structure.flat_value` for five layers, unrolled: the same additions in
-    the same order."""
-    o = offsets[np.uint64(p)]  # unsigned indices: no wrap-around of negative ones to compute
+    the same order; ``packed[p]`` holds structure p's five offsets, layer l in byte l."""
+    o = packed[np.uint64(p)]  # unsigned indices: no wrap-around of negative ones to compute
+    m = np.uint64(255)
     return (
-        V_flat[np.uint64(o[0])]
-        + V_flat[np.uint64(o[1])]
-        + V_flat[np.uint64(o[2])]
-        + V_flat[np.uint64(o[3])]
-        + V_flat[np.uint64(o[4])]
+        V_flat[o & m]
+        + V_flat[(o >> np.uint64(8)) & m]
+        + V_flat[(o >> np.uint64(16)) & m]
+        + V_flat[(o >> np.uint64(24)) & m]
+        + V_flat[o >> np.uint64(32)]
     )
 
 
