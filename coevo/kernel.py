@@ -93,7 +93,6 @@ def lifetimes(
     for e in range(E):
         for b in range(B):
             t = lo + b
-            mask_row = masks[t]
             for i in range(R):  # each robot picks its structure for the episode (eq 4, 8)
                 if learn:
                     V_flat = V[t, i].reshape(n * n)
@@ -123,7 +122,13 @@ def lifetimes(
                 else:
                     q = fixed[i]
                 structures[t, e, i] = q
-                uq = np.uint64(q)  # unsigned indices: no wrap-around of negative ones
+        # each robot's tables for the episode, in a second pass: the searches above follow one
+        # another closely enough for the processor to overlap their chains of comparisons
+        for b in range(B):
+            t = lo + b
+            mask_row = masks[t]
+            for i in range(R):
+                uq = np.uint64(structures[t, e, i])  # unsigned: no wrap-around of negative ones
                 for layer in range(n):
                     beh = perms[uq, layer]
                     layer_behaviour[i, b, layer] = beh
