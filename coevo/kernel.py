@@ -183,13 +183,13 @@ def lifetimes(
                 # the hits as selects before any store, which LLVM keeps branch-free)
                 w0, w1, w2, w3, w4 = w[0], w[1], w[2], w[3], w[4]
                 for j in range(R * B):
-                    cd = ctrl_flat[j]
+                    hot = 1 << (ctrl_flat[j] + 1)  # bit l + 1: layer l controls (bit 0: none)
                     ar = a * reward_flat[j]
-                    h0 = ar if cd == 0 else 0.0
-                    h1 = ar if cd == 1 else 0.0
-                    h2 = ar if cd == 2 else 0.0
-                    h3 = ar if cd == 3 else 0.0
-                    h4 = ar if cd == 4 else 0.0
+                    h0 = ar if hot & 2 else 0.0
+                    h1 = ar if hot & 4 else 0.0
+                    h2 = ar if hot & 8 else 0.0
+                    h3 = ar if hot & 16 else 0.0
+                    h4 = ar if hot & 32 else 0.0
                     w0[j] = keep * w0[j] + h0
                     w1[j] = keep * w1[j] + h1
                     w2[j] = keep * w2[j] + h2
