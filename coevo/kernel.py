@@ -180,7 +180,8 @@ def lifetimes(
                     total[b] += team[b] / R
             if learn and n == 5:  # eq (12), the paper's five layers in one pass that vectorises
                 # (each robot's controller and a * r loaded and computed once, not once a layer;
-                # the hits as selects before any store, which LLVM keeps branch-free)
+                # the hits are bit tests of a one-hot word, one test and one select a layer:
+                # five equality tests of the controller LLVM merges into a switch, branchy code)
                 w0, w1, w2, w3, w4 = w[0], w[1], w[2], w[3], w[4]
                 for j in range(R * B):
                     hot = 1 << (ctrl_flat[j] + 1)  # bit l + 1: layer l controls (bit 0: none)
