@@ -83,10 +83,16 @@ def lifetimes(
     percept_flat, ctrl_flat = percept.reshape(R * B), ctrl.reshape(R * B)
     behaviour_flat, reward_flat = behaviour.reshape(R * B), reward.reshape(R * B)
     tracing = trace.shape[0] > 0
+    # each structure's five offsets packed in one word, a byte each (they are < 25): a candidate
+    # is then two loads and some shifts, not six loads, before its five values
+    packed = np.zeros(perms.shape[0], np.uint64)
+    if n == 5:
+        for q in range(perms.shape[0]):
+            for layer in range(n):
+                packed[q] |= np.uint64(offsets[q, layer]) << np.uint64(8 * layer)
     for e in range(E):
         for b in range(B):
             t = lo + b
-            mask_row = masks[t]
             for i in range(R):  # each robot picks its structure for the episode (eq 4, 8)
                 if learn:
                     V_flat = V[t, i].reshape(n * n)
@@ -98,10 +104,10 @@ def lifetimes(
                         cands = cand[t, e, i]
                         q = cands[0]
                         if n == 5:  # the paper's five behaviours: the sum unrolled
-                            best = _value5(V_flat, offsets, q)
+                            best = _value5(V_flat, packed, q)
                             for c in range(1, K):
                                 qc = cands[c]
-                                value = _value5(V_flat, offsets, qc)
+                                value = _value5(V_flat, packed, qc)
                                 better = value > best
                                 q = qc if better else q
                                 best = value if better else best
@@ -116,7 +122,13 @@ def lifetimes(
                 else:
                     q = fixed[i]
                 structures[t, e, i] = q
-                uq = np.uint64(q)  # unsigned indices: no wrap-around of negative ones
+        # each robot's tables for the episode, in a second pass: the searches above follow one
+        # another closely enough for the processor to overlap their chains of comparisons
+        for b in range(B):
+            t = lo + b
+            mask_row = masks[t]
+            for i in range(R):
+                uq = np.uint64(structures[t, e, i])  # unsigned: no wrap-around of negative ones
                 for layer in range(n):
                     beh = perms[uq, layer]
                     layer_behaviour[i, b, layer] = beh
@@ -166,7 +178,25 @@ def lifetimes(
                         team[b] += reward_i[b]
                 for b in range(B):
                     total[b] += team[b] / R
-            if learn:  # eq (12) for every pair of the structure, as one pass that vectorises
+            if learn and n == 5:  # eq (12), the paper's five layers in one pass that vectorises
+                # (each robot's controller and a * r loaded and computed once, not once a layer;
+                # the hits are bit tests of a one-hot word, one test and one select a layer:
+                # five equality tests of the controller LLVM merges into a switch, branchy code)
+                w0, w1, w2, w3, w4 = w[0], w[1], w[2], w[3], w[4]
+                for j in range(R * B):
+                    hot = 1 << (ctrl_flat[j] + 1)  # bit l + 1: layer l controls (bit 0: none)
+                    ar = a * reward_flat[j]
+                    h0 = ar if hot & 2 else 0.0
+                    h1 = ar if hot & 4 else 0.0
+                    h2 = ar if hot & 8 else 0.0
+                    h3 = ar if hot & 16 else 0.0
+                    h4 = ar if hot & 32 else 0.0
+                    w0[j] = keep * w0[j] + h0
+                    w1[j] = keep * w1[j] + h1
+                    w2[j] = keep * w2[j] + h2
+                    w3[j] = keep * w3[j] + h3
+                    w4[j] = keep * w4[j] + h4
+            elif learn:  # eq (12) for every pair of the structure, as one pass that vectorises
                 for layer in range(n):
                     w_l = w[layer]
                     for j in range(R * B):
@@ -193,16 +223,17 @@ def lifetimes(
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _value5(V_flat, offsets, p):
+def _value5(V_flat, packed, p):
     """:func:`coevo.agent.structure.flat_value` for five layers, unrolled: the same additions in
-    the same order."""
-    o = offsets[np.uint64(p)]  # unsigned indices: no wrap-around of negative ones to compute
+    the same order; ``packed[p]`` holds structure p's five offsets, layer l in byte l."""
+    o = packed[np.uint64(p)]  # unsigned indices: no wrap-around of negative ones to compute
+    m = np.uint64(255)
     return (
-        V_flat[np.uint64(o[0])]
-        + V_flat[np.uint64(o[1])]
-        + V_flat[np.uint64(o[2])]
-        + V_flat[np.uint64(o[3])]
-        + V_flat[np.uint64(o[4])]
+        V_flat[o & m]
+        + V_flat[(o >> np.uint64(8)) & m]
+        + V_flat[(o >> np.uint64(16)) & m]
+        + V_flat[(o >> np.uint64(24)) & m]
+        + V_flat[o >> np.uint64(32)]
     )
 
 
