@@ -1004,11 +1004,23 @@ def _leave(code: int) -> NoReturn:
         sys.exit(code)
     sys.stdout.flush()
     sys.stderr.flush()
+    if code == 0:
+        _stop_idle_workers()
     shutdown()
     run_exitfuncs()
     sys.stdout.flush()
     sys.stderr.flush()
     os._exit(code)
+
+
+def _stop_idle_workers() -> None:
+    """After a command that succeeded, joblib's loky workers (kept for reuse) have no work left:
+    stop them at once instead of waiting for each to tear its interpreter down (0.2 s once numba
+    is loaded). After a failure they stop the ordinary way, finishing what they hold."""
+    loky = sys.modules.get("joblib.externals.loky.reusable_executor")
+    executor = getattr(loky, "_executor", None)
+    if executor is not None:
+        executor.shutdown(wait=True, kill_workers=True)
 
 
 if __name__ == "__main__":

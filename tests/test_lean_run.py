@@ -143,13 +143,14 @@ def test_a_changed_conf_file_is_composed_again(tmp_path: Path, monkeypatch) -> N
 
 def test_the_console_script_stops_its_workers_and_runs_atexit(tmp_path: Path) -> None:
     """entry() leaves without the interpreter's teardown, but as the interpreter does the rest:
-    joblib's executor stops its workers (threading's exit hooks), atexit handlers run, the exit
-    code is the command's."""
+    joblib's executor stops its workers (threading's exit hooks; idle ones after a command that
+    succeeded, at once), atexit handlers run, the exit code is the command's."""
     code = (
         "import atexit, os, sys\nfrom coevo.cli import entry\n"
         "def bye():\n"
-        "    from joblib.externals.loky import process_executor as pe\n"
+        "    from joblib.externals.loky import process_executor as pe, reusable_executor as re\n"
         "    print('workers stopped' if pe._global_shutdown else 'workers left', flush=True)\n"
+        "    print('killed' if re._executor._flags.kill_workers else 'waited', flush=True)\n"
         "atexit.register(bye)\n"
         "sys.argv = ['coevo', 'sweep', 'seeds=0-1', 'ga.generations=1', 'ga.trials=4',\n"
         "            'ga.population=4', 'ga.episodes=2', 'ga.fitness_episodes=1',\n"
@@ -158,7 +159,8 @@ def test_the_console_script_stops_its_workers_and_runs_atexit(tmp_path: Path) ->
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
-    assert done.stdout.strip().splitlines()[-1] == "workers stopped", done.stdout
+    # idle after a command that succeeded: stopped at once, not each left to tear down numba
+    assert done.stdout.strip().splitlines()[-2:] == ["workers stopped", "killed"], done.stdout
     bad = subprocess.run(
         [sys.executable, "-c", "from coevo.cli import entry; import sys; "
          "sys.argv = ['coevo', 'run', 'case=nope']; entry()"],
