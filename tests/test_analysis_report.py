@@ -93,7 +93,9 @@ def test_page_numbers_equal_summary_csv(tree: Path, page: str, tmp_path: Path) -
     make_figures(tree, out=tmp_path, dpi=40)
     summary = read_summary(tmp_path / "summary.csv")
     cells = summary_cells(page)
-    columns = [c for c, _ in SUMMARY_SHOWN]
+    known = summary.notna().any()  # the optimum's columns show only where there is one
+    columns = [c for c, _ in SUMMARY_SHOWN if c not in ("optimum", "final_of_optimum") or known[c]]
+    assert not known["optimum"] and len(columns) == len(SUMMARY_SHOWN) - 2
     assert len(cells) == len(summary) == 4
     for row, (_, expected) in zip(cells, summary.iterrows(), strict=True):
         assert row == [number(expected[c], c) for c in columns]

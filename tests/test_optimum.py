@@ -319,6 +319,13 @@ def test_plot_draws_the_optimum_and_the_summary_gives_the_share(tmp_path, small_
     legend = " ".join(t.get_text() for lg in fig3.legends for t in lg.get_texts())
     assert "the optimum of the config" in legend
 
+    r = CliRunner().invoke(app, ["report", str(tree), "--out", str(tree / "report.html")])
+    assert r.exit_code == 0, r.output
+    html = (tree / "report.html").read_text()
+    assert "<th>optimum</th>" in html and "<th>of the optimum</th>" in html
+    for case in ("evolve_learn", "hand_fixed"):  # each group's share, as a percentage
+        assert f"{100 * summary.loc[case, 'final_of_optimum']:.1f} %" in html
+
 
 def test_plot_without_an_optimum_has_no_ceiling(tmp_path, small_overrides):
     from coevo.analysis.plot import analyse, build_figures
@@ -328,6 +335,9 @@ def test_plot_without_an_optimum_has_no_ceiling(tmp_path, small_overrides):
     assert r.exit_code == 0
     analysis = analyse(tmp_path)
     assert analysis.summary["optimum"].isna().all()
+    from coevo.analysis.report import SUMMARY_SHOWN, table
+
+    assert "optimum" not in table(analysis.summary, SUMMARY_SHOWN)["keys"]  # no empty column
     assert analysis.summary["final_of_optimum"].isna().all()
     (fig3,) = [fig for name, _, fig in build_figures(analysis) if name == "fig3_fitness"]
     assert not [ln for ax in fig3.axes for ln in ax.get_lines() if "optimum" in str(ln.get_gid())]

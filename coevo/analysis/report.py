@@ -72,6 +72,8 @@ SUMMARY_SHOWN = [
     ("best_seed", "seed"),
     ("best_generation", "gen."),
     ("gen_to_90", "gen. to 90 %"),
+    ("optimum", "optimum"),
+    ("final_of_optimum", "of the optimum"),
     ("same_as", "same numbers as"),
     ("note", "note"),
 ]
@@ -90,6 +92,11 @@ COMPARISONS_SHOWN = [
     ("note", "note"),
 ]
 _P_COLUMNS = {"p", "p_holm", "p_mwu", "p_welch", "p_wilcoxon"}
+_SHARES = {"final_of_optimum"}  # shown as percentages
+_WHEN_KNOWN = {
+    "optimum",
+    "final_of_optimum",
+}  # shown only when some group has a value (coevo optimum)
 
 
 def number(value: Any, column: str = "") -> str:
@@ -102,6 +109,8 @@ def number(value: Any, column: str = "") -> str:
     if hasattr(value, "item"):  # numpy and pandas scalars
         value = value.item()
     if isinstance(value, float):
+        if column in _SHARES:
+            return f"{100 * value:.1f} %"
         if column in _P_COLUMNS and 0 < value < 1e-3:
             return f"{value:.2e}"
         return f"{value:.4f}"
@@ -116,10 +125,15 @@ def number(value: Any, column: str = "") -> str:
 
 
 def table(frame, shown: Sequence[tuple[str, str]]) -> dict:
-    """``{"columns": [...], "rows": [[cell, ...], ...]}`` of some columns of a frame."""
-    columns = [c for c, _ in shown if c in frame.columns]
+    """``{"columns": [...], "rows": [[cell, ...], ...]}`` of some columns of a frame (the optimum's
+    columns only when some row has a value)."""
+
+    def kept(c: str) -> bool:
+        return c in frame.columns and (c not in _WHEN_KNOWN or frame[c].notna().any())
+
+    columns = [c for c, _ in shown if kept(c)]
     return {
-        "columns": [name for c, name in shown if c in frame.columns],
+        "columns": [name for c, name in shown if kept(c)],
         "keys": columns,
         "rows": [[number(row[c], c) for c in columns] for _, row in frame.iterrows()],
     }
