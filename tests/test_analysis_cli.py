@@ -189,9 +189,9 @@ def test_bad_input_is_one_line_and_writes_nothing(mixed: Path, tmp_path: Path, a
 
 
 def test_report_end_to_end(mixed: Path, plotted, tmp_path: Path) -> None:
-    from test_analysis_report import read_summary, summary_cells
+    from test_analysis_report import read_summary, shown_columns, summary_cells
 
-    from coevo.analysis.report import SUMMARY_SHOWN, number
+    from coevo.analysis.report import number
 
     path = tmp_path / "page.html"
     r = invoke("report", mixed, "--out", path, "--dpi", "40")
@@ -200,7 +200,7 @@ def test_report_end_to_end(mixed: Path, plotted, tmp_path: Path) -> None:
     html = path.read_text()
     summary = read_summary(mixed / "figures" / "summary.csv")
     cells = summary_cells(html)
-    columns = [c for c, _ in SUMMARY_SHOWN]
+    columns = shown_columns(summary)
     assert len(cells) == len(summary)
     for row, (_, expected) in zip(cells, summary.iterrows(), strict=True):
         assert row == [number(expected[c], c) for c in columns]

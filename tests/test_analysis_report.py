@@ -89,13 +89,19 @@ def test_page_is_self_contained(page: str) -> None:
     assert hrefs and all(h.startswith("#") for h in hrefs)  # only links within the page
 
 
+def shown_columns(summary) -> list[str]:
+    """The summary columns a page shows: all of SUMMARY_SHOWN, but the optimum's only where some
+    group has one."""
+    known = summary.notna().any()
+    return [c for c, _ in SUMMARY_SHOWN if c not in ("optimum", "final_of_optimum") or known[c]]
+
+
 def test_page_numbers_equal_summary_csv(tree: Path, page: str, tmp_path: Path) -> None:
     make_figures(tree, out=tmp_path, dpi=40)
     summary = read_summary(tmp_path / "summary.csv")
     cells = summary_cells(page)
-    known = summary.notna().any()  # the optimum's columns show only where there is one
-    columns = [c for c, _ in SUMMARY_SHOWN if c not in ("optimum", "final_of_optimum") or known[c]]
-    assert not known["optimum"] and len(columns) == len(SUMMARY_SHOWN) - 2
+    columns = shown_columns(summary)
+    assert len(columns) == len(SUMMARY_SHOWN) - 2  # no optimum in this tree: no such columns
     assert len(cells) == len(summary) == 4
     for row, (_, expected) in zip(cells, summary.iterrows(), strict=True):
         assert row == [number(expected[c], c) for c in columns]
