@@ -33,6 +33,8 @@ def install() -> bool:
         return False
     if getattr(build, "coevo_plain", False):
         return True
+    if not _as_expected(base, check_path):
+        return False
 
     @dataclass(frozen=True)
     class Plain(base):  # type: ignore[misc, valid-type]
@@ -55,12 +57,16 @@ def install() -> bool:
             return self.full[0]._coerce_value(value, param, ctx)
 
     def plain_build(descriptor: Any) -> Any:
-        if descriptor.file_annotation is not None or descriptor.annotation not in _KINDS:
+        info = getattr(descriptor, "parameter_info", None)
+        annotation = getattr(descriptor, "annotation", None)
+        if (
+            annotation not in _KINDS
+            or getattr(descriptor, "file_annotation", None) is not None
+            or getattr(info, "parser", None) is not None
+            or getattr(info, "clamp", False)
+        ):
             return build(descriptor)
-        info = descriptor.parameter_info
-        if info.parser is not None or info.clamp:
-            return build(descriptor)
-        return Plain(parameter_info=info, annotation=descriptor.annotation, descriptor=descriptor)
+        return Plain(parameter_info=info, annotation=annotation, descriptor=descriptor)
 
     plain_build.coevo_plain = True  # type: ignore[attr-defined]
     core.build_runtime_param = plain_build
@@ -68,6 +74,27 @@ def install() -> bool:
 
 
 _KINDS = (str, int, bool, Path, list[str])
+
+
+def _as_expected(base: type, check_path: Any) -> bool:
+    """Whether typer's coercion classes are the ones this module was written against (typer
+    0.29): a dataclass ``RuntimeParam(parameter_info, annotation)`` whose subclasses implement
+    ``_coerce_value(value, param, ctx)``, and ``coerce_cli_path(value, info, *, path_type,
+    param, ctx)``."""
+    import dataclasses
+    import inspect
+
+    try:
+        names = [f.name for f in dataclasses.fields(base)]
+        coerce = list(inspect.signature(base._coerce_value).parameters)
+        path = inspect.signature(check_path).parameters
+    except (TypeError, ValueError, AttributeError):
+        return False
+    return (
+        names == ["parameter_info", "annotation"]
+        and coerce == ["self", "value", "param", "ctx"]
+        and {"path_type", "param", "ctx"} <= set(path)
+    )
 
 
 def _plain(annotation: Any, info: Any, value: Any) -> tuple[Any, Any] | None:

@@ -978,11 +978,15 @@ def main() -> None:
 
 def entry() -> NoReturn:
     """The console script (and ``python -m coevo.cli``): :func:`main`, then :func:`_leave`."""
+    code: object = 0
     try:
         main()
-        code: object = 0
     except SystemExit as exc:
         code = exc.code
+    except OSError as exc:  # e.g. the output on a full disk: one line, not a traceback
+        with contextlib.suppress(OSError, ValueError):
+            print(f"error: cannot go on: {exc.strerror or exc}", file=sys.stderr, flush=True)
+        code = 1
     if code is not None and not isinstance(code, int):  # sys.exit("message"), as Python does
         print(code, file=sys.stderr)
         code = 1
@@ -1002,15 +1006,24 @@ def _leave(code: int) -> NoReturn:
     run_exitfuncs = getattr(atexit, "_run_exitfuncs", None)
     if shutdown is None or run_exitfuncs is None:
         sys.exit(code)
-    sys.stdout.flush()
-    sys.stderr.flush()
+    flushed = _flush()
     if code == 0:
         _stop_idle_workers()
     shutdown()
     run_exitfuncs()
-    sys.stdout.flush()
-    sys.stderr.flush()
-    os._exit(code)
+    flushed = _flush() and flushed
+    os._exit(code if flushed or code else 120)  # 120: what Python exits with when it cannot
+
+
+def _flush() -> bool:
+    """Flush stdout and stderr; False if one cannot be (a closed pipe, a full disk)."""
+    ok = True
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            ok = False
+    return ok
 
 
 def _stop_idle_workers() -> None:

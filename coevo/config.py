@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import sys
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass, field, fields, is_dataclass
 from enum import StrEnum
@@ -499,12 +500,11 @@ def to_config(cfg: DictConfig | dict, check: bool = True) -> Config:
 
     Missing keys take the schema's defaults; an unknown key or a value of the wrong type is a
     ConfigError. (A plain conversion: OmegaConf's structured merge costs ~50 ms a run.)"""
-    if isinstance(cfg, dict):
-        data = cfg
+    omegaconf = sys.modules.get("omegaconf")  # a DictConfig exists only once it is imported
+    if omegaconf is not None and isinstance(cfg, omegaconf.DictConfig):
+        data = omegaconf.OmegaConf.to_container(cfg, resolve=True)
     else:
-        from omegaconf import OmegaConf
-
-        data = OmegaConf.to_container(cfg, resolve=True)
+        data = cfg  # a plain dict (or not a mapping at all: _build says so)
     if isinstance(data, dict) and "simulator" not in data:  # the paper's task, with its defaults
         data = {**data, "simulator": {"name": "lifting"}}
     out = _build(Config, data, "")
@@ -558,7 +558,8 @@ def _convert(kind: Any, value: Any, key: str) -> Any:
 
 def to_dict(cfg: DictConfig | Config | dict) -> dict[str, Any]:
     """The plain, resolved dict of a config (enums as strings): what is hashed, saved and sent
-    (a plain dict, as :func:`compose_with_defaults` gives with ``plain``, is one already)."""
+    (a plain dict, as :func:`compose_with_defaults` gives with ``plain``, is one already and comes
+    back as it is, not copied)."""
     if isinstance(cfg, dict):
         return cfg
     from omegaconf import OmegaConf

@@ -138,7 +138,8 @@ def write_json(path: Path, data: Any) -> None:
 
 def dump_yaml(data: Any) -> str:
     """YAML text of plain data, keys in their order, with libyaml's C emitter when there is one
-    (the same text as PyYAML's own, in a quarter of the time)."""
+    (in a quarter of the time; the same text as PyYAML's own for printable ASCII, as configs are,
+    and always the same data: libyaml folds long escaped strings at other places)."""
     return yaml.dump(data, Dumper=getattr(yaml, "CSafeDumper", yaml.SafeDumper), sort_keys=False)
 
 
@@ -350,8 +351,11 @@ def write_parquet(table, path: Path) -> None:
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    strings = [f.name for f in table.schema if pa.types.is_large_string(f.type)]
-    strings += [f.name for f in table.schema if pa.types.is_string(f.type)]
+    strings = [
+        f.name
+        for f in table.schema
+        if pa.types.is_large_string(f.type) or pa.types.is_string(f.type)
+    ]
     pq.write_table(table, path, use_dictionary=strings)
 
 

@@ -122,6 +122,8 @@ def test_to_config_from_a_plain_dict_checks_keys_and_types():
         ({"ga": 3}, "ga must be a mapping"),
         ({"structure": {"order": "Stop"}}, "structure.order=Stop must be a list"),
         ({"ga": {"elites": 50}}, "ga.elites=50 is out of range"),
+        ([1], "the config must be a mapping"),  # not a dict, not a DictConfig either
+        ("x", "the config must be a mapping"),
     ]:
         with pytest.raises(ConfigError, match=re.escape(message)):
             to_config(bad)

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pyarrow.parquet as pq
+import pytest
 
 from coevo import results
 from coevo.config import compose_many, compose_with_defaults, to_dict
@@ -167,3 +168,15 @@ def test_the_console_script_stops_its_workers_and_runs_atexit(tmp_path: Path) ->
         capture_output=True, text=True,
     )  # fmt: skip
     assert bad.returncode == 2 and bad.stderr.count("\n") == 1, bad.stderr
+
+
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="needs Linux's /dev/full")
+def test_output_to_a_full_disk_is_one_line_not_a_traceback() -> None:
+    for args in (["--version"], ["run", "case=hand_fixed", "--cfg"]):
+        with open("/dev/full", "w") as full:
+            done = subprocess.run(
+                [sys.executable, "-m", "coevo.cli", *args], stdout=full, stderr=subprocess.PIPE,
+                text=True,
+            )  # fmt: skip
+        assert done.returncode == 1, done.stderr
+        assert done.stderr.strip().splitlines() == ["error: cannot go on: No space left on device"]

@@ -57,3 +57,22 @@ def test_a_plain_value_needs_no_adapter() -> None:
     assert runtime.coerce("3", param=threads, ctx=ctx) == 3 and runtime.full == []
     assert runtime.coerce(" 3", param=threads, ctx=ctx) == 3 and len(runtime.full) == 1
     assert runtime.coerce("+4", param=threads, ctx=ctx) == 4 and len(runtime.full) == 1
+
+
+def test_another_typer_is_left_as_it_is() -> None:
+    """If typer's coercion classes change shape, install() does nothing rather than break."""
+    import dataclasses
+
+    from typer import _param_types
+
+    @dataclasses.dataclass(frozen=True)
+    class Other:
+        parameter_info: object
+        annotation: object
+
+        def _coerce_value(self, value, ctx):  # another signature
+            return value
+
+    assert _typer._as_expected(_coercion.RuntimeParam, _param_types.coerce_cli_path)
+    assert not _typer._as_expected(Other, _param_types.coerce_cli_path)
+    assert not _typer._as_expected(_coercion.RuntimeParam, lambda value, info: value)

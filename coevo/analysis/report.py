@@ -93,10 +93,8 @@ COMPARISONS_SHOWN = [
 ]
 _P_COLUMNS = {"p", "p_holm", "p_mwu", "p_welch", "p_wilcoxon"}
 _SHARES = {"final_of_optimum"}  # shown as percentages
-_WHEN_KNOWN = {
-    "optimum",
-    "final_of_optimum",
-}  # shown only when some group has a value (coevo optimum)
+# shown only when some group has a value (coevo optimum)
+_WHEN_KNOWN = {"optimum", "final_of_optimum"}
 
 
 def number(value: Any, column: str = "") -> str:
