@@ -15,7 +15,6 @@ from coevo.tasks.lifting import (
     SLOW_DOWN,
     STOP,
     LiftingConf,
-    tilt_deg,
 )
 from coevo.tasks.lifting_kernel import (
     apply_action,
@@ -25,6 +24,7 @@ from coevo.tasks.lifting_kernel import (
     tilt_slope,
 )
 from coevo.tasks.lifting_kernel import percept as _percept
+from coevo.tasks.lifting_reference import tilt_degrees as tilt_deg
 
 PAPER = LiftingConf()
 
@@ -47,7 +47,7 @@ def test_tilt_of_hand_computed_planes():
     # a larger triangle halves the slope
     assert tilt_deg([0.0, 2.0, 1.0], side=2.0) == pytest.approx(45.0)
     assert tilt_slope(0.0, 1.0, 0.5, 1.0) == pytest.approx(1.0)
-    z = np.array([2.1, 2.7, 2.4])
+    z = [2.1, 2.7, 2.4]
     assert math.degrees(math.atan(tilt_slope(*z, 1.0))) == pytest.approx(tilt_deg(z, 1.0))
 
 

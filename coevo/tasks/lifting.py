@@ -26,6 +26,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from coevo.crmath import atan_degrees, tan_degrees
 from coevo.tasks.contract import SimulatorConf, Task
 
 ROBOTS = 3
@@ -33,7 +34,6 @@ BEHAVIOURS = ("PushMore", "DontGoFast", "Stop", "HurryUp", "SlowDown")
 PUSH_MORE, DONT_GO_FAST, STOP, HURRY_UP, SLOW_DOWN = range(5)
 HAND_ORDER = ("Stop", "SlowDown", "HurryUp", "DontGoFast", "PushMore")  # Table 2, highest first
 TILT_DROP = 0.5  # degrees: reward (21) pays for a tilt drop larger than this in one step
-_SQRT3 = math.sqrt(3.0)
 
 
 @dataclass
@@ -71,8 +71,8 @@ def kernel_params(p: LiftingConf) -> KernelParams:
         float(p.z_goal),
         int(p.v_max),
         int(p.dv),
-        math.tan(math.radians(p.tau0)),
-        math.tan(math.radians(TILT_DROP)),
+        tan_degrees(p.tau0),
+        tan_degrees(TILT_DROP),
         1.0 / float(p.side),
         math.frexp(float(p.side))[0] == 0.5,
     )
@@ -156,21 +156,13 @@ def draw_world(rng: np.random.Generator, trials: int, episodes: int, p: LiftingC
     return (rng.uniform(p.z_init[0], p.z_init[1], size=(trials, episodes, ROBOTS)),)
 
 
-def tilt_deg(z: np.ndarray, side: float) -> np.ndarray:
-    """Tilt tau in degrees of the plane through the contact points, ``z`` of shape (..., 3)."""
-    z = np.asarray(z, dtype=np.float64)
-    gx = (z[..., 1] - z[..., 0]) / side
-    gy = (2.0 * z[..., 2] - z[..., 0] - z[..., 1]) / (side * _SQRT3)
-    return np.degrees(np.arctan(np.hypot(gx, gy)))
-
-
 def trajectory(columns: dict[str, np.ndarray], p: LiftingConf) -> dict[str, np.ndarray]:
     """The replayed episode's table: heights, integer velocities and the tilt in degrees (in
-    the slope's place)."""
+    the slope's place), correctly rounded (:mod:`coevo.crmath`): the same bits on any machine."""
     out = {}
     for name, values in columns.items():
         if name == "slope":
-            out["tilt"] = np.degrees(np.arctan(values))
+            out["tilt"] = np.array([atan_degrees(g) for g in values.tolist()])
         else:
             out[name] = values.astype(np.int64) if name == "v" else values
     return out
