@@ -24,7 +24,7 @@ from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from coevo.config import CASES, compose_with_defaults
+from coevo.config import CASES, SEED_MAX, ConfigError, compose_with_defaults
 from coevo.jobs import Job, defaults_key, make_job
 from coevo.results import override_key as _key
 
@@ -197,6 +197,10 @@ def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
         config = copy.deepcopy(configs[bases[_base(run)]])
         seed = _seed_of(run)
         if seed is not None:
+            if seed > SEED_MAX:
+                raise ConfigError(
+                    f"seed={seed} is out of range: must be in [0, {SEED_MAX}] (int64)"
+                )
             config["seed"] = seed
         job = make_job(config, run, out, defaults[defaults_key(config)])
         if job.path in seen:
@@ -261,22 +265,15 @@ class SweepStopped(RuntimeError):
     """The sweep cannot go on (a full disk); the message is one line for the user."""
 
 
-def worker(
-    config: dict,
-    overrides: list[str],
-    path: str,
-    threads: int,
-    quiet: bool = True,
-    force: bool = False,
-) -> Outcome:
+def worker(job: Job, threads: int, quiet: bool = True, force: bool = False) -> Outcome:
     """Run one job; never raises for a failing run (the job marks it failed, under its lock).
     ``quiet``: swallow anything printed (in a worker process, where it would garble the parent's
     progress bar)."""
     from coevo import results
-    from coevo.jobs import Job, RunBusy, execute
+    from coevo.jobs import RunBusy, execute
 
-    job = Job(config, overrides, Path(path))
-    outcome = Outcome(path, config["case"], config["seed"], job.label, ok=False)
+    config = job.config
+    outcome = Outcome(str(job.path), config["case"], config["seed"], job.label, ok=False)
     mute = contextlib.ExitStack()
     if quiet:
         sink = io.StringIO()
@@ -419,8 +416,6 @@ def _stream(jobs: Sequence[Job], n: int, backend: str, threads: int, force: bool
     from joblib import Parallel, delayed
 
     if n == 1 and backend == "loky":  # in-process: same code path, no worker to start
-        return (worker(j.config, j.overrides, str(j.path), threads, False, force) for j in jobs)
-    tasks = (
-        delayed(worker)(j.config, j.overrides, str(j.path), threads, True, force) for j in jobs
-    )
+        return (worker(j, threads, False, force) for j in jobs)
+    tasks = (delayed(worker)(j, threads, True, force) for j in jobs)
     return Parallel(n_jobs=n, return_as="generator_unordered", batch_size=1)(tasks)

@@ -295,3 +295,25 @@ def test_backend_options_are_checked(tmp_path):
     assert r.exit_code == 2 and "choose one of: loky, dask" in r.stderr
     r = sweep("seeds=0", "--scheduler", "tcp://127.0.0.1:1", "--out", str(tmp_path))
     assert r.exit_code == 2 and "needs --backend dask" in r.stderr
+
+
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_every_table_of_a_swept_variant_names_it(tmp_path, jobs):
+    """The tables a sweep worker writes carry the run's variant, as coevo run's do."""
+    import coevo
+
+    out = tmp_path / "out"
+    args = ["case=evolve_learn", "seeds=0-1", "structure.prior=none,inherited", *TINY]
+    assert sweep(*args, "--out", str(out), "--jobs", jobs, "-q").exit_code == 0
+    r = coevo.load(out)
+    assert len(set(r.runs.variant)) == 2 and all(r.runs.variant)
+    for path, variant in zip(r.runs.path, r.runs.variant, strict=True):
+        for name in ("generations", "trials", "trajectory"):
+            table = pd.read_parquet(Path(path) / f"{name}.parquet")
+            assert set(table.variant) == {variant}, (name, path)
+
+
+def test_a_seed_beyond_int64_is_refused_before_any_work(tmp_path):
+    with pytest.raises(ConfigError, match="must be in"):
+        plan(["case=hand_fixed", "seed=9223372036854775807,9223372036854775808"], tmp_path)
+    assert not any(tmp_path.iterdir())
