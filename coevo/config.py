@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import re
 import sys
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass, field, fields, is_dataclass
@@ -179,10 +180,27 @@ def _key_of(override: str) -> str:
     return override.split("=", 1)[0]
 
 
+SEED_MAX = 2**63 - 1  # seeds are stored as int64
+
+
+def check_keys(overrides: Sequence[str]) -> None:
+    """ConfigError for an override of Hydra's own settings: coevo composes configs with Hydra's
+    Compose API only, so ``hydra.*`` keys and groups would be accepted and do nothing."""
+    for o in overrides:
+        key = _key_of(o).lstrip("+~")
+        if key == "hydra" or key.startswith(("hydra.", "hydra/")):
+            raise ConfigError(
+                f"'{o}': coevo uses Hydra to compose configs only, so hydra settings have no "
+                "effect; the results folder is --out"
+            )
+
+
 def _compose(
     override_lists: Iterable[Sequence[str]], defaults: bool, plain: bool = False
 ) -> tuple[list, dict[tuple[str, str], dict]]:
     override_lists = [list(o) for o in override_lists]
+    for overrides in override_lists:
+        check_keys(overrides)
     cached = _cached(override_lists, defaults, plain)
     if cached is not None:  # every composition made before by the same configs and code
         return cached
@@ -366,6 +384,15 @@ def _explain(exc: BaseException, overrides: Sequence[str]) -> str:
     while cause.__cause__ is not None:
         cause = cause.__cause__
     text = str(cause).strip()
+    if text.startswith("Unexpected type for root"):  # an index into a value that is no list
+        indexed = [o for o in overrides if re.search(r"\.\d+=", o)]
+        if indexed:
+            key = _key_of(indexed[0]).lstrip("+~")
+            parent = key.rsplit(".", 1)[0]
+            return (
+                f"'{indexed[0]}': {parent} is not a list here (null: the task's default); set "
+                f"it whole, e.g. {parent}=[a,b,c]"
+            )
     full_key = getattr(cause, "full_key", None)
     first = text.splitlines()[0] if text else type(cause).__name__
     if "not in struct" in text or ("Key '" in first and "not in" in first):
@@ -419,7 +446,7 @@ def validate(cfg: DictConfig | Config, given: Iterable[str] = ()) -> None:
         )
     task = _task(c.simulator.name)
     s, st, g, a = c.simulator, c.structure, c.ga, c.ga.adapt
-    _check(c.seed >= 0, "seed", c.seed, "must be >= 0")
+    _check(0 <= c.seed <= SEED_MAX, "seed", c.seed, f"must be in [0, {SEED_MAX}] (int64)")
     if c.case in CASES and CASES[c.case] != (c.behaviours.kind.value, st.mode.value):
         kind, mode = CASES[c.case]
         raise ConfigError(

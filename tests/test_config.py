@@ -97,6 +97,12 @@ def test_groups_are_listed():
         ("structure.order=[Stop,Stop,HurryUp,DontGoFast,PushMore]", "structure.order"),
         ("ga.adapt.l2=3", "ga.adapt.l2"),
         ("seed=-1", "seed=-1"),
+        ("seed=9223372036854775808", "must be in [0, 9223372036854775807] (int64)"),
+        ("hydra.run.dir=elsewhere", "hydra settings have no effect; the results folder is --out"),
+        ("hydra.job.chdir=True", "hydra settings have no effect"),
+        ("hydra.nonexistent=1", "hydra settings have no effect"),
+        ("hydra/launcher=basic", "hydra settings have no effect"),
+        ("structure.order.0=Stop", "structure.order is not a list here"),
         ("structure.mode=fixed", "case=evolve_learn means"),
     ],
 )
