@@ -112,11 +112,14 @@ def evaluate(
     exact: bool = False,
     prior: np.ndarray | None = None,
     credit_window: int | None = None,
+    block: int | None = None,
 ) -> Lifetimes:
     """Run every trial's lifetime. ``masks`` (T, P): one behaviour set a trial; ``fixed``: the
     structure (a row index of ``permutations(n)``, or one per robot) used when ``learn`` is False;
     ``prior`` (T, R, n, n): the robots' initial V (zeros when None); with ``credit_window`` = w,
-    each behaviour's rewards while controlling are summed over the last w episodes."""
+    each behaviour's rewards while controlling are summed over the last w episodes. ``block``:
+    trials a kernel block steps together (default: :func:`_block` of the task's); the numbers do
+    not depend on it, nor on the number of threads."""
     kernel = kernel_for(task)
     T, E, R = draws.tie_u.shape
     n = task.n
@@ -130,7 +133,7 @@ def evaluate(
     )
     window = E - (credit_window or 0)
     kernel.evaluate(
-        _block(T, task.block), np.ascontiguousarray(masks, dtype=np.uint8), draws.world,
+        block or _block(T, task.block), np.ascontiguousarray(masks, dtype=np.uint8), draws.world,
         draws.candidates,
         draws.tie_u, draws.eps_u, draws.eps_pick, bool(learn), _fixed(fixed, R), float(epsilon),
         bool(exact), np.ascontiguousarray(alpha, dtype=np.float64), permutations(n),

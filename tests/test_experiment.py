@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -31,6 +33,7 @@ def test_same_config_and_seed_give_identical_tables(runs):
     assert again.champion == runs["evolve_learn"].champion
 
 
+@pytest.mark.skipif((os.cpu_count() or 1) < 2, reason="one core: numba has one thread")
 def test_threads_do_not_change_numbers():
     one = run(small_config("hand_learn"), threads=1)
     two = run(small_config("hand_learn"), threads=2)

@@ -99,9 +99,7 @@ def test_kernel_equals_reference_with_other_task_constants(side):
 
 
 @pytest.mark.parametrize("name", TASKS)
-def test_kernel_results_do_not_depend_on_threads_or_blocks(name, monkeypatch):
-    import coevo.lifetime as lt
-
+def test_kernel_results_do_not_depend_on_threads_or_blocks(name):
     task, sim, activity, draws = batch(name, "evolved", trials=37, episodes=4)
     alpha = alpha_schedule(0.1, 0.99, 4)
     masks = percept_masks(activity, task.state_of_percept(sim))
@@ -109,8 +107,10 @@ def test_kernel_results_do_not_depend_on_threads_or_blocks(name, monkeypatch):
     try:
         for threads, block in ((1, 64), (0, 64), (1, 5), (0, 1)):
             set_threads(threads)
-            monkeypatch.setattr(lt, "MAX_BLOCK", block)
-            runs.append(evaluate(task, sim, masks, draws, alpha, learn=True, credit_window=2))
+            life = evaluate(
+                task, sim, masks, draws, alpha, learn=True, credit_window=2, block=block
+            )
+            runs.append(life)
     finally:
         set_threads(0)
     for other in runs[1:]:
