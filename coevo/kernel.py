@@ -32,7 +32,7 @@ import numpy as np
 from numba import njit, prange
 
 from coevo.agent.structure import exact_search, flat_value
-from coevo.tasks import lifting_kernel as task  # coevo:task
+from coevo.tasks.lifting import kernel as task  # coevo:task
 
 DIRECT = 1024  # joint percepts up to which each robot's episode table maps percepts directly
 

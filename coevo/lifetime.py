@@ -192,7 +192,7 @@ def set_threads(n: int | None) -> int:
 # --- one compiled kernel per task -------------------------------------------------------------
 
 _TEMPLATE = Path(__file__).with_name("kernel.py")
-_TASK_LINE = "from coevo.tasks import lifting_kernel as task  # coevo:task"
+_TASK_LINE = "from coevo.tasks.lifting import kernel as task  # coevo:task"
 _kernels: dict[str, ModuleType] = {}
 
 

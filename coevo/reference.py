@@ -4,7 +4,7 @@ task's literal description, every equation as printed.
 
 The method's part (subsumption, Zero-Order learning, the structure search) is written here; the
 task's part comes from the task's *reference module* (``Task.reference``, e.g.
-:mod:`coevo.tasks.lifting_reference`): ``reset(world, t, e, sim) -> state``,
+:mod:`coevo.tasks.lifting.reference`): ``reset(world, t, e, sim) -> state``,
 ``behaviour_state(state, i, b, sim) -> int``, ``act(state, i, b, sim)`` and
 ``advance(state, k, sim) -> rewards``. It shares nothing with the kernel in :mod:`coevo.kernel`
 but the input draws and the order of the structures (``itertools.permutations``), so it serves as

@@ -6,7 +6,7 @@ import numpy as np
 
 from coevo.agent import behaviours as bh
 from coevo.tasks import lifting
-from coevo.tasks.lifting_kernel import percept as _percept
+from coevo.tasks.lifting.kernel import percept as _percept
 
 PAPER = lifting.LiftingConf()
 SOP = lifting.state_of_percept(PAPER)

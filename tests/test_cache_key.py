@@ -46,8 +46,9 @@ def test_a_task_kernel_hashes_the_agent_modules_and_its_own_folder():
     names = {p.relative_to(ROOT / "coevo").as_posix() for p in _kernel_sources(
         tasks.get("navigation").kernel
     )}  # fmt: skip
-    assert {"agent/structure.py", "agent/subsumption.py", "tasks/navigation_kernel.py"} <= names
-    assert "tasks/lifting_kernel.py" in names  # everything beside the task's kernel module
+    assert {"agent/structure.py", "agent/subsumption.py", "tasks/navigation/kernel.py"} <= names
+    assert "tasks/navigation/__init__.py" in names  # everything beside the task's kernel module
+    assert "tasks/lifting/kernel.py" not in names  # but not another task's
 
 
 def test_the_generated_kernel_name_follows_its_sources(tmp_path, monkeypatch):

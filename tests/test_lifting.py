@@ -16,15 +16,15 @@ from coevo.tasks.lifting import (
     STOP,
     LiftingConf,
 )
-from coevo.tasks.lifting_kernel import (
+from coevo.tasks.lifting.kernel import (
     apply_action,
     ranks,
     robot_reward,
     shared_reward,
     tilt_slope,
 )
-from coevo.tasks.lifting_kernel import percept as _percept
-from coevo.tasks.lifting_reference import tilt_degrees as tilt_deg
+from coevo.tasks.lifting.kernel import percept as _percept
+from coevo.tasks.lifting.reference import tilt_degrees as tilt_deg
 
 PAPER = LiftingConf()
 
@@ -179,7 +179,7 @@ def test_rewards_stay_within_the_bounds_of_eq_20():
 def test_the_fast_slope_is_the_slope_to_the_bit(side, pow2):
     """Dividing by a power of two and multiplying by its (exact) reciprocal give the same bits;
     any other side keeps the division."""
-    from coevo.tasks.lifting_kernel import slope_fast
+    from coevo.tasks.lifting.kernel import slope_fast
 
     p = lifting.kernel_params(LiftingConf(side=side))
     assert p.side_pow2 is pow2

@@ -10,7 +10,7 @@ import pytest
 from synthetic_runs import HAND, SWAP, trajectory
 
 from coevo import tasks
-from coevo.tasks.lifting_figure import trajectory_figure
+from coevo.tasks.lifting.figure import trajectory_figure
 
 
 def _by_gid(artists, gid: str):

@@ -52,7 +52,7 @@ def test_installed_wheel_composes_and_caches_outside_the_package(wheel, tmp_path
         "import coevo, coevo.config as c\n"
         "print(c.conf_dir())\n"
         "print(c.compose(['case=hand_fixed']).case)\n"
-        "from coevo.tasks.lifting_kernel import tilt_slope\n"
+        "from coevo.tasks.lifting.kernel import tilt_slope\n"
         "print(tilt_slope(0.0, 1.0, 0.5, 1.0))\n"
     )
     env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "PYTHONPATH")}

@@ -1,8 +1,8 @@
 """The paper's introductory example as a test bed: mobile robots navigate a grid arena with walls
 and obstacles to a goal, with an obstacle-avoidance behaviour and a go-forward behaviour each in
 its own pool (plus seeking the goal and stopping there). Settled in ``docs/tasks/navigation.md``;
-this module is the task's description, :mod:`coevo.tasks.navigation_kernel` its numba functions
-and :mod:`coevo.tasks.navigation_reference` its plain version.
+this module is the task's description, :mod:`coevo.tasks.navigation.kernel` its numba functions
+and :mod:`coevo.tasks.navigation.reference` its plain version.
 
 The arena is ``size`` x ``size`` free cells inside a border wall; obstacle segments of 1 to
 ``max_length`` cells are placed with a free cell between any two and between any one and the wall,
@@ -133,7 +133,7 @@ def draw_world(rng: np.random.Generator, trials: int, episodes: int, p: Navigati
     """Every episode's layout, from uniform draws: ``grid`` (T, E, size+2, size+2) uint8, 1 for a
     wall or obstacle, indexed [y, x]; ``goal`` (T, E, 2) as (x, y); ``start`` (T, E, 3, 3) as
     (x, y, heading) of each robot."""
-    from coevo.tasks.navigation_kernel import build_layouts
+    from coevo.tasks.navigation.kernel import build_layouts
 
     n = trials * episodes
     segments = rng.random((n, p.obstacles, 4))
@@ -166,7 +166,7 @@ def trajectory(columns: dict[str, np.ndarray], p: NavigationConf) -> dict[str, n
 TASK = Task(
     name="navigation",
     params=NavigationConf,
-    kernel="coevo.tasks.navigation_kernel",
+    kernel="coevo.tasks.navigation.kernel",
     robots=ROBOTS,
     behaviours=BEHAVIOURS,
     actions=(
@@ -183,10 +183,10 @@ TASK = Task(
     draw_world=draw_world,
     trace=("x", "y", "heading", "distance"),
     world=("grid", "goal", "start"),
-    reference="coevo.tasks.navigation_reference",
+    reference="coevo.tasks.navigation.reference",
     trajectory=trajectory,
     check=check,
-    figure="coevo.tasks.navigation_figure:trajectory_figure",
+    figure="coevo.tasks.navigation.figure:trajectory_figure",
     abbreviations=("GF", "AO", "SG", "St"),
     colours=("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"),
     description="Robots navigate a grid arena with obstacles to a goal (the paper's example).",

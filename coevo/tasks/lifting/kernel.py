@@ -8,7 +8,7 @@ over trials index 1-D rows taken at the top of each function (``z0 = z[0]`` ...)
 those, not ``z[i, b]`` on the 2-D arrays (measured: half the time). Tilts are
 compared through their tangent: tau > tau0 iff g > tan(tau0), and tau(k) - tau(k-1) < -d iff
 g(k-1) > tan(d) and g(k) < tan(atan(g(k-1)) - d) = (g(k-1) - tan d) / (1 + g(k-1) tan d). That is
-exact in real arithmetic and spares an ``atan`` per step; :mod:`coevo.tasks.lifting_reference`
+exact in real arithmetic and spares an ``atan`` per step; :mod:`coevo.tasks.lifting.reference`
 works in degrees, literally, and the tests check both give the same rewards.
 
 ``error_model="numpy"``: a division by zero gives inf or nan instead of raising, so that the loops

@@ -1,6 +1,6 @@
 """The navigation task written plainly, one trial, one robot at a time, every behaviour's perception
 read literally from docs/tasks/navigation.md: the tests' oracle for
-:mod:`coevo.tasks.navigation_kernel`, through :mod:`coevo.reference`.
+:mod:`coevo.tasks.navigation.kernel`, through :mod:`coevo.reference`.
 
 A state is a dict: the layout (``grid`` rows indexed [y][x], ``goal``), each robot's ``x``, ``y``,
 ``heading``, Manhattan ``distance`` to the goal before the step, and whether its move was a

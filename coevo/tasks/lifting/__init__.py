@@ -1,7 +1,7 @@
 """The paper's task: three robots lift a bulky object to a goal height, keeping it level
 (Section IV, Tables 2-5), with no communication. This module is the task's description (the
 contract of :mod:`coevo.tasks.contract`); its numba functions are in
-:mod:`coevo.tasks.lifting_kernel`.
+:mod:`coevo.tasks.lifting.kernel`.
 
 Robots hold the object at the corners of an equilateral triangle of side ``s`` in the horizontal
 plane: robot 0 at (0, 0), robot 1 at (s, 0), robot 2 at (s/2, s*sqrt(3)/2). Robot i has height
@@ -171,7 +171,7 @@ def trajectory(columns: dict[str, np.ndarray], p: LiftingConf) -> dict[str, np.n
 TASK = Task(
     name="lifting",
     params=LiftingConf,
-    kernel="coevo.tasks.lifting_kernel",
+    kernel="coevo.tasks.lifting.kernel",
     block=128,  # measured: a paper-size generation (100 trials) in one block is the fastest
     robots=ROBOTS,
     behaviours=BEHAVIOURS,
@@ -184,10 +184,10 @@ TASK = Task(
     draw_world=draw_world,
     trace=("z", "v", "slope"),
     world=("z0",),
-    reference="coevo.tasks.lifting_reference",
+    reference="coevo.tasks.lifting.reference",
     trajectory=trajectory,
     check=check,
-    figure="coevo.tasks.lifting_figure:trajectory_figure",
+    figure="coevo.tasks.lifting.figure:trajectory_figure",
     abbreviations=("PM", "DGF", "St", "HU", "SD"),
     colours=("#1f77b4", "#9467bd", "#d62728", "#2ca02c", "#ff7f0e"),
     description="Three robots lift a bulky object to a goal height, keeping it level (the paper).",
