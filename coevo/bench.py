@@ -30,6 +30,8 @@ from pathlib import Path
 from rich.console import Console
 from rich.table import Table
 
+from coevo.errors import BenchError
+
 # (target, higher is better) of each figure that has one
 TARGETS = {
     "kernel_1t": (200e6, True),  # lifting robot-steps/s, one thread
@@ -42,10 +44,6 @@ TARGETS = {
     "overhead": (0.10, False),  # share of a run's time outside the kernel
 }
 BENCH_TASKS = ("lifting", "navigation")
-
-
-class BenchError(RuntimeError):
-    """A measurement that could not be taken; one line for the user."""
 
 
 def _generation_inputs(trials: int, seed: int = 0, task_name: str = "lifting"):

@@ -233,11 +233,9 @@ def _kernel_sources(module: str) -> list[Path]:
 
 
 def _kernels_dir() -> Path:
-    from coevo import cache_root
+    from coevo import cache
 
-    folder = Path(cache_root()) / "kernels"
-    folder.mkdir(parents=True, exist_ok=True)
-    return folder
+    return cache.folder("kernels")
 
 
 def _write_once(path: Path, text: str) -> Path:

@@ -44,9 +44,10 @@ from pathlib import Path
 import numpy as np
 from numba import njit, prange
 
-from coevo import __version__, code_digest, tasks
+from coevo import __version__, tasks
 from coevo.agent.structure import alpha_schedule, permutations, structure_index
 from coevo.config import Config, Mode, Search, to_config
+from coevo.errors import OptimumError
 from coevo.evolution.fitness import trial_fitness
 from coevo.lifetime import Draws, draw_lifetimes, evaluate
 from coevo.streams import STREAMS
@@ -59,10 +60,6 @@ _DRAW_BYTES = 32 * 2**20  # memory for the tiled draws of one kernel call
 _HASH_SEED = 20240601  # the multipliers of the phenotype hash (any fixed value)
 
 ProgressFn = Callable[[str, int, int], None]  # (stage, done, total)
-
-
-class OptimumError(ValueError):
-    """A procedure that cannot run; the message is one line for the user."""
 
 
 @dataclass
@@ -409,6 +406,7 @@ class Optimum:
 def search(cfg: Config | dict, proc: Procedure | None = None, progress: ProgressFn | None = None):
     """The optimum of ``cfg`` (the module docstring gives the procedure)."""
     from coevo.config import to_dict
+    from coevo.identity import code_digest
 
     cfg = to_config(cfg) if isinstance(cfg, dict) else cfg
     ctx = _context(cfg)
@@ -509,7 +507,7 @@ def search(cfg: Config | dict, proc: Procedure | None = None, progress: Progress
         "kernel_seconds": ctx.kernel_seconds,
         "stage_seconds": timings,
         "coevo_version": __version__,
-        "code_digest": code_digest(),
+        "code_digest": code_digest(ctx.task.name),
         "config": to_dict(cfg),
     }
     summary["robot_steps_per_s"] = ctx.robot_steps / max(summary["seconds"], 1e-9)
@@ -640,3 +638,19 @@ def match_optimum(optima: list[dict], config: dict) -> dict | None:
         return None
     same.sort(key=lambda d: (not d.get("exhaustive", False), d.get("best_se", math.inf), d["path"]))
     return same[0]
+
+
+def previous(folder: Path | str, config: dict, proc: Procedure) -> str:
+    """What ``folder`` holds for this config and procedure: ``absent``, ``complete`` (the same
+    config and options, made by this code), ``stale`` (made by other code) or ``other`` (another
+    config or other options)."""
+    from coevo.identity import code_digest
+    from coevo.results import read_json
+
+    existing = read_json(Path(folder) / JSON_NAME)
+    if existing is None:
+        return "absent"
+    if existing.get("config") != config or existing.get("procedure") != asdict(proc):
+        return "other"
+    task = config["simulator"]["name"]
+    return "complete" if existing.get("code_digest") == code_digest(task) else "stale"

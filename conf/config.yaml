@@ -1,4 +1,6 @@
-# coevo: the composed experiment. `case` goes last: it picks `behaviours` and `structure`.
+# coevo: the composed experiment. Every key and its default is in the schema
+# (coevo/config/schema.py); these groups pick what differs. `case` goes last: it picks
+# `behaviours` and `structure`.
 defaults:
   - coevo_schema
   - simulator: lifting
@@ -7,5 +9,3 @@ defaults:
   - ga: paper
   - case: evolve_learn
   - _self_
-
-seed: 0   # the run's seed: every random stream derives from it (common random numbers across cases)

@@ -19,6 +19,6 @@ Nothing here imports matplotlib, pandas or scipy at import time of this package.
 
 from __future__ import annotations
 
+from coevo.errors import AnalysisError
 
-class AnalysisError(ValueError):
-    """Results that cannot be read, filtered or drawn; the message is one line for the user."""
+__all__ = ["AnalysisError"]

@@ -7,9 +7,9 @@ group at the defaults in all of them is ``defaults``. With one variant per task 
 tell apart and the label is empty. Keys equal across all groups but not at their defaults (say
 ``ga.generations=10`` everywhere) are named once, by :func:`common_changes`, never in labels.
 
-Only the keys that can matter in a group's case count (:func:`coevo.effective.ignored`): a sweep
-that sets ``ga.population=4`` gives its evolving cases that key and its hand-designed ones not
-(their runs fold it away), yet all four belong to one variant. So a **family of cases**
+Only the keys that can matter in a group's case count
+(:func:`coevo.config.effective.ignored`): a sweep that sets ``ga.population=4`` gives its evolving
+cases that key and its hand-designed ones not (their runs fold it away), yet all four belong to one variant. So a **family of cases**
 (:func:`case_families`) is anchored on a group and holds, of every case, the one group that agrees
 with the anchor on every key both use: a fixed-structure case, which ignores the search keys, is
 the control in the family of every search variant."""
@@ -27,7 +27,7 @@ import pandas as pd
 from coevo.analysis import AnalysisError
 from coevo.analysis.cases import CASE_KEYS, case_colour, case_label, case_rank
 from coevo.analysis.load import Results, hashable, unknown_key
-from coevo.results import flatten, format_value
+from coevo.config.convert import flatten, format_value
 
 GEN_COLUMNS = ("generation", "fitness_mean", "fitness_best", "p_hard", "p_soft")
 _NOT_VARIANT = {"seed", "case", "simulator.name"}  # identity, not variant keys
@@ -188,7 +188,7 @@ def _variant_keys(config: dict, case: str) -> dict[str, Any]:
 
 def _relevant_keys(config: dict, case: str) -> dict[str, Any]:
     """:func:`_variant_keys` without the keys the run's case cannot use."""
-    from coevo.effective import ignored
+    from coevo.config.effective import ignored
 
     try:
         skip = set(ignored(config))

@@ -13,13 +13,16 @@ line in :attr:`Results.warnings`; so is a second copy of a run (same config hash
 sweeps). Only the files' footers are read for that, so loading the runs of a large tree is fast;
 the tables are read when first asked for (each once).
 
-**Identity** of a run, in every frame: ``task`` (= ``simulator.name``), ``case``, ``variant``,
-``seed``, ``config_hash``. ``variant`` names the keys whose values differ from the defaults of the
-run's case and task, as the run folder does (``structure.candidates=60,structure.search=exact``;
-empty for the defaults); it is the manifest's ``variant`` when the writer recorded one, else it is
-derived from ``config.yaml`` the way the writer names the folder. ``config_hash`` is the manifest's
-(or, without one, the hash of ``config.yaml``); it identifies a run, so it is the key to join the
-tables to :attr:`Results.runs`. A table that carries these columns already keeps its own."""
+**Identity** of a run, in every frame (:data:`coevo.results.IDENTITY`): ``task`` (=
+``simulator.name``), ``case``, ``variant``, ``seed``, ``group_hash`` and ``config_hash``.
+``variant`` names the keys whose values differ from the defaults of the run's case and task, as the
+run folder does (``structure.candidates=60,structure.search=exact``; empty for the defaults); it is
+the manifest's ``variant`` when the writer recorded one, else it is derived from ``config.yaml``
+the way the writer names the folder. ``group_hash`` is the same for the runs of one experiment
+(all but the seed), ``config_hash`` identifies one run and joins the tables to
+:attr:`Results.runs`. The identity columns of every table come from :attr:`Results.runs`, whatever
+a file holds (runs written by a sweep of coevo before 0.2 carry an empty variant in their
+tables)."""
 
 from __future__ import annotations
 
@@ -36,10 +39,12 @@ import pandas as pd
 import yaml
 
 from coevo import results as R
-from coevo.analysis import AnalysisError
 from coevo.analysis.cases import case_rank
+from coevo.config.convert import config_hash, flatten, format_value, group_hash
+from coevo.config.defaults import defaults_or_none
+from coevo.errors import AnalysisError
+from coevo.results import IDENTITY
 
-IDENTITY = ("task", "case", "variant", "seed", "config_hash")
 _MANIFEST_COLUMNS = ("code_digest", "coevo_version", "finished")
 _RESULT_COLUMNS = ("final_fitness_mean", "final_fitness_best")
 _TIMINGS = ("seconds", "kernel_seconds", "robot_steps", "robot_steps_per_s")
@@ -84,7 +89,7 @@ def load(root: Path | str) -> Results:
         detail = f": {skipped[0][0]}: {skipped[0][1]}" if skipped else ""
         more = f" (and {len(skipped) - 1} more)" if len(skipped) > 1 else ""
         raise AnalysisError(f"no complete runs under {root}{detail}{more}")
-    defaults = case_defaults({(r["task"], r["case"]) for r in rows})
+    defaults = {(r["task"], r["case"]): defaults_or_none(r["case"], r["task"]) for r in rows}
     for row in rows:
         if row["variant"] is None:
             config = configs[row["config_hash"]]
@@ -145,7 +150,7 @@ class Results:
         """The default config of a case of a task (flattened), or None when it cannot be composed
         here (a task that is not installed)."""
         if (task, case) not in self._defaults:
-            self._defaults.update(case_defaults({(task, case)}))
+            self._defaults[(task, case)] = defaults_or_none(case, task)
         return self._defaults[(task, case)]
 
     @cached_property
@@ -188,17 +193,20 @@ class Results:
             return pd.DataFrame(columns=columns)
         frames = []
         learning = self.runs[self.runs["structure.mode"] == "learned"]
-        for path, config_hash in zip(learning["path"], learning["config_hash"], strict=True):
+        for path, run_hash in zip(learning["path"], learning["config_hash"], strict=True):
             last = parquet_rows(Path(path) / "generations.parquet")
             counts = final_structures(Path(path) / "trials.parquet", last)
             frames.append(
-                pd.DataFrame(
-                    {"config_hash": config_hash, "structure": counts.index, "robots": counts}
-                )
+                pd.DataFrame({"config_hash": run_hash, "structure": counts.index, "robots": counts})
             )
         if not frames:
             return pd.DataFrame(columns=columns)
         return pd.concat(frames, ignore_index=True)[columns]
+
+    def only(self, config_hashes) -> Results:
+        """The runs with these config hashes (e.g. the runs of one sweep), with their tables."""
+        keep = self.runs["config_hash"].isin(set(config_hashes)).to_numpy(bool)
+        return self._subset(keep)
 
     def where(self, *conditions: str) -> Results:
         """The runs matching every ``KEY=VALUE`` (a flattened config key such as
@@ -214,12 +222,15 @@ class Results:
             column = self.runs[key]
             hit = column.map(lambda v, value=value: value_matches(v, value)).to_numpy(bool)
             if not (keep & hit).any():
-                present = sorted({R.format_value(_plain(v)) for v in column[keep]})
+                present = sorted({format_value(_plain(v)) for v in column[keep]})
                 shown = ", ".join(present[:8]) + (", ..." if len(present) > 8 else "")
                 raise AnalysisError(
                     f"--where {condition} matches no run ({key} here: {shown or 'none'})"
                 )
             keep &= hit
+        return self._subset(keep)
+
+    def _subset(self, keep: np.ndarray) -> Results:
         runs = self.runs[keep].reset_index(drop=True)
         hashes = set(runs["config_hash"])
         return Results(
@@ -238,8 +249,6 @@ class Results:
 def _identify(run: R.Run) -> dict:
     """The runs-frame row of one complete run (config keys added later); ValueError (one line)
     if it cannot be used."""
-    from coevo.config import config_hash
-
     config, manifest = run.config, run.manifest
     if not isinstance(config, dict):
         raise ValueError("config.yaml is not a mapping")
@@ -251,7 +260,7 @@ def _identify(run: R.Run) -> dict:
     task = str(simulator.get("name", "lifting")) if isinstance(simulator, dict) else "lifting"
     rows = {}
     for name in R.TABLES:
-        rows[name] = parquet_rows(run.path / f"{name}.parquet")
+        rows[name] = parquet_rows(run.path / R.table_file(name))
     expected = (config.get("ga") or {}).get("generations")
     if expected is not None and rows["generations"] != int(expected):
         raise ValueError(f"generations.parquet has {rows['generations']} of {expected} generations")
@@ -263,6 +272,7 @@ def _identify(run: R.Run) -> dict:
         "case": str(case),
         "variant": variant if isinstance(variant, str) else None,
         "seed": int(seed),
+        "group_hash": str(manifest.get("group_hash") or group_hash(config)),
         "config_hash": str(manifest.get("config_hash") or config_hash(config)),
     }
     for key in _MANIFEST_COLUMNS + _RESULT_COLUMNS:
@@ -281,7 +291,7 @@ def _runs_frame(rows: list[dict], configs: dict[str, dict]) -> pd.DataFrame:
     keys: dict[str, None] = {}
     flat = []
     for row in rows:
-        f = {k: hashable(v) for k, v in R.flatten(configs[row["config_hash"]]).items()}
+        f = {k: hashable(v) for k, v in flatten(configs[row["config_hash"]]).items()}
         flat.append(f)
         keys.update(dict.fromkeys(k for k in f if k not in _OWN))
     info = [*_MANIFEST_COLUMNS, *_RESULT_COLUMNS, *_TIMINGS, "path"]
@@ -322,36 +332,6 @@ def _plain(value: Any) -> Any:
     return value
 
 
-def case_defaults(pairs: Iterable[tuple[str, str]]) -> dict[tuple[str, str], dict | None]:
-    """The default config of each (task, case), as ``coevo run simulator=TASK case=CASE`` would
-    compose it; None for a pair coevo cannot build here (a task that is not installed, a case it
-    does not know). Built from the config schema (``coevo.config.Config``), whose defaults the
-    files of ``conf/`` repeat (a test checks that the two agree), because composing with Hydra
-    takes about 0.2 s a case."""
-    from coevo import tasks
-    from coevo.config import CASES, BehavioursConf, Config, StructureConf, to_dict
-
-    out: dict[tuple[str, str], dict | None] = {}
-    for task_name, case in sorted(set(pairs)):
-        if case not in CASES:
-            out[(task_name, case)] = None
-            continue
-        try:
-            task = tasks.get(task_name)
-        except tasks.TaskError:
-            out[(task_name, case)] = None
-            continue
-        kind, mode = CASES[case]
-        config = Config(
-            case=case,
-            simulator=task.params(),
-            behaviours=BehavioursConf(kind=kind),
-            structure=StructureConf(mode=mode, order=list(task.hand_order)),
-        )
-        out[(task_name, case)] = to_dict(config)
-    return out
-
-
 # --------------------------------------------------------------------------- tables
 
 
@@ -388,27 +368,23 @@ def read_parquet(path: Path, columns: Sequence[str] | None = None, filters=None)
 
 
 def _read_run_table(path: Path, run: Any, columns: Sequence[str] | None):
-    """One run's table with the identity columns first (added where the file lacks them)."""
+    """One run's table with the identity columns first, their values from the runs frame (a run
+    written before a column existed, or with a wrong one, reads as the runs frame says)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
     try:
         names = pq.read_schema(path).names
-        wanted = [c for c in columns if c in names] if columns is not None else None
+        wanted = [c for c in columns if c in names and c not in IDENTITY] if columns else None
         table = read_parquet(path, wanted) if wanted != [] else None
     except (OSError, ValueError) as exc:
         raise AnalysisError(f"{path}: {exc}") from None
-    if table is None:
-        n = parquet_rows(path)
-        table = pa.table({})
-    else:
-        n = table.num_rows
-    identity = []
-    for key in IDENTITY:
-        if key in table.column_names:
-            identity.append(table[key])
-        else:
-            identity.append(pa.array([getattr(run, key)] * n))
+    n = parquet_rows(path) if table is None else table.num_rows
+    table = pa.table({}) if table is None else table
+    identity = [
+        pa.array(np.full(n, getattr(run, key), np.int64 if key == "seed" else object))
+        for key in IDENTITY
+    ]
     rest = [c for c in table.column_names if c not in IDENTITY]
     return pa.table(identity + [table[c] for c in rest], names=[*IDENTITY, *rest])
 
@@ -479,7 +455,7 @@ def unknown_key(key: str, columns: Iterable[str], option: str) -> str:
 def value_matches(actual: Any, text: str) -> bool:
     """Whether a config value equals the value written ``text`` in an override."""
     actual = _plain(actual)
-    if R.format_value(actual) == text or (actual is None and text in ("", "null", "None", "~")):
+    if format_value(actual) == text or (actual is None and text in ("", "null", "None", "~")):
         return True
     try:
         parsed = yaml.safe_load(text)

@@ -17,14 +17,15 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from coevo import __version__, code_digest
+from coevo import __version__
 from coevo import results as R
 from coevo.analysis import AnalysisError
 from coevo.analysis.cases import CASE_ORDER, case_colour, case_label, case_short
 from coevo.analysis.groups import Group, common_changes
 from coevo.analysis.plot import Analysis, analyse, build_figures, check_run, quiet
-from coevo.analysis.stats import seed_list
 from coevo.analysis.terminal import DIFFERENCES, family_lines, matrix
+from coevo.config.convert import flatten, format_value, seed_list
+from coevo.config.overrides import key_of
 
 TEMPLATE = "report.html.j2"
 CAPTIONS = {
@@ -145,10 +146,10 @@ def differences(g: Group) -> list[tuple[str, str, str]] | None:
     case's default (seed aside); None when the defaults are unknown (a task not installed)."""
     if g.defaults is None:
         return None
-    ours, theirs = R.flatten(g.config), R.flatten(g.defaults)
+    ours, theirs = flatten(g.config), flatten(g.defaults)
     missing = object()
     return [
-        (k, R.format_value(v), R.format_value(theirs[k]) if k in theirs else "(none)")
+        (k, format_value(v), format_value(theirs[k]) if k in theirs else "(none)")
         for k, v in ours.items()
         if k != "seed" and theirs.get(k, missing) != v
     ]
@@ -163,7 +164,7 @@ def overrides(g: Group, analysis: Analysis) -> list[str]:
         return [f"{k}={v}" for k, v, _ in diff if k not in own]
     manifest = analysis.results.manifest(g.runs["config_hash"].iloc[0])
     words = manifest.get("overrides") or []
-    return [w for w in words if R.override_key(w) not in ("seed", "seeds", "case", "simulator")]
+    return [w for w in words if key_of(w) not in ("seed", "seeds", "case", "simulator")]
 
 
 def seeds_spec(seeds: Sequence[int]) -> str:
@@ -175,7 +176,7 @@ def seeds_spec(seeds: Sequence[int]) -> str:
 
 
 def _ignored(g: Group) -> set[str]:
-    from coevo.effective import ignored
+    from coevo.config.effective import ignored
 
     try:
         return set(ignored(g.config))
@@ -191,7 +192,7 @@ def commands(analysis: Analysis) -> list[str]:
     ``coevo run``."""
     merged: list[dict] = []  # task, seeds, words {key: word}, cases, ignored sets
     for g in analysis.groups:
-        words = {R.override_key(w): w for w in overrides(g, analysis)}
+        words = {key_of(w): w for w in overrides(g, analysis)}
         skip, seeds = _ignored(g), seeds_spec(g.seeds)
         for m in merged:
             if m["task"] != g.task or m["seeds"] != seeds or g.case in m["cases"]:
@@ -232,7 +233,7 @@ def _counts(values) -> str:
 
 
 def group_info(g: Group, analysis: Analysis) -> dict:
-    flat = {k: R.format_value(v) for k, v in R.flatten(g.config).items() if k != "seed"}
+    flat = {k: format_value(v) for k, v in flatten(g.config).items() if k != "seed"}
     return {
         "key": g.key,
         "name": g.name,
@@ -315,7 +316,7 @@ def render(analysis: Analysis, figures: Sequence[tuple[str, str, Any]], dpi: int
         "title": f"coevo results: {analysis.root}",
         "root": str(analysis.root),
         "generated": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
-        "coevo": {"version": __version__, "digest": code_digest()},
+        "coevo": {"version": __version__, "digest": _digests(analysis.tasks)},
         "runs": analysis.runs,
         "skipped": analysis.skipped,
         "groups_count": len(analysis.groups),
@@ -332,6 +333,20 @@ def render(analysis: Analysis, figures: Sequence[tuple[str, str, Any]], dpi: int
         "warnings": analysis.warnings,
     }
     return template.render(**context)
+
+
+def _digests(tasks: list[str]) -> str:
+    """The code digest this coevo would give each task's runs (``task digest, ...``)."""
+    from coevo.errors import TaskError
+    from coevo.identity import code_digest
+
+    parts = []
+    for task in tasks:
+        try:
+            parts.append(f"{task} {code_digest(task)}")
+        except TaskError:
+            parts.append(f"{task} (not installed)")
+    return ", ".join(parts)
 
 
 def write_report(

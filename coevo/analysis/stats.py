@@ -20,6 +20,7 @@ import numpy as np
 import pandas as pd
 
 from coevo.analysis.groups import Group, case_families, label_order, tasks_of
+from coevo.config.convert import seed_list
 
 LEVEL = 0.95  # confidence level of every interval
 RESAMPLES = 2000  # bootstrap resamples
@@ -71,19 +72,6 @@ def generation_to_reach(
         return None
     reached = np.flatnonzero(curve - curve[0] >= share * rise)
     return int(generations[reached[0]])
-
-
-def seed_list(seeds: Sequence[int]) -> str:
-    """``[0, 1, 2, 5]`` as ``"0-2,5"``."""
-    seeds = sorted(seeds)
-    parts, start = [], None
-    for i, s in enumerate(seeds):
-        if start is None:
-            start = s
-        if i + 1 == len(seeds) or seeds[i + 1] != s + 1:
-            parts.append(str(start) if start == s else f"{start}-{s}")
-            start = None
-    return ",".join(parts)
 
 
 SUMMARY_COLUMNS = [

@@ -12,8 +12,11 @@ Looking a task up imports only its description, never numba (see :mod:`coevo.tas
 from __future__ import annotations
 
 import importlib
+import importlib.util
 from importlib.metadata import entry_points
+from pathlib import Path
 
+from coevo.errors import TaskError
 from coevo.tasks.contract import SimulatorConf, Task, conformance
 
 BUILTIN = {
@@ -22,10 +25,6 @@ BUILTIN = {
 }
 ENTRY_POINTS = "coevo.tasks"
 _registered: dict[str, Task] = {}
-
-
-class TaskError(ValueError):
-    """A task that cannot be found or loaded; the message is one line for the user."""
 
 
 def _load(target: str) -> Task:
@@ -76,4 +75,22 @@ def register(task: Task) -> Task:
     return task
 
 
-__all__ = ["BUILTIN", "SimulatorConf", "Task", "TaskError", "get", "names", "register"]
+def source_folders() -> list[Path]:
+    """The folder of every task coevo can load from outside its own package (the installed
+    plug-ins and those registered by hand), found without importing them."""
+    modules = [ep.value.partition(":")[0] for ep in _entry_points().values()]
+    modules += [t.params.__module__ for t in _registered.values()]
+    folders = set()
+    for module in modules:
+        try:
+            found = importlib.util.find_spec(module)
+        except (ImportError, ValueError):
+            continue
+        if found is not None and found.origin:
+            folders.add(Path(found.origin).resolve().parent)
+    return sorted(folders)
+
+
+__all__ = [
+    "BUILTIN", "SimulatorConf", "Task", "TaskError", "get", "names", "register", "source_folders",
+]  # fmt: skip

@@ -18,6 +18,8 @@ from __future__ import annotations
 from copy import deepcopy
 from typing import Any
 
+from coevo.config.convert import format_value
+
 # Keys of the co-evolution: they only act through breeding and trial draws of evolved behaviours.
 EVOLUTION_KEYS = (
     "ga.population", "ga.elites", "ga.p_crossover", "ga.p_hard", "ga.p_soft", "ga.soft_scale",
@@ -99,6 +101,4 @@ def fold(config: dict, reference: dict) -> tuple[dict, list[str]]:
 
 
 def _format(value: Any) -> str:
-    from coevo.results import format_value
-
     return format_value(value)

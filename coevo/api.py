@@ -1,0 +1,124 @@
+"""What the commands do, callable from Python: ``coevo.run``, ``coevo.sweep``, ``coevo.load``.
+
+>>> import coevo
+>>> r = coevo.run(["case=evolve_learn", "seed=3"], out="outputs")    # one run
+>>> s = coevo.sweep(["seeds=0-29"], out="outputs", jobs=2)             # the paper's 120 runs
+>>> s.generations.groupby(["task", "case", "variant"]).fitness_mean.last()
+
+They take the overrides and options of ``coevo run`` and ``coevo sweep``, make the same decisions
+about complete, stale and damaged runs, and return what :func:`load` gives for their runs (a
+:class:`~coevo.analysis.load.Results`). Errors are raised as :class:`~coevo.errors.CoevoError`
+subclasses (the command line prints the same message in one line); runs of a sweep that fail
+raise :class:`~coevo.errors.RunsFailed` once the others are done. The command line is a thin layer
+over the functions below."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from coevo.errors import RunsFailed
+
+
+def load(root: Path | str):
+    """Every complete run below ``root``, as tidy frames (:func:`coevo.analysis.load.load`)."""
+    from coevo.analysis.load import load as load_tree
+
+    return load_tree(root)
+
+
+def plan_run(overrides: Sequence[str] = (), out: Path | str = "outputs"):
+    """The job of ``coevo run OVERRIDES --out OUT``: composed, validated, folded and placed
+    (:class:`coevo.job.Job`); nothing is written."""
+    from coevo.config.compose import compose
+    from coevo.config.overrides import check_single
+    from coevo.job import make_job
+
+    overrides = list(overrides)
+    check_single(overrides)
+    return make_job(compose(overrides), overrides, out)
+
+
+def run(
+    overrides: Sequence[str] = (),
+    out: Path | str = "outputs",
+    *,
+    force: bool = False,
+    threads: int = 0,
+    on_generation: Callable[[dict], None] | None = None,
+    on_state: Callable[[str], None] | None = None,
+):
+    """``coevo run``: run one experiment (unless its folder is complete, or with ``force``) and
+    return its results. ``threads``: numba threads (0: all cores); ``on_generation(row)`` after
+    each generation, ``on_state(state)`` once the folder's state is known and work begins."""
+    from coevo.job import execute
+    from coevo.results.durable import check_writable
+
+    job = plan_run(overrides, out)
+    check_writable(out)
+    execute(job, force=force, threads=threads or None, on_generation=on_generation,
+            on_state=on_state)  # fmt: skip
+    return load(job.path)
+
+
+@dataclass
+class SweepPlan:
+    """A planned sweep: every job, the state of its folder, and the jobs the workers get."""
+
+    jobs: list
+    states: list[str]
+    todo: list
+
+
+def plan_sweep(overrides: Sequence[str] = (), out: Path | str = "outputs", force: bool = False):
+    """The plan of ``coevo sweep OVERRIDES --out OUT``: every run composed, validated, folded and
+    placed, its folder's state read, and the resume decision made; nothing is written."""
+    from coevo.sweep import decide, plan, states_of
+
+    jobs = plan(list(overrides), out)
+    states = states_of(jobs)
+    return SweepPlan(jobs, states, decide(jobs, states, force))
+
+
+def sweep(
+    overrides: Sequence[str] = (),
+    out: Path | str = "outputs",
+    *,
+    jobs: int = 0,
+    backend: str = "loky",
+    scheduler: str | None = None,
+    threads: int = 0,
+    force: bool = False,
+    on_outcome: Callable | None = None,
+    on_wait: Callable[[int], None] | None = None,
+):
+    """``coevo sweep``: run every run of the sweep that is not complete over ``jobs`` workers (0:
+    all cores, at most one a run) and return the results of all its runs. RunsFailed after the
+    others are done if some failed."""
+    from coevo.results.durable import check_writable
+    from coevo.sweep import check_scheduler, execute
+
+    planned = plan_sweep(overrides, out, force)
+    check_writable(out)
+    if scheduler:
+        check_scheduler(scheduler)
+    outcomes = execute(
+        planned.todo, n_jobs=workers(jobs, len(planned.todo)), backend=backend,
+        scheduler=scheduler, threads=threads or None, force=force, on_outcome=on_outcome,
+        on_wait=on_wait,
+    )  # fmt: skip
+    failed = [o for o in outcomes if not o.ok]
+    if failed:
+        raise RunsFailed(
+            f"{len(failed)} run(s) failed, the first {failed[0].label}: {failed[0].error}; run "
+            "the same sweep again to retry them",
+        )
+    return load(out).only({j.hash for j in planned.jobs})
+
+
+def workers(jobs: int, runs: int) -> int:
+    """The worker processes of a sweep: ``jobs`` (0: every core), never more than its runs."""
+    import os
+
+    return max(1, min(jobs or os.cpu_count() or 1, max(runs, 1)))

@@ -1,0 +1,83 @@
+"""coevo's cache folder and its small files.
+
+Everything coevo keeps between processes lives in one folder, ``$XDG_CACHE_HOME/coevo`` (by
+default ``~/.cache/coevo``; ``COEVO_CACHE_DIR`` names another): the generated kernel modules and
+their compiled code (``kernels/``), the compositions of configs and the expansions of sweeps
+(``compose/``), and the syntax-tree digests of the sources (``digests.json``). Each entry is keyed
+on everything that can change it (:mod:`coevo.identity`), so a stale entry is never read; ``coevo
+cache clear`` removes the folder. A cache that cannot be read or written only makes coevo slower.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+from pathlib import Path
+from typing import Any
+
+
+def root() -> Path:
+    """The cache folder (created if needed); a temporary one when the usual one is not writable."""
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    chosen = os.environ.get("COEVO_CACHE_DIR") or os.path.join(base, "coevo")
+    for folder in (chosen, os.path.join(tempfile.gettempdir(), "coevo-cache")):
+        try:
+            os.makedirs(folder, exist_ok=True)
+            if os.access(folder, os.W_OK):
+                return Path(folder)
+        except OSError:
+            continue
+    return Path(tempfile.gettempdir())
+
+
+def folder(name: str) -> Path:
+    """A subfolder of the cache (created if needed)."""
+    path = root() / name
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def read(path: Path) -> Any:
+    """The JSON value in ``path``; None if it is missing or unreadable."""
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def write(path: Path, value: Any) -> None:
+    """Write ``value`` to ``path`` through a temporary file and a rename; errors are ignored."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+        with os.fdopen(fd, "w") as f:
+            json.dump(value, f)
+        os.replace(tmp, path)
+    except OSError:
+        pass
+
+
+def size() -> tuple[int, int]:
+    """(files, bytes) in the cache folder."""
+    files = total = 0
+    for dirpath, _, names in os.walk(root()):
+        for name in names:
+            try:
+                total += os.path.getsize(os.path.join(dirpath, name))
+                files += 1
+            except OSError:
+                continue
+    return files, total
+
+
+def clear() -> Path:
+    """Remove everything in the cache folder; returns it."""
+    folder = root()
+    for entry in folder.iterdir():
+        if entry.is_dir() and not entry.is_symlink():
+            shutil.rmtree(entry, ignore_errors=True)
+        else:
+            entry.unlink(missing_ok=True)
+    return folder

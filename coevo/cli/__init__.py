@@ -1,0 +1,88 @@
+"""The ``coevo`` command line: one module a command, each a thin layer over the library (what a
+command does, a notebook can do: :mod:`coevo.api`). It parses, reports and exits: every
+:class:`~coevo.errors.CoevoError` is caught here, once, and becomes one line on stderr and its
+exit code (2: bad input, nothing written; 1: work failed or could not go on; 130: interrupted)."""
+
+from __future__ import annotations
+
+import contextlib
+import sys
+from typing import Annotated
+
+import typer
+from rich.markup import escape
+
+from coevo import __version__
+from coevo.cli import bench, cache, optimum, plot, run, sweep, tasks, verify
+from coevo.cli.common import err, out
+
+app = typer.Typer(
+    name="coevo",
+    help="Hybrid behaviour co-evolution and structure learning (Farahmand et al., IEEE CEC "
+    "2006): run the paper's experiments, sweep them, plot them, report them.",
+    no_args_is_help=True,
+    add_completion=True,
+    rich_markup_mode=None,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+app.command("run", help=run.HELP, epilog=run.EPILOG)(run.command)
+app.command("sweep", help=sweep.HELP, epilog=sweep.EPILOG)(sweep.command)
+app.command("plot", help=plot.PLOT_HELP, epilog=plot.PLOT_EPILOG)(plot.plot)
+app.command("report", help=plot.REPORT_HELP)(plot.report)
+app.command("optimum", help=optimum.HELP, epilog=optimum.EPILOG)(optimum.command)
+app.command("verify", help=verify.HELP)(verify.command)
+app.command("tasks", help=tasks.HELP)(tasks.command)
+app.command("cache", help=cache.HELP)(cache.command)
+app.command("bench", help=bench.HELP)(bench.command)
+
+
+def _version(value: bool) -> None:
+    if value:
+        out.print(f"coevo {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_version, is_eager=True, help="Show the version.")
+    ] = False,
+) -> None:
+    pass
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the command line on ``args`` (default: ``sys.argv``); returns the exit code."""
+    from coevo.errors import CoevoError
+
+    try:
+        code = app(args=args, standalone_mode=False)
+    except CoevoError as exc:
+        err.print(f"[bold red]error:[/] {escape(str(exc))}", soft_wrap=True)
+        return exc.code
+    except typer.Exit as exc:
+        return exc.exit_code
+    except typer.TyperException as exc:  # click's (vendored by typer) usage and parameter errors
+        if type(exc).__name__ == "NoArgsIsHelpError":
+            out.print(exc.format_message(), markup=False)
+            return 0
+        ctx = getattr(exc, "ctx", None)
+        hint = f" (see {ctx.command_path} --help)" if ctx is not None else ""
+        err.print(f"[bold red]error:[/] {escape(exc.format_message())}{hint}", soft_wrap=True)
+        return getattr(exc, "exit_code", 2)
+    except (KeyboardInterrupt, typer.Abort):
+        err.print("[bold red]interrupted[/]")
+        return 130
+    except OSError as exc:  # e.g. the output on a full disk: one line, not a traceback
+        with contextlib.suppress(OSError, ValueError):
+            print(f"error: cannot go on: {exc.strerror or exc}", file=sys.stderr, flush=True)
+        return 1
+    return code if isinstance(code, int) else 0
+
+
+def entry() -> None:
+    """The console script (and ``python -m coevo.cli``)."""
+    sys.exit(main())
+
+
+__all__ = ["app", "entry", "main"]

@@ -1,0 +1,79 @@
+"""What every command shares: the consoles, the one-line error, the help text of the config
+groups and of the result filters, and Ctrl-C that always stops a run."""
+
+from __future__ import annotations
+
+import contextlib
+import signal
+import sys
+import threading
+from collections.abc import Iterator
+from typing import NoReturn
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+
+# Piped output (no terminal) gets 120 columns rather than rich's 80, so tables stay readable.
+err = Console(stderr=True, highlight=False, width=None if sys.stderr.isatty() else 120)
+out = Console(highlight=False, soft_wrap=True, width=None if sys.stdout.isatty() else 120)
+
+
+def fail(message: str, code: int = 2) -> NoReturn:
+    """One line on stderr (``error: ...``) and the exit code."""
+    err.print(f"[bold red]error:[/] {escape(message)}", soft_wrap=True)
+    raise typer.Exit(code)
+
+
+def note(message: str) -> None:
+    """One line on stderr that says what coevo does about something."""
+    err.print(escape(message), soft_wrap=True)
+
+
+def groups_help() -> str:
+    """The config groups and their options, for the commands' help."""
+    try:
+        from coevo.config.groups import groups
+
+        lines = [f"  {g}: {', '.join(opts)}" for g, opts in groups().items()]
+    except Exception:  # the help must render even when conf/ or a plug-in is broken
+        return ""
+    return "\n\n\b\nConfig groups (group=option):\n" + "\n".join(lines)
+
+
+WHERE_HELP = (
+    "Only runs with KEY=VALUE: a config key (structure.search, ga.p_hard ...), task, case, "
+    "variant, seed or code_digest. Repeat to require several."
+)
+BY_HELP = (
+    "Panels of Fig. 3: variant (a panel per variant, the cases in it), case (a panel per case, "
+    "its variants in it), none, or a config key (a panel per value)."
+)
+
+
+@contextlib.contextmanager
+def interruptible() -> Iterator[list[int]]:
+    """Ctrl-C raises KeyboardInterrupt as usual and is remembered (the yielded list): one that
+    lands in a callback of numba's compiler, which swallows exceptions, still stops the run at
+    the end of the generation (check the list in the progress callback)."""
+    hit: list[int] = []
+
+    def handler(signum, frame):
+        hit.append(signum)
+        raise KeyboardInterrupt
+
+    if threading.current_thread() is not threading.main_thread():
+        yield hit
+        return
+
+    def unraisable(info) -> None:  # the swallowed interrupt is reported by us, not traced
+        if not isinstance(info.exc_value, KeyboardInterrupt):
+            hook(info)
+
+    previous, hook = signal.signal(signal.SIGINT, handler), sys.unraisablehook
+    sys.unraisablehook = unraisable
+    try:
+        yield hit
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        sys.unraisablehook = hook

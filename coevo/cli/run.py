@@ -1,0 +1,146 @@
+"""``coevo run``: one experiment into its run folder."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.markup import escape
+
+from coevo.cli.common import err, fail, groups_help, interruptible, note, out
+from coevo.cli.progress import Progress
+
+HELP = (
+    "Run one experiment and write its folder under --out.\n\n"
+    "OVERRIDES use Hydra's grammar: key=value for any config key, group=option for a config "
+    "group. Print the config that runs, with every key, using --cfg."
+)
+EPILOG = (
+    "\b\nExamples:\n"
+    "  coevo run case=evolve_learn\n"
+    "  coevo run case=hand_learn seed=3 ga.generations=10 structure.search=exact\n"
+    "  coevo run case=evolve_fixed --cfg     (print the config that runs, run nothing)"
+    + groups_help()
+)
+
+
+def cfg_words(overrides: list[str]) -> list[str]:
+    """Hydra spells it ``--cfg job``: drop that word (``all`` too) from the overrides."""
+    from coevo.errors import ConfigError
+
+    if "hydra" in overrides:
+        raise ConfigError("--cfg hydra: coevo has no Hydra run config; use --cfg or --cfg job")
+    return [o for o in overrides if o not in ("job", "all")]
+
+
+def print_config(job) -> None:
+    """The effective config (what runs and what config.yaml records), the folded keys noted."""
+    from coevo.results.durable import dump_yaml
+
+    lines = ["# the config that runs (coevo/config/effective.py): keys the case ignores are"]
+    lines.append("# folded to its defaults")
+    lines += [f"# folded: {n}" for n in job.notes]
+    out.print("\n".join(lines), markup=False)
+    out.print(dump_yaml(job.config), end="", markup=False)
+
+
+def command(
+    overrides: Annotated[
+        list[str] | None, typer.Argument(help="Hydra overrides, e.g. case=hand_fixed seed=3")
+    ] = None,
+    out_dir: Annotated[Path, typer.Option("--out", "-o", help="Results folder.")] = Path("outputs"),
+    force: Annotated[
+        bool,
+        typer.Option(
+            "--force",
+            help="Redo the run even if its folder is complete (or holds another config, or is "
+            "unreadable).",
+        ),
+    ] = False,
+    cfg: Annotated[
+        bool,
+        typer.Option("--cfg", help="Print the config that runs and exit (Hydra's --cfg job)."),
+    ] = False,
+    threads: Annotated[
+        int, typer.Option("--threads", "-t", min=0, help="Numba threads (0: all cores).")
+    ] = 0,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+) -> None:
+    from coevo import api
+    from coevo.job import execute
+    from coevo.results import MANIFEST
+    from coevo.results.durable import check_writable, disk_full, reason
+
+    words = list(overrides or [])
+    if cfg:
+        words = cfg_words(words)
+    job = api.plan_run(words, out_dir)
+    if cfg:
+        print_config(job)
+        return
+    check_writable(out_dir)
+    with interruptible() as hit, Progress(quiet, "mean {task.fields[mean]:+.3f}  best "
+                                          "{task.fields[best]:+.3f}  {task.fields[sps]:.1f} M "
+                                          "robot-steps/s") as bar:  # fmt: skip
+        task, started, steps = None, 0.0, 0.0
+
+        def on_state(state: str) -> None:
+            nonlocal task, started
+            announce(job, state)
+            name = f"{job.config['case']} seed={job.config['seed']}"
+            task = bar.add(name, job.config["ga"]["generations"], mean=0, best=0, sps=0)
+            started = time.perf_counter()
+
+        def on_generation(row: dict) -> None:
+            nonlocal steps
+            if hit:  # an interrupt numba's compiler swallowed: stop here
+                raise KeyboardInterrupt
+            steps += row["robot_steps_per_s"] * row["seconds"]  # this generation's robot-steps
+            sps = steps / max(time.perf_counter() - started, 1e-9) / 1e6
+            bar.update(task, advance=1, mean=row["fitness_mean"], best=row["fitness_best"], sps=sps)
+
+        try:
+            done = execute(job, force=force, threads=threads or None, on_generation=on_generation,
+                           on_state=on_state)  # fmt: skip
+        except KeyboardInterrupt:
+            bar.stop()
+            kept = "the run it held before" if (job.path / MANIFEST).exists() else "no run"
+            err.print(f"[bold red]interrupted[/]: {escape(str(job.path))} is as it was: {kept}")
+            raise typer.Exit(130) from None
+        except OSError as exc:  # e.g. a full disk while writing the tables
+            bar.stop()
+            what = "the disk is full" if disk_full(exc) else "cannot write"
+            fail(f"{what} ({reason(exc)}) while writing {job.path}; it is as it was before: fix "
+                 "that and run the same command again", code=1)  # fmt: skip
+    if not done.computed:
+        for n in job.notes:
+            note(f"note: {n}; the run is the one without it")
+        out.print(f"already complete: {job.path} (use --force to redo it)")
+        return
+    summary(job, done.manifest)
+
+
+def announce(job, state: str) -> None:
+    """The folded keys, and why a folder is (re)done, before the work starts (a refused folder
+    gets only its error)."""
+    from coevo.results.state import explain
+
+    for n in job.notes:
+        note(f"note: {n}; the run is the one without it")
+    if state == "stale":
+        note(f"{job.path} was made by other coevo code: redoing it")
+    elif state in ("damaged", "mismatch", "unreadable"):
+        note(f"{explain(job.path, state).split('; use --force')[0]}: redoing it")
+
+
+def summary(job, manifest: dict) -> None:
+    t = manifest["timings"]
+    out.print(
+        f"{manifest['case']} seed={manifest['seed']}: final mean fitness "
+        f"{manifest['final_fitness_mean']:+.4f}, best trial {manifest['final_fitness_best']:+.4f}; "
+        f"{t['robot_steps'] / 1e6:.1f} M robot-steps in {t['seconds']:.2f} s "
+        f"({t['robot_steps_per_s'] / 1e6:.1f} M robot-steps/s)"
+    )
+    out.print(f"results: {job.path}")

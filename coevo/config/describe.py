@@ -1,0 +1,78 @@
+"""Every key of a config schema with its type, default and meaning, read from the dataclasses
+themselves: the meaning is the comment written after the field (``side: float = 1.0  # ...``), so
+the schema documents itself, a plug-in task's parameters included. ``coevo tasks NAME`` and the
+configuration reference of the docs are made from here."""
+
+from __future__ import annotations
+
+import inspect
+import io
+import tokenize
+from dataclasses import MISSING, dataclass, fields, is_dataclass
+from functools import cache
+from typing import Any, get_type_hints
+
+from coevo.config.convert import format_value
+
+
+@dataclass(frozen=True)
+class Key:
+    """One key of the schema."""
+
+    key: str  # dotted, e.g. ga.adapt.eta
+    type: str
+    default: str  # as an override writes it
+    help: str
+
+
+@cache
+def comments(cls: type) -> dict[str, str]:
+    """The trailing comment of each field of a dataclass, by field name (those of its bases
+    too); empty where the source cannot be read."""
+    out: dict[str, str] = {}
+    for klass in reversed(cls.__mro__):
+        if not is_dataclass(klass) or klass is object:
+            continue
+        try:
+            source = inspect.getsource(klass)
+        except (OSError, TypeError):
+            continue
+        names = {f.name for f in fields(klass)}
+        lines: dict[int, str] = {}
+        for token in tokenize.generate_tokens(io.StringIO(source).readline):
+            if token.type == tokenize.COMMENT:
+                lines[token.start[0]] = token.string.lstrip("#").strip()
+        for number, line in enumerate(source.splitlines(), start=1):
+            name = line.strip().split(":", 1)[0].strip()
+            if name in names and number in lines and ":" in line:
+                out[name] = lines[number]
+    return out
+
+
+def keys(cls: type, prefix: str = "", instance: Any = None) -> list[Key]:
+    """Every key of the dataclass ``cls`` (nested ones dotted), with its default, in order."""
+    instance = instance if instance is not None else cls()
+    hints = get_type_hints(cls)
+    help_of = comments(cls)
+    out: list[Key] = []
+    for f in fields(cls):
+        value = getattr(instance, f.name)
+        name = f"{prefix}{f.name}"
+        if is_dataclass(value):
+            out += keys(type(value), f"{name}.", value)
+            continue
+        default = "(required)" if value is MISSING else format_value(_plain(value))
+        out.append(Key(name, _type_name(hints.get(f.name)), default, help_of.get(f.name, "")))
+    return out
+
+
+def _plain(value: Any) -> Any:
+    return str(value) if hasattr(value, "value") and isinstance(value, str) else value
+
+
+def _type_name(kind: Any) -> str:
+    if isinstance(kind, type):
+        if hasattr(kind, "__members__"):  # an enum: its values
+            return " | ".join(str(m) for m in kind)
+        return kind.__name__
+    return str(kind).replace("typing.", "")

@@ -1,0 +1,34 @@
+"""Where coevo's config files are, and the config groups with their options: what ``--help``
+needs, without importing OmegaConf, numpy or any task (:mod:`coevo.config.compose` does the
+rest). The groups ``behaviours``, ``structure`` and ``ga`` are files of ``conf/``; ``case`` comes
+from :data:`coevo.config.schema.CASES` and ``simulator`` from the task registry."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from coevo.errors import ConfigError
+
+FILE_GROUPS = ("behaviours", "structure", "ga")  # the groups that are folders of conf/
+
+
+def conf_dir() -> Path:
+    """The ``conf/`` folder: inside the package when installed from a wheel, else the checkout's."""
+    here = Path(__file__).resolve().parent.parent
+    for candidate in (here / "conf", here.parent / "conf"):
+        if (candidate / "config.yaml").is_file():
+            return candidate
+    raise ConfigError(f"coevo's config folder conf/ was not found next to {here}")
+
+
+def groups() -> dict[str, list[str]]:
+    """Every config group and its options: the case, the simulator (every task coevo can load)
+    and the folders of ``conf/``."""
+    from coevo import tasks
+    from coevo.config.schema import CASES
+
+    root = conf_dir()
+    out = {"case": list(CASES), "simulator": tasks.names()}
+    for group in FILE_GROUPS:
+        out[group] = sorted(p.stem for p in (root / group).glob("*.yaml"))
+    return out

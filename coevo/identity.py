@@ -1,0 +1,210 @@
+"""What makes a run stale, and what every cache is keyed on: the one place that decides it.
+
+- :func:`code_digest` (in every manifest): the syntax trees of the code that computes a run's
+  numbers: :data:`SCIENCE` and every coevo module it imports (found by reading the imports, so
+  no list is kept by hand), and every module of the run's task's own package, wherever it is
+  installed (a plug-in task is part of its runs' identity as coevo's own tasks are). Comments,
+  docstrings and formatting do not change it; a folder made by other code is stale and redone.
+- :func:`installation_digest`: the bytes of the whole installed coevo package (its sources and
+  ``conf/``), of every task package that can be loaded, and the versions of Python, Hydra and
+  OmegaConf: the key of the caches of compositions and sweep expansions (:mod:`coevo.cache`).
+- :func:`kernel_digest`: the bytes of what a task's compiled kernel is built from.
+"""
+
+from __future__ import annotations
+
+import ast
+import hashlib
+import importlib.util
+import sys
+from collections.abc import Iterable
+from functools import cache
+from pathlib import Path
+
+from coevo import __version__
+from coevo import cache as cache_files
+
+SCIENCE = "coevo.experiment"  # a run's numbers come from this module and what it imports
+PACKAGE = Path(__file__).resolve().parent  # the installed coevo package
+_SCOPES = (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)
+
+
+def normalised(text: str) -> str:
+    """``ast.dump`` of a module without its docstrings (module, class and function ones)."""
+    tree = ast.parse(text)
+    for node in ast.walk(tree):
+        if isinstance(node, _SCOPES) and node.body and _is_docstring(node.body[0]):
+            node.body = node.body[1:] or [ast.Pass()]
+    return ast.dump(tree, annotate_fields=False, include_attributes=False)
+
+
+def _is_docstring(statement: ast.stmt) -> bool:
+    return (
+        isinstance(statement, ast.Expr)
+        and isinstance(statement.value, ast.Constant)
+        and isinstance(statement.value.value, str)
+    )
+
+
+def imports(text: str, module: str) -> set[str]:
+    """The modules a module's source imports (absolute names; ``from a import b`` gives ``a`` and
+    ``a.b``, which may be a module)."""
+    out: set[str] = set()
+    package = module.rsplit(".", 1)[0] if "." in module else ""
+    for node in ast.walk(ast.parse(text)):
+        if isinstance(node, ast.Import):
+            out.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                parts = package.split(".") if package else []
+                parts = parts[: len(parts) - node.level + 1] if node.level > 1 else parts
+                base = ".".join([*parts, *([base] if base else [])])
+            out.add(base)
+            out.update(f"{base}.{alias.name}" for alias in node.names)
+    return out
+
+
+def module_file(name: str) -> Path | None:
+    """The source file of a coevo module (``coevo.a.b``), without importing it."""
+    parts = name.split(".")
+    if parts[0] != "coevo":
+        return None
+    base = PACKAGE.joinpath(*parts[1:])
+    for candidate in (base.with_suffix(".py"), base / "__init__.py"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+class _Memo:
+    """The normalised tree and imports of each source, remembered by the SHA-256 of its bytes
+    (parsing every source costs a tenth of a second a process)."""
+
+    def __init__(self) -> None:
+        self.path = cache_files.root() / "digests.json"
+        data = cache_files.read(self.path)
+        self.known = data if isinstance(data, dict) and len(data) < 20_000 else {}
+        self.fresh = dict(self.known)
+
+    def entry(self, path: Path, module: str) -> dict:
+        data = path.read_bytes()
+        key = hashlib.sha256(data + module.encode()).hexdigest()
+        if key not in self.fresh:
+            text = data.decode("utf-8")
+            tree = hashlib.sha256(normalised(text).encode()).hexdigest()
+            self.fresh[key] = {"tree": tree, "imports": sorted(imports(text, module))}
+        return self.fresh[key]
+
+    def save(self) -> None:
+        if self.fresh != self.known:
+            cache_files.write(self.path, self.fresh)
+            self.known = dict(self.fresh)
+
+
+def _module_name(path: Path) -> str:
+    parts = path.relative_to(PACKAGE).with_suffix("").parts
+    parts = parts[:-1] if parts[-1] == "__init__" else parts
+    return ".".join(("coevo", *parts))
+
+
+def science_files(memo: _Memo | None = None) -> list[Path]:
+    """:data:`SCIENCE` and every coevo module it imports, directly or not (with the packages'
+    ``__init__`` files, which every import of a submodule runs)."""
+    memo = memo or _Memo()
+    seen: dict[str, Path] = {}
+    todo = [SCIENCE]
+    while todo:
+        name = todo.pop()
+        path = module_file(name)
+        if path is None or name in seen:
+            continue
+        seen[name] = path
+        parents = [".".join(name.split(".")[:i]) for i in range(1, name.count(".") + 1)]
+        todo.extend([*parents, *memo.entry(path, _module_name(path))["imports"]])
+    memo.save()
+    return sorted(set(seen.values()))
+
+
+def task_modules(task) -> list[str]:
+    """The modules of a task: its description (where its parameters are defined), its kernel and
+    its reference module."""
+    names = [task.params.__module__, task.kernel, task.reference]
+    return list(dict.fromkeys(n for n in names if n))
+
+
+def task_files(task) -> list[Path]:
+    """Every source of the packages holding a task's modules (the folder of each, not below)."""
+    files: set[Path] = set()
+    for name in task_modules(task):
+        found = importlib.util.find_spec(name)
+        if found is None or not found.origin:
+            continue
+        files.update(Path(found.origin).resolve().parent.glob("*.py"))
+    return sorted(files)
+
+
+def _label(path: Path) -> str:
+    """A file's name in a digest: relative to coevo, or package/file for a plug-in's."""
+    try:
+        return path.relative_to(PACKAGE).as_posix()
+    except ValueError:
+        return f"{path.parent.name}/{path.name}"
+
+
+@cache
+def code_digest(task_name: str) -> str:
+    """12 hex digits: the normalised syntax trees of the science sources and of the task's own
+    package (see the module docstring)."""
+    from coevo import tasks
+
+    memo = _Memo()
+    files = [*science_files(memo), *task_files(tasks.get(task_name))]
+    digest = hashlib.sha256()
+    for path in sorted(set(files), key=_label):
+        entry = memo.entry(path, _module_name(path) if _within(path) else path.stem)
+        digest.update(f"{_label(path)}\0{entry['tree']}\0".encode())
+    memo.save()
+    return digest.hexdigest()[:12]
+
+
+def _within(path: Path) -> bool:
+    return PACKAGE in path.parents
+
+
+def _bytes_digest(files: Iterable[Path], digest=None):
+    digest = digest or hashlib.sha256()
+    for path in sorted(files):
+        digest.update(str(path).encode() + b"\0")
+        try:
+            digest.update(path.read_bytes())
+        except OSError:
+            digest.update(b"(unreadable)")
+    return digest
+
+
+@cache
+def installation_digest() -> str:
+    """32 hex digits over the installed coevo package and every loadable task package (bytes),
+    coevo's version and the versions of Python, Hydra and OmegaConf."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    from coevo import tasks
+    from coevo.config.groups import conf_dir
+
+    digest = hashlib.sha256(f"{__version__}\0{sys.version}\0".encode())
+    for dist in ("hydra-core", "omegaconf"):
+        try:
+            digest.update(f"{dist}={version(dist)}\0".encode())
+        except PackageNotFoundError:
+            digest.update(f"{dist}=none\0".encode())
+    files = {*PACKAGE.rglob("*.py"), *conf_dir().rglob("*.yaml")}
+    for folder in tasks.source_folders():
+        files.update(folder.glob("*.py"))
+    return _bytes_digest(files, digest).hexdigest()[:32]
+
+
+def kernel_digest(files: Iterable[Path], template: str) -> str:
+    """16 hex digits over a generated kernel's text and the files it compiles."""
+    digest = hashlib.sha256(template.encode())
+    return _bytes_digest(files, digest).hexdigest()[:16]

@@ -1,0 +1,39 @@
+"""Checks of a tree's runs beyond their manifests' sizes and hashes."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+from coevo.results.layout import table_file, variant
+from coevo.results.tree import Run
+
+
+def mislabelled(runs: Sequence[Run]) -> list[Path]:
+    """The runs written before the identity columns were checked (manifests without a
+    ``group_hash``) whose tables name another variant than their config has: coevo before 0.2
+    wrote an empty one from sweep workers."""
+    import pyarrow.parquet as pq
+
+    from coevo.config.defaults import defaults_or_none
+
+    out = []
+    for run in runs:
+        if "group_hash" in run.manifest:
+            continue
+        reference = defaults_or_none(run.config.get("case", ""), _task(run.config))
+        if reference is None:
+            continue
+        want = variant(run.config, reference) or ""
+        try:
+            table = pq.read_table(run.path / table_file("generations"), columns=["variant"])
+        except Exception:  # no such column, or unreadable: nothing to compare
+            continue
+        if set(table["variant"].to_pylist()) != {want}:
+            out.append(run.path)
+    return out
+
+
+def _task(config: dict) -> str:
+    simulator = config.get("simulator")
+    return str(simulator.get("name", "lifting")) if isinstance(simulator, dict) else "lifting"

@@ -1,0 +1,98 @@
+"""Where everything of a results tree lives: the run folders, their files, their locks and the
+staging area in which runs are built.
+
+A run folder is ``<out>/<case>/[<variant>/]seed=<k>/`` and holds ``config.yaml``,
+``overrides.yaml``, ``generations.parquet``, ``trials.parquet``, ``trajectory.parquet``,
+``champion.json`` and, written last, ``manifest.json``. Beside it, ``.seed=<k>.lock`` is held by
+the process deciding or writing it. Runs are built in ``<out>/.coevo/staging/`` (one folder a run
+folder, named after its path) and moved into place when complete."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+from pathlib import Path
+
+from coevo.config.convert import flatten, format_value
+
+TABLES = ("generations", "trials", "trajectory")
+CONFIG = "config.yaml"
+OVERRIDES = "overrides.yaml"
+CHAMPION = "champion.json"
+MANIFEST = "manifest.json"  # written last: a folder without it holds no run
+FAILED = "failed.json"  # a run that failed, in a folder that holds no run
+HOME = ".coevo"  # coevo's own folder in a results tree (staging)
+PART = ".part"  # the suffix of a table being built: a glob of *.parquet never meets one
+DEFAULT_TASK = "lifting"  # the paper's task: its runs' variants do not name it
+_OWN_KEYS = {"case", "seed"}  # what the folder layout encodes itself
+
+
+def table_file(name: str) -> str:
+    """The file of a table: ``generations.parquet``."""
+    return f"{name}.parquet"
+
+
+def run_dir(out: Path | str, case: str, seed: int, variant: str | None = None) -> Path:
+    """The folder of one run: ``<out>/<case>/[<variant>/]seed=<k>``."""
+    path = Path(out) / case
+    if variant:
+        path = path / variant
+    return path / f"seed={seed}"
+
+
+def variant(config: dict, reference: dict) -> str | None:
+    """The readable folder segment of a config: its keys that differ from ``reference`` (the
+    defaults of its case and task), sorted, as ``key=value,...``, after ``simulator=<task>`` for a
+    task other than the paper's; None when only case and seed differ. Named from the resolved
+    config, so ``ga.generations=40`` (the default) is no variant; a long one ends in a hash."""
+    ours, theirs = flatten(config), flatten(reference)
+    keys = (ours.keys() | theirs.keys()) - _OWN_KEYS
+    diff = sorted(k for k in keys if ours.get(k) != theirs.get(k))
+    task = config.get("simulator", {}).get("name", DEFAULT_TASK)
+    parts = [] if task == DEFAULT_TASK else [f"simulator={task}"]
+    parts += [f"{k}={format_value(ours.get(k, '~'))}" for k in diff]
+    if not parts:
+        return None
+    name = re.sub(r"[/\\\s]+", "_", ",".join(parts))
+    if len(name) > 120:  # too long for a folder name: keep a readable head and a hash
+        name = f"{name[:80]}..{hashlib.sha256(name.encode()).hexdigest()[:10]}"
+    return name
+
+
+def lock_path(path: Path) -> Path:
+    """The lock file of a run folder: beside it (``.seed=<k>.lock``), so that it stays the same
+    file while the folder is swapped."""
+    return path.with_name(f".{path.name}.lock")
+
+
+def staging_dir(out: Path | str, path: Path) -> Path:
+    """The folder in which the run of ``path`` is built: ``<out>/.coevo/staging/<id>``, one per
+    run folder (only the holder of its lock builds there)."""
+    out = Path(out)
+    try:
+        relative = path.resolve().relative_to(out.resolve()).as_posix()
+    except ValueError:
+        relative = str(path.resolve())
+    name = hashlib.sha256(relative.encode()).hexdigest()[:20]
+    return out / HOME / "staging" / name
+
+
+def legacy_leftovers(path: Path, siblings: list[str] | None = None) -> list[Path]:
+    """Build folders that coevo before 0.2 left beside a run folder (``.seed=<k>.new-<pid>``,
+    ``.seed=<k>.old-<pid>``) when it was killed; ``siblings``: the names in its parent folder,
+    listed once for many runs."""
+    names = siblings if siblings is not None else _names(path.parent)
+    head = f".{path.name}."
+    return sorted(
+        path.parent / n
+        for n in names
+        if n.startswith(head) and n[len(head) :].startswith(("new-", "old-"))
+    )
+
+
+def _names(folder: Path) -> list[str]:
+    try:
+        return [entry.name for entry in os.scandir(folder)]
+    except OSError:
+        return []

@@ -1,0 +1,180 @@
+"""The state of a run folder, and what ``run`` and ``sweep`` do with each (the resume policy):
+
+- ``absent``, ``incomplete``, ``failed``: no run in it (yet): computed;
+- ``complete``: the same config, made by the same code, every file the size its manifest says:
+  skipped;
+- ``stale``: made by other coevo code (another code digest or version), whatever its config:
+  redone;
+- ``damaged``: a file is missing or has another size than its manifest says: redone;
+- ``unreadable``: its ``manifest.json`` or ``config.yaml`` cannot be read: refused;
+- ``mismatch``: it holds another config, made by this code: refused.
+
+A refused folder is redone only with ``--force``. Every redo is built in the staging area and
+swapped in, so that the folder holds its old run until the new one is complete."""
+
+from __future__ import annotations
+
+import os
+import shutil
+from collections.abc import Sequence
+from pathlib import Path
+
+import yaml
+
+from coevo import __version__
+from coevo.results.durable import load_yaml, read_json, swap_in, write_json, write_text
+from coevo.results.layout import (
+    CHAMPION,
+    CONFIG,
+    FAILED,
+    MANIFEST,
+    OVERRIDES,
+    PART,
+    TABLES,
+    legacy_leftovers,
+    table_file,
+)
+
+REDO = frozenset({"absent", "incomplete", "failed", "stale", "damaged"})  # (re)computed
+REFUSE = frozenset({"mismatch", "unreadable"})  # stop, unless --force
+
+
+def damage(path: Path, manifest: dict, hashes: bool = False) -> str | None:
+    """Why a run folder's files do not match its manifest (sizes; with ``hashes`` also SHA-256),
+    or None when they match. A manifest that records no sizes (older coevo) cannot be checked."""
+    from coevo.results.durable import file_record
+
+    files = manifest.get("files")
+    if not isinstance(files, dict):
+        return None
+    for name, record in sorted(files.items()):
+        file = path / name
+        if not file.is_file():
+            return f"{name} is missing"
+        record = record if isinstance(record, dict) else {}
+        size = file.stat().st_size
+        if record.get("size") not in (None, size):
+            return f"{name} has {size} bytes, its manifest says {record['size']}"
+        if hashes and record.get("sha256") != file_record(file)["sha256"]:
+            return f"{name} does not match its SHA-256 in the manifest"
+    return None
+
+
+def other_code(manifest: dict, code_digest: str) -> bool:
+    """Whether a manifest was written by other coevo code (another code digest or version)."""
+    return manifest.get("code_digest") != code_digest or (
+        manifest.get("coevo_version", __version__) != __version__
+    )
+
+
+def folder_hash(path: Path) -> str | None:
+    """The config hash of a folder's ``config.yaml``, or None when it cannot be read."""
+    from coevo.config.convert import config_hash
+
+    try:
+        data = load_yaml(path / CONFIG)
+    except (OSError, yaml.YAMLError, ValueError):
+        return None
+    try:
+        return config_hash(data) if isinstance(data, dict) else None
+    except (TypeError, ValueError):  # not JSON-able: not a config of ours
+        return None
+
+
+def status(path: Path, config_hash: str, code_digest: str) -> str:
+    """The state of a run folder for a config made by code ``code_digest`` (module docstring)."""
+    if not path.exists():
+        return "absent"
+    if (path / MANIFEST).exists():
+        manifest = read_json(path / MANIFEST)
+        if manifest is None or manifest.get("status") != "complete":
+            return "unreadable"
+        if other_code(manifest, code_digest):
+            return "stale"
+        if manifest.get("config_hash") != config_hash:
+            return "mismatch"
+        return "damaged" if damage(path, manifest) else "complete"
+    if (path / CONFIG).exists():
+        stored = folder_hash(path)
+        if stored is None:
+            return "unreadable"
+        if stored != config_hash:
+            return "mismatch"
+    return "failed" if (path / FAILED).exists() else "incomplete"
+
+
+def explain(path: Path, state: str) -> str:
+    """One line for the user: why a folder in state ``state`` is not simply (re)done."""
+    if state == "mismatch":
+        return f"{path} holds the results of another config; use --force to replace them"
+    if state == "unreadable":
+        what = MANIFEST if (path / MANIFEST).exists() else CONFIG
+        return f"{path} is damaged: its {what} is unreadable; use --force to replace it"
+    if state == "damaged":
+        manifest = read_json(path / MANIFEST) or {}
+        return f"{path} is damaged: {damage(path, manifest) or 'its files changed'}"
+    return f"{path} is {state}"
+
+
+def prepare(path: Path, config: dict, overrides: Sequence[str]) -> None:
+    """Make ``path`` a fresh folder holding the config (the staging folder of a run)."""
+    from coevo.results.durable import dump_yaml
+
+    if path.exists():
+        shutil.rmtree(path)
+    path.mkdir(parents=True)
+    write_text(path / CONFIG, dump_yaml(config))
+    write_text(path / OVERRIDES, dump_yaml(list(overrides)))
+
+
+def finish(staging: Path) -> None:
+    """Give a built run's tables their names (``X.parquet.part`` -> ``X.parquet``): the last step
+    before it is swapped in, so that no glob over the tree ever meets an unfinished table."""
+    for name in TABLES:
+        part = staging / (table_file(name) + PART)
+        if part.exists():
+            os.replace(part, staging / table_file(name))
+
+
+def recover(path: Path, staging: Path, legacy: bool = True) -> None:
+    """Clear what killed processes left for the run of ``path`` (call it under the folder's lock):
+    its staging folder and, with ``legacy``, the build folders older coevo left beside it. A
+    complete run left there by a crash in the middle of a swap is moved into place first."""
+    found = [p for p in (staging, staging.with_name(f"{staging.name}.old")) if p.is_dir()]
+    if legacy:
+        found += [p for p in legacy_leftovers(path) if p.is_dir()]
+    if found and not (path / MANIFEST).exists():
+        for candidate in found:
+            finish(candidate)
+            manifest = read_json(candidate / MANIFEST)
+            if manifest is not None and not damage(candidate, manifest):
+                swap_in(candidate, path)
+                break
+    for folder in found:
+        if folder.exists():
+            shutil.rmtree(folder, ignore_errors=True)
+
+
+def mark_failed(path: Path, error: str, overrides: Sequence[str], detail: str = "") -> None:
+    """Mark a folder as failed (no manifest, so it is redone next time). A folder that holds a
+    run (a manifest) is left as it is: a failed redo never costs the old results."""
+    if (path / MANIFEST).exists():
+        return
+    path.mkdir(parents=True, exist_ok=True)
+    for name in (CHAMPION, *(table_file(t) for t in TABLES)):
+        (path / name).unlink(missing_ok=True)
+    record = {"status": "failed", "error": error, "overrides": list(overrides), "detail": detail}
+    write_json(path / FAILED, record)
+
+
+def has_manifest(path: Path) -> bool:
+    return (path / MANIFEST).exists()
+
+
+def load_config(path: Path) -> dict | None:
+    """A run folder's ``config.yaml``, or None if it cannot be read."""
+    try:
+        data = load_yaml(path / CONFIG)
+    except (OSError, yaml.YAMLError, ValueError):
+        return None
+    return data if isinstance(data, dict) else None

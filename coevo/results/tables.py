@@ -1,0 +1,161 @@
+"""A run's tables as Parquet, and its manifest.
+
+Every table starts with the run's identity (:data:`IDENTITY`), one type a column in every file of
+every tree: ``task``, ``case``, ``variant`` (the folder segment, ``""`` for a case's defaults),
+``seed`` (int64), ``group_hash`` (the config without its seed: the runs of one experiment share
+it) and ``config_hash`` (the whole config: one run). So any set of tables of any trees,
+concatenated by any Parquet reader, is one tidy frame. A value that does not apply (the mutation
+rates of a run whose behaviours do not evolve) is null, never NaN."""
+
+from __future__ import annotations
+
+import datetime as _dt
+from collections.abc import Sequence
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+from coevo import __version__
+from coevo.results.durable import file_record, fsync, write_atomic, write_json
+from coevo.results.layout import CHAMPION, MANIFEST, PART, TABLES, table_file
+
+
+class Identity(NamedTuple):
+    """Who a run is: the columns every one of its tables starts with."""
+
+    task: str
+    case: str
+    variant: str
+    seed: int
+    group_hash: str
+    config_hash: str
+
+
+IDENTITY = Identity._fields
+
+
+def identity(config: dict, variant: str | None) -> Identity:
+    """The identity of a run of ``config`` whose folder's variant segment is ``variant``."""
+    from coevo.config.convert import config_hash, group_hash
+
+    return Identity(
+        task=str(config["simulator"]["name"]),
+        case=str(config["case"]),
+        variant=variant or "",
+        seed=int(config["seed"]),
+        group_hash=group_hash(config),
+        config_hash=config_hash(config),
+    )
+
+
+def identify(table: dict[str, np.ndarray], who: Identity) -> dict[str, np.ndarray]:
+    """A table (ordered columns of equal length) with the identity columns first."""
+    n = len(next(iter(table.values())))
+    columns: dict[str, np.ndarray] = {}
+    for name, value in who._asdict().items():
+        columns[name] = np.full(n, value, np.int64) if name == "seed" else np.full(n, value, object)
+    columns.update((k, v) for k, v in table.items() if k not in IDENTITY)
+    return columns
+
+
+def arrow_table(columns: dict):
+    """A table (ordered NumPy columns; a 2-D one is a list column) as a pyarrow Table, built
+    from the arrays' buffers (``pa.array`` would import pandas, 0.3 s, to check its input: a run
+    needs no pandas). NaN in a float column is written as null."""
+    import pyarrow as pa
+
+    return pa.Table.from_arrays([_arrow_array(v) for v in columns.values()], names=list(columns))
+
+
+def _arrow_array(values):
+    import pyarrow as pa
+
+    values = np.asarray(values)
+    if values.ndim == 2:  # a list column: one list of ``width`` values per row
+        rows, width = values.shape
+        offsets = np.arange(0, rows * width + 1, width, dtype=np.int32)
+        return pa.ListArray.from_arrays(_arrow_array(offsets), _arrow_array(values.ravel()))
+    n = len(values)
+    if values.dtype == object or values.dtype.kind == "U":
+        return _strings(values.tolist(), n)
+    if values.dtype == np.bool_:
+        bits = np.packbits(values, bitorder="little")
+        return pa.Array.from_buffers(pa.bool_(), n, [None, pa.py_buffer(bits)])
+    if values.dtype.kind in "iuf":
+        data = pa.py_buffer(np.ascontiguousarray(values))
+        valid = None
+        if values.dtype.kind == "f" and np.isnan(values).any():  # not applicable: null
+            valid = pa.py_buffer(np.packbits(~np.isnan(values), bitorder="little"))
+        return pa.Array.from_buffers(pa.from_numpy_dtype(values.dtype), n, [valid, data])
+    return pa.array(values)
+
+
+def _strings(values: list, n: int):
+    """A string column, each distinct value encoded once (a table repeats few strings: case,
+    variant, structures)."""
+    import pyarrow as pa
+
+    if n and values.count(values[0]) == n:  # a constant column (the identity): at once
+        one = str(values[0]).encode()
+        offsets = np.arange(n + 1, dtype=np.int64) * len(one)
+        return pa.Array.from_buffers(
+            pa.large_string(), n, [None, pa.py_buffer(offsets), pa.py_buffer(one * n)]
+        )
+    index: dict = {}
+    inverse = np.fromiter((index.setdefault(v, len(index)) for v in values), np.int64, n)
+    encoded = [str(v).encode() for v in index]
+    offsets = np.zeros(n + 1, np.int64)
+    np.cumsum(np.array([len(e) for e in encoded], np.int64)[inverse], out=offsets[1:])
+    data = b"".join([encoded[i] for i in inverse.tolist()])
+    return pa.Array.from_buffers(
+        pa.large_string(), n, [None, pa.py_buffer(offsets), pa.py_buffer(data)]
+    )
+
+
+def write_parquet(table, path: Path) -> None:
+    """Write a table to Parquet, dictionary-encoding its string columns only: the float columns
+    (fitness, the episode rewards) hardly repeat, and trying costs half the write."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    strings = [f.name for f in table.schema if pa.types.is_large_string(f.type)]
+    pq.write_table(table, path, use_dictionary=strings)
+
+
+def write_run(
+    staging: Path, result, config: dict, who: Identity, overrides: Sequence[str], code: str
+) -> dict:
+    """Write a finished run into its staging folder (made by
+    :func:`coevo.results.state.prepare`): the tables (as ``X.parquet.part``), the champion, then
+    the manifest, which records every file under its final name with its size and SHA-256, last;
+    each flushed to disk. Returns the manifest."""
+    for name in TABLES:
+        table = arrow_table(identify(result.tables[name], who))
+        part = staging / (table_file(name) + PART)
+        write_atomic(part, lambda tmp, t=table: write_parquet(t, tmp))
+    write_json(staging / CHAMPION, result.champion)
+    fsync(staging)
+    files = {}
+    for p in sorted(staging.iterdir()):
+        if p.is_file() and not p.name.startswith(".") and p.name != MANIFEST:
+            files[p.name.removesuffix(PART)] = file_record(p)
+    last = {k: v[-1] for k, v in result.tables["generations"].items()}
+    timings = dict(result.timings)
+    if timings.get("seconds"):
+        timings["robot_steps_per_s"] = timings["robot_steps"] / timings["seconds"]
+    manifest = {
+        "status": "complete",
+        "coevo_version": __version__,
+        "code_digest": code,
+        **who._asdict(),
+        "overrides": list(overrides),
+        "finished": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
+        "final_fitness_mean": float(last["fitness_mean"]),
+        "final_fitness_best": float(last["fitness_best"]),
+        "timings": timings,
+        "files": files,
+    }
+    write_json(staging / MANIFEST, manifest)
+    fsync(staging)
+    return manifest

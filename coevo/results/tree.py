@@ -1,0 +1,90 @@
+"""Finding the run folders of a results tree: complete, damaged and other (incomplete or failed)
+ones. A folder counts as a run folder when it holds a ``manifest.json``, a ``failed.json`` or a
+``config.yaml``; hidden folders (coevo's staging area among them) and ``figures/`` are not
+searched."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from coevo.errors import ResultsError
+from coevo.results.durable import read_json
+from coevo.results.layout import CHAMPION, CONFIG, FAILED, MANIFEST
+from coevo.results.state import damage, load_config
+
+
+@dataclass
+class Run:
+    """A complete run folder: its path, manifest and config."""
+
+    path: Path
+    manifest: dict
+    config: dict
+
+
+@dataclass
+class Found:
+    """The run folders below a root, sorted by path."""
+
+    complete: list[Run] = field(default_factory=list)
+    other: list[Path] = field(default_factory=list)  # incomplete or failed
+    damaged: list[tuple[Path, str]] = field(default_factory=list)  # with the reason
+
+
+def find_runs(root: Path | str, hashes: bool = False) -> Found:
+    """Every run folder below ``root``. A complete run's files have the sizes its manifest
+    records; ``hashes``: their SHA-256 too (what ``coevo verify`` checks)."""
+    found = Found()
+    for folder in sorted(run_folders(Path(root))):
+        if not (folder / MANIFEST).exists():
+            found.other.append(folder)
+            continue
+        manifest = read_json(folder / MANIFEST)
+        if manifest is None or manifest.get("status") != "complete":
+            found.damaged.append((folder, f"{MANIFEST} is unreadable"))
+            continue
+        config = load_config(folder)
+        if config is None:
+            found.damaged.append((folder, f"{CONFIG} is unreadable"))
+            continue
+        reason = damage(folder, manifest, hashes=hashes)
+        if reason:
+            found.damaged.append((folder, reason))
+            continue
+        found.complete.append(Run(folder, manifest, config))
+    return found
+
+
+def run_folders(root: Path) -> Iterator[Path]:
+    """The run folders below ``root``."""
+    markers = {MANIFEST, FAILED, CONFIG}
+    for dirpath, filenames in walk(root):
+        if markers.intersection(filenames):
+            yield Path(dirpath)
+
+
+def walk(root: Path | str) -> Iterator[tuple[str, list[str]]]:
+    """(folder, file names) of every folder below ``root`` but hidden ones and ``figures/``, and
+    below none that holds a run; symbolic links to folders are followed, each real folder once."""
+    seen: set[str] = set()
+    for dirpath, dirnames, filenames in os.walk(root, followlinks=True):
+        real = os.path.realpath(dirpath)
+        if real in seen:
+            dirnames[:] = []
+            continue
+        seen.add(real)
+        dirnames[:] = sorted(d for d in dirnames if not d.startswith(".") and d != "figures")
+        if {MANIFEST, FAILED, CONFIG}.intersection(filenames):
+            dirnames[:] = []
+        yield dirpath, filenames
+
+
+def load_champion(path: Path | str) -> dict:
+    """The champion of a run: Q-tables, activity tables, V tables and learned structures."""
+    data = read_json(Path(path) / CHAMPION)
+    if data is None:
+        raise ResultsError(f"{path} has no readable {CHAMPION}")
+    return data

@@ -1,0 +1,187 @@
+"""Running a sweep's jobs over joblib workers: loky processes here, or a Dask cluster.
+
+A worker gets a :class:`~coevo.job.Job` (a plain config dict and its folder), runs it through
+:func:`coevo.job.execute` (the code path of ``coevo run``), writes its own folder and returns a
+small :class:`Outcome`. A run's numbers depend only on its config and seed, so the backend and
+the number of workers change nothing but the time taken."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from coevo.errors import RunBusy, Stopped, SweepError
+from coevo.job import Job
+from coevo.job import execute as execute_job
+from coevo.results.durable import disk_full
+from coevo.results.lock import holder, wait_free
+
+
+@dataclass
+class Outcome:
+    """What a worker returns (small: it crosses process and network boundaries)."""
+
+    path: str
+    case: str
+    seed: int
+    label: str
+    ok: bool
+    error: str = ""
+    computed: bool = False  # False: complete already (another process finished it meanwhile)
+    busy: bool = False  # another process holds the folder's lock
+    disk_full: bool = False  # the disk is full: the sweep stops
+
+
+def worker(job: Job, threads: int, quiet: bool = True, force: bool = False) -> Outcome:
+    """Run one job; never raises for a failing run (the job marks it failed, under its lock).
+    ``quiet``: swallow anything printed (in a worker process, where it would garble the parent's
+    progress bar)."""
+    config = job.config
+    outcome = Outcome(str(job.path), config["case"], config["seed"], job.label, ok=False)
+    mute = contextlib.ExitStack()
+    if quiet:
+        sink = io.StringIO()
+        mute.enter_context(contextlib.redirect_stdout(sink))
+        mute.enter_context(contextlib.redirect_stderr(sink))
+    try:
+        with mute:
+            done = execute_job(job, threads=threads, force=force)
+        outcome.ok, outcome.computed = True, done.computed
+    except RunBusy as exc:  # another sweep is writing it: leave the folder to that one
+        outcome.error, outcome.busy = str(exc), True
+    except Exception as exc:
+        outcome.error = f"{type(exc).__name__}: {exc}".splitlines()[0]
+        outcome.disk_full = disk_full(exc)
+    return outcome
+
+
+def threads_per_worker(jobs: int, threads: int | None = None) -> int:
+    """Numba threads for each worker, so that workers x threads <= cores."""
+    if threads:
+        return threads
+    return max(1, (os.cpu_count() or 1) // max(1, jobs))
+
+
+@contextlib.contextmanager
+def _backend(backend: str, scheduler: str | None, jobs: int) -> Iterator[int]:
+    """Configure joblib's backend; yields the n_jobs to pass to Parallel."""
+    import joblib
+
+    if backend == "loky":
+        with joblib.parallel_config(backend="loky", n_jobs=jobs):
+            yield jobs
+        return
+    distributed = _distributed()
+    cluster = None
+    try:
+        if scheduler:
+            client = _connect(scheduler)
+        else:
+            cluster = distributed.LocalCluster(
+                n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None
+            )
+            client = distributed.Client(cluster)
+    except SweepError:
+        raise
+    except Exception as exc:
+        raise SweepError(f"cannot start a local dask cluster: {exc}") from None
+    try:
+        with joblib.parallel_config(backend="dask", n_jobs=-1):
+            yield -1
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _distributed():
+    try:
+        import dask.distributed
+    except ImportError:
+        raise SweepError(
+            "--backend dask needs dask.distributed: pip install 'coevo[dask]'"
+        ) from None
+    return dask.distributed
+
+
+def _connect(scheduler: str):
+    distributed = _distributed()
+    try:
+        return distributed.Client(scheduler, timeout="10s")
+    except Exception as exc:  # OSError, TimeoutError, ValueError for a malformed address ...
+        reason = " ".join(str(exc).split()) or type(exc).__name__
+        raise SweepError(f"cannot reach the dask scheduler {scheduler}: {reason}") from None
+
+
+def check_scheduler(scheduler: str) -> None:
+    """Raise SweepError unless the dask scheduler answers (before any work or output)."""
+    try:
+        import dask.distributed  # noqa: F401
+    except ImportError:
+        raise SweepError(
+            "--backend dask needs dask.distributed: pip install 'coevo[dask]'"
+        ) from None
+    _connect(scheduler).close()
+
+
+def execute(
+    jobs: Sequence[Job],
+    *,
+    n_jobs: int,
+    backend: str = "loky",
+    scheduler: str | None = None,
+    threads: int | None = None,
+    force: bool = False,
+    on_outcome: Callable[[Outcome], None] | None = None,
+    on_wait: Callable[[int], None] | None = None,
+) -> list[Outcome]:
+    """Run ``jobs`` over joblib workers, calling ``on_outcome`` as each one finishes.
+
+    A run whose folder another process is writing is left to it: once the other runs are done,
+    the sweep waits for those folders' locks (``on_wait(n)`` says how many) and sends them again,
+    so a run the other process finished is skipped and one it gave up on is computed. A lock held
+    by this very process cannot be waited for: such runs come back busy. A full disk stops the
+    sweep (SweepStopped) after the runs in flight."""
+    per_worker = threads_per_worker(n_jobs, threads) if not scheduler else (threads or 1)
+    by_path = {str(j.path): j for j in jobs}
+    outcomes: list[Outcome] = []
+    pending = list(jobs)
+    with _backend(backend, scheduler, n_jobs) as n:
+        while pending:
+            busy = []
+            stream = _stream(pending, n, backend, per_worker, force)
+            try:
+                for outcome in stream:
+                    if outcome.busy and holder(Path(outcome.path)) != os.getpid():
+                        busy.append(outcome)
+                        continue
+                    outcomes.append(outcome)
+                    if on_outcome is not None:
+                        on_outcome(outcome)
+                    if outcome.disk_full:
+                        raise Stopped(
+                            f"the disk is full ({outcome.error}); the sweep stopped, complete "
+                            "runs are kept: free some space and run the same command to resume"
+                        )
+            finally:
+                stream.close()
+            if busy and on_wait is not None:
+                on_wait(len(busy))
+            for outcome in busy:
+                wait_free(Path(outcome.path))
+            pending, force = [by_path[o.path] for o in busy], False
+    return outcomes
+
+
+def _stream(jobs: Sequence[Job], n: int, backend: str, threads: int, force: bool):
+    """The outcomes of ``jobs`` as they finish: in this process for one loky job, else workers."""
+    from joblib import Parallel, delayed
+
+    if n == 1 and backend == "loky":  # in-process: same code path, no worker to start
+        return (worker(j, threads, False, force) for j in jobs)
+    tasks = (delayed(worker)(j, threads, True, force) for j in jobs)
+    return Parallel(n_jobs=n, return_as="generator_unordered", batch_size=1)(tasks)

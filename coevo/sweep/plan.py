@@ -1,0 +1,111 @@
+"""A sweep's plan: every run composed and validated before any work starts, each with its folder
+(two runs never share one), and the resume decision: which runs go to the workers.
+
+The decision costs the same for every run, however many share a folder: each run's state is read
+from its own files (:func:`coevo.results.state.status`), and each parent folder is listed once
+for the build folders older coevo may have left there."""
+
+from __future__ import annotations
+
+import copy
+import os
+import re
+from collections.abc import Sequence
+from pathlib import Path
+
+from coevo.config.compose import compose_many
+from coevo.config.overrides import key_of, value_of
+from coevo.config.schema import SEED_MAX
+from coevo.errors import ConfigError, ResultsError, SweepError
+from coevo.job import Job, make_job
+from coevo.results import layout, state
+from coevo.sweep.expand import expand
+
+
+def _seed_of(run: Sequence[str]) -> int | None:
+    """The run's seed when it is a plain integer (else it is composed like any other value)."""
+    for o in run:
+        if key_of(o) == "seed" and re.fullmatch(r"\d+", value_of(o)):
+            return int(value_of(o))
+    return None
+
+
+def _base(run: Sequence[str]) -> tuple[str, ...]:
+    """The overrides of a run but a plain seed: runs that differ by seed share one composition."""
+    seed = _seed_of(run)
+    return tuple(o for o in run if seed is None or key_of(o) != "seed")
+
+
+def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
+    """Compose and validate every run of the sweep; ConfigError or SweepError before any work.
+    Runs that differ only by seed share one composition (the seed is a plain value); runs whose
+    effective configs are the same (keys their case ignores) are one job."""
+    runs = expand(overrides)
+    bases: dict[tuple[str, ...], int] = {}
+    for run in runs:
+        bases.setdefault(_base(run), len(bases))
+    configs = compose_many(list(bases))  # one Hydra initialisation at most
+    jobs: list[Job] = []
+    seen: dict[Path, Job] = {}
+    for run in runs:
+        config = copy.deepcopy(configs[bases[_base(run)]])
+        seed = _seed_of(run)
+        if seed is not None:
+            if seed > SEED_MAX:
+                raise ConfigError(
+                    f"seed={seed} is out of range: must be in [0, {SEED_MAX}] (int64)"
+                )
+            config["seed"] = seed
+        job = make_job(config, run, out)
+        if job.path in seen:
+            first = seen[job.path]
+            if first.hash == job.hash:  # the same effective run: keep one
+                first.notes = sorted({*first.notes, *job.notes})
+                first.planned += 1
+                continue
+            raise SweepError(
+                f"runs '{first.label}' and '{job.label}' would write the same folder {job.path}"
+            )
+        seen[job.path] = job
+        jobs.append(job)
+    _mark_legacy(jobs)
+    return jobs
+
+
+def _mark_legacy(jobs: Sequence[Job]) -> None:
+    """Tell each job whether older coevo left build folders beside its folder: every parent
+    folder listed once."""
+    listed: dict[Path, list[str]] = {}
+    for job in jobs:
+        parent = job.path.parent
+        if parent not in listed:
+            try:
+                listed[parent] = [e.name for e in os.scandir(parent) if e.name.startswith(".")]
+            except OSError:
+                listed[parent] = []
+        job.legacy = bool(layout.legacy_leftovers(job.path, listed[parent]))
+
+
+def states_of(jobs: Sequence[Job]) -> list[str]:
+    """The state of each job's folder (:func:`coevo.results.state.status`)."""
+    return [job.status() for job in jobs]
+
+
+def decide(jobs: Sequence[Job], states: Sequence[str], force: bool = False) -> list[Job]:
+    """The resume policy, before any work: the jobs to send to the workers (all with ``force``,
+    else those not complete). ResultsError (one line) for a folder holding another config or an
+    unreadable one, unless ``force``. A complete run with leftovers of a killed process (its
+    staging folder, or older coevo's build folders) goes to a worker too, which clears them under
+    the folder's lock and skips it; each worker decides again under the lock, so a run another
+    process finished meanwhile is skipped there."""
+    if not force:
+        for job, now in zip(jobs, states, strict=True):
+            if now in state.REFUSE:
+                raise ResultsError(
+                    state.explain(job.path, now).replace("--force", "--force or another --out")
+                )
+    return [
+        j
+        for j, s in zip(jobs, states, strict=True)
+        if force or s != "complete" or j.legacy or j.staging.exists()
+    ]
