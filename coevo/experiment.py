@@ -24,7 +24,7 @@ import numpy as np
 from coevo import tasks
 from coevo.agent.behaviours import greedy_activity, hand_q_tables, percept_masks, stack_activity
 from coevo.agent.structure import alpha_schedule, permutations, structure_index
-from coevo.config import Config, Credit, Kind, Mode, Prior, Search
+from coevo.config.schema import Config, Credit, Kind, Mode, Prior, Search
 from coevo.evolution.fitness import (
     lifetime_credit,
     optimistic_fitness,
@@ -34,7 +34,15 @@ from coevo.evolution.fitness import (
 from coevo.evolution.pools import breed, draw_trials, init_pools
 from coevo.evolution.prior import inherited_prior, inject_candidate, prior_structure
 from coevo.evolution.schedule import fitness_derivative, mutation_on, mutation_rate_step
-from coevo.lifetime import draw_lifetimes, evaluate, replay, set_threads
+from coevo.lifetime import (
+    draw_lifetimes,
+    evaluate,
+    kernel_module,
+    prepare,
+    replay,
+    set_threads,
+    trace_names,
+)
 from coevo.streams import generation_streams, stream
 from coevo.tasks.contract import Task
 
@@ -80,15 +88,24 @@ def frame(columns: Columns):
 ProgressFn = Callable[[dict], None]
 
 
-def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | None = None):
+def run(
+    cfg: Config,
+    *,
+    threads: int | None = None,
+    on_generation: ProgressFn | None = None,
+    announce: Callable[[str], None] | None = None,
+):
     """Run one experiment; ``on_generation`` receives a small dict after every generation
     (``generation``, ``generations``, ``fitness_mean``, ``fitness_best``, ``p_hard``, ``p_soft``,
-    ``seconds``, ``robot_steps_per_s``); the other statistics are computed once at the end."""
+    ``seconds``, ``robot_steps_per_s``); the other statistics are computed once at the end. The
+    task's kernel is compiled (or loaded) first, outside the run's time (``announce(line)`` says
+    so when it compiles)."""
+    g, st, sim = cfg.ga, cfg.structure, cfg.simulator
+    task = tasks.get(sim.name)
+    compile_seconds = prepare(task, announce)
     started = time.perf_counter()
     if threads is not None:
         set_threads(threads)
-    g, st, sim = cfg.ga, cfg.structure, cfg.simulator
-    task = tasks.get(sim.name)
     perms = permutations(task.n)
     states, state_of_percept = task.states(sim), task.state_of_percept(sim)
     width = max(states)
@@ -185,6 +202,7 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
         "seconds": time.perf_counter() - started,
         "kernel_seconds": kernel_seconds,
         "robot_steps": g.generations * steps_per_generation,
+        "compile_seconds": compile_seconds,
     }
     stats = _generation_stats(np.stack(history["fitness"]), np.stack(history["final"]), names)
     generations = {
@@ -192,9 +210,9 @@ def run(cfg: Config, *, threads: int | None = None, on_generation: ProgressFn | 
         for c in GENERATION_COLUMNS
     }
     tables = {
-        "generations": _with_keys(cfg, generations),
-        "trials": _with_keys(cfg, _trials_table(history, g.trials, task, names)),
-        "trajectory": _with_keys(cfg, trajectory),
+        "generations": generations,
+        "trials": _trials_table(history, g.trials, task, names),
+        "trajectory": trajectory,
     }
     return RunResult(tables, champion, timings)
 
@@ -254,13 +272,6 @@ def _generation_stats(fitness: np.ndarray, final: np.ndarray, names: _Names) -> 
     }
 
 
-def _with_keys(cfg: Config, table: Columns) -> Columns:
-    """``case`` and ``seed`` first."""
-    n = len(next(iter(table.values())))
-    keys = {"case": np.full(n, cfg.case, dtype=object), "seed": np.full(n, cfg.seed, np.int64)}
-    return {**keys, **table}
-
-
 def _trials_table(history: dict[str, list[np.ndarray]], trials: int, task, names) -> Columns:
     members = np.concatenate(history["members"])
     final = np.concatenate(history["final"])
@@ -301,7 +312,8 @@ def _champion(cfg, task, names, tables, masks, members, fitness, life):
         "structures": [[task.behaviours[b] for b in perms[p]] for p in structures],
         "values": life.values[best].tolist(),
     }
-    world = task.draw_world(stream(cfg.seed, "replay"), 1, 1, cfg.simulator)
+    module = kernel_module(task)
+    world = module.draw_world(stream(cfg.seed, "replay"), 1, 1, cfg.simulator)
     rec = replay(task, cfg.simulator, masks[best], structures, world)
     steps, robots = rec["ctrl"].shape
     layer = rec["ctrl"]  # (steps, R) controlling layer, -1 for none
@@ -311,14 +323,14 @@ def _champion(cfg, task, names, tables, masks, members, fitness, life):
         "step": np.repeat(np.arange(steps), robots),
         "robot": np.tile(np.arange(robots), steps),
     }
-    for j, name in enumerate(task.trace):
+    for j, name in enumerate(trace_names(task)):
         data[name] = rec["trace"][:, :, j].ravel()
     data["layer"] = layer.ravel()
     data["controlling"] = names.control[behaviour.ravel()]
     data["reward"] = rec["reward"].ravel()
-    trajectory = task.trajectory(data, cfg.simulator) if task.trajectory is not None else data
-    replayed = {
-        name: np.asarray(a)[0, 0].tolist() for name, a in zip(task.world, world, strict=False)
-    }
+    if hasattr(module, "trajectory"):
+        data = module.trajectory(data, cfg.simulator)
+    labels = getattr(module, "WORLD", [f"world{i}" for i in range(len(world))])
+    replayed = {name: np.asarray(a)[0, 0].tolist() for name, a in zip(labels, world, strict=False)}
     champion["replay"] = {**replayed, "episode_reward": rec["episode_reward"]}
-    return champion, trajectory
+    return champion, data

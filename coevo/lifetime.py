@@ -1,33 +1,34 @@
-"""The hot path's Python side: draw a batch's randomness, pick the task's compiled kernel, run it.
+"""The hot path's Python side: draw a batch's randomness, run the task's compiled kernel on it.
 
 :func:`evaluate` runs every trial of a generation in one call of the task's kernel
 (:mod:`coevo.kernel`), :func:`replay` one recorded episode of a finished agent. All randomness is
 drawn beforehand (:func:`draw_lifetimes`), so a lifetime is a pure function of its inputs: the
-same draws give the same numbers whatever the number of threads, and the same numbers as the plain
-implementation in :mod:`coevo.reference`.
+same draws give the same numbers whatever the number of threads, and the same numbers as the
+plain implementation in :mod:`coevo.reference`. :func:`prepare` compiles a task's kernel once,
+before any run's clock starts (later processes load it from the cache).
 
-Array shapes: T trials, E episodes, R robots, K stochastic-search candidates, n behaviours.
+Array shapes: T trials, E episodes, R robots, K stochastic-search candidates, n behaviours, P
+joint percepts, S steps.
 """
 
 from __future__ import annotations
 
-import hashlib
-import importlib.util
+import contextlib
 import math
 import os
-import sys
-from dataclasses import dataclass
-from pathlib import Path
-from types import ModuleType
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, fields
+from typing import NamedTuple
 
-import numba
 import numpy as np
 
 from coevo.agent.structure import permutations, value_offsets
 from coevo.agent.subsumption import controller_codes
 from coevo.tasks.contract import Task
 
-MAX_BLOCK = 128  # most trials a kernel block steps together (below it, each task's Task.block)
+MAX_BLOCK = 128  # most trials a kernel block steps together (below it, each task's BLOCK)
 
 
 @dataclass
@@ -41,13 +42,14 @@ class Draws:
     eps_pick: np.ndarray  # (T, E, R) the random structure taken when exploring
 
     def subset(self, trials) -> Draws:
-        def pick(a):
-            return np.ascontiguousarray(a[trials])
+        """The draws of some trials (an index array or slice), contiguous."""
+        return Draws(*(_pick(getattr(self, f.name), trials) for f in fields(self)))
 
-        return Draws(tuple(map(pick, self.world)), *(pick(a) for a in self._arrays()))
 
-    def _arrays(self):
-        return self.candidates, self.tie_u, self.eps_u, self.eps_pick
+def _pick(value, trials):
+    if isinstance(value, tuple):
+        return tuple(_pick(a, trials) for a in value)
+    return np.ascontiguousarray(value[trials])
 
 
 @dataclass
@@ -59,6 +61,64 @@ class Lifetimes:
     values: np.ndarray  # (T, R, n, n) each robot's final Zero-Order table V[layer, behaviour]
     credit_sum: np.ndarray  # (T, n) rewards received while each behaviour controlled (window)
     credit_steps: np.ndarray  # (T, n) robot-steps each behaviour controlled (window)
+
+
+class Inputs(NamedTuple):
+    """What the kernel reads (every array C-contiguous), beside the task's draws (``world``) and
+    constants (``p``): numba's parallel loops take only flat named tuples."""
+
+    masks: np.ndarray  # (T, P) uint8: bit b set where behaviour b is active at the percept
+    cand: np.ndarray  # (T, E, R, K) int64 stochastic-search candidates
+    tie_u: np.ndarray  # (T, E, R) exact-search tie-breaks
+    eps_u: np.ndarray  # (T, E, R) epsilon-greedy draws
+    eps_pick: np.ndarray  # (T, E, R) int64 structures taken when exploring
+    fixed: np.ndarray  # (T, R) int64 the structures used when not learning
+    alpha: np.ndarray  # (E,) the learning rate of each episode
+    perms: np.ndarray  # (n!, n) every structure (coevo.agent.structure.permutations)
+    offsets: np.ndarray  # (n!, n) where each structure's pairs sit in a flat V
+    codes: np.ndarray  # (n!, 2**n) int8 controller of each structure and activity mask
+    steps: int  # steps per episode
+    learn: bool  # learn the structure (else ``fixed``)
+    epsilon: float
+    exact: bool  # the exact search (else the stochastic one)
+    window: int  # credit is tallied from this episode on
+    tally: bool  # tally each behaviour's rewards while it controls
+
+
+class Outputs(NamedTuple):
+    """What the kernel writes (in place)."""
+
+    ep_reward: np.ndarray  # (T, E) mean team reward per step of each episode
+    structures: np.ndarray  # (T, E, R) int64
+    V: np.ndarray  # (T, R, n, n) the robots' Zero-Order tables (their initial values on entry)
+    credit_sum: np.ndarray  # (T, n)
+    credit_steps: np.ndarray  # (T, n) int64
+    trace: np.ndarray  # (S+1, R, len(TRACE)) the replayed episode (empty when not replaying)
+    trace_ctrl: np.ndarray  # (S+1, R) int64 the controlling layer, -1 for none
+    trace_reward: np.ndarray  # (S+1, R)
+
+
+def kernel_module(task: Task):
+    """The task's kernel module (its numba functions, its draws)."""
+    import importlib
+
+    return importlib.import_module(task.kernel)
+
+
+def kernel_params(task: Task, params) -> tuple:
+    """The named tuple of constants the task's numba functions take: its kernel module's
+    ``params(P)``, or every number of the parameters, by name (the generated kernel's
+    ``Params``)."""
+    from coevo.kernel import module_for, numbers
+
+    module = kernel_module(task)
+    if hasattr(module, "params"):
+        return module.params(params)
+    return module_for(task).Params(**numbers(params))
+
+
+def trace_names(task: Task) -> tuple[str, ...]:
+    return tuple(getattr(kernel_module(task), "TRACE", ()))
 
 
 def draw_lifetimes(
@@ -75,7 +135,7 @@ def draw_lifetimes(
     comes from its own stream, so skipping one changes no other number. ``None``: draw it."""
     shape = (trials, episodes, task.robots)
     n_structures = math.factorial(task.n)
-    world = task.draw_world(rngs["world"], trials, episodes, params)
+    world = kernel_module(task).draw_world(rngs["world"], trials, episodes, params)
     search = learn and exact is not True
     ties = learn and exact is not False
     explore = learn and epsilon != 0.0
@@ -95,8 +155,30 @@ def draw_lifetimes(
 def _block(trials: int, limit: int = MAX_BLOCK) -> int:
     """Trials per block: equal blocks, at least one per thread, at most ``limit`` and MAX_BLOCK
     trials."""
+    import numba
+
     blocks = max(numba.get_num_threads(), -(-trials // max(1, min(limit, MAX_BLOCK))))
     return max(1, -(-trials // blocks))
+
+
+def _fixed(fixed, trials: int, robots: int) -> np.ndarray:
+    """The fixed structures, one a trial and robot ``(T, R)``, from one, one a robot or all."""
+    out = np.asarray(fixed, dtype=np.int64)
+    if out.ndim < 2:
+        out = np.broadcast_to(out, (robots,))
+    return np.array(np.broadcast_to(out, (trials, robots)), order="C")  # a writable copy
+
+
+def _inputs(task, params, masks, draws: Draws, alpha, *, learn, fixed, epsilon, exact,
+            window, tally) -> Inputs:  # fmt: skip
+    T, _, R = draws.tie_u.shape
+    n = task.n
+    return Inputs(
+        np.ascontiguousarray(masks, dtype=np.uint8), draws.candidates, draws.tie_u, draws.eps_u,
+        draws.eps_pick, _fixed(fixed, T, R), np.ascontiguousarray(alpha, np.float64),
+        permutations(n), value_offsets(n), controller_codes(n), int(params.steps), bool(learn),
+        float(epsilon), bool(exact), int(window), bool(tally),
+    )  # fmt: skip
 
 
 def evaluate(
@@ -115,12 +197,13 @@ def evaluate(
     block: int | None = None,
 ) -> Lifetimes:
     """Run every trial's lifetime. ``masks`` (T, P): one behaviour set a trial; ``fixed``: the
-    structure (a row index of ``permutations(n)``, or one per robot) used when ``learn`` is False;
-    ``prior`` (T, R, n, n): the robots' initial V (zeros when None); with ``credit_window`` = w,
-    each behaviour's rewards while controlling are summed over the last w episodes. ``block``:
-    trials a kernel block steps together (default: :func:`_block` of the task's); the numbers do
-    not depend on it, nor on the number of threads."""
-    kernel = kernel_for(task)
+    structure (a row index of ``permutations(n)``; one, one a robot, or ``(T, R)``) used when
+    ``learn`` is False; ``prior`` (T, R, n, n): the robots' initial V (zeros when None); with
+    ``credit_window`` = w, each behaviour's rewards while controlling are summed over the last w
+    episodes. ``block``: trials a kernel block steps together (default: the task's); the numbers
+    depend neither on it nor on the number of threads."""
+    from coevo.kernel import module_for
+
     T, E, R = draws.tie_u.shape
     n = task.n
     values = np.zeros((T, R, n, n)) if prior is None else np.array(prior, np.float64, order="C")
@@ -131,17 +214,15 @@ def evaluate(
         credit_sum=np.zeros((T, n)),
         credit_steps=np.zeros((T, n), dtype=np.int64),
     )
-    window = E - (credit_window or 0)
-    kernel.evaluate(
-        block or _block(T, task.block), np.ascontiguousarray(masks, dtype=np.uint8), draws.world,
-        draws.candidates,
-        draws.tie_u, draws.eps_u, draws.eps_pick, bool(learn), _fixed(fixed, R), float(epsilon),
-        bool(exact), np.ascontiguousarray(alpha, dtype=np.float64), permutations(n),
-        value_offsets(n), controller_codes(n), task.kernel_params(params), int(params.steps),
-        window, credit_window is not None, out.episode_reward, out.structures, out.values,
-        out.credit_sum, out.credit_steps, np.zeros((0, R, 0)), np.zeros((0, R), np.int64),
-        np.zeros((0, R)),
-    )  # fmt: skip
+    inp = _inputs(task, params, masks, draws, alpha, learn=learn, fixed=fixed, epsilon=epsilon,
+                  exact=exact, window=E - (credit_window or 0),
+                  tally=credit_window is not None)  # fmt: skip
+    written = Outputs(out.episode_reward, out.structures, out.values, out.credit_sum,
+                      out.credit_steps, np.zeros((0, R, 0)), np.zeros((0, R), np.int64),
+                      np.zeros((0, R)))  # fmt: skip
+    limit = getattr(kernel_module(task), "BLOCK", 64)
+    p = kernel_params(task, params)
+    module_for(task).evaluate(block or _block(T, limit), inp, draws.world, p, written)
     return out
 
 
@@ -150,105 +231,98 @@ def replay(task: Task, params, mask: np.ndarray, structures, world: tuple) -> di
 
     ``mask`` (P,), ``structures`` (R,) rows of ``permutations(n)``, ``world`` the task's draws of
     one trial and one episode (each array of leading shape (1, 1)). Returns arrays over steps
-    0..S: ``trace`` (S+1, R, len(task.trace)), ``ctrl`` (S+1, R: at step k the layer that
-    controlled, -1 for none; -1 at step 0) and ``reward`` (S+1, R; 0 at step 0); plus
-    ``episode_reward``.
+    0..S: ``trace`` (S+1, R, len(TRACE)), ``ctrl`` (S+1, R: at step k the layer that controlled,
+    -1 for none; -1 at step 0) and ``reward`` (S+1, R; 0 at step 0); plus ``episode_reward``.
     """
-    kernel = kernel_for(task)
+    from coevo.kernel import module_for
+
     S, R, n = int(params.steps), task.robots, task.n
-    trace = np.zeros((S + 1, R, len(task.trace)))
-    ctrl, reward = np.zeros((S + 1, R), np.int64), np.zeros((S + 1, R))
-    ep_reward = np.zeros((1, 1))
     shape = (1, 1, R)
-    kernel.evaluate(
-        1, np.ascontiguousarray(np.asarray(mask)[None], dtype=np.uint8),
-        tuple(np.ascontiguousarray(a) for a in world), np.zeros((*shape, 1), np.int64),
-        np.zeros(shape), np.ones(shape), np.zeros(shape, np.int64), False, _fixed(structures, R),
-        0.0, False, np.zeros(1), permutations(n), value_offsets(n), controller_codes(n),
-        task.kernel_params(params),
-        S, 1, False,
-        ep_reward, np.zeros(shape, np.int64), np.zeros((1, R, n, n)), np.zeros((1, n)),
-        np.zeros((1, n), np.int64), trace, ctrl, reward,
-    )  # fmt: skip
+    draws = Draws(tuple(np.ascontiguousarray(a) for a in world), np.zeros((*shape, 1), np.int64),
+                  np.zeros(shape), np.ones(shape), np.zeros(shape, np.int64))  # fmt: skip
+    inp = _inputs(task, params, np.asarray(mask)[None], draws, np.zeros(1), learn=False,
+                  fixed=structures, epsilon=0.0, exact=False, window=1, tally=False)  # fmt: skip
+    written = Outputs(np.zeros((1, 1)), np.zeros(shape, np.int64), np.zeros((1, R, n, n)),
+                      np.zeros((1, n)), np.zeros((1, n), np.int64),
+                      np.zeros((S + 1, R, len(trace_names(task)))),
+                      np.zeros((S + 1, R), np.int64), np.zeros((S + 1, R)))  # fmt: skip
+    module_for(task).evaluate(1, inp, draws.world, kernel_params(task, params), written)
     return {
-        "trace": trace,
-        "ctrl": ctrl,
-        "reward": reward,
-        "episode_reward": float(ep_reward[0, 0]),
+        "trace": written.trace,
+        "ctrl": written.trace_ctrl,
+        "reward": written.trace_reward,
+        "episode_reward": float(written.ep_reward[0, 0]),
     }
-
-
-def _fixed(fixed, robots: int) -> np.ndarray:
-    return np.broadcast_to(np.asarray(fixed, dtype=np.int64), (robots,)).copy()
 
 
 def set_threads(n: int | None) -> int:
     """Use ``n`` numba threads (None or 0: all available); returns the number in use."""
+    import numba
+
     limit = numba.config.NUMBA_NUM_THREADS
     numba.set_num_threads(max(1, min(limit, n or limit)))
     return numba.get_num_threads()
 
 
-# --- one compiled kernel per task -------------------------------------------------------------
-
-_TEMPLATE = Path(__file__).with_name("kernel.py")
-_TASK_LINE = "from coevo.tasks.lifting import kernel as task  # coevo:task"
-_kernels: dict[str, ModuleType] = {}
+# --- compiling once -----------------------------------------------------------------------------
 
 
-def kernel_for(task: Task) -> ModuleType:
-    """The kernel module of ``task``: a copy of :mod:`coevo.kernel` naming the task's kernel
-    module, written once into coevo's cache folder under a name that hashes every source it
-    compiles (so an edited source never loads a stale compiled kernel) and imported from there."""
-    if task.kernel in _kernels:
-        return _kernels[task.kernel]
-    template = _TEMPLATE.read_text()
-    if _TASK_LINE not in template:
-        raise RuntimeError(f"{_TEMPLATE} lost its task line '{_TASK_LINE}'")
-    source = template.replace(
-        _TASK_LINE, f"import {task.kernel} as task  # generated from coevo/kernel.py"
-    )
-    digest = hashlib.sha256(source.encode())
-    for path in _kernel_sources(task.kernel):
-        digest.update(path.name.encode() + path.read_bytes())
-    name = f"coevo_kernel_{task.name}_{digest.hexdigest()[:16]}"
-    path = _write_once(_kernels_dir() / f"{name}.py", source)
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
-    spec.loader.exec_module(module)
-    _kernels[task.kernel] = module
-    return module
+def prepare(task: Task, announce: Callable[[str], None] | None = None) -> float:
+    """Compile (or load from the cache) everything a run of ``task`` calls, before the run's
+    clock starts; returns the seconds it took. Processes that start at once compile once: the
+    first takes the task's compile lock, the others wait for it and load the cache.
+    ``announce(line)`` is called once when it takes longer than a second (a first use)."""
+    from coevo.kernel import folder, module_for, name_of
 
-
-def _kernel_sources(module: str) -> list[Path]:
-    """The files a task's kernel compiles: coevo's agent modules and every module beside the
-    task's kernel module."""
-    found = importlib.util.find_spec(module)
-    if found is None or not found.origin:
-        raise ModuleNotFoundError(f"the task's kernel module {module} cannot be found")
-    here = Path(__file__).resolve().parent
-    folders = [here / "agent", Path(found.origin).resolve().parent]
-    return [p for folder in folders for p in sorted(folder.glob("*.py"))]
-
-
-def _kernels_dir() -> Path:
-    from coevo import cache
-
-    return cache.folder("kernels")
-
-
-def _write_once(path: Path, text: str) -> Path:
-    """Create ``path`` with ``text`` unless it exists; never rewrite it (numba keys its cache on
-    the file's time stamp), and never leave a half-written file under that name."""
-    if path.exists():
-        return path
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(text)
+    started = time.perf_counter()
+    timer = None
+    if announce is not None:
+        line = (
+            f"compiling the {task.name} kernel (first use, about a minute; later runs load it "
+            "from coevo's cache)"
+        )
+        timer = threading.Timer(1.0, announce, args=(line,))
+        timer.daemon = True
+        timer.start()
     try:
-        os.link(tmp, path)
-    except FileExistsError:
-        pass
+        with _compile_lock(folder() / f"{name_of(task)}.lock"):
+            module_for(task)
+            _warm(task)
     finally:
-        tmp.unlink(missing_ok=True)
-    return path
+        if timer is not None:
+            timer.cancel()
+    return time.perf_counter() - started
+
+
+@contextlib.contextmanager
+def _compile_lock(path):
+    try:
+        import fcntl
+    except ImportError:  # not POSIX: no lock, each process compiles or loads by itself
+        yield
+        return
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)
+
+
+def _warm(task: Task) -> None:
+    """One tiny call of every compiled function a run uses, with the argument types of a run, so
+    that numba compiles them (or loads them) here."""
+    from coevo.agent.behaviours import percept_masks
+    from coevo.evolution.pools import breed
+    from coevo.streams import generation_streams
+
+    sim = task.params()
+    rng = generation_streams(0, 1)
+    states = task.states(sim)
+    activity = np.asarray(task.hand_activity(sim), np.uint8)[None]
+    masks = percept_masks(activity, task.state_of_percept(sim))
+    draws = draw_lifetimes(rng, task, sim, 1, 1, 2)
+    evaluate(task, sim, masks, draws, np.ones(1), learn=True, credit_window=1)
+    pool = rng["init"].normal(size=(3, states[0], 2))
+    breed(pool, np.zeros(3), rng["breed"], elites=1, p_crossover=0.5, p_hard=0.1, p_soft=0.1,
+          soft_scale=0.1, init_sigma=1.0)  # fmt: skip

@@ -304,17 +304,12 @@ def _bytes_per_trial(draws: Draws) -> int:
 
 
 def _tile(draws: Draws, copies: int) -> Draws:
-    def rep(a):
-        return np.ascontiguousarray(np.tile(a, (copies,) + (1,) * (a.ndim - 1)))
-
-    return Draws(tuple(map(rep, draws.world)), *(rep(a) for a in draws._arrays()))
+    """The draws of every trial repeated ``copies`` times, trial after trial."""
+    return draws.subset(np.tile(np.arange(draws.tie_u.shape[0]), copies))
 
 
 def _head(draws: Draws, trials: int) -> Draws:
-    def cut(a):
-        return a[:trials]
-
-    return Draws(tuple(map(cut, draws.world)), *(cut(a) for a in draws._arrays()))
+    return draws.subset(slice(0, trials))
 
 
 def _run(ctx: _Context, masks: np.ndarray, draws: Draws) -> np.ndarray:

@@ -110,7 +110,8 @@ def evaluate(task, sim, activity, draws, alpha, *, learn, fixed=0, epsilon=0.0, 
     ref = importlib.import_module(task.reference)
     T, E, R = draws.tie_u.shape
     n = task.n
-    fixed = np.broadcast_to(np.asarray(fixed), (R,)).tolist()
+    fixed = np.asarray(fixed)
+    fixed = np.broadcast_to(fixed if fixed.ndim == 2 else np.broadcast_to(fixed, (R,)), (T, R))
     values = np.zeros((T, R, n, n)) if prior is None else np.array(prior, dtype=np.float64)
     out = Lifetimes(
         np.zeros((T, E)), np.zeros((T, E, R), np.int64), values, np.zeros((T, n)),
@@ -121,7 +122,7 @@ def evaluate(task, sim, activity, draws, alpha, *, learn, fixed=0, epsilon=0.0, 
         V = out.values[t].tolist()
         rewards, structures, credit_sum, credit_steps = lifetime(
             ref, sim, np.asarray(activity[t]).tolist(), world, t, draws, learn=learn,
-            fixed=fixed, epsilon=epsilon, exact=exact, alpha=list(alpha), V=V,
+            fixed=fixed[t].tolist(), epsilon=epsilon, exact=exact, alpha=list(alpha), V=V,
             window=E - (credit_window or 0) if credit_window else E,
         )  # fmt: skip
         out.episode_reward[t] = rewards

@@ -9,10 +9,10 @@ tell apart and the label is empty. Keys equal across all groups but not at their
 
 Only the keys that can matter in a group's case count
 (:func:`coevo.config.effective.ignored`): a sweep that sets ``ga.population=4`` gives its evolving
-cases that key and its hand-designed ones not (their runs fold it away), yet all four belong to one variant. So a **family of cases**
-(:func:`case_families`) is anchored on a group and holds, of every case, the one group that agrees
-with the anchor on every key both use: a fixed-structure case, which ignores the search keys, is
-the control in the family of every search variant."""
+cases that key and its hand-designed ones not (their runs fold it away), yet all four belong to
+one variant. So a **family of cases** (:func:`case_families`) is anchored on a group and holds,
+of every case, the one group that agrees with the anchor on every key both use: a fixed-structure
+case, which ignores the search keys, is the control in the family of every search variant."""
 
 from __future__ import annotations
 

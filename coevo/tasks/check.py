@@ -1,12 +1,59 @@
-"""The conformance check every task must pass: its description (:func:`contract.conformance`), then
-its kernel functions on a small batch, in the four cases of the method, against its plain reference
-when it has one. ``coevo tasks --check`` runs it; so does the test suite, for every task."""
+"""The conformance check every task passes: its description (:func:`contract.conformance`), its
+modules against the :class:`~coevo.tasks.contract.KernelModule` and
+:class:`~coevo.tasks.contract.ReferenceModule` protocols (every function there, with its number
+of arguments), then its kernel on a small batch, in the four cases of the method, against its
+plain reference when it has one. ``coevo tasks --check`` runs it; so does the test suite, for
+every task. Each problem is one line saying where, and by how much."""
 
 from __future__ import annotations
 
+import importlib
+import inspect
+
 import numpy as np
 
-from coevo.tasks.contract import Task, conformance
+from coevo.tasks.contract import KernelModule, ReferenceModule, Task, conformance
+
+COMPARED = ("episode_reward", "structures", "values", "credit_sum")
+
+
+def protocol_problems(module, protocol: type, role: str) -> list[str]:
+    """Every function of ``protocol`` that ``module`` lacks, or takes other arguments."""
+    problems = []
+    for name, spec in inspect.getmembers(protocol, inspect.isfunction):
+        if name.startswith("_"):
+            continue
+        want = len(inspect.signature(spec).parameters) - 1  # without self
+        found = getattr(module, name, None)
+        if found is None:
+            problems.append(f"its {role} module {module.__name__} has no {name}()")
+            continue
+        function = getattr(found, "py_func", found)  # a numba dispatcher: the Python function
+        try:
+            got = len(inspect.signature(function).parameters)
+        except (TypeError, ValueError):
+            continue
+        if got != want:
+            problems.append(
+                f"{module.__name__}.{name} takes {got} arguments, the contract {want}: "
+                f"{name}{str(inspect.signature(spec)).replace('self, ', '')}"
+            )
+    return problems
+
+
+def difference(name: str, fast: np.ndarray, slow: np.ndarray, case: str) -> str:
+    """Where and by how much two results differ, in one line."""
+    fast, slow = np.asarray(fast), np.asarray(slow)
+    if fast.shape != slow.shape:
+        return f"kernel and reference differ in {name} ({case}): shapes {fast.shape}, {slow.shape}"
+    off = np.argwhere(fast != slow)
+    first = tuple(int(i) for i in off[0])
+    gap = np.abs(fast.astype(float) - slow.astype(float)).max()
+    return (
+        f"kernel and reference differ in {name} ({case}): {len(off)} of {fast.size} values, "
+        f"first at index {first}: kernel {fast[first]!r}, reference {slow[first]!r}; largest "
+        f"difference {gap:.3g}"
+    )
 
 
 def check_task(task: Task, trials: int = 3, episodes: int = 3, seed: int = 0) -> list[str]:
@@ -14,12 +61,27 @@ def check_task(task: Task, trials: int = 3, episodes: int = 3, seed: int = 0) ->
     problems = conformance(task)
     if problems:
         return problems
+    try:
+        kernel = importlib.import_module(task.kernel)
+        reference_module = importlib.import_module(task.reference) if task.reference else None
+    except Exception as exc:
+        return [f"its modules cannot be imported: {type(exc).__name__}: {exc}"]
+    problems += protocol_problems(kernel, KernelModule, "kernel")
+    if reference_module is not None:
+        problems += protocol_problems(reference_module, ReferenceModule, "reference")
+    if problems:
+        return problems
+    return _run_checks(task, reference_module is not None, trials, episodes, seed)
+
+
+def _run_checks(task: Task, has_reference: bool, trials: int, episodes: int, seed: int):
     from coevo import reference
     from coevo.agent.behaviours import greedy_activity, percept_masks, stack_activity
     from coevo.agent.structure import alpha_schedule, permutations, structure_index
     from coevo.lifetime import draw_lifetimes, evaluate, replay
     from coevo.streams import generation_streams
 
+    problems: list[str] = []
     sim = task.params()
     rng = generation_streams(seed, 1)
     states = task.states(sim)
@@ -50,11 +112,12 @@ def check_task(task: Task, trials: int = 3, episodes: int = 3, seed: int = 0) ->
                 return [f"the kernel fails ({case}): {type(exc).__name__}: {exc}"]
             if not np.isfinite(fast.episode_reward).all():
                 problems.append(f"rewards are not finite ({case})")
-            if task.reference is not None:
+            if has_reference:
                 slow = reference.evaluate(task, sim, activity, draws, alpha, **kw)
-                for name in ("episode_reward", "structures", "values", "credit_sum"):
-                    if not np.array_equal(getattr(fast, name), getattr(slow, name)):
-                        problems.append(f"kernel and reference differ in {name} ({case})")
+                for name in COMPARED:
+                    a, b = getattr(fast, name), getattr(slow, name)
+                    if not np.array_equal(a, b):
+                        problems.append(difference(name, a, b, case))
     world = tuple(a[:1, :1] for a in draws.world)
     rec = replay(task, sim, percept_masks(hand, sop)[0], [fixed] * task.robots, world)
     if not np.isfinite(rec["trace"]).all():

@@ -69,7 +69,7 @@ def frame_digests(frame: pd.DataFrame, columns) -> dict[str, str]:
 def pin(result) -> dict:
     """What is pinned of one run: the generation table as numbers, digests of the rest."""
     gen = result.generations.drop(columns=[c for c in TIMING if c in result.generations])
-    gen = gen.drop(columns=["case", "seed"])
+    gen = gen.drop(columns=["task", "case", "variant", "seed", "group_hash", "config_hash"])
     trial_cols = [
         *TRIAL_COLUMNS,
         *(c for c in result.trials if c.startswith(("ind_", "structure_"))),
@@ -79,17 +79,25 @@ def pin(result) -> dict:
         "generations": {c: gen[c].tolist() for c in gen},
         "trials": frame_digests(result.trials, trial_cols),
         "trajectory": frame_digests(
-            result.trajectory, [c for c in result.trajectory if c != "case"]
+            result.trajectory,
+            [c for c in result.trajectory if c not in ("task", "case", "variant", "group_hash",
+                                                      "config_hash")],
         ),
         "champion": hashlib.sha256(json.dumps(champion, sort_keys=True).encode()).hexdigest(),
     }
 
 
 def compute(name: str) -> dict:
+    """The pin of a run: its tables as a run folder holds them (with the run's identity)."""
     from coevo.config import compose, to_config
     from coevo.experiment import run
+    from coevo.results.tables import identify, identity
 
-    return pin(run(to_config(compose({**RUNS, **NAVIGATION}[name]))))
+    config = compose({**RUNS, **NAVIGATION}[name])
+    result = run(to_config(config))
+    who = identity(config, None)
+    result.tables = {k: identify(t, who) for k, t in result.tables.items()}
+    return pin(result)
 
 
 if __name__ == "__main__":

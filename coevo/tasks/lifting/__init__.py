@@ -1,6 +1,6 @@
 """The paper's task: three robots lift a bulky object to a goal height, keeping it level
 (Section IV, Tables 2-5), with no communication. This module is the task's description (the
-contract of :mod:`coevo.tasks.contract`); its numba functions are in
+contract of :mod:`coevo.tasks.contract`); its numba functions, its draws and its trajectory are in
 :mod:`coevo.tasks.lifting.kernel`.
 
 Robots hold the object at the corners of an equilateral triangle of side ``s`` in the horizontal
@@ -20,20 +20,16 @@ ties broken by robot index: 72 percepts at v_max = 5.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
-from typing import NamedTuple
 
 import numpy as np
 
-from coevo.crmath import atan_degrees, tan_degrees
-from coevo.tasks.contract import SimulatorConf, Task
+from coevo.tasks.contract import Presentation, SimulatorConf, Task
 
 ROBOTS = 3
 BEHAVIOURS = ("PushMore", "DontGoFast", "Stop", "HurryUp", "SlowDown")
 PUSH_MORE, DONT_GO_FAST, STOP, HURRY_UP, SLOW_DOWN = range(5)
 HAND_ORDER = ("Stop", "SlowDown", "HurryUp", "DontGoFast", "PushMore")  # Table 2, highest first
-TILT_DROP = 0.5  # degrees: reward (21) pays for a tilt drop larger than this in one step
 
 
 @dataclass
@@ -48,34 +44,6 @@ class LiftingConf(SimulatorConf):
     v_max: int = 5  # speed limit (hand behaviours, reward 25) and top velocity bucket
     dv: int = 1  # velocity increment of PushMore, HurryUp, SlowDown
     tau0: float = 5.0  # tilt threshold, degrees (perception, reward 22)
-
-
-class KernelParams(NamedTuple):
-    """What the kernel functions take: the constants, with tilts as slopes ``tan(tau)``."""
-
-    side: float
-    dt: float
-    z_goal: float
-    v_max: int
-    dv: int
-    tan_tau0: float  # tan(tau0)
-    tan_drop: float  # tan(0.5 degrees)
-    inv_side: float  # 1 / side
-    side_pow2: bool  # side is a power of two: x / side == x * inv_side exactly
-
-
-def kernel_params(p: LiftingConf) -> KernelParams:
-    return KernelParams(
-        float(p.side),
-        float(p.dt),
-        float(p.z_goal),
-        int(p.v_max),
-        int(p.dv),
-        tan_degrees(p.tau0),
-        tan_degrees(TILT_DROP),
-        1.0 / float(p.side),
-        math.frexp(float(p.side))[0] == 0.5,
-    )
 
 
 def check(p: LiftingConf) -> None:
@@ -151,44 +119,24 @@ def hand_activity(p: LiftingConf) -> np.ndarray:
     return act
 
 
-def draw_world(rng: np.random.Generator, trials: int, episodes: int, p: LiftingConf) -> tuple:
-    """Initial heights z_i(0) ~ U(low, high) (Table 5) of every episode: ``((T, E, 3),)``."""
-    return (rng.uniform(p.z_init[0], p.z_init[1], size=(trials, episodes, ROBOTS)),)
-
-
-def trajectory(columns: dict[str, np.ndarray], p: LiftingConf) -> dict[str, np.ndarray]:
-    """The replayed episode's table: heights, integer velocities and the tilt in degrees (in
-    the slope's place), correctly rounded (:mod:`coevo.crmath`): the same bits on any machine."""
-    out = {}
-    for name, values in columns.items():
-        if name == "slope":
-            out["tilt"] = np.array([atan_degrees(g) for g in values.tolist()])
-        else:
-            out[name] = values.astype(np.int64) if name == "v" else values
-    return out
-
-
 TASK = Task(
     name="lifting",
     params=LiftingConf,
-    kernel="coevo.tasks.lifting.kernel",
-    block=128,  # measured: a paper-size generation (100 trials) in one block is the fastest
     robots=ROBOTS,
     behaviours=BEHAVIOURS,
-    actions=("v + dv", "min(v, v_max)", "v = 0", "min(v + dv, v_max)", "max(v - dv, 0)"),
     hand_order=HAND_ORDER,
     states=states,
     state_of_percept=state_of_percept,
     hand_activity=hand_activity,
-    kernel_params=kernel_params,
-    draw_world=draw_world,
-    trace=("z", "v", "slope"),
-    world=("z0",),
+    kernel="coevo.tasks.lifting.kernel",
     reference="coevo.tasks.lifting.reference",
-    trajectory=trajectory,
     check=check,
-    figure="coevo.tasks.lifting.figure:trajectory_figure",
-    abbreviations=("PM", "DGF", "St", "HU", "SD"),
-    colours=("#1f77b4", "#9467bd", "#d62728", "#2ca02c", "#ff7f0e"),
-    description="Three robots lift a bulky object to a goal height, keeping it level (the paper).",
+    presentation=Presentation(
+        description="Three robots lift a bulky object to a goal height, keeping it level (the "
+        "paper).",
+        actions=("v + dv", "min(v, v_max)", "v = 0", "min(v + dv, v_max)", "max(v - dv, 0)"),
+        abbreviations=("PM", "DGF", "St", "HU", "SD"),
+        colours=("#1f77b4", "#9467bd", "#d62728", "#2ca02c", "#ff7f0e"),
+        figure="coevo.tasks.lifting.figure:trajectory_figure",
+    ),
 )

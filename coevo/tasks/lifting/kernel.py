@@ -18,14 +18,73 @@ have no early exit and vectorise; no division here can be by zero.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
-from coevo.tasks.lifting import DONT_GO_FAST, HURRY_UP, PUSH_MORE, ROBOTS, SLOW_DOWN, STOP
+from coevo.crmath import atan_degrees, tan_degrees
+from coevo.tasks.lifting import (
+    DONT_GO_FAST,
+    HURRY_UP,
+    PUSH_MORE,
+    ROBOTS,
+    SLOW_DOWN,
+    STOP,
+    LiftingConf,
+)
 
 _SQRT3 = math.sqrt(3.0)
 R = ROBOTS
+TILT_DROP = 0.5  # degrees: reward (21) pays for a tilt drop larger than this in one step
+TRACE = ("z", "v", "slope")  # what record writes, per robot
+WORLD = ("z0",)  # the arrays draw_world returns, by name (the champion's replay)
+BLOCK = 128  # measured: a paper-size generation (100 trials) in one block is the fastest
+
+
+class KernelParams(NamedTuple):
+    """What the kernel functions take: the constants, with tilts as slopes ``tan(tau)``."""
+
+    side: float
+    dt: float
+    z_goal: float
+    v_max: int
+    dv: int
+    tan_tau0: float  # tan(tau0)
+    tan_drop: float  # tan(0.5 degrees)
+    inv_side: float  # 1 / side
+    side_pow2: bool  # side is a power of two: x / side == x * inv_side exactly
+
+
+def params(p: LiftingConf) -> KernelParams:
+    return KernelParams(
+        float(p.side),
+        float(p.dt),
+        float(p.z_goal),
+        int(p.v_max),
+        int(p.dv),
+        tan_degrees(p.tau0),
+        tan_degrees(TILT_DROP),
+        1.0 / float(p.side),
+        math.frexp(float(p.side))[0] == 0.5,
+    )
+
+
+def draw_world(rng: np.random.Generator, trials: int, episodes: int, p: LiftingConf) -> tuple:
+    """Initial heights z_i(0) ~ U(low, high) (Table 5) of every episode: ``((T, E, 3),)``."""
+    return (rng.uniform(p.z_init[0], p.z_init[1], size=(trials, episodes, ROBOTS)),)
+
+
+def trajectory(columns: dict[str, np.ndarray], p: LiftingConf) -> dict[str, np.ndarray]:
+    """The replayed episode's table: heights, integer velocities and the tilt in degrees (in
+    the slope's place), correctly rounded (:mod:`coevo.crmath`): the same bits on any machine."""
+    out = {}
+    for name, values in columns.items():
+        if name == "slope":
+            out["tilt"] = np.array([atan_degrees(g) for g in values.tolist()])
+        else:
+            out[name] = values.astype(np.int64) if name == "v" else values
+    return out
 
 
 @njit(cache=True, inline="always", error_model="numpy")

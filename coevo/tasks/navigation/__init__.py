@@ -20,11 +20,10 @@ blocked, where the goal lies (ahead, left, right or behind), and whether it is a
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
-from coevo.tasks.contract import SimulatorConf, Task
+from coevo.tasks.contract import Presentation, SimulatorConf, Task
 
 ROBOTS = 3
 BEHAVIOURS = ("GoForward", "AvoidObstacle", "SeekGoal", "Stop")
@@ -48,17 +47,6 @@ class NavigationConf(SimulatorConf):
     goal: float = 1.0  # reward of a step that ends at the goal
     time: float = 0.1  # cost of a step that does not end at the goal
     bump: float = 0.5  # cost of driving into a wall or an obstacle
-
-
-class KernelParams(NamedTuple):
-    progress: float
-    goal: float
-    time: float
-    bump: float
-
-
-def kernel_params(p: NavigationConf) -> KernelParams:
-    return KernelParams(float(p.progress), float(p.goal), float(p.time), float(p.bump))
 
 
 def check(p: NavigationConf) -> None:
@@ -129,65 +117,28 @@ def hand_activity(p: NavigationConf) -> np.ndarray:
     return act
 
 
-def draw_world(rng: np.random.Generator, trials: int, episodes: int, p: NavigationConf) -> tuple:
-    """Every episode's layout, from uniform draws: ``grid`` (T, E, size+2, size+2) uint8, 1 for a
-    wall or obstacle, indexed [y, x]; ``goal`` (T, E, 2) as (x, y); ``start`` (T, E, 3, 3) as
-    (x, y, heading) of each robot."""
-    from coevo.tasks.navigation.kernel import build_layouts
-
-    n = trials * episodes
-    segments = rng.random((n, p.obstacles, 4))
-    goal_u = rng.random(n)
-    start_u = rng.random((n, ROBOTS, 2))
-    grid, goal, start = build_layouts(
-        segments, goal_u, start_u, int(p.size), int(p.max_length), int(p.min_distance)
-    )
-    size = p.size + 2
-    return (
-        grid.reshape(trials, episodes, size, size),
-        goal.reshape(trials, episodes, 2),
-        start.reshape(trials, episodes, ROBOTS, 3),
-    )
-
-
-def trajectory(columns: dict[str, np.ndarray], p: NavigationConf) -> dict[str, np.ndarray]:
-    """The replayed episode's table: integer cells and headings, and whether each robot is at the
-    goal (after the distance)."""
-    out = {}
-    for name, values in columns.items():
-        if name in ("x", "y", "heading", "distance"):
-            values = values.astype(np.int64)
-        out[name] = values
-        if name == "distance":
-            out["at_goal"] = values == 0
-    return out
-
-
 TASK = Task(
     name="navigation",
     params=NavigationConf,
-    kernel="coevo.tasks.navigation.kernel",
     robots=ROBOTS,
     behaviours=BEHAVIOURS,
-    actions=(
-        "move one cell ahead (a bump if blocked)",
-        "turn right",
-        "turn toward the goal (left if it is on the left, else right)",
-        "stay",
-    ),
     hand_order=HAND_ORDER,
     states=states,
     state_of_percept=state_of_percept,
     hand_activity=hand_activity,
-    kernel_params=kernel_params,
-    draw_world=draw_world,
-    trace=("x", "y", "heading", "distance"),
-    world=("grid", "goal", "start"),
+    kernel="coevo.tasks.navigation.kernel",
     reference="coevo.tasks.navigation.reference",
-    trajectory=trajectory,
     check=check,
-    figure="coevo.tasks.navigation.figure:trajectory_figure",
-    abbreviations=("GF", "AO", "SG", "St"),
-    colours=("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"),
-    description="Robots navigate a grid arena with obstacles to a goal (the paper's example).",
+    presentation=Presentation(
+        description="Robots navigate a grid arena with obstacles to a goal (the paper's example).",
+        actions=(
+            "move one cell ahead (a bump if blocked)",
+            "turn right",
+            "turn toward the goal (left if it is on the left, else right)",
+            "stay",
+        ),
+        abbreviations=("GF", "AO", "SG", "St"),
+        colours=("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"),
+        figure="coevo.tasks.navigation.figure:trajectory_figure",
+    ),
 )

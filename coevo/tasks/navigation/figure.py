@@ -24,6 +24,7 @@ def layout(config: dict):
     (None when the config is not a navigation one)."""
     from coevo.config import to_config
     from coevo.streams import stream
+    from coevo.tasks.navigation.kernel import draw_world
 
     try:
         sim = to_config(config, check=False).simulator
@@ -31,7 +32,7 @@ def layout(config: dict):
         return None
     if not isinstance(sim, NavigationConf):
         return None
-    grid, goal, start = TASK.draw_world(stream(int(config["seed"]), "replay"), 1, 1, sim)
+    grid, goal, start = draw_world(stream(int(config["seed"]), "replay"), 1, 1, sim)
     return grid[0, 0], (int(goal[0, 0, 0]), int(goal[0, 0, 1])), start[0, 0]
 
 

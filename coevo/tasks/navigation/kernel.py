@@ -8,6 +8,8 @@ heading (0 north, 1 east, 2 south, 3 west) and Manhattan distance to the goal. `
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from numba import njit
 
@@ -20,9 +22,55 @@ from coevo.tasks.navigation import (
     RIGHT,
     ROBOTS,
     SEEK_GOAL,
+    NavigationConf,
 )
 
 R = ROBOTS
+TRACE = ("x", "y", "heading", "distance")  # what record writes, per robot
+WORLD = ("grid", "goal", "start")  # the arrays draw_world returns, by name
+
+
+class KernelParams(NamedTuple):
+    progress: float
+    goal: float
+    time: float
+    bump: float
+
+
+def params(p: NavigationConf) -> KernelParams:
+    return KernelParams(float(p.progress), float(p.goal), float(p.time), float(p.bump))
+
+
+def draw_world(rng: np.random.Generator, trials: int, episodes: int, p: NavigationConf) -> tuple:
+    """Every episode's layout, from uniform draws: ``grid`` (T, E, size+2, size+2) uint8, 1 for a
+    wall or obstacle, indexed [y, x]; ``goal`` (T, E, 2) as (x, y); ``start`` (T, E, 3, 3) as
+    (x, y, heading) of each robot."""
+    n = trials * episodes
+    segments = rng.random((n, p.obstacles, 4))
+    goal_u = rng.random(n)
+    start_u = rng.random((n, ROBOTS, 2))
+    grid, goal, start = build_layouts(
+        segments, goal_u, start_u, int(p.size), int(p.max_length), int(p.min_distance)
+    )
+    size = p.size + 2
+    return (
+        grid.reshape(trials, episodes, size, size),
+        goal.reshape(trials, episodes, 2),
+        start.reshape(trials, episodes, ROBOTS, 3),
+    )
+
+
+def trajectory(columns: dict[str, np.ndarray], p: NavigationConf) -> dict[str, np.ndarray]:
+    """The replayed episode's table: integer cells and headings, and whether each robot is at the
+    goal (after the distance)."""
+    out = {}
+    for name, values in columns.items():
+        if name in ("x", "y", "heading", "distance"):
+            values = values.astype(np.int64)
+        out[name] = values
+        if name == "distance":
+            out["at_goal"] = values == 0
+    return out
 
 
 @njit(cache=True, inline="always")

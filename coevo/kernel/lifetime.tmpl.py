@@ -1,4 +1,4 @@
-"""The lifetime kernel (Table 1's inner loop), written once for every task.
+"""The lifetime kernel (Table 1's inner loop), written once for every task: a template.
 
 A trial is a team of robots sharing one behaviour set, living E episodes of S steps; each robot
 keeps its own Zero-Order table V and picks its own structure at the start of every episode. The
@@ -8,11 +8,15 @@ functions and the Zero-Order update vectorise across trials. All randomness is d
 (:func:`coevo.lifetime.draw_lifetimes`): the kernel is a pure function of its inputs, and the
 numbers do not depend on the number of threads or on how trials are cut into blocks.
 
-This file is a template. It names its task in one line (marked ``coevo:task``), the paper's
-lifting task; :func:`coevo.lifetime.kernel_for` writes a copy of it per task with that line
-replaced, into coevo's cache folder, so that numba compiles the task's functions into the loop by
-direct reference and caches the result on disk (a kernel taking the task's functions as arguments
-would recompile in every process).
+This file is a template, not a module (its name cannot be imported). It names its task in one
+line (marked ``coevo:task``); :mod:`coevo.kernel` writes a copy of it per task, with that line
+naming the task's kernel module, into coevo's cache folder, so that numba compiles the task's
+functions into the loop by direct reference and caches the result on disk (a kernel taking the
+task's functions as arguments would recompile in every process).
+
+Inputs and outputs are two named tuples of arrays and numbers (:class:`coevo.lifetime.Inputs`,
+:class:`coevo.lifetime.Outputs`), their fields documented there; the task's draws (``world``) and
+constants (``p``) come beside them, because numba's parallel loops take only flat named tuples.
 
 Array shapes: T trials, E episodes, R robots, K stochastic-search candidates, n behaviours (and
 layers), n! structures, P joint percepts, S steps, B trials in a block.
@@ -28,36 +32,30 @@ with selects instead of branches (the same first strict maximum).
 
 from __future__ import annotations
 
+from typing import NamedTuple  # noqa: F401  (the generated Params of a task)
+
+import coevo_task_kernel as task  # coevo:task
 import numpy as np
 from numba import njit, prange
 
 from coevo.agent.structure import exact_search, flat_value
-from coevo.tasks.lifting import kernel as task  # coevo:task
 
 DIRECT = 1024  # joint percepts up to which each robot's episode table maps percepts directly
 
 
 @njit(cache=True, error_model="numpy")
-def lifetimes(
-    lo, hi, masks, world, cand, tie_u, eps_u, eps_pick, learn, fixed, epsilon, exact, alpha,
-    perms, offsets, codes, p, steps, window, tally, ep_reward, structures, V, credit_sum,
-    credit_steps, trace, trace_ctrl, trace_reward,
-):  # fmt: skip
-    """The lifetimes of trials ``lo .. hi-1``.
-
-    Inputs: ``masks`` (T, P) uint8 activity bit masks of each trial's behaviour set; ``world``
-    the task's draws; ``cand`` (T, E, R, K); ``tie_u``, ``eps_u``, ``eps_pick`` (T, E, R);
-    ``fixed`` (R,) the structures used when not learning; ``alpha`` (E,); ``perms`` (n!, n),
-    ``offsets`` (n!, n) (:func:`coevo.agent.structure.value_offsets`) and ``codes`` (n!, 2**n)
-    (:func:`coevo.agent.subsumption.controller_codes`).
-    Outputs, written in place: ``ep_reward`` (T, E) mean team reward per step of each episode,
-    ``structures`` (T, E, R), ``V`` (T, R, n, n) each robot's Zero-Order table (its initial
-    values on entry). With ``tally``, from episode ``window`` on, ``credit_sum`` and
-    ``credit_steps`` (T, n) add up each behaviour's rewards and robot-steps while it controls.
-    With a non-empty ``trace`` (S+1, R, .) trial ``lo``'s first episode is recorded step by step
+def lifetimes(lo, hi, inp, world, p, out, trace, trace_ctrl, trace_reward):
+    """The lifetimes of trials ``lo .. hi-1`` (``inp``, ``out``: :class:`coevo.lifetime.Inputs`,
+    :class:`coevo.lifetime.Outputs`; ``world``, ``p``: the task's draws and constants). With a
+    non-empty ``trace`` (S+1, R, .) trial ``lo``'s first episode is recorded step by step
     (``task.record``), with the controlling layer and reward of every robot (``trace_ctrl``,
-    ``trace_reward``, (S+1, R)).
-    """
+    ``trace_reward``, (S+1, R))."""
+    masks, cand, tie_u, eps_u, eps_pick = inp.masks, inp.cand, inp.tie_u, inp.eps_u, inp.eps_pick
+    learn, fixed, epsilon, exact, alpha = inp.learn, inp.fixed, inp.epsilon, inp.exact, inp.alpha
+    perms, offsets, codes, steps = inp.perms, inp.offsets, inp.codes, inp.steps
+    window, tally = inp.window, inp.tally
+    ep_reward, structures, V = out.ep_reward, out.structures, out.V
+    credit_sum, credit_steps = out.credit_sum, out.credit_steps
     B = hi - lo
     E = ep_reward.shape[1]
     R = structures.shape[2]
@@ -120,7 +118,7 @@ def lifetimes(
                                 q = qc if better else q
                                 best = value if better else best
                 else:
-                    q = fixed[i]
+                    q = fixed[t, i]
                 structures[t, e, i] = q
         # each robot's tables for the episode, in a second pass: the searches above follow one
         # another closely enough for the processor to overlap their chains of comparisons
@@ -238,23 +236,17 @@ def _value5(V_flat, packed, p):
 
 
 @njit(cache=True, parallel=True, error_model="numpy")
-def evaluate(
-    block, masks, world, cand, tie_u, eps_u, eps_pick, learn, fixed, epsilon, exact, alpha,
-    perms, offsets, codes, p, steps, window, tally, ep_reward, structures, V, credit_sum,
-    credit_steps, trace, trace_ctrl, trace_reward,
-):  # fmt: skip
+def evaluate(block, inp, world, p, out):
     """Every trial's lifetime, in blocks of ``block`` trials spread over numba's threads. A
-    non-empty ``trace`` records the first episode of trial 0 (see :func:`lifetimes`): the one
+    non-empty ``out.trace`` records the first episode of trial 0 (see :func:`lifetimes`): the one
     compiled entry point serves runs and replays alike."""
-    T = masks.shape[0]
+    T = inp.masks.shape[0]
+    trace, trace_ctrl, trace_reward = out.trace, out.trace_ctrl, out.trace_reward
     no_trace, no_int, no_float = trace[:0], trace_ctrl[:0], trace_reward[:0]
     for j in prange((T + block - 1) // block):
         if j == 0:
             rec, rec_ctrl, rec_reward = trace, trace_ctrl, trace_reward
         else:
             rec, rec_ctrl, rec_reward = no_trace, no_int, no_float
-        lifetimes(
-            j * block, min(T, (j + 1) * block), masks, world, cand, tie_u, eps_u, eps_pick,
-            learn, fixed, epsilon, exact, alpha, perms, offsets, codes, p, steps, window, tally,
-            ep_reward, structures, V, credit_sum, credit_steps, rec, rec_ctrl, rec_reward,
-        )  # fmt: skip
+        lo, hi = j * block, min(T, (j + 1) * block)
+        lifetimes(lo, hi, inp, world, p, out, rec, rec_ctrl, rec_reward)

@@ -1,0 +1,126 @@
+"""The generator of the tasks' compiled kernels.
+
+The lifetime kernel is written once, as a template (``lifetime.tmpl.py`` beside this file, not an
+importable module). Numba compiles a function into a cached file only when the functions it calls
+are referred to directly, in real files (a kernel taking a task's functions as arguments would
+recompile in every process), so each task gets its own copy of the template, naming the task's
+kernel module, written into coevo's cache folder (``kernels/``) under a name that hashes the
+template and every file the copy compiles: an edited source never loads a stale compiled kernel.
+When a task's copy is written, the task's older copies and their compiled code are removed.
+
+:func:`module_for` gives the module of a task; numba compiles it on first use and caches the
+result beside it, keyed by numba on the file.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import sys
+from pathlib import Path
+from types import ModuleType
+
+TEMPLATE = Path(__file__).resolve().with_name("lifetime.tmpl.py")
+TASK_LINE = "import coevo_task_kernel as task  # coevo:task"
+_modules: dict[str, ModuleType] = {}
+
+
+def sources(task) -> list[Path]:
+    """The files a task's kernel compiles: coevo's agent modules (the method's functions it
+    calls) and every module of the task kernel's own package."""
+    found = importlib.util.find_spec(task.kernel)
+    if found is None or not found.origin:
+        raise ModuleNotFoundError(f"the task's kernel module {task.kernel} cannot be found")
+    agent = Path(__file__).resolve().parent.parent / "agent"
+    folders = [agent, Path(found.origin).resolve().parent]
+    return [p for folder in folders for p in sorted(folder.glob("*.py"))]
+
+
+def text(task) -> str:
+    """The template with the task's kernel module in its task line, and the named tuple of the
+    task's constants (``Params``: every number of its parameters, by name) for a kernel module
+    that defines no ``params`` of its own."""
+    template = TEMPLATE.read_text()
+    if TASK_LINE not in template:
+        raise RuntimeError(f"{TEMPLATE} lost its task line '{TASK_LINE}'")
+    line = f"import {task.kernel} as task  # from {TEMPLATE.name}"
+    return template.replace(TASK_LINE, f"{line}\n\n\n{params_class(task)}")
+
+
+def numbers(params) -> dict:
+    """The numbers of a task's parameters (int, float, bool), by name: what ``Params`` holds."""
+    from dataclasses import fields
+
+    values = {f.name: getattr(params, f.name) for f in fields(params)}
+    return {k: v for k, v in values.items() if isinstance(v, int | float | bool)}
+
+
+def params_class(task) -> str:
+    """The source of the ``Params`` named tuple of a task's default parameters' numbers."""
+    lines = [
+        "class Params(NamedTuple):",
+        '    """The task\'s numbers, as the kernel takes them."""',
+        "",
+    ]
+    for key, value in numbers(task.params()).items():
+        lines.append(f"    {key}: {type(value).__name__}")
+    return "\n".join(lines) + "\n"
+
+
+def name_of(task) -> str:
+    """The generated module's name: ``coevo_kernel_<task>_<digest of its inputs>``."""
+    from coevo.identity import kernel_digest
+
+    return f"coevo_kernel_{task.name}_{kernel_digest(sources(task), text(task))}"
+
+
+def folder() -> Path:
+    from coevo import cache
+
+    return cache.folder("kernels")
+
+
+def module_for(task) -> ModuleType:
+    """The kernel module of ``task``, written (once) and imported."""
+    if task.kernel in _modules:
+        return _modules[task.kernel]
+    name = name_of(task)
+    path = folder() / f"{name}.py"
+    if not path.exists():
+        _write_once(path, text(task))
+        prune(task, keep=name)
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    _modules[task.kernel] = module
+    return module
+
+
+def prune(task, keep: str) -> list[Path]:
+    """Remove the task's generated modules other than ``keep``, and their compiled code (numba's
+    index and data files in ``__pycache__``); returns what was removed."""
+    removed = []
+    head = f"coevo_kernel_{task.name}_"
+    for path in folder().glob(f"{head}*.py"):
+        if path.stem != keep and len(path.stem) == len(keep):
+            removed.append(path)
+    cached = folder() / "__pycache__"
+    for old in list(removed):
+        removed += list(cached.glob(f"{old.stem}.*")) if cached.is_dir() else []
+    for path in removed:
+        path.unlink(missing_ok=True)
+    return removed
+
+
+def _write_once(path: Path, source: str) -> None:
+    """Create ``path`` with ``source`` unless it exists; never rewrite it (numba keys its cache
+    on the file's time stamp), and never leave a half-written file under that name."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(source)
+    try:
+        os.link(tmp, path)
+    except FileExistsError:
+        pass
+    finally:
+        tmp.unlink(missing_ok=True)
