@@ -14,6 +14,10 @@ _API = ("run", "sweep", "load")
 
 
 def __getattr__(name: str):
+    if name == "load":
+        from coevo.analysis.load import load
+
+        return load
     if name in _API:
         from coevo import api
 

@@ -31,7 +31,7 @@ def load(root: Path | str):
 def plan_run(overrides: Sequence[str] = (), out: Path | str = "outputs"):
     """The job of ``coevo run OVERRIDES --out OUT``: composed, validated, folded and placed
     (:class:`coevo.job.Job`); nothing is written."""
-    from coevo.config.compose import compose
+    from coevo.config.composition import compose
     from coevo.config.overrides import check_single
     from coevo.job import make_job
 
@@ -74,7 +74,7 @@ class SweepPlan:
 def plan_sweep(overrides: Sequence[str] = (), out: Path | str = "outputs", force: bool = False):
     """The plan of ``coevo sweep OVERRIDES --out OUT``: every run composed, validated, folded and
     placed, its folder's state read, and the resume decision made; nothing is written."""
-    from coevo.sweep import decide, plan, states_of
+    from coevo.sweeps import decide, plan, states_of
 
     jobs = plan(list(overrides), out)
     states = states_of(jobs)
@@ -97,7 +97,7 @@ def sweep(
     all cores, at most one a run) and return the results of all its runs. RunsFailed after the
     others are done if some failed."""
     from coevo.results.durable import check_writable
-    from coevo.sweep import check_scheduler, execute
+    from coevo.sweeps import check_scheduler, execute
 
     planned = plan_sweep(overrides, out, force)
     check_writable(out)

@@ -1,10 +1,12 @@
 """What makes a run stale, and what every cache is keyed on: the one place that decides it.
 
 - :func:`code_digest` (in every manifest): the syntax trees of the code that computes a run's
-  numbers: :data:`SCIENCE` and every coevo module it imports (found by reading the imports, so
-  no list is kept by hand), and every module of the run's task's own package, wherever it is
-  installed (a plug-in task is part of its runs' identity as coevo's own tasks are). Comments,
-  docstrings and formatting do not change it; a folder made by other code is stale and redone.
+  numbers: :data:`SCIENCE`, the task's own modules, and every coevo module these import (found by
+  reading the imports, so no list is kept by hand); every module of the task's own package,
+  wherever it is installed (a plug-in task is part of its runs' identity as coevo's own tasks
+  are); and the kernel template (:data:`coevo.kernel.TEMPLATE`, read as text, not imported).
+  Comments, docstrings and formatting do not change it; a folder made by other code is stale and
+  redone.
 - :func:`installation_digest`: the bytes of the whole installed coevo package (its sources and
   ``conf/``), of every task package that can be loaded, and the versions of Python, Hydra and
   OmegaConf: the key of the caches of compositions and sweep expansions (:mod:`coevo.cache`).
@@ -27,6 +29,7 @@ from coevo import cache as cache_files
 SCIENCE = "coevo.experiment"  # a run's numbers come from this module and what it imports
 PACKAGE = Path(__file__).resolve().parent  # the installed coevo package
 _SCOPES = (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)
+_RULES = b"2"  # the version of what a memo entry holds (part of its key)
 
 
 def normalised(text: str) -> str:
@@ -46,12 +49,16 @@ def _is_docstring(statement: ast.stmt) -> bool:
     )
 
 
-def imports(text: str, module: str) -> set[str]:
+def imports(text: str, module: str, functions: bool = True) -> set[str]:
     """The modules a module's source imports (absolute names; ``from a import b`` gives ``a`` and
-    ``a.b``, which may be a module)."""
+    ``a.b``, which may be a module); with ``functions`` False only the module-level ones (a
+    package's ``__init__`` runs those when any submodule is imported; the ones inside its
+    functions, such as lazy attributes, run only when called)."""
     out: set[str] = set()
     package = module.rsplit(".", 1)[0] if "." in module else ""
-    for node in ast.walk(ast.parse(text)):
+    tree = ast.parse(text)
+    nodes = ast.walk(tree) if functions else _module_level(tree)
+    for node in nodes:
         if isinstance(node, ast.Import):
             out.update(alias.name for alias in node.names)
         elif isinstance(node, ast.ImportFrom):
@@ -63,6 +70,17 @@ def imports(text: str, module: str) -> set[str]:
             out.add(base)
             out.update(f"{base}.{alias.name}" for alias in node.names)
     return out
+
+
+def _module_level(tree: ast.Module):
+    """The statements of a module outside its functions (classes and blocks included)."""
+    todo = list(tree.body)
+    while todo:
+        node = todo.pop()
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.Lambda):
+            continue
+        yield node
+        todo.extend(ast.iter_child_nodes(node))
 
 
 def module_file(name: str) -> Path | None:
@@ -89,11 +107,12 @@ class _Memo:
 
     def entry(self, path: Path, module: str) -> dict:
         data = path.read_bytes()
-        key = hashlib.sha256(data + module.encode()).hexdigest()
+        key = hashlib.sha256(data + module.encode() + _RULES).hexdigest()
         if key not in self.fresh:
             text = data.decode("utf-8")
             tree = hashlib.sha256(normalised(text).encode()).hexdigest()
-            self.fresh[key] = {"tree": tree, "imports": sorted(imports(text, module))}
+            functions = path.name != "__init__.py"
+            self.fresh[key] = {"tree": tree, "imports": sorted(imports(text, module, functions))}
         return self.fresh[key]
 
     def save(self) -> None:
@@ -103,27 +122,39 @@ class _Memo:
 
 
 def _module_name(path: Path) -> str:
+    if not _within(path):
+        return path.stem
     parts = path.relative_to(PACKAGE).with_suffix("").parts
     parts = parts[:-1] if parts[-1] == "__init__" else parts
     return ".".join(("coevo", *parts))
 
 
-def science_files(memo: _Memo | None = None) -> list[Path]:
-    """:data:`SCIENCE` and every coevo module it imports, directly or not (with the packages'
-    ``__init__`` files, which every import of a submodule runs)."""
+def science_files(roots=(SCIENCE,), memo: _Memo | None = None) -> list[Path]:
+    """The modules ``roots`` (names) and every coevo module they import, directly or not (with
+    the packages' ``__init__`` files, which every import of a submodule runs, and the modules
+    their module-level code imports)."""
     memo = memo or _Memo()
     seen: dict[str, Path] = {}
-    todo = [SCIENCE]
+    todo = list(roots)
     while todo:
         name = todo.pop()
-        path = module_file(name)
+        path = module_file(name) if name.split(".")[0] == "coevo" else _spec_file(name)
         if path is None or name in seen:
             continue
         seen[name] = path
         parents = [".".join(name.split(".")[:i]) for i in range(1, name.count(".") + 1)]
-        todo.extend([*parents, *memo.entry(path, _module_name(path))["imports"]])
+        found = memo.entry(path, name)["imports"]
+        todo.extend([*parents, *(m for m in found if m.split(".")[0] == "coevo")])
     memo.save()
     return sorted(set(seen.values()))
+
+
+def _spec_file(name: str) -> Path | None:
+    try:
+        found = importlib.util.find_spec(name)
+    except (ImportError, ValueError):
+        return None
+    return Path(found.origin).resolve() if found is not None and found.origin else None
 
 
 def task_modules(task) -> list[str]:
@@ -157,9 +188,11 @@ def code_digest(task_name: str) -> str:
     """12 hex digits: the normalised syntax trees of the science sources and of the task's own
     package (see the module docstring)."""
     from coevo import tasks
+    from coevo.kernel import TEMPLATE
 
+    task = tasks.get(task_name)
     memo = _Memo()
-    files = [*science_files(memo), *task_files(tasks.get(task_name))]
+    files = [*science_files((SCIENCE, *task_modules(task)), memo), *task_files(task), TEMPLATE]
     digest = hashlib.sha256()
     for path in sorted(set(files), key=_label):
         entry = memo.entry(path, _module_name(path) if _within(path) else path.stem)

@@ -14,7 +14,7 @@ from functools import cached_property
 from pathlib import Path
 
 from coevo.config.convert import config_hash, to_config
-from coevo.config.defaults import defaults
+from coevo.config.case_defaults import defaults
 from coevo.config.effective import fold
 from coevo.errors import ResultsError
 from coevo.results import durable, layout, state, tables
@@ -89,6 +89,7 @@ def execute(
     threads: int | None = None,
     on_generation: Callable[[dict], None] | None = None,
     on_state: Callable[[str], None] | None = None,
+    announce: Callable[[str], None] | None = None,
 ) -> Done:
     """Run ``job`` unless its folder is complete (or ``force``); returns what was done.
 
@@ -97,7 +98,8 @@ def execute(
     ResultsError unless ``force``. ``on_state(state)`` is called before computing. The new run is
     built in the staging area and swapped in once its manifest is written: an interrupted, failed
     or killed job leaves the folder as it was. A failure marks a folder that holds no run as
-    failed, under the lock. ResultsError (one line) if the folder cannot be written."""
+    failed, under the lock. ResultsError (one line) if the folder cannot be written.
+    ``announce(line)``: told when the task's kernel is compiled (a first use)."""
     from coevo.experiment import run
 
     cfg = to_config(job.config)
@@ -119,7 +121,7 @@ def execute(
         if on_state is not None:
             on_state(now)
         try:
-            result = run(cfg, threads=threads, on_generation=on_generation)
+            result = run(cfg, threads=threads, on_generation=on_generation, announce=announce)
             who = tables.identity(job.config, job.variant)
             manifest = tables.write_run(staging, result, job.config, who, job.overrides, job.code)
             state.finish(staging)

@@ -107,14 +107,14 @@ def kernel_module(task: Task):
 
 def kernel_params(task: Task, params) -> tuple:
     """The named tuple of constants the task's numba functions take: its kernel module's
-    ``params(P)``, or every number of the parameters, by name (the generated kernel's
-    ``Params``)."""
-    from coevo.kernel import module_for, numbers
-
+    ``params(P)``, else its ``Params`` named tuple filled from the parameters by field name, else
+    an empty tuple."""
     module = kernel_module(task)
     if hasattr(module, "params"):
         return module.params(params)
-    return module_for(task).Params(**numbers(params))
+    if hasattr(module, "Params"):
+        return module.Params(**{name: getattr(params, name) for name in module.Params._fields})
+    return ()
 
 
 def trace_names(task: Task) -> tuple[str, ...]:

@@ -161,7 +161,7 @@ def test_trajectory_records_one_episode(runs):
     t = runs["evolve_learn"].trajectory
     steps = 20  # simulator.steps in the small config
     assert len(t) == (steps + 1) * 3
-    assert list(t.columns[:2]) == ["case", "seed"]
+    assert list(t.columns[:2]) == ["step", "robot"]  # the identity is the writer's to add
     assert (t.query("step == 0")["controlling"] == "none").all()
     names = {"PushMore", "DontGoFast", "Stop", "HurryUp", "SlowDown", "none"}
     assert set(t["controlling"]) <= names

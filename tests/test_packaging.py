@@ -40,7 +40,7 @@ def test_wheel_contains_the_configs(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
     for conf in (ROOT / "conf").rglob("*.yaml"):
         assert f"coevo/conf/{conf.relative_to(ROOT / 'conf').as_posix()}" in names
-    assert "coevo/cli.py" in names
+    assert "coevo/cli/__init__.py" in names and "coevo/kernel/lifetime.tmpl.py" in names
     assert "coevo/analysis/templates/report.html.j2" in names  # coevo report's page
 
 
@@ -51,22 +51,26 @@ def test_installed_wheel_composes_and_caches_outside_the_package(wheel, tmp_path
     code = (
         "import coevo, coevo.config as c\n"
         "print(c.conf_dir())\n"
-        "print(c.compose(['case=hand_fixed']).case)\n"
-        "from coevo.tasks.lifting.kernel import tilt_slope\n"
-        "print(tilt_slope(0.0, 1.0, 0.5, 1.0))\n"
+        "print(c.compose(['case=hand_fixed'])['case'])\n"
     )
-    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "PYTHONPATH")}
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("NUMBA_CACHE_DIR", "PYTHONPATH", "COEVO_CACHE_DIR")}  # fmt: skip
     env.update(PYTHONPATH=str(site), XDG_CACHE_HOME=str(cache))
     done = subprocess.run(
-        [sys.executable, "-c", code],
-        cwd=tmp_path,
-        env=env,
-        capture_output=True,
-        text=True,
+        [sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True,
         check=True,
-    )
-    conf, case, slope = done.stdout.split()
+    )  # fmt: skip
+    conf, case = done.stdout.split()
     assert Path(conf) == site / "coevo" / "conf"
-    assert case == "hand_fixed" and float(slope) == 1.0
-    assert list((cache / "coevo").rglob("*.nbi")), "numba cache written to the user cache"
+    assert case == "hand_fixed"
+    compiled = (  # as a command would: the command line points numba at coevo's cache folder
+        "from coevo.cli import main\nassert main(['cache']) == 0\n"
+        "import numpy as np\nfrom coevo.evolution.pools import breed\n"
+        "breed(np.zeros((3, 2, 2)), np.zeros(3), np.random.default_rng(0), elites=1,\n"
+        "      p_crossover=0.5, p_hard=0.1, p_soft=0.1, soft_scale=0.1, init_sigma=1.0)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", compiled], cwd=tmp_path, env=env,
+                          capture_output=True, text=True)  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert list((cache / "coevo").rglob("*.nbi")), "numba cache written to coevo's cache folder"
     assert not list(site.rglob("*.nbi")), "nothing written inside the installed package"

@@ -154,7 +154,7 @@ def check_run(run: Path | str) -> Champion:
     run = Path(run)
     if not run.is_dir():
         raise AnalysisError(f"--run {run} does not exist")
-    complete, _ = R.find_runs(run)
+    complete = R.find_runs(run).complete
     if not any(r.path.resolve() == run.resolve() for r in complete):
         marked = any((run / n).exists() for n in (R.CONFIG, R.MANIFEST, R.FAILED))
         why = skip_reason(run) if marked else "no config.yaml or manifest.json in it"
@@ -197,9 +197,9 @@ def trajectory_function(task_name: str) -> Callable[..., Figure] | None:
     from coevo import tasks
 
     task = tasks.get(task_name)
-    if task.figure is None:
+    if task.presentation.figure is None:
         return None
-    module, _, name = task.figure.partition(":")
+    module, _, name = task.presentation.figure.partition(":")
     return getattr(importlib.import_module(module), name)
 
 

@@ -1,11 +1,13 @@
 """The ``coevo`` command line: one module a command, each a thin layer over the library (what a
 command does, a notebook can do: :mod:`coevo.api`). It parses, reports and exits: every
-:class:`~coevo.errors.CoevoError` is caught here, once, and becomes one line on stderr and its
-exit code (2: bad input, nothing written; 1: work failed or could not go on; 130: interrupted)."""
+:class:`~coevo.errors.CoevoError` is caught once, by :class:`Commands`, and becomes one line on
+stderr and its exit code (2: bad input, nothing written; 1: work failed or could not go on; 130:
+interrupted); :func:`main` does the same for click's usage errors."""
 
 from __future__ import annotations
 
 import contextlib
+import os
 import sys
 from typing import Annotated
 
@@ -15,9 +17,24 @@ from rich.markup import escape
 from coevo import __version__
 from coevo.cli import bench, cache, optimum, plot, run, sweep, tasks, verify
 from coevo.cli.common import err, out
+from coevo.errors import CoevoError
+
+
+class Commands(typer.core.TyperGroup):
+    """coevo's commands: a CoevoError from any of them is caught here, once, and becomes one
+    line on stderr and its exit code."""
+
+    def invoke(self, ctx):
+        try:
+            return super().invoke(ctx)
+        except CoevoError as exc:
+            err.print(f"[bold red]error:[/] {escape(str(exc))}", soft_wrap=True)
+            raise typer.Exit(exc.code) from None
+
 
 app = typer.Typer(
     name="coevo",
+    cls=Commands,
     help="Hybrid behaviour co-evolution and structure learning (Farahmand et al., IEEE CEC "
     "2006): run the paper's experiments, sweep them, plot them, report them.",
     no_args_is_help=True,
@@ -52,16 +69,19 @@ def _main(
 
 
 def main(args: list[str] | None = None) -> int:
-    """Run the command line on ``args`` (default: ``sys.argv``); returns the exit code."""
-    from coevo.errors import CoevoError
+    """Run the command line on ``args`` (default: ``sys.argv``); returns the exit code. The
+    command line keeps numba's compiled code in coevo's cache folder (``NUMBA_CACHE_DIR``, unless
+    it is set), so that ``coevo cache clear`` clears all of it and an installed package is never
+    written into."""
+    from coevo import cache
 
+    os.environ.setdefault("NUMBA_CACHE_DIR", str(cache.root() / "numba"))
     try:
         code = app(args=args, standalone_mode=False)
-    except CoevoError as exc:
-        err.print(f"[bold red]error:[/] {escape(str(exc))}", soft_wrap=True)
-        return exc.code
     except typer.Exit as exc:
         return exc.exit_code
+    except SystemExit as exc:  # typer's completion options leave with sys.exit
+        return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
     except typer.TyperException as exc:  # click's (vendored by typer) usage and parameter errors
         if type(exc).__name__ == "NoArgsIsHelpError":
             out.print(exc.format_message(), markup=False)

@@ -15,7 +15,9 @@ from rich.console import Console
 from rich.markup import escape
 
 # Piped output (no terminal) gets 120 columns rather than rich's 80, so tables stay readable.
-err = Console(stderr=True, highlight=False, width=None if sys.stderr.isatty() else 120)
+err = Console(
+    stderr=True, highlight=False, soft_wrap=True, width=None if sys.stderr.isatty() else 120
+)
 out = Console(highlight=False, soft_wrap=True, width=None if sys.stdout.isatty() else 120)
 
 

@@ -71,7 +71,7 @@ def command(
     from coevo import api
     from coevo.job import execute
     from coevo.results import MANIFEST
-    from coevo.results.durable import check_writable, disk_full, reason
+    from coevo.results.durable import check_writable, disk_full
 
     words = list(overrides or [])
     if cfg:
@@ -103,17 +103,20 @@ def command(
 
         try:
             done = execute(job, force=force, threads=threads or None, on_generation=on_generation,
-                           on_state=on_state)  # fmt: skip
+                           on_state=on_state, announce=note)  # fmt: skip
         except KeyboardInterrupt:
             bar.stop()
             kept = "the run it held before" if (job.path / MANIFEST).exists() else "no run"
-            err.print(f"[bold red]interrupted[/]: {escape(str(job.path))} is as it was: {kept}")
+            err.print(
+                f"[bold red]interrupted[/]: {escape(str(job.path))} is as it was: {kept}",
+                soft_wrap=True,
+            )
             raise typer.Exit(130) from None
         except OSError as exc:  # e.g. a full disk while writing the tables
             bar.stop()
             what = "the disk is full" if disk_full(exc) else "cannot write"
-            fail(f"{what} ({reason(exc)}) while writing {job.path}; it is as it was before: fix "
-                 "that and run the same command again", code=1)  # fmt: skip
+            fail(f"{what} ({exc.strerror or exc}) while writing {job.path}; it is as it was before: "
+                 "fix that and run the same command again", code=1)  # fmt: skip
     if not done.computed:
         for n in job.notes:
             note(f"note: {n}; the run is the one without it")

@@ -62,7 +62,7 @@ def command(
     from coevo import api
     from coevo.errors import Stopped
     from coevo.results.durable import check_writable
-    from coevo.sweep import check_scheduler, execute
+    from coevo.sweeps import check_scheduler, execute
 
     if backend not in ("loky", "dask"):
         fail(f"--backend {backend} is unknown; choose one of: loky, dask")
@@ -106,6 +106,7 @@ def command(
             outcomes = execute(
                 todo, n_jobs=n_jobs, backend=backend, scheduler=scheduler,
                 threads=threads or None, force=force, on_outcome=on_outcome, on_wait=on_wait,
+                announce=note,
             )  # fmt: skip
         except KeyboardInterrupt:
             bar.stop()
@@ -123,7 +124,9 @@ def command(
         f"{len(failed)} failed"
     )
     for o in failed:
-        err.print(f"[bold red]failed:[/] {escape(f'{o.label}: {o.error} ({o.path})')}")
+        err.print(
+            f"[bold red]failed:[/] {escape(f'{o.label}: {o.error} ({o.path})')}", soft_wrap=True
+        )
     if failed:
         fail(f"{len(failed)} run(s) failed; run the same command again to retry them", code=1)
 
@@ -132,7 +135,8 @@ def interrupted(todo) -> NoReturn:
     done = sum(job.status() == "complete" for job in todo)
     err.print(
         f"[bold red]interrupted[/]: {done} of {len(todo)} runs finished and kept; run the same "
-        "command again to resume"
+        "command again to resume",
+        soft_wrap=True,
     )
     raise typer.Exit(130)
 

@@ -2,16 +2,16 @@
 over ``conf/``, the checks made before any work, the effective config, and conversions.
 
 - :mod:`~coevo.config.schema`: the dataclasses, their defaults and the cases;
-- :mod:`~coevo.config.compose`: Hydra's Compose API, the composition cache, one-line errors;
+- :mod:`~coevo.config.composition`: Hydra's Compose API, the composition cache, one-line errors;
 - :mod:`~coevo.config.validate`: ranges and rules between keys;
 - :mod:`~coevo.config.effective`: keys a case ignores, folded to its defaults;
-- :mod:`~coevo.config.defaults`: the default config of a case of a task;
+- :mod:`~coevo.config.case_defaults`: the default config of a case of a task;
 - :mod:`~coevo.config.convert`: dicts and typed configs, hashes, flat keys;
 - :mod:`~coevo.config.overrides`: the keys of overrides, and the checks before composing;
 - :mod:`~coevo.config.groups`: the config groups and ``conf/``.
 """
 
-from coevo.config.compose import compose, compose_many
+from coevo.config.composition import compose, compose_many
 from coevo.config.convert import (
     config_hash,
     flatten,
@@ -20,7 +20,7 @@ from coevo.config.convert import (
     to_config,
     to_dict,
 )
-from coevo.config.defaults import defaults
+from coevo.config.case_defaults import defaults
 from coevo.config.groups import conf_dir, groups
 from coevo.config.schema import (
     CASES,

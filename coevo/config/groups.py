@@ -1,5 +1,5 @@
 """Where coevo's config files are, and the config groups with their options: what ``--help``
-needs, without importing OmegaConf, numpy or any task (:mod:`coevo.config.compose` does the
+needs, without importing OmegaConf, numpy or any task (:mod:`coevo.config.composition` does the
 rest). The groups ``behaviours``, ``structure`` and ``ga`` are files of ``conf/``; ``case`` comes
 from :data:`coevo.config.schema.CASES` and ``simulator`` from the task registry."""
 

@@ -37,34 +37,11 @@ def sources(task) -> list[Path]:
 
 
 def text(task) -> str:
-    """The template with the task's kernel module in its task line, and the named tuple of the
-    task's constants (``Params``: every number of its parameters, by name) for a kernel module
-    that defines no ``params`` of its own."""
+    """The template with the task's kernel module in its task line."""
     template = TEMPLATE.read_text()
     if TASK_LINE not in template:
         raise RuntimeError(f"{TEMPLATE} lost its task line '{TASK_LINE}'")
-    line = f"import {task.kernel} as task  # from {TEMPLATE.name}"
-    return template.replace(TASK_LINE, f"{line}\n\n\n{params_class(task)}")
-
-
-def numbers(params) -> dict:
-    """The numbers of a task's parameters (int, float, bool), by name: what ``Params`` holds."""
-    from dataclasses import fields
-
-    values = {f.name: getattr(params, f.name) for f in fields(params)}
-    return {k: v for k, v in values.items() if isinstance(v, int | float | bool)}
-
-
-def params_class(task) -> str:
-    """The source of the ``Params`` named tuple of a task's default parameters' numbers."""
-    lines = [
-        "class Params(NamedTuple):",
-        '    """The task\'s numbers, as the kernel takes them."""',
-        "",
-    ]
-    for key, value in numbers(task.params()).items():
-        lines.append(f"    {key}: {type(value).__name__}")
-    return "\n".join(lines) + "\n"
+    return template.replace(TASK_LINE, f"import {task.kernel} as task  # from {TEMPLATE.name}")
 
 
 def name_of(task) -> str:

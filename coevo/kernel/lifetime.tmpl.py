@@ -32,8 +32,6 @@ with selects instead of branches (the same first strict maximum).
 
 from __future__ import annotations
 
-from typing import NamedTuple  # noqa: F401  (the generated Params of a task)
-
 import coevo_task_kernel as task  # coevo:task
 import numpy as np
 from numba import njit, prange

@@ -15,7 +15,7 @@ def mislabelled(runs: Sequence[Run]) -> list[Path]:
     wrote an empty one from sweep workers."""
     import pyarrow.parquet as pq
 
-    from coevo.config.defaults import defaults_or_none
+    from coevo.config.case_defaults import defaults_or_none
 
     out = []
     for run in runs:

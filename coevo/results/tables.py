@@ -17,7 +17,8 @@ from typing import NamedTuple
 import numpy as np
 
 from coevo import __version__
-from coevo.results.durable import file_record, fsync, write_atomic, write_json
+from coevo.results import durable
+from coevo.results.durable import file_record, fsync, write_json
 from coevo.results.layout import CHAMPION, MANIFEST, PART, TABLES, table_file
 
 
@@ -133,7 +134,7 @@ def write_run(
     for name in TABLES:
         table = arrow_table(identify(result.tables[name], who))
         part = staging / (table_file(name) + PART)
-        write_atomic(part, lambda tmp, t=table: write_parquet(t, tmp))
+        durable.write_atomic(part, lambda tmp, t=table: write_parquet(t, tmp))
     write_json(staging / CHAMPION, result.champion)
     fsync(staging)
     files = {}

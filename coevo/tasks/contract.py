@@ -13,10 +13,11 @@ structure, and, apart, how it is shown (:class:`Presentation`).
 **The kernel module** (``Task.kernel``, a :class:`KernelModule`): numba functions
 (``@njit(cache=True)``) that the generic lifetime kernel calls by direct reference, each acting on
 a *block* of trials at once (arrays batch-last: ``(robots, block)``), and ``draw_world``. Its
-optional attributes: ``params(P)``, the named tuple of constants the numba functions take
-(default: every number of the parameters, by name); ``TRACE``, the names of what ``record``
-writes; ``trajectory(columns, P)``, the replayed episode's table (units, derived columns);
-``BLOCK``, the most trials a block steps together (default 64).
+optional attributes: ``Params``, the named tuple of constants the numba functions take, filled
+from the parameters by field name (or ``params(P)``, a function that makes it, for derived
+constants); ``TRACE``, the names of what ``record`` writes; ``trajectory(columns, P)``, the
+replayed episode's table (units, derived columns); ``BLOCK``, the most trials a block steps
+together (default 64).
 
 **The reference module** (``Task.reference``, optional, a :class:`ReferenceModule`): the task
 written plainly, one trial at a time, against which ``coevo tasks --check`` and the tests hold the

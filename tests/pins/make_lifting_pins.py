@@ -80,8 +80,11 @@ def pin(result) -> dict:
         "trials": frame_digests(result.trials, trial_cols),
         "trajectory": frame_digests(
             result.trajectory,
-            [c for c in result.trajectory if c not in ("task", "case", "variant", "group_hash",
-                                                      "config_hash")],
+            [
+                c
+                for c in result.trajectory
+                if c not in ("task", "case", "variant", "group_hash", "config_hash")
+            ],
         ),
         "champion": hashlib.sha256(json.dumps(champion, sort_keys=True).encode()).hexdigest(),
     }

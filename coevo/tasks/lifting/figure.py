@@ -1,5 +1,5 @@
 """The lifting task's trajectory figure (the paper's Fig. 4): one episode of a champion, as
-``coevo plot`` draws it through ``TASK.figure``. Imported only to draw (matplotlib)."""
+``coevo plot`` draws it through ``TASK.presentation.figure``. Imported only to draw (matplotlib)."""
 
 from __future__ import annotations
 

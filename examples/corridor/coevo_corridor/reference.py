@@ -1,8 +1,8 @@
-"""The corridor written plainly, one trial at a time: the oracle the kernel is tested against."""
+"""The corridor written plainly, one trial at a time: the oracle its kernel is held against."""
 
 from __future__ import annotations
 
-FORWARD, BACK, HOLD = range(3)
+from coevo_corridor import BACK, DASH, FORWARD, HOLD
 
 
 def reset(world, t, e, sim):
@@ -12,12 +12,19 @@ def reset(world, t, e, sim):
 
 def behaviour_state(state, i, b, sim):
     goal, x = state["goal"], state["x"][i]
-    condition = {FORWARD: goal > x, BACK: goal < x, HOLD: goal == x}[b]
-    return 1 if condition else 0
+    ahead = goal - x
+    return {
+        DASH: int(ahead >= 2),
+        FORWARD: int(ahead >= 1),
+        BACK: int(ahead < 0),
+        HOLD: int(ahead == 0),
+    }[b]
 
 
 def act(state, i, b, sim):
-    if b == FORWARD:
+    if b == DASH:
+        state["x"][i] = min(state["x"][i] + 2, sim.length - 1)
+    elif b == FORWARD:
         state["x"][i] = min(state["x"][i] + 1, sim.length - 1)
     elif b == BACK:
         state["x"][i] = max(state["x"][i] - 1, 0)

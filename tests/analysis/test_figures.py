@@ -23,6 +23,7 @@ from coevo.analysis.load import load
 from coevo.analysis.plot import analyse
 from coevo.analysis.stats import bootstrap_ci
 from coevo.tasks import lifting
+from coevo.tasks.contract import Presentation
 
 HAND = list(lifting.HAND_ORDER)
 
@@ -231,7 +232,7 @@ def test_structures_for_any_number_of_behaviours_wrap_into_rows(groups) -> None:
     """A task of 7 behaviours: columns in its hand order, at most 4 panels a row."""
     names = ("A", "B", "C", "D", "E", "F", "Gee")
     task = dataclasses.replace(
-        lifting.TASK, behaviours=names, hand_order=names[::-1], abbreviations=(), colours=()
+        lifting.TASK, behaviours=names, hand_order=names[::-1], presentation=Presentation()
     )
     template = groups[0]
     many = []

@@ -19,7 +19,7 @@ from coevo.config import ConfigError, compose, to_config
 from coevo.tasks.check import check_task
 from coevo.tasks.contract import conformance
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CORRIDOR = ROOT / "examples" / "corridor"
 CASES = ("evolve_learn", "evolve_fixed", "hand_learn", "hand_fixed")
 
@@ -62,7 +62,8 @@ def test_conformance_catches_a_broken_description():
 
     lifting = tasks.get("lifting")
     assert conformance(replace(lifting, hand_order=lifting.hand_order[:-1]))
-    assert conformance(replace(lifting, actions=("only one",)))
+    shown = replace(lifting.presentation, actions=("only one",))
+    assert conformance(replace(lifting, presentation=shown))
     bad_map = replace(lifting, state_of_percept=lambda p: np.full((5, 72), 9))
     assert any("outside" in p for p in conformance(bad_map))
     with pytest.raises(tasks.TaskError, match="hand_order"):
@@ -81,13 +82,15 @@ def test_the_entry_point_task_runs_the_four_cases(corridor, case):
     from coevo.experiment import run
 
     cfg = to_config(compose(["simulator=corridor", f"case={case}", *SMALL]))
-    assert cfg.simulator.length == 10 and cfg.structure.order == ["Hold", "Back", "Forward"]
+    assert cfg.simulator.length == 12
+    assert cfg.structure.order == ["Hold", "Back", "Forward", "Dash"]
     result = run(cfg)
     assert len(result.generations) == 3
-    assert {"ind_Forward", "ind_Back", "ind_Hold"} <= set(result.trials)
-    assert set(result.trajectory["controlling"]) <= {"Forward", "Back", "Hold", "none"}
+    assert {"ind_Dash", "ind_Forward", "ind_Back", "ind_Hold"} <= set(result.trials)
+    assert set(result.trajectory["controlling"]) <= {"Dash", "Forward", "Back", "Hold", "none"}
     if case == "hand_fixed":  # the hand design walks to the goal and holds: reward 1 a step there
         assert (result.trajectory.groupby("robot")["reward"].last() == 1.0).all()
+        assert "Dash" not in set(result.trajectory["controlling"])  # below Forward, it never acts
 
 
 def test_the_entry_point_task_from_the_command_line(corridor, tmp_path):
@@ -100,10 +103,10 @@ def test_the_entry_point_task_from_the_command_line(corridor, tmp_path):
     (manifest,) = (tmp_path / "hand_learn").glob("simulator=corridor,*/seed=0/manifest.json")
     assert "simulator.steps" not in manifest.parent.parent.name  # named against its own defaults
     bad = subprocess.run(
-        [*cmd, "simulator.length=1", "--out", str(tmp_path)],
+        [*cmd, "simulator.length=2", "--out", str(tmp_path)],
         env=env,
         capture_output=True,
         text=True,
     )
-    assert bad.returncode == 2 and "simulator.length=1 is out of range" in bad.stderr
+    assert bad.returncode == 2 and "simulator.length=2 is out of range" in bad.stderr
     assert "Traceback" not in bad.stderr

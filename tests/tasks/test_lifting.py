@@ -16,6 +16,7 @@ from coevo.tasks.lifting import (
     STOP,
     LiftingConf,
 )
+from coevo.tasks.lifting import kernel as lifting_kernel
 from coevo.tasks.lifting.kernel import (
     apply_action,
     ranks,
@@ -159,14 +160,14 @@ def test_hand_design_keeps_velocity_under_any_v_max():
 
 def test_draw_world_is_table_5_initial_heights():
     rng = np.random.default_rng(0)
-    (z,) = lifting.draw_world(rng, 40, 5, LiftingConf(z_init=[1.5, 2.5]))
+    (z,) = lifting_kernel.draw_world(rng, 40, 5, LiftingConf(z_init=[1.5, 2.5]))
     assert z.shape == (40, 5, 3) and (z >= 1.5).all() and (z <= 2.5).all()
     assert z.std() > 0.2  # spread over the interval, not a constant
 
 
 def test_rewards_stay_within_the_bounds_of_eq_20():
     rng = np.random.default_rng(0)
-    p = lifting.kernel_params(PAPER)
+    p = lifting_kernel.params(PAPER)
     for k in (1, 4, 100):
         for g_prev, g_now, zi, v in rng.uniform([0, 0, 0, 0], [1, 1, 6, 12], (200, 4)):
             r = robot_reward(
@@ -181,7 +182,7 @@ def test_the_fast_slope_is_the_slope_to_the_bit(side, pow2):
     any other side keeps the division."""
     from coevo.tasks.lifting.kernel import slope_fast
 
-    p = lifting.kernel_params(LiftingConf(side=side))
+    p = lifting_kernel.params(LiftingConf(side=side))
     assert p.side_pow2 is pow2
     z = np.random.default_rng(1).uniform(1.0, 4.0, size=(2000, 3))
     for z0, z1, z2 in z:

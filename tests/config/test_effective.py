@@ -1,5 +1,6 @@
-"""The effective config (coevo.effective): folding is proven, not assumed. Every key folded in a
-case is changed there and the run is made *without* folding: its tables equal the default run's.
+"""The effective config (coevo.config.effective): folding is proven, not assumed. Every key folded
+in a case is changed there and the run is made *without* folding: its tables equal the default
+run's.
 And every such key does change the numbers where it is not folded, so the proof is not vacuous."""
 
 from __future__ import annotations
@@ -9,7 +10,7 @@ import pytest
 from conftest import SMALL
 
 from coevo.config import compose, to_config, to_dict
-from coevo.effective import fold, ignored
+from coevo.config.effective import fold, ignored
 from coevo.experiment import run
 
 # Six generations and a short adaptation window, so that the rate adaptation (eqs 26, 27) and the
@@ -42,7 +43,7 @@ ALTERNATIVE = {  # a value for every foldable key that differs from BASE's
     "structure.prior": "inherited",
     "structure.prior_weight": 0.5,
 }
-SETTINGS = [  # (case, extra overrides): every rule of coevo.effective.ignored is met once
+SETTINGS = [  # (case, extra overrides): every rule of coevo.config.effective.ignored is met once
     ("hand_fixed", []),
     ("hand_learn", []),
     ("evolve_fixed", []),
@@ -141,7 +142,7 @@ def test_fold_sets_ignored_keys_to_the_case_defaults_with_a_note():
 
 
 def test_a_sweep_runs_each_effective_run_once(tmp_path):
-    from coevo.sweep import plan
+    from coevo.sweeps import plan
 
     jobs = plan(
         ["case=hand_learn,hand_fixed", "seed=0", "structure.candidates=5,20,80", *SMALL], tmp_path

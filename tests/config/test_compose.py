@@ -63,17 +63,18 @@ def test_cases_pick_behaviours_and_structure(case, kind, mode):
 
 
 def test_overrides_and_hash():
-    c = compose(["seed=3", "ga.generations=10", "structure.search=exact"])
-    assert (c.seed, c.ga.generations, c.structure.search) == (3, 10, "exact")
-    d = to_dict(c)
-    assert d["structure"]["search"] == "exact" and isinstance(d["structure"]["search"], str)
-    assert config_hash(d) == config_hash(c) == config_hash(to_config(d))
+    d = compose(["seed=3", "ga.generations=10", "structure.search=exact"])
+    assert (d["seed"], d["ga"]["generations"], d["structure"]["search"]) == (3, 10, "exact")
+    assert isinstance(d["structure"]["search"], str)  # a plain dict: enums as strings
+    assert config_hash(d) == config_hash(to_config(d)) == config_hash(to_dict(to_config(d)))
     assert config_hash(compose(["seed=4"])) != config_hash(compose(["seed=3"]))
 
 
 def test_groups_are_listed():
     g = groups()
-    assert g["case"] == ["evolve_fixed", "evolve_learn", "hand_fixed", "hand_learn"]
+    assert g["case"] == ["evolve_learn", "evolve_fixed", "hand_learn", "hand_fixed"]  # paper order
+    assert {"lifting", "navigation"} <= set(g["simulator"])
+    assert not any(o.endswith("_schema") for opts in g.values() for o in opts)
     assert set(g) == {"behaviours", "case", "ga", "simulator", "structure"}
     assert (conf_dir() / "config.yaml").is_file()
 

@@ -17,9 +17,13 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from coevo import code_digest, jobs, results, sweep
+from coevo import job as jobs
+from coevo import results, sweeps
 from coevo.cli import app
-from coevo.config import ConfigError, compose, to_dict
+from coevo.config import ConfigError, compose
+from coevo.errors import ResultsError
+from coevo.identity import code_digest
+from coevo.results import durable, layout, state
 
 runner = CliRunner()
 TINY = [
@@ -41,13 +45,26 @@ def snapshot(folder: Path) -> dict[str, bytes]:
     return {p.name: p.read_bytes() for p in sorted(folder.iterdir()) if p.is_file()}
 
 
+def out_of(folder: Path) -> Path:
+    """The results tree of a run folder (the one holding coevo's .coevo folder)."""
+    return next(p for p in folder.parents if (p / layout.HOME).is_dir())
+
+
 def hidden_beside(folder: Path) -> list[str]:
-    """Hidden entries beside a run folder other than its lock file."""
+    """What a run left unfinished: hidden entries beside its folder other than its lock file,
+    and its tree's staging folders."""
+    staging = out_of(folder) / layout.HOME / "staging"
     return sorted(
-        p.name
-        for p in folder.parent.iterdir()
-        if p.name.startswith(".") and p.name != f".{folder.name}.lock"
-    )
+        [p.name for p in folder.parent.iterdir() if p.name.startswith(".")
+         and p.name != f".{folder.name}.lock"]
+        + ([p.name for p in staging.iterdir()] if staging.is_dir() else [])
+    )  # fmt: skip
+
+
+def status(folder: Path, config_hash: str | None = None) -> str:
+    """The state of a lifting run folder for its own config (or ``config_hash``)."""
+    h = config_hash or results.folder_hash(folder)
+    return results.status(folder, h, code_digest("lifting"))
 
 
 def make_stale(folder: Path) -> None:
@@ -83,7 +100,7 @@ def test_a_failing_redo_keeps_the_old_run(tmp_path, monkeypatch):
     r = invoke("run", "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q")
     assert r.exit_code != 0
     assert snapshot(folder) == before  # the old run, every byte of it
-    assert results.status(folder, results.folder_hash(folder)) == "stale"
+    assert status(folder) == "stale"
     assert hidden_beside(folder) == []  # the half-built new run is gone
 
 
@@ -115,22 +132,27 @@ def test_a_killed_redo_keeps_the_old_run_and_the_next_attempt_cleans_up(tmp_path
     done = subprocess.run([*COEVO, *args], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     assert "was made by other coevo code: redoing it" in done.stderr
-    assert results.status(folder, results.folder_hash(folder)) == "complete"
+    assert status(folder) == "complete"
     assert hidden_beside(folder) == []
 
 
 def test_a_swap_without_rename_exchange_and_a_crash_between_its_renames(tmp_path, monkeypatch):
-    monkeypatch.setattr(results, "_exchange", lambda a, b: False)  # e.g. NFS
+    monkeypatch.setattr(durable, "_exchange", lambda a, b: False)  # e.g. NFS
     folder = one_run(tmp_path)
     make_stale(folder)
     assert invoke("run", "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q").exit_code == 0
-    assert results.status(folder, results.folder_hash(folder)) == "complete"
+    assert status(folder) == "complete"
     assert hidden_beside(folder) == []
-    # a crash between the two renames: the new run complete in its hidden folder, none in place
-    new = folder.with_name(".seed=0.new-999999")
-    os.rename(folder, new)
-    results.clean_leftovers(folder)
-    assert results.status(folder, results.folder_hash(folder)) == "complete"
+    # a crash between the two renames: the new run complete in staging, none in place
+    staging = layout.staging_dir(tmp_path, folder)
+    os.rename(folder, staging)
+    state.recover(folder, staging)
+    assert status(folder) == "complete"
+    assert hidden_beside(folder) == []
+    # the same left by coevo before 0.2: a complete run in a hidden folder beside it
+    os.rename(folder, folder.with_name(".seed=0.new-999999"))
+    state.recover(folder, staging)
+    assert status(folder) == "complete"
     assert hidden_beside(folder) == []
 
 
@@ -139,25 +161,28 @@ def test_a_leftover_beside_a_complete_run_is_cleaned_by_the_next_sweep(tmp_path)
     assert invoke(*args).exit_code == 0
     (folder,) = tmp_path.glob("hand_fixed/*/seed=0")
     before = snapshot(folder)
-    leftover = folder.with_name(".seed=0.new-999999")  # a crash right after the swap
-    leftover.mkdir()
-    (leftover / "trials.parquet").write_text("the old run")
-    r = invoke(*args)
-    assert r.exit_code == 0 and "0 computed now" in r.stdout
-    assert hidden_beside(folder) == [] and snapshot(folder) == before
+    for leftover in (  # a crash right after the swap, now and before 0.2
+        layout.staging_dir(tmp_path, folder),
+        folder.with_name(".seed=0.new-999999"),
+    ):
+        leftover.mkdir()
+        (leftover / "trials.parquet").write_text("the old run")
+        r = invoke(*args)
+        assert r.exit_code == 0 and "0 computed now" in r.stdout
+        assert hidden_beside(folder) == [] and snapshot(folder) == before
 
 
 def test_a_config_change_made_by_other_code_is_stale_not_a_mismatch(tmp_path):
     folder = one_run(tmp_path)
     h = results.folder_hash(folder)
     manifest = json.loads((folder / "manifest.json").read_text())
-    assert results.status(folder, h) == "complete"
+    assert status(folder, h) == "complete"
     for change in ({"code_digest": "0" * 12}, {"coevo_version": "0.0.1"}):
         older = {**manifest, **change, "config_hash": "as if the schema had fewer keys"}
         (folder / "manifest.json").write_text(json.dumps(older))
-        assert results.status(folder, h) == "stale"
+        assert status(folder, h) == "stale"
     (folder / "manifest.json").write_text(json.dumps({**manifest, "config_hash": "other"}))
-    assert results.status(folder, h) == "mismatch"  # same code, another config
+    assert status(folder, h) == "mismatch"  # same code, another config
 
 
 # --------------------------------------------------------------------------- 2. durable writes
@@ -182,7 +207,7 @@ def test_files_are_flushed_before_the_manifest_and_recorded_in_it(tmp_path, monk
     names = sorted(p.name for p in folder.iterdir() if p.name != "manifest.json")
     assert sorted(manifest["files"]) == names
     for name in names:
-        record = results.file_record(folder / name)
+        record = durable.file_record(folder / name)
         assert manifest["files"][name] == record and record["size"] > 0
     at = next(
         i for i, (e, p) in enumerate(events) if e == "replace" and p.endswith("manifest.json")
@@ -190,7 +215,8 @@ def test_files_are_flushed_before_the_manifest_and_recorded_in_it(tmp_path, monk
     before = events[:at]
     build = Path(next(p for e, p in before if e == "replace")).parent
     for name in names:  # every file flushed (as its temporary name) and moved in
-        assert any(e == "fsync" and Path(p).name.startswith(f".{name}.tmp-") for e, p in before)
+        assert any(e == "fsync" and Path(p).name.startswith(f".{name}") for e, p in before)
+    assert str(build.parent) == str(tmp_path / ".coevo" / "staging")  # built in staging
     last_data = max(i for i, (e, p) in enumerate(before) if e == "replace")
     assert ("fsync", str(build)) in before[last_data:]  # the folder, after its files
     after = events[at:]
@@ -206,7 +232,7 @@ def test_a_truncated_table_is_damaged_verified_redone_and_skipped_by_plot(tmp_pa
     (victim,) = out.glob("hand_fixed/*/seed=1")
     trials = victim / "trials.parquet"
     trials.write_bytes(trials.read_bytes()[:100])  # a crash without fsync: the manifest survived
-    assert results.status(victim, results.folder_hash(victim)) == "damaged"
+    assert status(victim) == "damaged"
     r = invoke("verify", str(out))
     assert r.exit_code == 1
     assert f"damaged: {victim}: trials.parquet has 100 bytes" in r.stdout
@@ -222,7 +248,7 @@ def test_a_truncated_table_is_damaged_verified_redone_and_skipped_by_plot(tmp_pa
     data = bytearray(trials.read_bytes())
     data[len(data) // 2] ^= 0xFF
     trials.write_bytes(bytes(data))
-    assert results.status(victim, results.folder_hash(victim)) == "complete"  # cheap check
+    assert status(victim) == "complete"  # cheap check
     r = invoke("verify", str(out))
     assert r.exit_code == 1 and "trials.parquet does not match its SHA-256" in r.stdout
 
@@ -249,7 +275,7 @@ def test_an_unreadable_manifest_is_refused_unless_forced(tmp_path, command):
     assert snapshot(folder) == before
     r = invoke(*args, *(["seeds=0"] if command == "sweep" else []), "--force")
     assert r.exit_code == 0, r.output
-    assert results.status(folder, results.folder_hash(folder)) == "complete"
+    assert status(folder) == "complete"
 
 
 def test_an_unreadable_config_is_not_overwritten_by_another_config(tmp_path):
@@ -271,13 +297,13 @@ def test_an_unreadable_config_is_not_overwritten_by_another_config(tmp_path):
 
 
 def test_a_worker_decides_again_under_the_lock(tmp_path):
-    planned = sweep.plan(["case=hand_fixed", "seeds=0-1", *TINY], tmp_path)
-    todo = sweep.decide(planned, sweep.states_of(planned))
+    planned = sweeps.plan(["case=hand_fixed", "seeds=0-1", *TINY], tmp_path)
+    todo = sweeps.decide(planned, sweeps.states_of(planned))
     assert len(todo) == 2
     done = jobs.execute(todo[0])  # another process finishes run 0 meanwhile
     assert done.computed
     stamp = (todo[0].path / "manifest.json").stat().st_mtime_ns
-    outcomes = sweep.execute(todo, n_jobs=1)
+    outcomes = sweeps.execute(todo, n_jobs=1)
     assert [(o.ok, o.computed) for o in outcomes] == [(True, False), (True, True)]
     assert (todo[0].path / "manifest.json").stat().st_mtime_ns == stamp
 
@@ -291,8 +317,8 @@ def test_a_failure_is_marked_under_the_lock(tmp_path, monkeypatch):
         held.append(_locked(path))
         return real_mark(path, *args, **kw)
 
-    real_mark = results.mark_failed
-    monkeypatch.setattr(results, "mark_failed", mark)
+    real_mark = state.mark_failed
+    monkeypatch.setattr(state, "mark_failed", mark)
     monkeypatch.setattr(coevo.experiment, "run", lambda cfg, **kw: 1 / 0)
     r = invoke("sweep", "case=hand_fixed", "seeds=0", *TINY, "--out", str(tmp_path), "-j", "1")
     assert r.exit_code == 1 and held == [True]
@@ -301,7 +327,7 @@ def test_a_failure_is_marked_under_the_lock(tmp_path, monkeypatch):
 def _locked(path: Path) -> bool:
     import fcntl
 
-    fd = os.open(jobs.lock_path(path), os.O_RDONLY)
+    fd = os.open(layout.lock_path(path), os.O_RDONLY)
     try:
         fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:
@@ -323,7 +349,7 @@ def test_two_sweeps_started_at_once_share_the_work(tmp_path):
     assert sum(computed) == 16  # every run computed once, by one of the two
     assert len(list(out.rglob("manifest.json"))) == 16
     assert subprocess.run([*COEVO, "verify", str(out)], capture_output=True).returncode == 0
-    assert not [p for p in out.rglob(".*") if ".new-" in p.name or ".old-" in p.name]
+    assert not list((out / ".coevo" / "staging").iterdir())
 
 
 # --------------------------------------------------------------------------- 5. code versions
@@ -339,9 +365,10 @@ def test_plot_warns_about_mixed_code_and_picks_one_digest(tmp_path):
     assert r.exit_code == 0, r.output
     warning = [line for line in r.stderr.splitlines() if "versions of coevo's code" in line]
     assert len(warning) == 1
-    assert f"2 by {code_digest()}, 1 by 000000000000" in warning[0]
+    digest = code_digest("lifting")
+    assert f"2 by {digest}, 1 by 000000000000" in warning[0]
     assert "3 runs used" in r.stdout
-    for pick in (["--digest", code_digest()], ["--where", f"code_digest={code_digest()}"]):
+    for pick in (["--digest", digest], ["--where", f"code_digest={digest}"]):
         r = invoke("plot", str(out), "--out", str(tmp_path / "f2"), *pick)
         assert r.exit_code == 0, r.output
         assert "2 runs used" in r.stdout and "versions of coevo's code" not in r.stderr
@@ -355,16 +382,6 @@ def test_plot_warns_about_mixed_code_and_picks_one_digest(tmp_path):
         r = invoke("plot", str(out), "--out", str(tmp_path / "f4"), *bad)
         assert r.exit_code == 2 and message in r.stderr, r.output
         assert len(r.stderr.strip().splitlines()) == 1
-
-
-def test_results_select_filters_on_flattened_keys():
-    runs = [
-        results.Run(Path(str(i)), {"code_digest": d}, {"seed": i, "structure": {"search": s}})
-        for i, (d, s) in enumerate([("a", "exact"), ("b", "exact"), ("a", "stochastic")])
-    ]
-    pick = results.select(runs, results.parse_where(["structure.search=exact", "code_digest=a"]))
-    assert [r.path.name for r in pick] == ["0"]
-    assert results.digest_counts(runs) == {"a": 2, "b": 1}
 
 
 # --------------------------------------------------------------------------- 6. errors
@@ -389,8 +406,8 @@ def test_an_unusable_lock_is_one_line_before_any_work(tmp_path, monkeypatch):
     make_stale(folder)
     (folder / ".lock").unlink(missing_ok=True)
     (folder / ".lock").mkdir()  # where older coevo kept it
-    jobs.lock_path(folder).unlink()
-    jobs.lock_path(folder).mkdir()  # opening it fails, even for root
+    layout.lock_path(folder).unlink()
+    layout.lock_path(folder).mkdir()  # opening it fails, even for root
     monkeypatch.setattr(coevo.experiment, "run", lambda cfg, **kw: pytest.fail("work started"))
     r = invoke("run", "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q")
     assert r.exit_code == 2 and len(r.stderr.strip().splitlines()) == 1, r.output
@@ -426,7 +443,7 @@ def test_a_chmod_read_only_run_folder(tmp_path):
 
 def _full_disk_on(monkeypatch, name: str, after: int = 0):
     """Make the ``after``-th and later writes of ``name`` fail as on a full disk."""
-    real = results.write_atomic
+    real = durable.write_atomic
     count = {"n": 0}
 
     def write_atomic(path, write):
@@ -436,14 +453,14 @@ def _full_disk_on(monkeypatch, name: str, after: int = 0):
                 raise OSError(errno.ENOSPC, "No space left on device", str(path))
         return real(path, write)
 
-    monkeypatch.setattr(results, "write_atomic", write_atomic)
+    monkeypatch.setattr(durable, "write_atomic", write_atomic)
 
 
 def test_a_full_disk_during_a_run_is_one_line_and_keeps_the_old_run(tmp_path, monkeypatch):
     folder = one_run(tmp_path)
     make_stale(folder)
     before = snapshot(folder)
-    _full_disk_on(monkeypatch, "trials.parquet")
+    _full_disk_on(monkeypatch, "trials.parquet.part")
     r = invoke("run", "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q")
     assert r.exit_code == 1, r.output
     (error,) = [line for line in r.stderr.splitlines() if "Traceback" in line or "error" in line]
@@ -457,37 +474,37 @@ def test_a_full_disk_during_a_sweep_stops_it_and_the_next_one_resumes(tmp_path, 
     out = tmp_path / "o"
     hand = [t for t in TINY if not t.startswith("ga.population")]  # no note: one line in all
     args = ("sweep", "case=hand_fixed", "seeds=0-3", *hand, "--out", str(out), "-j", "1", "-q")
-    _full_disk_on(monkeypatch, "trials.parquet", after=1)  # the second run's write fails
+    _full_disk_on(monkeypatch, "trials.parquet.part", after=1)  # the second run's write fails
     r = invoke(*args)
     assert r.exit_code == 1, r.output
     assert r.stderr.count("\n") == 1 and "the disk is full" in r.stderr
     assert "Traceback" not in r.output and "failed:" not in r.stderr
     assert len(list(out.rglob("manifest.json"))) == 1  # the first run, kept
-    assert not [p for p in out.rglob(".*") if ".new-" in p.name]
+    assert not list((out / ".coevo" / "staging").iterdir())
     monkeypatch.undo()
     r = invoke(*args)
     assert r.exit_code == 0 and "1 of 4 runs already complete" in r.stderr
     assert invoke("verify", str(out)).exit_code == 0
 
 
-# --------------------------------------------------------------------------- issue 9
+# --------------------------------------------------------------------------- the resume policy
 
 
-def test_the_resume_policy_lives_in_jobs(tmp_path):
-    config = to_dict(compose(["case=hand_fixed", *TINY]))
-    key = jobs.defaults_key(config)
-    job = jobs.make_job(config, TINY, tmp_path, jobs.case_defaults([key])[key])
+def test_the_resume_policy_lives_in_the_job(tmp_path):
+    config = compose(["case=hand_fixed", *TINY])
+    job = jobs.make_job(config, TINY, tmp_path)
     first = jobs.execute(job)
     assert first.computed and first.state == "absent"
     again = jobs.execute(job)
     assert not again.computed and again.state == "complete"
     assert again.manifest == first.manifest
     assert jobs.execute(job, force=True).computed
-    other = jobs.Job({**config, "seed": 0, "ga": {**config["ga"], "trials": 7}}, [], job.path)
-    with pytest.raises(results.ResultsError, match="holds the results of another config"):
+    other = jobs.Job({**config, "seed": 0, "ga": {**config["ga"], "trials": 7}}, [], job.path,
+                     tmp_path)  # fmt: skip
+    with pytest.raises(ResultsError, match="holds the results of another config"):
         jobs.execute(other)
-    with pytest.raises(results.ResultsError, match="another --out"):
-        sweep.decide([other], sweep.states_of([other]))
+    with pytest.raises(ResultsError, match="another --out"):
+        sweeps.decide([other], sweeps.states_of([other]))
 
 
 def test_ctrl_c_in_run_keeps_the_folder_as_it_was(tmp_path, monkeypatch):
@@ -514,7 +531,8 @@ def test_ctrl_c_in_a_real_run_exits_130(tmp_path):
     args = [*COEVO, "run", "case=evolve_learn", "ga.generations=80", "--out", str(tmp_path)]
     proc = subprocess.Popen(args, stderr=subprocess.PIPE, start_new_session=True)
     deadline = time.monotonic() + 120
-    while not [p for p in tmp_path.rglob(".seed=0.new-*")]:
+    staging = tmp_path / ".coevo" / "staging"
+    while not (staging.is_dir() and list(staging.iterdir())):
         assert proc.poll() is None, proc.stderr.read().decode()
         assert time.monotonic() < deadline
         time.sleep(0.005)
@@ -524,7 +542,7 @@ def test_ctrl_c_in_a_real_run_exits_130(tmp_path):
     err = proc.stderr.read().decode()
     assert code == 130, err
     assert "interrupted:" in err and "is as it was: no run" in err and "Traceback" not in err
-    assert not list(tmp_path.rglob("manifest.json")) and not list(tmp_path.rglob(".seed=0.new-*"))
+    assert not list(tmp_path.rglob("manifest.json")) and not list(staging.iterdir())
 
 
 def test_cfg_job_is_hydras_spelling(tmp_path):
@@ -538,7 +556,8 @@ def test_cfg_job_is_hydras_spelling(tmp_path):
 
 
 def test_shell_completion_is_offered():
-    done = subprocess.run([*COEVO, "--show-completion", "bash"], capture_output=True, text=True)
+    env = {**os.environ, "SHELL": "/bin/bash"}
+    done = subprocess.run([*COEVO, "--show-completion"], capture_output=True, text=True, env=env)
     assert done.returncode == 0, done.stderr
     assert "complete" in done.stdout and "coevo" in done.stdout
     r = invoke("--help")
@@ -584,10 +603,10 @@ def test_plot_of_a_run_folder_writes_beside_it(tmp_path):
 
 
 def test_make_demo_writes_its_own_tree():
-    makefile = (Path(__file__).resolve().parents[1] / "Makefile").read_text()
+    makefile = (Path(__file__).resolve().parents[2] / "Makefile").read_text()
     demo = makefile.split("\ndemo:")[1].split("\n\n")[0]
     assert "--out demo" in demo and "plot demo" in demo and "outputs" not in demo
-    ignored = (Path(__file__).resolve().parents[1] / ".gitignore").read_text().split()
+    ignored = (Path(__file__).resolve().parents[2] / ".gitignore").read_text().split()
     assert "demo/" in ignored
 
 
@@ -632,13 +651,13 @@ def test_empty_and_huge_sweeps_are_refused_at_once(tmp_path, overrides, message)
 
 
 def test_glob_sweeps_config_group_options():
-    runs = sweep.expand(["case=glob(hand_*)", "seed=0"])
-    assert runs == [["case=hand_fixed", "seed=0"], ["case=hand_learn", "seed=0"]]
+    runs = sweeps.expand(["case=glob(hand_*)", "seed=0"])
+    assert runs == [["case=hand_learn", "seed=0"], ["case=hand_fixed", "seed=0"]]  # paper order
 
 
 def test_a_key_given_twice_counts_once_and_its_first_sweep_is_never_listed():
     code = (
-        "from coevo.sweep import expand\n"
+        "from coevo.sweeps import expand\n"
         "print(len(expand(['case=hand_fixed', 'ga.trials=range(0,10**12)'.replace('10**12', "
         "str(10**12)), 'ga.trials=5', 'seed=0,1'])))\n"
     )

@@ -13,13 +13,13 @@ import re
 from collections.abc import Sequence
 from pathlib import Path
 
-from coevo.config.compose import compose_many
+from coevo.config.composition import compose_many
 from coevo.config.overrides import key_of, value_of
 from coevo.config.schema import SEED_MAX
 from coevo.errors import ConfigError, ResultsError, SweepError
 from coevo.job import Job, make_job
 from coevo.results import layout, state
-from coevo.sweep.expand import expand
+from coevo.sweeps.expand import expand
 
 
 def _seed_of(run: Sequence[str]) -> int | None:

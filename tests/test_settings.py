@@ -17,7 +17,6 @@ import numpy as np
 import pytest
 import yaml
 from conftest import SMALL
-from omegaconf import OmegaConf
 
 import coevo.experiment as ex
 from coevo import reference, tasks
@@ -28,6 +27,7 @@ from coevo.evolution.pools import breed, breed_reference
 from coevo.lifetime import Draws, draw_lifetimes, evaluate
 from coevo.streams import generation_streams, stream
 from coevo.tasks.lifting import LiftingConf
+from coevo.tasks.lifting import kernel as lifting_kernel
 
 LIFTING = tasks.get("lifting")
 PERMS = permutations(5)
@@ -40,7 +40,7 @@ BREEDINGS = (breed, breed_reference)
 
 @functools.cache
 def _composed(case: str) -> dict:
-    return OmegaConf.to_container(compose([f"case={case}", *SMALL]), resolve=True)
+    return compose([f"case={case}", *SMALL])
 
 
 def small_config(case: str, *overrides: str):
@@ -442,7 +442,7 @@ def test_trajectory_is_the_champions_replayed_episode(case):
     z = t.pivot(index="step", columns="robot", values="z").to_numpy()
     v = t.pivot(index="step", columns="robot", values="v").to_numpy()
     reward = t.pivot(index="step", columns="robot", values="reward").to_numpy()
-    world = LIFTING.draw_world(stream(cfg.seed, "replay"), 1, 1, sim)
+    world = lifting_kernel.draw_world(stream(cfg.seed, "replay"), 1, 1, sim)
     assert z[0].tolist() == world[0][0, 0].tolist() == c["replay"]["z0"]
     assert (v[0] == 0).all()
     assert np.allclose(z[1:], z[:-1] + v[1:] * sim.dt, atol=1e-12)  # z(k) = z(k-1) + v(k) dt

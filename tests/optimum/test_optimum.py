@@ -25,7 +25,7 @@ from coevo.evolution.fitness import trial_fitness
 from coevo.lifetime import draw_lifetimes, evaluate, set_threads
 from coevo.streams import generation_streams
 
-CORRIDOR = Path(__file__).resolve().parents[1] / "examples" / "corridor"
+CORRIDOR = Path(__file__).resolve().parents[2] / "examples" / "corridor"
 QUICK = optimum.Procedure(refine=16, refine_trials=32, top=8, select_trials=64, target_se=0.003)
 
 
@@ -82,7 +82,7 @@ def test_the_corridor_optimum_is_the_brute_force_best(corridor, case):
     s = result.summary
     truth = brute_force(cfg)
     best = max(truth.values())
-    assert s["exhaustive"] and s["sets_searched"] == s["sets_total"] == 64
+    assert s["exhaustive"] and s["sets_searched"] == s["sets_total"] == 256
     assert s["best_se"] <= 0.003 and s["target_se_met"]
     chosen = truth[flat(s["best_behaviours"])]
     assert chosen >= best - 0.01  # the winner is (one of) the best
@@ -91,26 +91,26 @@ def test_the_corridor_optimum_is_the_brute_force_best(corridor, case):
     assert abs(s["hand_fitness"] - truth[hand]) < 0.02
     assert s["best_minus_hand"] == pytest.approx(s["best_fitness"] - s["hand_fitness"])
     c = result.classes
-    assert c["sets"].sum() == 64 and (np.diff(c["fitness"]) < 0).all()
+    assert c["sets"].sum() == 256 and (np.diff(c["fitness"]) < 0).all()
     assert c["phenotypes"].sum() == s["phenotype_classes"]
 
 
 def test_a_fixed_structure_merges_sets_with_the_same_controller(corridor):
-    """With the hand structure [Hold, Back, Forward], the sets that put the same behaviour in
-    control at each of the 3 percepts are one class: counted here by brute force."""
+    """With the hand structure [Hold, Back, Forward, Dash], the sets that put the same behaviour
+    in control at each of the 4 percepts are one class: counted here by brute force."""
     cfg = corridor_config("case=evolve_fixed")
     ctx = optimum._context(cfg)
     reps, counts, n, exhaustive = optimum._enumerate(ctx, QUICK, 0, None)
     sop = corridor.state_of_percept(cfg.simulator)
     order = corridor.index(cfg.structure.order)
     controllers = set()
-    for bits in product((0, 1), repeat=6):
-        act = np.array(bits).reshape(3, 2)
+    for bits in product((0, 1), repeat=8):
+        act = np.array(bits).reshape(4, 2)
         ctrl = tuple(next((b for b in order if act[b, sop[b, p]]), -1) for p in range(sop.shape[1]))
         controllers.add(ctrl)
-    assert len(reps) == len(controllers) and counts.sum() == 64 == n and exhaustive
+    assert len(reps) == len(controllers) and counts.sum() == 256 == n and exhaustive
     learned = optimum._enumerate(optimum._context(corridor_config()), QUICK, 0, None)
-    assert len(learned[0]) == 64  # a learned structure sees the whole mask
+    assert len(learned[0]) == 256  # a learned structure sees the whole mask
 
 
 def test_the_reported_value_comes_from_fresh_draws(corridor):

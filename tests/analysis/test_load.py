@@ -16,8 +16,8 @@ from synthetic_runs import BASE, MEANS, G, add_damage, make_run, make_tree
 
 import coevo
 from coevo.analysis import AnalysisError
-from coevo.analysis.load import IDENTITY, case_defaults, load
-from coevo.config import CASES, compose, config_hash, to_dict
+from coevo.analysis.load import IDENTITY, load
+from coevo.config import config_hash
 
 
 @pytest.fixture(scope="module")
@@ -81,18 +81,20 @@ def test_config_hash_joins_tables_to_runs(results) -> None:
     assert list(small.columns) == [*IDENTITY, "generation", "structure_r0"]
 
 
-def test_tables_that_already_carry_variant_and_hash_keep_theirs(tmp_path: Path) -> None:
-    path = make_run(tmp_path, "hand_fixed", 0)
+def test_the_runs_frame_names_every_tables_identity(tmp_path: Path) -> None:
+    """A table whose file carries a wrong identity (a sweep of coevo before 0.2 wrote an empty
+    variant) reads with the run's: groupby on the identity never merges two variants."""
+    path = make_run(tmp_path, "hand_fixed", 0, {"structure.search": "exact"})
     gens = pd.read_parquet(path / "generations.parquet")
-    gens.insert(2, "variant", "written-by-the-writer")
+    gens.insert(2, "variant", "")
     gens.insert(3, "config_hash", "abc")
     gens.to_parquet(path / "generations.parquet", index=False)
-    table = load(tmp_path).generations
+    r = load(tmp_path)
+    table = r.generations
     assert list(table.columns[: len(IDENTITY)]) == list(IDENTITY)
-    assert set(table["variant"]) == {"written-by-the-writer"} and set(table["config_hash"]) == {
-        "abc"
-    }
-    assert list(table.columns).count("variant") == 1
+    assert set(table["variant"]) == set(r.runs["variant"]) != {""}
+    assert set(table["config_hash"]) == set(r.runs["config_hash"])
+    assert list(table.columns).count("variant") == 1 and table["seed"].dtype == np.int64
 
 
 def test_manifest_variant_wins(tmp_path: Path) -> None:
@@ -193,17 +195,6 @@ def test_where_errors_are_one_line(results, condition: str, message: str) -> Non
 
 
 # --------------------------------------------------------------------------- API
-
-
-def test_case_defaults_without_hydra_equal_the_composed_ones() -> None:
-    """The loader names variants against the schema's defaults (fast); they must be the files'."""
-    for case in CASES:
-        assert case_defaults([("lifting", case)])[("lifting", case)] == to_dict(
-            compose([f"case={case}"])
-        )
-    assert case_defaults([("nonexistent-task", "evolve_learn")]) == {
-        ("nonexistent-task", "evolve_learn"): None
-    }
 
 
 def test_coevo_load_is_lazy() -> None:

@@ -138,6 +138,7 @@ def execute(
     force: bool = False,
     on_outcome: Callable[[Outcome], None] | None = None,
     on_wait: Callable[[int], None] | None = None,
+    announce: Callable[[str], None] | None = None,
 ) -> list[Outcome]:
     """Run ``jobs`` over joblib workers, calling ``on_outcome`` as each one finishes.
 
@@ -145,7 +146,14 @@ def execute(
     the sweep waits for those folders' locks (``on_wait(n)`` says how many) and sends them again,
     so a run the other process finished is skipped and one it gave up on is computed. A lock held
     by this very process cannot be waited for: such runs come back busy. A full disk stops the
-    sweep (SweepStopped) after the runs in flight."""
+    sweep (Stopped) after the runs in flight. The tasks' kernels are compiled (or loaded) here
+    first, once (``announce(line)`` when one is compiled), so that the workers only load them."""
+    if jobs and not scheduler:  # compiled here, once: the workers load it from the cache
+        from coevo import tasks
+        from coevo.lifetime import prepare
+
+        for name in sorted({job.task for job in jobs}):
+            prepare(tasks.get(name), announce)
     per_worker = threads_per_worker(n_jobs, threads) if not scheduler else (threads or 1)
     by_path = {str(j.path): j for j in jobs}
     outcomes: list[Outcome] = []

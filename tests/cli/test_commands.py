@@ -123,7 +123,7 @@ def test_cfg_prints_the_composed_config_and_writes_nothing(out):
 def test_help_shows_examples_and_groups():
     r = invoke("run", "--help")
     assert "coevo run case=evolve_learn" in r.stdout
-    assert "case: evolve_fixed, evolve_learn, hand_fixed, hand_learn" in r.stdout
+    assert "case: evolve_learn, evolve_fixed, hand_learn, hand_fixed" in r.stdout  # paper order
 
 
 @pytest.mark.parametrize(
@@ -136,7 +136,7 @@ def test_help_shows_examples_and_groups():
         (["ga.elites=20"], "ga.elites=20"),
         (["ga.fitness_episodes=21"], "ga.fitness_episodes=21"),
         (["ga.population=0"], "ga.population=0"),
-        (["case=evolve_learn,hand_fixed"], "is a sweep; run takes one value per key"),
+        (["case=evolve_learn,hand_fixed"], "is a sweep; this command takes one value per key"),
         (["seed=range(0,3)"], "is a sweep"),
         (["seeds=0-3"], "seeds= is a sweep axis"),
         (["ga.generations=="], "ga.generations"),

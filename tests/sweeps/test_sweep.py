@@ -15,7 +15,8 @@ from typer.testing import CliRunner
 
 from coevo.cli import app
 from coevo.config import ConfigError
-from coevo.sweep import SweepError, desugar_seeds, expand, plan
+from coevo.errors import SweepError
+from coevo.sweeps import desugar_seeds, expand, plan
 
 runner = CliRunner()
 TIMING = ["seconds", "robot_steps_per_s"]
@@ -97,9 +98,9 @@ def test_plan_validates_everything_before_work(tmp_path):
 
 
 def test_two_different_runs_never_share_a_folder(tmp_path, monkeypatch):
-    import coevo.results as res
+    from coevo.results import layout
 
-    monkeypatch.setattr(res, "variant", lambda config, reference: "clash")
+    monkeypatch.setattr(layout, "variant", lambda config, reference: "clash")
     with pytest.raises(SweepError, match="would write the same folder"):
         plan(["case=hand_fixed", "ga.trials=5,6"], tmp_path)
 
@@ -115,10 +116,10 @@ def test_dry_run_lists_runs_and_writes_nothing(tmp_path):
 
 
 def test_seed_ranges_read_as_typed():
-    from coevo.cli import _ranges
+    from coevo.config.convert import seed_list
 
-    assert _ranges([3, 0, 1, 2, 7, 9, 10, 11, 9]) == "0-3,7,9-11"
-    assert _ranges([5]) == "5" and _ranges(list(range(30))) == "0-29"
+    assert seed_list([3, 0, 1, 2, 7, 9, 10, 11, 9]) == "0-3,7,9-11"
+    assert seed_list([5]) == "5" and seed_list(list(range(30))) == "0-29"
 
 
 def test_workers_resume_and_give_identical_tables(tmp_path):
@@ -271,13 +272,13 @@ def test_dask_backend_gives_identical_tables(tmp_path):
 
 
 def test_two_processes_never_write_one_folder(tmp_path):
-    from coevo.jobs import _lock
+    from coevo.results.lock import locked
 
     args = ("case=hand_fixed", "seed=0", *TINY, "--out", str(tmp_path), "-j", "1", "-q")
     assert sweep(*args).exit_code == 0
     (run,) = tmp_path.glob("hand_fixed/*/seed=0")
     before = {p.name: p.read_bytes() for p in run.iterdir()}
-    with _lock(run):  # as if another sweep were writing this folder right now
+    with locked(run):  # as if another sweep were writing this folder right now
         r = sweep(*args, "--force")
     assert r.exit_code == 1 and "being written by another coevo process" in r.stderr
     assert {p.name: p.read_bytes() for p in run.iterdir()} == before  # untouched, not failed

@@ -9,7 +9,7 @@ import pytest
 from coevo import reference, tasks
 from coevo.agent.behaviours import greedy_activity, percept_masks, stack_activity
 from coevo.agent.structure import alpha_schedule, permutations, structure_index
-from coevo.lifetime import draw_lifetimes, evaluate, replay, set_threads
+from coevo.lifetime import draw_lifetimes, evaluate, replay, set_threads, trace_names
 from coevo.streams import generation_streams
 from coevo.tasks.lifting import LiftingConf
 
@@ -138,7 +138,7 @@ def test_replay_is_the_same_episode_as_evaluation(name):
     world = tuple(a[1:2] for a in draws.world)
     rec = replay(task, sim, masks[1], [hand] * task.robots, world)
     assert rec["episode_reward"] == life.episode_reward[1, 0]
-    assert rec["trace"].shape == (sim.steps + 1, task.robots, len(task.trace))
+    assert rec["trace"].shape == (sim.steps + 1, task.robots, len(trace_names(task)))
     assert rec["reward"][1:].mean(axis=1).mean() == pytest.approx(rec["episode_reward"])
     assert (rec["ctrl"][0] == -1).all() and (rec["ctrl"] < task.n).all()
 

@@ -14,7 +14,7 @@ import math
 import re
 from collections.abc import Sequence
 
-from coevo.config.compose import cache_get, cache_put
+from coevo.config.composition import cache_get, cache_put
 from coevo.config.overrides import check_keys, key_of, parse, value_of
 from coevo.config.schema import CASES
 from coevo.errors import ConfigError, SweepError

@@ -24,9 +24,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from coevo import cli
-from coevo.config import compose, groups, to_dict
-from coevo.results import flatten
-from coevo.sweep import MAX_RUNS, SweepError, expand
+from coevo.config import compose, flatten, groups, to_dict
+from coevo.errors import SweepError
+from coevo.sweeps import MAX_RUNS, expand
 
 settings.register_profile(
     "default",
@@ -195,15 +195,12 @@ def call(argv: list[str]) -> tuple[int, str, str]:
     out, err = io.StringIO(), io.StringIO()
     old = sys.argv
     sys.argv = ["coevo", *argv]
-    code: object = 0
     try:
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-            cli.main()
-    except SystemExit as exc:
-        code = exc.code
+            code = cli.main()
     finally:
         sys.argv = old
-    return (code if isinstance(code, int) else 0), out.getvalue(), err.getvalue()
+    return code, out.getvalue(), err.getvalue()
 
 
 def check(argv: list[str], allowed=(0, 2)) -> tuple[int, str, str]:

@@ -1,5 +1,5 @@
-"""The lifting task's trajectory figure (Fig. 4), reached through ``TASK.figure``: it draws the
-trajectory table's numbers, the controlling behaviours and the champion's structures."""
+"""The lifting task's trajectory figure (Fig. 4), reached through ``TASK.presentation.figure``: it
+draws the trajectory table's numbers, the controlling behaviours and the champion's structures."""
 
 from __future__ import annotations
 
@@ -20,7 +20,7 @@ def _by_gid(artists, gid: str):
 
 
 def test_task_names_its_figure() -> None:
-    module, _, name = tasks.get("lifting").figure.partition(":")
+    module, _, name = tasks.get("lifting").presentation.figure.partition(":")
     assert getattr(importlib.import_module(module), name) is trajectory_figure
 
 

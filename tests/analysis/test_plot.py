@@ -16,6 +16,7 @@ from synthetic_runs import add_damage, make_run, make_tree
 from coevo import tasks
 from coevo.analysis import AnalysisError
 from coevo.analysis.plot import FIGURES, _champions, analyse, build_figures, make_figures
+from coevo.tasks.contract import Presentation
 
 
 @pytest.fixture(scope="module")
@@ -86,7 +87,9 @@ def test_fig4_falls_back_when_the_best_trajectory_is_unusable(tmp_path: Path) ->
 
 
 def test_a_task_without_a_trajectory_figure_gets_none(tree: Path, monkeypatch) -> None:
-    plain = dataclasses.replace(tasks.get("lifting"), figure=None)
+    lifting = tasks.get("lifting")
+    shown = dataclasses.replace(lifting.presentation, figure=None)
+    plain = dataclasses.replace(lifting, presentation=shown)
     monkeypatch.setattr(tasks, "get", lambda name: plain)
     names = [name for name, _, _ in build_figures(analyse(tree))]
     assert "fig4_trajectory" not in names and "fig3_fitness" in names
@@ -116,8 +119,7 @@ def test_structures_that_do_not_fit_the_task_are_a_warning(tree: Path, monkeypat
         tasks.get("lifting"),
         behaviours=("A", "B"),
         hand_order=("A", "B"),
-        abbreviations=(),
-        colours=(),
+        presentation=Presentation(),
     )
     monkeypatch.setattr(tasks, "get", lambda name: other)
     analysis = analyse(tree)

@@ -189,7 +189,7 @@ def test_bad_input_is_one_line_and_writes_nothing(mixed: Path, tmp_path: Path, a
 
 
 def test_report_end_to_end(mixed: Path, plotted, tmp_path: Path) -> None:
-    from test_analysis_report import read_summary, shown_columns, summary_cells
+    from test_report import read_summary, shown_columns, summary_cells
 
     from coevo.analysis.report import number
 

@@ -1,0 +1,75 @@
+"""The kernel generator (coevo.kernel): numba keys a cached function on its own file only, so each
+task's copy of the template is named after every source it compiles, an edited source gives a new
+copy (never a stale compiled kernel), and a task's old copies are pruned with their compiled
+code."""
+
+from __future__ import annotations
+
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+import coevo.kernel as generator
+from coevo import tasks
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_a_task_kernel_compiles_the_agent_modules_and_its_own_package():
+    names = {p.relative_to(ROOT / "coevo").as_posix() for p in generator.sources(
+        tasks.get("navigation")
+    )}  # fmt: skip
+    assert {"agent/structure.py", "agent/subsumption.py", "tasks/navigation/kernel.py"} <= names
+    assert "tasks/navigation/__init__.py" in names  # everything beside the task's kernel module
+    assert "tasks/lifting/kernel.py" not in names  # but not another task's
+
+
+def test_the_template_is_no_module_and_names_its_task_once():
+    assert "." in generator.TEMPLATE.stem  # lifetime.tmpl: `import` cannot reach it
+    assert importlib.util.find_spec("coevo.kernel.lifetime") is None
+    text = generator.text(tasks.get("lifting"))
+    assert generator.TASK_LINE not in text
+    assert text.count("import coevo.tasks.lifting.kernel as task") == 1
+
+
+@pytest.fixture
+def sandbox(tmp_path, monkeypatch):
+    """The generator writing into an empty folder, compiling one helper file."""
+    helper = tmp_path / "helper.py"
+    helper.write_text("X = 1\n")
+    out = tmp_path / "kernels"
+    out.mkdir()
+    monkeypatch.setattr(generator, "sources", lambda task: [helper])
+    monkeypatch.setattr(generator, "folder", lambda: out)
+    monkeypatch.setattr(generator, "_modules", {})
+    return helper, out
+
+
+def test_an_edited_source_gives_a_new_kernel_and_the_old_one_is_pruned(sandbox, monkeypatch):
+    helper, out = sandbox
+    lifting, navigation = tasks.get("lifting"), tasks.get("navigation")
+    first = generator.module_for(lifting).__name__
+    other = generator.module_for(navigation).__name__
+    cached = out / "__pycache__"
+    cached.mkdir(exist_ok=True)  # Python's bytecode of the modules is there already
+    (cached / f"{first}.evaluate-1.py311.nbi").write_text("index")
+    (cached / f"{other}.evaluate-1.py311.nbi").write_text("index")
+    monkeypatch.setattr(generator, "_modules", {})
+    helper.write_text("X = 2\n")
+    second = generator.module_for(lifting).__name__
+    assert first != second and first.startswith("coevo_kernel_lifting_")
+    assert {p.stem for p in out.glob("coevo_kernel_*.py")} == {second, other}  # pruned: first
+    left = {p.name for p in cached.iterdir()}
+    assert f"{other}.evaluate-1.py311.nbi" in left  # another task's compiled code stays
+    assert not any(name.startswith(first) for name in left)  # the old one's is gone
+
+
+def test_the_same_sources_give_the_same_kernel_written_once(sandbox, monkeypatch):
+    _, out = sandbox
+    lifting = tasks.get("lifting")
+    path = out / f"{generator.module_for(lifting).__name__}.py"
+    stamp = path.stat().st_mtime_ns
+    monkeypatch.setattr(generator, "_modules", {})
+    assert generator.module_for(lifting).__file__ == str(path)
+    assert path.stat().st_mtime_ns == stamp  # never rewritten: numba keys its cache on the stamp
