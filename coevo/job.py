@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
 
-from coevo.config.convert import config_hash, to_config
 from coevo.config.case_defaults import defaults
+from coevo.config.convert import config_hash, to_config
 from coevo.config.effective import fold
 from coevo.errors import ResultsError
 from coevo.results import durable, layout, state, tables

@@ -35,7 +35,9 @@ def test_comments_docstrings_and_formatting_do_not_change_the_tree():
     assert identity.normalised(reformatted) == base
     assert identity.normalised(SOURCE.replace("x + 1", "x + 2")) != base
     assert identity.normalised(SOURCE.replace("y = 2", "y = '2'")) != base
-    moved = SOURCE.replace("    return x + 1", '    x = x\n    """not a docstring"""\n    return x + 1')
+    moved = SOURCE.replace(
+        "    return x + 1", '    x = x\n    """not a docstring"""\n    return x + 1'
+    )
     assert identity.normalised(moved) != base  # a string statement that is no docstring counts
 
 
@@ -50,8 +52,9 @@ def test_the_science_sources_are_the_experiments_imports_and_the_tasks():
         p.relative_to(identity.PACKAGE).as_posix()
         for p in identity.science_files((identity.SCIENCE, "coevo.tasks.lifting.kernel"))
     }
-    for needed in ("experiment.py", "lifetime.py", "kernel/__init__.py", "agent/structure.py",
-                   "evolution/pools.py", "streams.py", "crmath.py", "config/schema.py"):  # fmt: skip
+    science = ("experiment.py", "lifetime.py", "kernel/__init__.py", "agent/structure.py",
+              "evolution/pools.py", "streams.py", "crmath.py", "config/schema.py")  # fmt: skip
+    for needed in science:
         assert needed in names, needed
     for not_science in ("cli/run.py", "analysis/plot.py", "api.py", "sweeps/expand.py", "job.py"):
         assert not_science not in names, not_science
@@ -86,7 +89,7 @@ def test_what_changes_the_code_digest_and_what_does_not(tmp_path):
     copy = _copy(tmp_path)
     base = _digest(copy)
     _edit(copy / "coevo" / "lifetime.py", "\n\n", "\n\n# a new comment\n\n")
-    _edit(copy / "coevo" / "cli" / "run.py", "note(f\"note: {n}", "note(f\"Note: {n}")
+    _edit(copy / "coevo" / "cli" / "run.py", 'note(f"note: {n}', 'note(f"Note: {n}')
     assert _digest(copy) == base  # a comment, and the command line: no run is stale
     _edit(copy / "coevo" / "kernel" / "lifetime.tmpl.py", "DIRECT = 1024", "DIRECT = 1023")
     template = _digest(copy)

@@ -40,8 +40,8 @@ import yaml
 
 from coevo import results as R
 from coevo.analysis.cases import case_rank
-from coevo.config.convert import config_hash, flatten, format_value, group_hash
 from coevo.config.case_defaults import defaults_or_none
+from coevo.config.convert import config_hash, flatten, format_value, group_hash
 from coevo.errors import AnalysisError
 from coevo.results import IDENTITY
 

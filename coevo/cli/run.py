@@ -115,8 +115,9 @@ def command(
         except OSError as exc:  # e.g. a full disk while writing the tables
             bar.stop()
             what = "the disk is full" if disk_full(exc) else "cannot write"
-            fail(f"{what} ({exc.strerror or exc}) while writing {job.path}; it is as it was before: "
-                 "fix that and run the same command again", code=1)  # fmt: skip
+            why = exc.strerror or exc
+            fail(f"{what} ({why}) while writing {job.path}; it is as it was before: fix that and "
+                 "run the same command again", code=1)  # fmt: skip
     if not done.computed:
         for n in job.notes:
             note(f"note: {n}; the run is the one without it")

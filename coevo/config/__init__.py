@@ -11,6 +11,7 @@ over ``conf/``, the checks made before any work, the effective config, and conve
 - :mod:`~coevo.config.groups`: the config groups and ``conf/``.
 """
 
+from coevo.config.case_defaults import defaults
 from coevo.config.composition import compose, compose_many
 from coevo.config.convert import (
     config_hash,
@@ -20,7 +21,6 @@ from coevo.config.convert import (
     to_config,
     to_dict,
 )
-from coevo.config.case_defaults import defaults
 from coevo.config.groups import conf_dir, groups
 from coevo.config.schema import (
     CASES,
