@@ -17,13 +17,13 @@ import numpy as np
 import pytest
 import yaml
 from conftest import SMALL
+from oracles import breed_reference
 
 import coevo.experiment as ex
 from coevo import reference, tasks
 from coevo.agent.structure import permutations, structure_index
 from coevo.config import compose, to_config
-from coevo.evolution.operators import roulette
-from coevo.evolution.pools import breed, breed_reference
+from coevo.evolution.pools import breed, roulette
 from coevo.lifetime import Draws, draw_lifetimes, evaluate
 from coevo.streams import generation_streams, stream
 from coevo.tasks.lifting import LiftingConf
@@ -249,7 +249,7 @@ def test_roulette_in_breeding_favours_high_fitness(fn):
 
 
 def test_roulette_operator_favours_high_fitness():
-    picks = roulette(np.array([-3.0, -1.0, 5.0, 2.0]), 20_000, np.random.default_rng(4))
+    picks = roulette(np.array([-3.0, -1.0, 5.0, 2.0]), np.random.default_rng(4).random(20_000))
     share = np.bincount(picks, minlength=4) / picks.size
     # weights 0, 2, 8, 5 (+1e-6): shares 0, 2/15, 8/15, 5/15
     assert share.tolist() == pytest.approx([0.0, 2 / 15, 8 / 15, 5 / 15], abs=0.01)

@@ -40,24 +40,6 @@ def structure_index(structure, perms: np.ndarray) -> int:
     return int(np.flatnonzero((np.asarray(structure) == perms).all(axis=1))[0])
 
 
-@njit(cache=True)
-def zero_order_update(value: float, a: float, r: float, controls: bool) -> float:
-    """Eq (12) for one pair (l, T(l)) of the current structure at one step:
-    ``(1 - a) * V[l, T(l)] + a * r * [layer l controls]``. Every pair of T decays; the controlling
-    one also moves toward the robot's reward r. (The kernel does the same in two passes: every
-    pair times (1 - a), then a * r added to the controlling one; the numbers are identical.)"""
-    return (1.0 - a) * value + a * r * (1.0 if controls else 0.0)
-
-
-@njit(cache=True, inline="always")
-def structure_value(V: np.ndarray, perms: np.ndarray, p: int) -> float:
-    """Eq (8) with the folded values of eq (11): sum_l V[l, T(l)] for structure ``perms[p]``."""
-    total = 0.0
-    for layer in range(perms.shape[1]):
-        total += V[layer, perms[p, layer]]
-    return total
-
-
 @cache
 def value_offsets(n: int) -> np.ndarray:
     """``offsets[p, l] = l * n + T_p(l)``: where structure p's layer-l pair sits in a robot's V
@@ -70,25 +52,12 @@ def value_offsets(n: int) -> np.ndarray:
 
 @njit(cache=True, inline="always")
 def flat_value(V_flat: np.ndarray, offsets: np.ndarray, p: int) -> float:
-    """Eq (8) for structure p from the flattened V: the same additions as
-    :func:`structure_value`, in the same order (layer 0 first; 0 + x is x, so it starts there)."""
+    """Eq (8) with the folded values of eq (11), sum_l V[l, T_p(l)], from the flattened V (layer
+    0 first; 0 + x is x, so it starts there)."""
     total = V_flat[offsets[p, 0]]
     for layer in range(1, offsets.shape[1]):
         total += V_flat[offsets[p, layer]]
     return total
-
-
-@njit(cache=True, inline="always")
-def stochastic_search(V_flat: np.ndarray, offsets: np.ndarray, candidates: np.ndarray) -> int:
-    """The paper's search: the first strict maximum of eq (8) among the candidate structures.
-    ``V_flat`` is the robot's V flattened row by row, ``offsets`` from :func:`value_offsets`."""
-    best = candidates[0]
-    best_value = flat_value(V_flat, offsets, best)
-    for c in range(1, candidates.shape[0]):
-        value = flat_value(V_flat, offsets, candidates[c])
-        if value > best_value:
-            best, best_value = candidates[c], value
-    return best
 
 
 @njit(cache=True, inline="always")
@@ -97,7 +66,7 @@ def exact_search(V_flat: np.ndarray, offsets: np.ndarray, tie_u: float, values) 
 
     Exhaustive over the n! structures (``values`` is scratch space of that length), which solves
     the same linear assignment problem (layers x behaviours) as
-    ``scipy.optimize.linear_sum_assignment`` (see :func:`assignment_optimum`).
+    ``scipy.optimize.linear_sum_assignment`` (the tests hold it to that).
     """
     n_structures = offsets.shape[0]
     best_value = -np.inf
@@ -116,32 +85,3 @@ def exact_search(V_flat: np.ndarray, offsets: np.ndarray, tie_u: float, values) 
                 return p
             pick -= 1
     return 0
-
-
-@njit(cache=True, inline="always")
-def choose_structure(
-    V_flat: np.ndarray,
-    offsets: np.ndarray,
-    candidates: np.ndarray,
-    tie_u: float,
-    eps_u: float,
-    eps_pick: int,
-    epsilon: float,
-    exact: bool,
-    values: np.ndarray,
-) -> int:
-    """A robot's structure for the next episode (eq 4): epsilon-greedy over the chosen search;
-    ``V_flat`` its V flattened row by row, ``values`` scratch space of n!."""
-    if eps_u < epsilon:
-        return eps_pick
-    if exact:
-        return exact_search(V_flat, offsets, tie_u, values)
-    return stochastic_search(V_flat, offsets, candidates)
-
-
-def assignment_optimum(V: np.ndarray) -> tuple[float, np.ndarray]:
-    """The best value of eq (8) and one optimal structure, by linear assignment (scipy)."""
-    from scipy.optimize import linear_sum_assignment
-
-    rows, cols = linear_sum_assignment(np.asarray(V), maximize=True)
-    return float(np.asarray(V)[rows, cols].sum()), cols[np.argsort(rows)]

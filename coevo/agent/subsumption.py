@@ -10,24 +10,14 @@ from __future__ import annotations
 from functools import cache
 
 import numpy as np
-from numba import njit
 
 
-@njit(cache=True, inline="always")
-def subsumption_controller(mask: int, structure: np.ndarray) -> int:
+def subsumption_controller(mask: int, structure) -> int:
     """The controlling layer for an activity bit mask: the first (highest) active layer, or -1."""
     for layer in range(structure.shape[0]):
         if (mask >> structure[layer]) & 1:
             return layer
     return -1
-
-
-@njit(cache=True, inline="always")
-def controller_table(structure: np.ndarray, out: np.ndarray) -> None:
-    """``out[mask]`` = the controlling layer for every activity mask (``2**n`` of them for n
-    behaviours): a per-episode lookup table."""
-    for mask in range(out.shape[0]):
-        out[mask] = subsumption_controller(mask, structure)
 
 
 @cache
@@ -41,7 +31,7 @@ def controller_codes(n: int) -> np.ndarray:
     codes = np.full((perms.shape[0], 1 << n), -1, dtype=np.int8)
     for p, structure in enumerate(perms):
         for mask in range(1 << n):
-            layer = subsumption_controller.py_func(mask, structure)
+            layer = subsumption_controller(mask, structure)
             if layer >= 0:
                 codes[p, mask] = layer * 16 + structure[layer]
     codes.flags.writeable = False

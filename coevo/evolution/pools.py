@@ -1,12 +1,12 @@
 """Behaviour pools (Section III.A): one pool of Q-tables per behaviour kind, ESP-style trial draws,
-and the breeding of the next generation (elitism, roulette, crossover, hard/soft mutation)."""
+and the breeding of the next generation with the genetic operators (Section III.B): roulette
+selection, crossover (eq 19), hard mutation (eq 17) and soft mutation (eq 18), compiled, in one
+file (numba caches a function with the code it calls from its own file only)."""
 
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
-
-from coevo.evolution.operators import crossover, hard_mutation, roulette, soft_mutation
 
 
 def init_pools(
@@ -49,10 +49,14 @@ def breed(
     soft_scale: float,
     init_sigma: float,
 ) -> np.ndarray:
-    """The next generation of one pool (SPEC 5): :func:`breed_reference`, in numba. It takes the
-    same draws from ``rng`` in the same order and does the same arithmetic in the same order
-    (soft mutation's norm adds up as NumPy's pairwise sum does), so the numbers are identical
-    (tested); it spares a run the cost of a dozen small NumPy calls per pool and generation."""
+    """The next generation of one pool (``docs/choices.md``, co-evolution).
+
+    The ``elites`` best are copied unchanged. Every other child: parent 1 by roulette; with
+    ``p_crossover`` a second parent by roulette and eq (19), else a copy of parent 1; then with
+    ``p_hard`` a fresh table (eq 17), or else with ``p_soft`` soft mutation (eq 18). All draws are
+    taken whatever the rates, so the random streams do not shift when a rate changes or is zero.
+    Compiled: the tests hold it to a plain NumPy version of the same draws and arithmetic (soft
+    mutation's norm adds up as NumPy's pairwise sum does), number for number."""
     return _breed(
         np.ascontiguousarray(pool, dtype=np.float64),
         np.ascontiguousarray(fitness, dtype=np.float64),
@@ -64,42 +68,6 @@ def breed(
         float(soft_scale),
         float(init_sigma),
     )
-
-
-def breed_reference(
-    pool: np.ndarray,
-    fitness: np.ndarray,
-    rng: np.random.Generator,
-    *,
-    elites: int,
-    p_crossover: float,
-    p_hard: float,
-    p_soft: float,
-    soft_scale: float,
-    init_sigma: float,
-) -> np.ndarray:
-    """The next generation of one pool (SPEC 5).
-
-    The ``elites`` best are copied unchanged. Every other child: parent 1 by roulette; with
-    ``p_crossover`` a second parent by roulette and eq (19), else a copy of parent 1; then with
-    ``p_hard`` a fresh table (eq 17), or else with ``p_soft`` soft mutation (eq 18). All draws are
-    taken whatever the rates, so the random streams do not shift when a rate changes or is zero.
-    """
-    population = pool.shape[0]
-    n = population - elites
-    order = np.argsort(-np.asarray(fitness), kind="stable")
-    parent1 = pool[roulette(fitness, n, rng)]
-    parent2 = pool[roulette(fitness, n, rng)]
-    cross = rng.random(n) < p_crossover
-    alpha = rng.random(n)
-    children = np.where(cross[:, None, None], crossover(parent1, parent2, alpha), parent1)
-    hard = rng.random(n) < p_hard
-    fresh = hard_mutation(rng, children.shape, init_sigma)
-    soft = ~hard & (rng.random(n) < p_soft)
-    noise = rng.standard_normal(children.shape)
-    children = np.where(hard[:, None, None], fresh, children)
-    children = np.where(soft[:, None, None], soft_mutation(children, noise, soft_scale), children)
-    return np.concatenate([pool[order[:elites]], children])
 
 
 @njit(cache=True)
@@ -130,12 +98,35 @@ def _numpy_sum(a: np.ndarray) -> float:
 
 
 @njit(cache=True)
-def _roulette(fitness: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """:func:`coevo.evolution.operators.roulette` for given uniforms ``u``."""
+def roulette(fitness: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Roulette-wheel selection: for each uniform ``u`` in [0, 1), the index drawn with
+    probability proportional to ``f - min(f) + 1e-6``."""
     weights = fitness - fitness.min() + 1e-6
     cumulative = np.cumsum(weights)
     picks = np.searchsorted(cumulative, u * cumulative[-1], side="right")
     return np.minimum(picks, weights.shape[0] - 1)
+
+
+@njit(cache=True, inline="always")
+def crossover(q1: np.ndarray, q2: np.ndarray, alpha: float) -> np.ndarray:
+    """Eq (19): ``alpha * Q1 + (1 - alpha) * Q2``, ``alpha ~ U(0, 1)``."""
+    return alpha * q1 + (1.0 - alpha) * q2
+
+
+@njit(cache=True)
+def hard_mutation(rng: np.random.Generator, shape: tuple, sigma: float) -> np.ndarray:
+    """Eq (17): completely new tables ``N(0, sigma^2)`` (sigma = ``ga.init_sigma``, 1 in
+    Table 5)."""
+    return rng.normal(0.0, sigma, shape)
+
+
+@njit(cache=True, inline="always")
+def soft_mutation(q: np.ndarray, noise: np.ndarray, scale: float) -> np.ndarray:
+    """Eq (18): ``Q + N(0, sigma^2)`` on every entry, ``sigma = scale * ||Q||_F``; ``noise`` is
+    standard normal of Q's shape."""
+    flat = q.reshape(q.size)
+    sigma = scale * np.sqrt(_numpy_sum(flat * flat))
+    return q + noise * sigma
 
 
 @njit(cache=True)
@@ -143,12 +134,12 @@ def _breed(pool, fitness, rng, elites, p_crossover, p_hard, p_soft, soft_scale, 
     population, states, width = pool.shape
     n = population - elites
     order = np.argsort(-fitness, kind="mergesort")  # stable, as NumPy's "stable"
-    parent1 = _roulette(fitness, rng.random(n))
-    parent2 = _roulette(fitness, rng.random(n))
+    parent1 = roulette(fitness, rng.random(n))
+    parent2 = roulette(fitness, rng.random(n))
     cross = rng.random(n) < p_crossover
     alpha = rng.random(n)
     hard = rng.random(n) < p_hard
-    fresh = rng.normal(0.0, init_sigma, (n, states, width))  # eq (17)
+    fresh = hard_mutation(rng, (n, states, width), init_sigma)
     soft = rng.random(n) < p_soft
     noise = rng.standard_normal((n, states, width))
     out = np.empty_like(pool)
@@ -156,15 +147,13 @@ def _breed(pool, fitness, rng, elites, p_crossover, p_hard, p_soft, soft_scale, 
         out[j] = pool[order[j]]
     for j in range(n):
         child = out[elites + j]
-        q1, q2, a = pool[parent1[j]], pool[parent2[j]], alpha[j]
+        q1, q2 = pool[parent1[j]], pool[parent2[j]]
         if hard[j]:
             child[:] = fresh[j]
         elif cross[j]:
-            child[:] = a * q1 + (1.0 - a) * q2  # eq (19)
+            child[:] = crossover(q1, q2, alpha[j])
         else:
             child[:] = q1
-        if soft[j] and not hard[j]:  # eq (18): sigma = scale * ||child||_F
-            flat = child.reshape(states * width)
-            sigma = soft_scale * np.sqrt(_numpy_sum(flat * flat))
-            child[:] = child + noise[j] * sigma
+        if soft[j] and not hard[j]:
+            child[:] = soft_mutation(child, noise[j], soft_scale)
     return out

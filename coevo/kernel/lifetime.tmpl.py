@@ -26,8 +26,8 @@ mask (one bit a behaviour) to ``layer * 16 + behaviour`` of the controlling laye
 tabulated once (:func:`coevo.agent.subsumption.controller_codes`, ``codes`` (n!, 2**n)); at the
 start of an episode each robot's row of it is mapped, when the task has at most ``DIRECT`` joint
 percepts, straight from the percept to that code; int8 tables, so that a block's tables stay in
-the L1 cache. The stochastic search is :func:`coevo.agent.structure.stochastic_search` written
-with selects instead of branches (the same first strict maximum).
+the L1 cache. The stochastic search (:func:`coevo.reference.choose`: the first strict maximum) is
+written with selects instead of branches.
 """
 
 from __future__ import annotations

@@ -1,26 +1,20 @@
-"""Zero-Order structure learning: eq (12) updates, eq (8) values, stochastic and exact search."""
+"""Zero-Order structure learning: eq (8) values, the stochastic and the exact search (the kernel's
+functions and the plain reference's; eq (12) is checked by hand in the kernel, test_settings.py)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.optimize import linear_sum_assignment
 
-from coevo.agent.structure import (
-    alpha_schedule,
-    assignment_optimum,
-    flat_value,
-    permutations,
-    value_offsets,
-    zero_order_update,
-)
-from coevo.agent.structure import choose_structure as _choose
+from coevo import reference
+from coevo.agent.structure import alpha_schedule, flat_value, permutations, value_offsets
 from coevo.agent.structure import exact_search as _exact_search
-from coevo.agent.structure import stochastic_search as _stochastic_search
 from coevo.agent.structure import structure_index as _structure_index
-from coevo.agent.structure import structure_value as _structure_value
 
 PERMS = permutations(5)
 OFFSETS = value_offsets(5)
+STRUCTURES = [tuple(p) for p in PERMS.tolist()]  # the reference's structures, the same order
 
 
 def structure_index(structure, perms=PERMS):
@@ -28,11 +22,11 @@ def structure_index(structure, perms=PERMS):
 
 
 def structure_value(V, p):
-    return _structure_value(V, PERMS, p)
+    return reference.structure_value(V.tolist(), STRUCTURES[p])
 
 
 def stochastic_search(V, candidates):
-    return _stochastic_search(V.ravel(), OFFSETS, candidates)
+    return reference.choose(V.tolist(), STRUCTURES, candidates, 0.0, 1.0, 0, 0.0, False)
 
 
 def exact_search(V, tie_u):
@@ -40,8 +34,7 @@ def exact_search(V, tie_u):
 
 
 def choose_structure(V, cands, tie_u, eps_u, eps_pick, epsilon, exact):
-    flat, scratch = V.ravel(), np.empty(len(PERMS))
-    return _choose(flat, OFFSETS, cands, tie_u, eps_u, eps_pick, epsilon, exact, scratch)
+    return reference.choose(V.tolist(), STRUCTURES, cands, tie_u, eps_u, eps_pick, epsilon, exact)
 
 
 def test_perms_are_all_structures_once():
@@ -61,14 +54,6 @@ def test_alpha_schedule_table_5():
     assert a[0] == pytest.approx(0.1)
     assert a[1] == pytest.approx(0.099)
     assert a[19] == pytest.approx(0.1 * 0.99**19)
-
-
-def test_zero_order_update_eq_12_by_hand():
-    # controlling pair: (1 - 0.1) * 2 + 0.1 * 0.5 = 1.85; any other pair of T decays: 0.9 * 2
-    assert zero_order_update(2.0, 0.1, 0.5, True) == pytest.approx(1.85)
-    assert zero_order_update(2.0, 0.1, 0.5, False) == pytest.approx(1.8)
-    # from zero, a first credited step moves V by a * r
-    assert zero_order_update(0.0, 0.05, -2.0, True) == pytest.approx(-0.1)
 
 
 def test_structure_value_eq_8():
@@ -94,9 +79,10 @@ def test_exact_search_equals_linear_assignment(rng):
     for _ in range(50):
         V = rng.normal(size=(5, 5))
         p = exact_search(V, 0.5)
-        best, cols = assignment_optimum(V)
-        assert structure_value(V, p) == pytest.approx(best)
-        assert list(PERMS[p]) == list(cols)  # unique optimum for continuous random V
+        rows, cols = linear_sum_assignment(V, maximize=True)
+        assert structure_value(V, p) == pytest.approx(V[rows, cols].sum())
+        assert list(PERMS[p]) == list(cols[np.argsort(rows)])  # unique for continuous random V
+        assert choose_structure(V, np.array([0]), 0.5, 1.0, 0, 0.0, True) == p  # the reference
 
 
 def test_exact_search_breaks_ties_uniformly():

@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from coevo.agent.subsumption import controller_table, subsumption_controller
-
-N_MASKS = 32  # 5 behaviours
+from coevo.agent.subsumption import subsumption_controller
 
 HAND = np.array([2, 4, 3, 1, 0])  # Stop, SlowDown, HurryUp, DontGoFast, PushMore (highest first)
 
@@ -19,22 +17,11 @@ def test_highest_active_layer_controls():
     assert subsumption_controller(0, HAND) == -1  # nothing active: no controller
 
 
-def test_controller_table_matches_the_definition():
-    table = np.empty(N_MASKS, dtype=np.int64)
-    order = np.array([4, 0, 2, 1, 3])
-    controller_table(order, table)
-    for mask in range(N_MASKS):
-        active = [layer for layer, b in enumerate(order) if (mask >> b) & 1]
-        assert table[mask] == (active[0] if active else -1)
-
-
-def test_controller_table_for_other_numbers_of_behaviours():
-    for order in (np.array([1, 0]), np.array([2, 0, 3, 1])):
-        table = np.empty(1 << len(order), dtype=np.int64)
-        controller_table(order, table)
-        for mask in range(len(table)):
+def test_the_controller_is_the_highest_active_layer_for_any_order():
+    for order in (np.array([4, 0, 2, 1, 3]), np.array([1, 0]), np.array([2, 0, 3, 1])):
+        for mask in range(1 << len(order)):
             active = [layer for layer, b in enumerate(order) if (mask >> b) & 1]
-            assert table[mask] == (active[0] if active else -1)
+            assert subsumption_controller(mask, order) == (active[0] if active else -1)
 
 
 def test_controller_codes_tabulate_every_structure():

@@ -8,8 +8,15 @@ import numpy as np
 import pytest
 
 from coevo.evolution.fitness import share_fitness, trial_fitness
-from coevo.evolution.operators import crossover, hard_mutation, roulette, soft_mutation
-from coevo.evolution.pools import breed, draw_trials, init_pools
+from coevo.evolution.pools import (
+    breed,
+    crossover,
+    draw_trials,
+    hard_mutation,
+    init_pools,
+    roulette,
+    soft_mutation,
+)
 from coevo.evolution.schedule import fitness_derivative, mutation_on, mutation_rate_step
 
 
@@ -30,15 +37,14 @@ def test_share_fitness_eq_14_and_absent_individuals():
 def test_crossover_eq_19_by_hand():
     q1 = np.array([[[1.0, 2.0]]])
     q2 = np.array([[[3.0, -2.0]]])
-    assert crossover(q1, q2, np.array([0.25]))[0, 0].tolist() == [2.5, -1.0]
+    assert crossover(q1, q2, 0.25)[0, 0].tolist() == [2.5, -1.0]
 
 
 def test_soft_mutation_eq_18_scale():
-    q = np.array([[[3.0, 4.0]], [[0.0, 0.0]]])  # norms 5 and 0
-    noise = np.ones_like(q)
-    out = soft_mutation(q, noise, 0.1)
-    assert out[0, 0].tolist() == pytest.approx([3.5, 4.5])  # sigma = 0.1 * 5
-    assert out[1, 0].tolist() == [0.0, 0.0]  # a zero table stays put
+    q = np.array([[3.0, 4.0]])  # norm 5
+    assert soft_mutation(q, np.ones_like(q), 0.1)[0].tolist() == pytest.approx([3.5, 4.5])
+    zero = np.zeros((1, 2))  # sigma = 0.1 * 0: a zero table stays put
+    assert soft_mutation(zero, np.ones_like(zero), 0.1)[0].tolist() == [0.0, 0.0]
 
 
 def test_hard_mutation_eq_17_is_fresh_normal():
@@ -49,7 +55,7 @@ def test_hard_mutation_eq_17_is_fresh_normal():
 
 def test_roulette_is_proportional_to_shifted_fitness():
     f = np.array([1.0, 2.0, 4.0])  # weights f - min + 1e-6 = 0, 1, 3 (+1e-6)
-    picks = roulette(f, 40_000, np.random.default_rng(1))
+    picks = roulette(f, np.random.default_rng(1).random(40_000))
     share = np.bincount(picks, minlength=3) / picks.size
     assert share[0] < 1e-3
     assert share[1] == pytest.approx(0.25, abs=0.01)
@@ -141,7 +147,7 @@ def test_mutation_switches_off_after_generation_34():
 def test_breed_is_the_reference_breeding_to_the_bit():
     """The numba breeding takes the same draws and does the same arithmetic as the plain NumPy
     one (soft mutation's norm included), for any shape, rate and tie."""
-    from coevo.evolution.pools import breed_reference
+    from oracles import breed_reference
 
     rng = np.random.default_rng(0)
     for trial in range(300):
