@@ -237,7 +237,14 @@ def installation_digest() -> str:
     return _bytes_digest(files, digest).hexdigest()[:32]
 
 
-def kernel_digest(files: Iterable[Path], template: str) -> str:
-    """16 hex digits over a generated kernel's text and the files it compiles."""
-    digest = hashlib.sha256(template.encode())
-    return _bytes_digest(files, digest).hexdigest()[:16]
+def kernel_files(task, text: str) -> list[Path]:
+    """The files a task's generated kernel (source ``text``) compiles: the coevo modules the text
+    imports, the task's kernel module and what it imports, and the task's own package."""
+    roots = [m for m in imports(text, "coevo.kernel.lifetime") if m.split(".")[0] == "coevo"]
+    return sorted({*science_files((*roots, task.kernel)), *task_files(task)})
+
+
+def kernel_digest(task, text: str) -> str:
+    """16 hex digits over a generated kernel's text and every file it compiles (bytes)."""
+    digest = hashlib.sha256(text.encode())
+    return _bytes_digest(kernel_files(task, text), digest).hexdigest()[:16]

@@ -25,17 +25,6 @@ TASK_LINE = "import coevo_task_kernel as task  # coevo:task"
 _modules: dict[str, ModuleType] = {}
 
 
-def sources(task) -> list[Path]:
-    """The files a task's kernel compiles: coevo's agent modules (the method's functions it
-    calls) and every module of the task kernel's own package."""
-    found = importlib.util.find_spec(task.kernel)
-    if found is None or not found.origin:
-        raise ModuleNotFoundError(f"the task's kernel module {task.kernel} cannot be found")
-    agent = Path(__file__).resolve().parent.parent / "agent"
-    folders = [agent, Path(found.origin).resolve().parent]
-    return [p for folder in folders for p in sorted(folder.glob("*.py"))]
-
-
 def text(task) -> str:
     """The template with the task's kernel module in its task line."""
     template = TEMPLATE.read_text()
@@ -45,10 +34,11 @@ def text(task) -> str:
 
 
 def name_of(task) -> str:
-    """The generated module's name: ``coevo_kernel_<task>_<digest of its inputs>``."""
+    """The generated module's name: ``coevo_kernel_<task>_<digest>``, the digest of its text and
+    of every file it compiles (:func:`coevo.identity.kernel_digest`)."""
     from coevo.identity import kernel_digest
 
-    return f"coevo_kernel_{task.name}_{kernel_digest(sources(task), text(task))}"
+    return f"coevo_kernel_{task.name}_{kernel_digest(task, text(task))}"
 
 
 def folder() -> Path:

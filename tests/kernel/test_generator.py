@@ -11,18 +11,19 @@ from pathlib import Path
 import pytest
 
 import coevo.kernel as generator
-from coevo import tasks
+from coevo import identity, tasks
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def test_a_task_kernel_compiles_the_agent_modules_and_its_own_package():
-    names = {p.relative_to(ROOT / "coevo").as_posix() for p in generator.sources(
-        tasks.get("navigation")
-    )}  # fmt: skip
-    assert {"agent/structure.py", "agent/subsumption.py", "tasks/navigation/kernel.py"} <= names
+def test_a_task_kernel_compiles_what_it_imports_and_its_own_package():
+    navigation = tasks.get("navigation")
+    files = identity.kernel_files(navigation, generator.text(navigation))
+    names = {p.relative_to(ROOT / "coevo").as_posix() for p in files}
+    assert {"agent/structure.py", "tasks/navigation/kernel.py"} <= names  # read from the imports
     assert "tasks/navigation/__init__.py" in names  # everything beside the task's kernel module
     assert "tasks/lifting/kernel.py" not in names  # but not another task's
+    assert "lifetime.py" not in names and "experiment.py" not in names  # the Python side
 
 
 def test_the_template_is_no_module_and_names_its_task_once():
@@ -40,7 +41,7 @@ def sandbox(tmp_path, monkeypatch):
     helper.write_text("X = 1\n")
     out = tmp_path / "kernels"
     out.mkdir()
-    monkeypatch.setattr(generator, "sources", lambda task: [helper])
+    monkeypatch.setattr(identity, "kernel_files", lambda task, text: [helper])
     monkeypatch.setattr(generator, "folder", lambda: out)
     monkeypatch.setattr(generator, "_modules", {})
     return helper, out
