@@ -8,7 +8,7 @@ out=..., jobs=...)`` and ``coevo.load(folder)`` (:mod:`coevo.api`), imported on 
 
 from __future__ import annotations
 
-__version__ = "0.2.0"
+from coevo.version import __version__ as __version__
 
 _API = ("run", "sweep", "load")
 

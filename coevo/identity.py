@@ -4,7 +4,8 @@
   numbers: :data:`SCIENCE`, the task's own modules, and every coevo module these import (found by
   reading the imports, so no list is kept by hand); every module of the task's own package,
   wherever it is installed (a plug-in task is part of its runs' identity as coevo's own tasks
-  are); and the kernel template (:data:`coevo.kernel.TEMPLATE`, read as text, not imported).
+  are); and the templates (``*.tmpl.py``, read as text, not imported: the kernel's) in the
+  folders of those modules.
   Comments, docstrings and formatting do not change it; a folder made by other code is stale and
   redone.
 - :func:`installation_digest`: the bytes of the whole installed coevo package (its sources and
@@ -23,8 +24,8 @@ from collections.abc import Iterable
 from functools import cache
 from pathlib import Path
 
-from coevo import __version__
 from coevo import cache as cache_files
+from coevo.version import __version__
 
 SCIENCE = "coevo.experiment"  # a run's numbers come from this module and what it imports
 PACKAGE = Path(__file__).resolve().parent  # the installed coevo package
@@ -188,11 +189,12 @@ def code_digest(task_name: str) -> str:
     """12 hex digits: the normalised syntax trees of the science sources and of the task's own
     package (see the module docstring)."""
     from coevo import tasks
-    from coevo.kernel import TEMPLATE
 
     task = tasks.get(task_name)
     memo = _Memo()
-    files = [*science_files((SCIENCE, *task_modules(task)), memo), *task_files(task), TEMPLATE]
+    files = science_files((SCIENCE, *task_modules(task)), memo)
+    templates = {t for folder in {f.parent for f in files} for t in folder.glob("*.tmpl.py")}
+    files = [*files, *templates, *task_files(task)]
     digest = hashlib.sha256()
     for path in sorted(set(files), key=_label):
         entry = memo.entry(path, _module_name(path) if _within(path) else path.stem)
@@ -223,7 +225,7 @@ def installation_digest() -> str:
     from importlib.metadata import PackageNotFoundError, version
 
     from coevo import tasks
-    from coevo.config.groups import conf_dir
+    from coevo.config.options import conf_dir
 
     digest = hashlib.sha256(f"{__version__}\0{sys.version}\0".encode())
     for dist in ("hydra-core", "omegaconf"):

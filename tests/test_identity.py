@@ -56,7 +56,7 @@ def test_the_science_sources_are_the_experiments_imports_and_the_tasks():
               "evolution/pools.py", "streams.py", "crmath.py", "config/schema.py")  # fmt: skip
     for needed in science:
         assert needed in names, needed
-    for not_science in ("cli/run.py", "analysis/plot.py", "api.py", "sweeps/expand.py", "job.py"):
+    for not_science in ("cli/run.py", "analysis/plot.py", "api.py", "sweeps/grid.py", "job.py"):
         assert not_science not in names, not_science
 
 

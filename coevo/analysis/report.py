@@ -17,7 +17,6 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from coevo import __version__
 from coevo import results as R
 from coevo.analysis import AnalysisError
 from coevo.analysis.cases import CASE_ORDER, case_colour, case_label, case_short
@@ -26,6 +25,7 @@ from coevo.analysis.plot import Analysis, analyse, build_figures, check_run, qui
 from coevo.analysis.terminal import DIFFERENCES, family_lines, matrix
 from coevo.config.convert import flatten, format_value, seed_list
 from coevo.config.overrides import key_of
+from coevo.version import __version__
 
 TEMPLATE = "report.html.j2"
 CAPTIONS = {

@@ -1,3 +1,3 @@
-from coevo.cli import entry
+from coevo.cli.commands import entry
 
 entry()

@@ -35,7 +35,7 @@ def note(message: str) -> None:
 def groups_help() -> str:
     """The config groups and their options, for the commands' help."""
     try:
-        from coevo.config.groups import groups
+        from coevo.config.options import groups
 
         lines = [f"  {g}: {', '.join(opts)}" for g, opts in groups().items()]
     except Exception:  # the help must render even when conf/ or a plug-in is broken

@@ -8,41 +8,39 @@ over ``conf/``, the checks made before any work, the effective config, and conve
 - :mod:`~coevo.config.case_defaults`: the default config of a case of a task;
 - :mod:`~coevo.config.convert`: dicts and typed configs, hashes, flat keys;
 - :mod:`~coevo.config.overrides`: the keys of overrides, and the checks before composing;
-- :mod:`~coevo.config.groups`: the config groups and ``conf/``.
+- :mod:`~coevo.config.options`: the config groups and ``conf/``.
 """
 
-from coevo.config.case_defaults import defaults
-from coevo.config.composition import compose, compose_many
-from coevo.config.convert import (
-    config_hash,
-    flatten,
-    format_value,
-    group_hash,
-    to_config,
-    to_dict,
-)
-from coevo.config.groups import conf_dir, groups
-from coevo.config.schema import (
-    CASES,
-    SEED_MAX,
-    AdaptConf,
-    BehavioursConf,
-    Case,
-    Config,
-    Credit,
-    GAConf,
-    Kind,
-    Mode,
-    Prior,
-    Sampling,
-    Search,
-    StructureConf,
-)
-from coevo.errors import ConfigError
+from coevo.exports import lazy
 
-__all__ = [
-    "CASES", "SEED_MAX", "AdaptConf", "BehavioursConf", "Case", "Config", "ConfigError", "Credit",
-    "GAConf", "Kind", "Mode", "Prior", "Sampling", "Search", "StructureConf", "compose",
-    "compose_many", "conf_dir", "config_hash", "defaults", "flatten", "format_value", "group_hash",
-    "groups", "to_config", "to_dict",
-]  # fmt: skip
+__getattr__, __dir__ = lazy(
+    "coevo.config",
+    {
+        "defaults": "case_defaults",
+        "compose": "composition",
+        "compose_many": "composition",
+        "config_hash": "convert",
+        "flatten": "convert",
+        "format_value": "convert",
+        "group_hash": "convert",
+        "to_config": "convert",
+        "to_dict": "convert",
+        "conf_dir": "options",
+        "groups": "options",
+        "CASES": "schema",
+        "SEED_MAX": "schema",
+        "AdaptConf": "schema",
+        "BehavioursConf": "schema",
+        "Case": "schema",
+        "Config": "schema",
+        "Credit": "schema",
+        "GAConf": "schema",
+        "Kind": "schema",
+        "Mode": "schema",
+        "Prior": "schema",
+        "Sampling": "schema",
+        "Search": "schema",
+        "StructureConf": "schema",
+        "ConfigError": "coevo.errors",
+    },
+)

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from coevo.config.convert import flatten, to_config, to_dict
-from coevo.config.groups import conf_dir
+from coevo.config.options import conf_dir
 from coevo.config.overrides import check_keys, key_of, value_of
 from coevo.config.schema import CASES, Config
 from coevo.config.validate import validate

@@ -13,8 +13,9 @@ from dataclasses import asdict, fields, is_dataclass
 from enum import StrEnum
 from typing import Any, get_args, get_origin, get_type_hints
 
+from coevo.config.options import task_of
 from coevo.config.schema import Config
-from coevo.errors import ConfigError, TaskError
+from coevo.errors import ConfigError
 from coevo.tasks.contract import SimulatorConf
 
 
@@ -96,16 +97,6 @@ def seed_list(seeds) -> str:
             parts.append(str(a) if a == b else f"{a}-{b}")
             start = i
     return ",".join(parts)
-
-
-def task_of(name: str):
-    """The task of ``simulator.name`` (ConfigError, one line, for one coevo cannot load)."""
-    from coevo import tasks
-
-    try:
-        return tasks.get(name)
-    except TaskError as exc:
-        raise ConfigError(str(exc)) from None
 
 
 def _build(cls: type, data: Any, path: str) -> Any:

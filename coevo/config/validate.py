@@ -65,7 +65,7 @@ def _fail(key: str, value: Any, allowed: str) -> None:
 def validate(cfg: Config, given: Iterable[str] = (), data: dict | None = None) -> None:
     """Raise ConfigError unless ``cfg`` can run. ``given``: the keys the user set (a rule between
     two keys names the one set); ``data``: the composed dict, to tell a deleted key."""
-    from coevo.config.convert import task_of
+    from coevo.config.options import task_of
 
     given = set(given)
     if data is not None and (missing := _missing(asdict(cfg), data)):

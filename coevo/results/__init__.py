@@ -8,34 +8,39 @@
 - :mod:`~coevo.results.lock`: one writer a run folder.
 """
 
-from coevo.results.durable import (
-    check_writable,
-    disk_full,
-    dump_yaml,
-    load_yaml,
-    read_json,
-    write_atomic,
-    write_json,
-    write_text,
-)
-from coevo.results.layout import (
-    CHAMPION,
-    CONFIG,
-    FAILED,
-    MANIFEST,
-    OVERRIDES,
-    TABLES,
-    run_dir,
-    table_file,
-    variant,
-)
-from coevo.results.state import REDO, REFUSE, explain, folder_hash, status
-from coevo.results.tables import IDENTITY, Identity, identity
-from coevo.results.tree import Found, Run, find_runs, load_champion
+from coevo.exports import lazy
 
-__all__ = [
-    "CHAMPION", "CONFIG", "FAILED", "IDENTITY", "MANIFEST", "OVERRIDES", "REDO", "REFUSE", "TABLES",
-    "Found", "Identity", "Run", "check_writable", "disk_full", "dump_yaml", "explain",
-    "find_runs", "folder_hash", "identity", "load_champion", "load_yaml", "read_json", "run_dir",
-    "status", "table_file", "variant", "write_atomic", "write_json", "write_text",
-]  # fmt: skip
+__getattr__, __dir__ = lazy(
+    "coevo.results",
+    {
+        "check_writable": "durable",
+        "disk_full": "durable",
+        "dump_yaml": "durable",
+        "load_yaml": "durable",
+        "read_json": "durable",
+        "write_atomic": "durable",
+        "write_json": "durable",
+        "write_text": "durable",
+        "CHAMPION": "layout",
+        "CONFIG": "layout",
+        "FAILED": "layout",
+        "MANIFEST": "layout",
+        "OVERRIDES": "layout",
+        "TABLES": "layout",
+        "run_dir": "layout",
+        "table_file": "layout",
+        "variant": "layout",
+        "REDO": "state",
+        "REFUSE": "state",
+        "explain": "state",
+        "folder_hash": "state",
+        "status": "state",
+        "IDENTITY": "tables",
+        "Identity": "tables",
+        "identity": "tables",
+        "Found": "tree",
+        "Run": "tree",
+        "find_runs": "tree",
+        "load_champion": "tree",
+    },
+)

@@ -21,7 +21,6 @@ from pathlib import Path
 
 import yaml
 
-from coevo import __version__
 from coevo.results.durable import load_yaml, read_json, swap_in, write_json, write_text
 from coevo.results.layout import (
     CHAMPION,
@@ -34,6 +33,7 @@ from coevo.results.layout import (
     legacy_leftovers,
     table_file,
 )
+from coevo.version import __version__
 
 REDO = frozenset({"absent", "incomplete", "failed", "stale", "damaged"})  # (re)computed
 REFUSE = frozenset({"mismatch", "unreadable"})  # stop, unless --force

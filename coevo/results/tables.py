@@ -16,10 +16,10 @@ from typing import NamedTuple
 
 import numpy as np
 
-from coevo import __version__
 from coevo.results import durable
 from coevo.results.durable import file_record, fsync, write_json
 from coevo.results.layout import CHAMPION, MANIFEST, PART, TABLES, table_file
+from coevo.version import __version__
 
 
 class Identity(NamedTuple):

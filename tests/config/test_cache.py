@@ -65,7 +65,7 @@ def test_an_edited_source_is_never_answered_from_the_cache(tmp_path):
     shutil.copytree(ROOT / "conf", copy / "conf")
     cache = tmp_path / "cache"
     assert "0-2" in _dry_run(copy, cache) and "3 absent" in _dry_run(copy, cache)  # cached
-    expand = copy / "coevo" / "sweeps" / "expand.py"
+    expand = copy / "coevo" / "sweeps" / "grid.py"
     text = expand.read_text()
     assert "hi + 1" in text
     expand.write_text(text.replace("hi + 1", "hi + 2"))

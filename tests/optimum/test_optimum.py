@@ -23,6 +23,7 @@ from coevo.cli import app
 from coevo.config import compose, to_config, to_dict
 from coevo.evolution.fitness import trial_fitness
 from coevo.lifetime import draw_lifetimes, evaluate, set_threads
+from coevo.optimum import sets
 from coevo.streams import generation_streams
 
 CORRIDOR = Path(__file__).resolve().parents[2] / "examples" / "corridor"
@@ -99,8 +100,8 @@ def test_a_fixed_structure_merges_sets_with_the_same_controller(corridor):
     """With the hand structure [Hold, Back, Forward, Dash], the sets that put the same behaviour
     in control at each of the 4 percepts are one class: counted here by brute force."""
     cfg = corridor_config("case=evolve_fixed")
-    ctx = optimum._context(cfg)
-    reps, counts, n, exhaustive = optimum._enumerate(ctx, QUICK, 0, None)
+    ctx = sets.context(cfg)
+    reps, counts, n, exhaustive = sets.enumerate_sets(ctx, QUICK, 0, None)
     sop = corridor.state_of_percept(cfg.simulator)
     order = corridor.index(cfg.structure.order)
     controllers = set()
@@ -109,7 +110,7 @@ def test_a_fixed_structure_merges_sets_with_the_same_controller(corridor):
         ctrl = tuple(next((b for b in order if act[b, sop[b, p]]), -1) for p in range(sop.shape[1]))
         controllers.add(ctrl)
     assert len(reps) == len(controllers) and counts.sum() == 256 == n and exhaustive
-    learned = optimum._enumerate(optimum._context(corridor_config()), QUICK, 0, None)
+    learned = sets.enumerate_sets(sets.context(corridor_config()), QUICK, 0, None)
     assert len(learned[0]) == 256  # a learned structure sees the whole mask
 
 

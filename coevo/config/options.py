@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from coevo.errors import ConfigError
+from coevo.errors import ConfigError, TaskError
 
 FILE_GROUPS = ("behaviours", "structure", "ga")  # the groups that are folders of conf/
 
@@ -32,3 +32,13 @@ def groups() -> dict[str, list[str]]:
     for group in FILE_GROUPS:
         out[group] = sorted(p.stem for p in (root / group).glob("*.yaml"))
     return out
+
+
+def task_of(name: str):
+    """The task of ``simulator.name`` (ConfigError, one line, for one coevo cannot load)."""
+    from coevo import tasks
+
+    try:
+        return tasks.get(name)
+    except TaskError as exc:
+        raise ConfigError(str(exc)) from None

@@ -19,7 +19,7 @@ from coevo.config.schema import SEED_MAX
 from coevo.errors import ConfigError, ResultsError, SweepError
 from coevo.job import Job, make_job
 from coevo.results import layout, state
-from coevo.sweeps.expand import expand
+from coevo.sweeps.grid import expand
 
 
 def _seed_of(run: Sequence[str]) -> int | None:

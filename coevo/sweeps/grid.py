@@ -128,7 +128,7 @@ def _unglob(override):
     """A ``glob(...)`` sweep of a config group, as the sweep of the group's matching options."""
     from hydra.core.override_parser.types import Glob
 
-    from coevo.config.groups import groups
+    from coevo.config.options import groups
 
     value = override.value() if override.is_sweep_override() else None
     if not isinstance(value, Glob):

@@ -1,0 +1,108 @@
+"""The ``coevo`` command line: one module a command, each a thin layer over the library (what a
+command does, a notebook can do: :mod:`coevo.api`). It parses, reports and exits: every
+:class:`~coevo.errors.CoevoError` is caught once, by :class:`Commands`, and becomes one line on
+stderr and its exit code (2: bad input, nothing written; 1: work failed or could not go on; 130:
+interrupted); :func:`main` does the same for click's usage errors."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import sys
+from typing import Annotated
+
+import typer
+from rich.markup import escape
+
+from coevo.cli import bench, cache, optimum, plot, run, sweep, tasks, verify
+from coevo.cli.common import err, out
+from coevo.errors import CoevoError
+from coevo.version import __version__
+
+
+class Commands(typer.core.TyperGroup):
+    """coevo's commands: a CoevoError from any of them is caught here, once, and becomes one
+    line on stderr and its exit code."""
+
+    def invoke(self, ctx):
+        try:
+            return super().invoke(ctx)
+        except CoevoError as exc:
+            err.print(f"[bold red]error:[/] {escape(str(exc))}", soft_wrap=True)
+            raise typer.Exit(exc.code) from None
+
+
+app = typer.Typer(
+    name="coevo",
+    cls=Commands,
+    help="Hybrid behaviour co-evolution and structure learning (Farahmand et al., IEEE CEC "
+    "2006): run the paper's experiments, sweep them, plot them, report them.",
+    no_args_is_help=True,
+    add_completion=True,
+    rich_markup_mode=None,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+app.command("run", help=run.HELP, epilog=run.EPILOG)(run.command)
+app.command("sweep", help=sweep.HELP, epilog=sweep.EPILOG)(sweep.command)
+app.command("plot", help=plot.PLOT_HELP, epilog=plot.PLOT_EPILOG)(plot.plot)
+app.command("report", help=plot.REPORT_HELP)(plot.report)
+app.command("optimum", help=optimum.HELP, epilog=optimum.EPILOG)(optimum.command)
+app.command("verify", help=verify.HELP)(verify.command)
+app.command("tasks", help=tasks.HELP)(tasks.command)
+app.command("cache", help=cache.HELP)(cache.command)
+app.command("bench", help=bench.HELP)(bench.command)
+
+
+def _version(value: bool) -> None:
+    if value:
+        out.print(f"coevo {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_version, is_eager=True, help="Show the version.")
+    ] = False,
+) -> None:
+    pass
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the command line on ``args`` (default: ``sys.argv``); returns the exit code. The
+    command line keeps numba's compiled code in coevo's cache folder (``NUMBA_CACHE_DIR``, unless
+    it is set), so that ``coevo cache clear`` clears all of it and an installed package is never
+    written into."""
+    from coevo import cache
+
+    os.environ.setdefault("NUMBA_CACHE_DIR", str(cache.root() / "numba"))
+    try:
+        code = app(args=args, standalone_mode=False)
+    except typer.Exit as exc:
+        return exc.exit_code
+    except SystemExit as exc:  # typer's completion options leave with sys.exit
+        return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+    except typer.TyperException as exc:  # click's (vendored by typer) usage and parameter errors
+        if type(exc).__name__ == "NoArgsIsHelpError":
+            out.print(exc.format_message(), markup=False)
+            return 0
+        ctx = getattr(exc, "ctx", None)
+        hint = f" (see {ctx.command_path} --help)" if ctx is not None else ""
+        err.print(f"[bold red]error:[/] {escape(exc.format_message())}{hint}", soft_wrap=True)
+        return getattr(exc, "exit_code", 2)
+    except (KeyboardInterrupt, typer.Abort):
+        err.print("[bold red]interrupted[/]")
+        return 130
+    except OSError as exc:  # e.g. the output on a full disk: one line, not a traceback
+        with contextlib.suppress(OSError, ValueError):
+            print(f"error: cannot go on: {exc.strerror or exc}", file=sys.stderr, flush=True)
+        return 1
+    return code if isinstance(code, int) else 0
+
+
+def entry() -> None:
+    """The console script (and ``python -m coevo.cli``)."""
+    sys.exit(main())
+
+
+__all__ = ["app", "entry", "main"]

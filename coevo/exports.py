@@ -1,0 +1,27 @@
+"""Lazy re-exports for a package's ``__init__``: ``coevo.config.compose`` is
+``coevo.config.composition.compose``, imported when first asked for (PEP 562). A package's
+``__init__`` then imports none of its submodules, so importing one submodule never runs the
+others, and no submodule's import of a sibling runs back through the package."""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable
+from typing import Any
+
+
+def lazy(package: str, names: dict[str, str]) -> tuple[Callable[[str], Any], Callable[[], list]]:
+    """``__getattr__`` and ``__dir__`` for ``package`` that take each of ``names`` (name ->
+    module: a submodule of the package, or a whole ``coevo.`` name) from it on first use."""
+
+    def __getattr__(name: str) -> Any:
+        if name not in names:
+            raise AttributeError(f"module {package!r} has no attribute {name!r}")
+        module = names[name]
+        return getattr(importlib.import_module(module if module.startswith("coevo.") else
+                                               f"{package}.{module}"), name)  # fmt: skip
+
+    def __dir__() -> list:
+        return sorted(names)
+
+    return __getattr__, __dir__

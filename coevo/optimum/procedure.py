@@ -1,0 +1,72 @@
+"""How the optimum is searched: the procedure's options, its stages and their random streams
+(the package's docstring, :mod:`coevo.optimum`, gives the procedure)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from coevo.errors import OptimumError
+from coevo.streams import STREAMS
+
+JSON_NAME = "optimum.json"
+PARQUET_NAME = "optimum.parquet"
+STAGES = ("screen", "refine", "select", "confirm", "sample")
+STREAM_ROOT = 1000  # spawn_key (1000, stage, stream): never one of a run's (stream, generation)
+
+ProgressFn = Callable[[str, int, int], None]  # (stage, done, total)
+
+
+@dataclass
+class Procedure:
+    """How the optimum is searched; ``None`` picks the default of the structure mode
+    (fixed / learned)."""
+
+    screen_trials: int | None = None  # 8 / 1
+    refine: int = 4096  # classes kept after the screen
+    refine_trials: int | None = None  # 64 / 16
+    top: int = 256  # classes kept after the refine stage
+    select_trials: int | None = None  # 512 / 128
+    target_se: float = 0.001  # the winner's standard error, at most
+    max_trials: int = 400_000  # the confirm stage's trials, at most
+    exhaustive_limit: int = 2**22  # search every set when there are at most this many
+    sample: int = 2**20  # otherwise, this many sets drawn uniformly (with replacement)
+
+    def resolved(self, learned: bool) -> Procedure:
+        defaults = {"screen_trials": (8, 1), "refine_trials": (64, 16), "select_trials": (512, 128)}
+        out = Procedure(**asdict(self))
+        for key, pair in defaults.items():
+            if getattr(out, key) is None:
+                setattr(out, key, pair[learned])
+        return out
+
+    def check(self) -> None:
+        rules = [
+            ("screen_trials", self.screen_trials, 1),
+            ("refine", self.refine, 1),
+            ("refine_trials", self.refine_trials, 1),
+            ("top", self.top, 1),
+            ("select_trials", self.select_trials, 2),
+            ("max_trials", self.max_trials, 2),
+            ("exhaustive_limit", self.exhaustive_limit, 1),
+            ("sample", self.sample, 1),
+        ]
+        for name, value, low in rules:
+            if value is not None and value < low:
+                raise OptimumError(f"--{name.replace('_', '-')} {value} is out of range: >= {low}")
+        if self.top > self.refine:
+            raise OptimumError(f"--top {self.top} must be at most --refine {self.refine}")
+        if not self.target_se > 0:
+            raise OptimumError(f"--target-se {self.target_se} is out of range: must be > 0")
+
+
+def stage_streams(seed: int, stage: str) -> dict[str, np.random.Generator]:
+    s = STAGES.index(stage)
+    return {
+        name: np.random.Generator(
+            np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(STREAM_ROOT, s, i)))
+        )
+        for i, name in enumerate(STREAMS)
+    }

@@ -1,0 +1,195 @@
+"""Behaviour sets as packed bit vectors, and their classes: sets that cannot behave differently
+(the same controller at every joint percept under a fixed structure, the same percept masks under
+a learned one) are simulated once."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit, prange
+
+from coevo import tasks
+from coevo.agent.structure import alpha_schedule, permutations, structure_index
+from coevo.config.schema import Config, Mode, Search
+from coevo.optimum.procedure import Procedure, ProgressFn, stage_streams
+
+HASH_SEED = 20240601  # the multipliers of the phenotype hash (any fixed value)
+
+
+@dataclass
+class Context:
+    """What every stage needs: the task, its parameters and the lifetime settings."""
+
+    cfg: Config
+    task: tasks.Task
+    states: tuple[int, ...]
+    offsets: np.ndarray  # first bit of each behaviour
+    bits: int
+    nbytes: int
+    sop: np.ndarray
+    learned: bool
+    episodes: int
+    window: int
+    candidates: int
+    alpha: np.ndarray
+    fixed: int
+    order: np.ndarray  # the fixed structure's behaviours, highest first
+    robot_steps: int = 0
+    kernel_seconds: float = 0.0
+    calls: dict = field(default_factory=dict)
+
+    @property
+    def steps_per_trial(self) -> int:
+        return self.episodes * self.task.robots * int(self.cfg.simulator.steps)
+
+
+def context(cfg: Config) -> Context:
+    task = tasks.get(cfg.simulator.name)
+    sim, st, g = cfg.simulator, cfg.structure, cfg.ga
+    states = tuple(int(s) for s in task.states(sim))
+    bits = sum(states)
+    learned = st.mode == Mode.learned
+    perms = permutations(task.n)
+    order = np.array(task.index(st.order), dtype=np.int64)
+    return Context(
+        cfg=cfg,
+        task=task,
+        states=states,
+        offsets=np.cumsum((0, *states[:-1])),
+        bits=bits,
+        nbytes=(bits + 7) // 8,
+        sop=np.asarray(task.state_of_percept(sim), dtype=np.int64),
+        learned=learned,
+        episodes=g.episodes if learned else g.fitness_episodes,
+        window=g.fitness_episodes,
+        candidates=st.candidates if learned and st.search == Search.stochastic else 1,
+        alpha=alpha_schedule(st.alpha0, st.alpha_decay, g.episodes if learned else 1),
+        fixed=structure_index(order, perms),
+        order=order,
+    )
+
+
+def unpack(ctx: Context, packed: np.ndarray) -> np.ndarray:
+    """Packed sets ``(C, nbytes)`` -> activity tables ``(C, n, max states)`` (0/1)."""
+    flat = np.unpackbits(packed, axis=1, count=ctx.bits, bitorder="little")
+    out = np.zeros((packed.shape[0], ctx.task.n, max(ctx.states)), dtype=np.uint8)
+    for b, (o, s) in enumerate(zip(ctx.offsets, ctx.states, strict=True)):
+        out[:, b, :s] = flat[:, o : o + s]
+    return out
+
+
+def pack(ctx: Context, activity: np.ndarray) -> np.ndarray:
+    """Activity tables ``(C, n, max states)`` -> packed sets ``(C, nbytes)``."""
+    activity = np.asarray(activity, dtype=np.uint8)
+    flat = np.concatenate([activity[:, b, :s] for b, s in enumerate(ctx.states)], axis=1)
+    return np.packbits(flat, axis=1, bitorder="little")
+
+
+def codes_to_packed(codes: np.ndarray, nbytes: int) -> np.ndarray:
+    return codes.astype("<u8").view(np.uint8).reshape(-1, 8)[:, :nbytes].copy()
+
+
+def set_tables(ctx: Context, packed: np.ndarray) -> dict[str, list[int]]:
+    """One packed set as activity tables per behaviour name (the JSON form)."""
+    act = unpack(ctx, packed[None])[0]
+    return {
+        name: act[b, :s].tolist()
+        for b, (name, s) in enumerate(zip(ctx.task.behaviours, ctx.states, strict=True))
+    }
+
+
+def set_masks(ctx: Context, packed: np.ndarray) -> np.ndarray:
+    """The percept masks of packed sets, ``(C, percepts)`` uint8 (as
+    :func:`coevo.agent.behaviours.percept_masks`, straight from the bits)."""
+    columns = (ctx.offsets[:, None] + ctx.sop).astype(np.int64)  # (n, P) bit of each behaviour
+    out = np.empty((packed.shape[0], ctx.sop.shape[1]), dtype=np.uint8)
+    _masks_of(np.ascontiguousarray(packed), columns, out)
+    return out
+
+
+@njit(cache=True, parallel=True)
+def _masks_of(packed, columns, out):
+    n, P = columns.shape
+    for c in prange(packed.shape[0]):
+        for p in range(P):
+            m = 0
+            for b in range(n):
+                j = columns[b, p]
+                m |= ((packed[c, j >> 3] >> (j & 7)) & 1) << b
+            out[c, p] = m
+
+
+def phenotypes(ctx: Context, packed: np.ndarray) -> np.ndarray:
+    """What a set's lifetime depends on, ``(C, percepts)``: the percept masks (learned), or the
+    controlling behaviour at every percept under the fixed structure (-1: none)."""
+    masks = set_masks(ctx, packed)
+    if ctx.learned:
+        return masks
+    table = np.full(1 << ctx.task.n, -1, dtype=np.int8)
+    for m in range(1, 1 << ctx.task.n):
+        table[m] = next(b for b in ctx.order if (m >> b) & 1)
+    return table[masks]
+
+
+def hash_rows(rows: np.ndarray) -> np.ndarray:
+    """A 128-bit key of every row of small integers ``(C, P)`` -> ``(C, 2)`` uint64."""
+    rng = np.random.default_rng(HASH_SEED)
+    mult = rng.integers(1, 2**63, size=(rows.shape[1], 2), dtype=np.uint64) | np.uint64(1)
+    values = rows.astype(np.int64).astype(np.uint64) + np.uint64(1)
+    return values @ mult  # wraps modulo 2**64
+
+
+def group(keys: np.ndarray):
+    """Classes of equal keys ``(N, 2)``: (first member, class of every row, size) with classes
+    in the order of their first member."""
+    order = np.lexsort((keys[:, 1], keys[:, 0]))
+    k = keys[order]
+    starts = np.ones(len(order), dtype=bool)
+    starts[1:] = (k[1:] != k[:-1]).any(axis=1)
+    group_sorted = np.cumsum(starts) - 1
+    first = order[starts]  # lexsort is stable: the first member of each class
+    rank = np.argsort(first, kind="stable")  # classes numbered by first member
+    relabel = np.empty_like(rank)
+    relabel[rank] = np.arange(rank.size)
+    inverse = np.empty(len(order), dtype=np.int64)
+    inverse[order] = relabel[group_sorted]
+    return first[rank], inverse, np.bincount(inverse)
+
+
+def enumerate_sets(ctx: Context, proc: Procedure, seed: int, progress: ProgressFn | None):
+    """The searched sets, grouped into classes of equal phenotype.
+
+    Returns (class representatives, packed ``(K, nbytes)``; sets per class ``(K,)``; searched
+    sets; exhaustive?)."""
+    total = 2**ctx.bits
+    exhaustive = total <= proc.exhaustive_limit
+    n_sets = total if exhaustive else proc.sample
+    sampler = stage_streams(seed, "sample")["world"]
+    chunk = 1 << 16
+    keys = np.empty((n_sets, 2), dtype=np.uint64)
+    packed_all = np.empty((n_sets, ctx.nbytes), dtype=np.uint8)
+    for lo in range(0, n_sets, chunk):
+        hi = min(n_sets, lo + chunk)
+        if exhaustive:
+            packed = codes_to_packed(np.arange(lo, hi, dtype=np.int64), ctx.nbytes)
+        else:
+            flat = sampler.integers(0, 2, size=(hi - lo, ctx.bits), dtype=np.uint8)
+            packed = np.packbits(flat, axis=1, bitorder="little")
+        packed_all[lo:hi] = packed
+        keys[lo:hi] = hash_rows(phenotypes(ctx, packed))
+        if progress:
+            progress("classes", hi, n_sets)
+    first, inverse, counts = group(keys)
+    reps = packed_all[first]
+    rep_rows = phenotypes(ctx, reps)
+    for lo in range(0, n_sets, chunk):  # the hash is checked: every set acts like its class
+        hi = min(n_sets, lo + chunk)
+        if not np.array_equal(phenotypes(ctx, packed_all[lo:hi]), rep_rows[inverse[lo:hi]]):
+            raise RuntimeError("two phenotypes share a 128-bit hash; change HASH_SEED")
+    return reps, counts, n_sets, exhaustive
+
+
+def hand_packed(ctx: Context) -> np.ndarray:
+    hand = np.asarray(ctx.task.hand_activity(ctx.cfg.simulator), dtype=np.uint8)
+    return pack(ctx, hand[None])

@@ -1,0 +1,234 @@
+"""The four stages of the search: screen, refine, select, confirm (:mod:`coevo.optimum`)."""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict
+
+import numpy as np
+
+from coevo.config.convert import to_config
+from coevo.config.schema import Config, Search
+from coevo.evolution.fitness import trial_fitness
+from coevo.lifetime import Draws, draw_lifetimes, evaluate
+from coevo.optimum.procedure import STAGES, STREAM_ROOT, Procedure, ProgressFn, stage_streams
+from coevo.optimum.sets import (
+    Context,
+    context,
+    enumerate_sets,
+    hand_packed,
+    set_masks,
+    set_tables,
+)
+from coevo.optimum.store import Optimum, identity
+from coevo.version import __version__
+
+DRAW_BYTES = 32 * 2**20  # memory for the tiled draws of one kernel call
+
+
+def _draws(ctx: Context, rngs, trials: int) -> Draws:
+    return draw_lifetimes(rngs, ctx.task, ctx.cfg.simulator, trials, ctx.episodes, ctx.candidates)
+
+
+def _bytes_per_trial(draws: Draws) -> int:
+    arrays = (*draws.world, draws.candidates, draws.tie_u, draws.eps_u, draws.eps_pick)
+    return max(1, sum(a[0].nbytes for a in arrays))
+
+
+def _tile(draws: Draws, copies: int) -> Draws:
+    """The draws of every trial repeated ``copies`` times, trial after trial."""
+    return draws.subset(np.tile(np.arange(draws.tie_u.shape[0]), copies))
+
+
+def _head(draws: Draws, trials: int) -> Draws:
+    return draws.subset(slice(0, trials))
+
+
+def _run(ctx: Context, masks: np.ndarray, draws: Draws) -> np.ndarray:
+    """Trial fitness of every trial (one mask row a trial)."""
+    t0 = time.perf_counter()
+    life = evaluate(
+        ctx.task,
+        ctx.cfg.simulator,
+        masks,
+        draws,
+        ctx.alpha,
+        learn=ctx.learned,
+        fixed=ctx.fixed,
+        epsilon=ctx.cfg.structure.epsilon if ctx.learned else 0.0,
+        exact=ctx.cfg.structure.search == Search.exact,
+    )
+    ctx.kernel_seconds += time.perf_counter() - t0
+    ctx.robot_steps += masks.shape[0] * ctx.steps_per_trial
+    return trial_fitness(life.episode_reward, ctx.window)
+
+
+def _common(ctx, packed, draws: Draws, stage: str, progress, keep_trials: bool = False):
+    """Every set on the same lifetimes ``draws`` (S trials): the mean fitness of each set
+    ``(C,)`` and, with ``keep_trials``, every trial's ``(C, S)``."""
+    S = draws.tie_u.shape[0]
+    C = packed.shape[0]
+    per_call = max(1, DRAW_BYTES // (_bytes_per_trial(draws) * S))  # sets a kernel call
+    tiled = _tile(draws, min(per_call, C))
+    means = np.empty(C)
+    trials = np.empty((C, S)) if keep_trials else None
+    for lo in range(0, C, per_call):
+        hi = min(C, lo + per_call)
+        masks = np.repeat(set_masks(ctx, packed[lo:hi]).astype(np.int64), S, axis=0)
+        fit = _run(ctx, masks, _head(tiled, (hi - lo) * S)).reshape(hi - lo, S)
+        means[lo:hi] = fit.mean(axis=1)
+        if trials is not None:
+            trials[lo:hi] = fit
+        if progress:
+            progress(stage, hi, C)
+    return means, trials
+
+
+def _confirm(ctx, packed: np.ndarray, proc: Procedure, seed: int, progress, pilot_sd: float):
+    """The winner (row 0) and the hand set (row 1) on the same fresh lifetimes, in batches, until
+    the winner's standard error is at most the target. Returns the trials ``(2, N)``."""
+    rngs = stage_streams(seed, "confirm")
+    one = _draws(ctx, rngs, 1)
+    batch = int(min(proc.max_trials, max(64, DRAW_BYTES // (2 * _bytes_per_trial(one)))))
+    want = min(proc.max_trials, max(256, math.ceil(1.2 * (pilot_sd / proc.target_se) ** 2)))
+    masks = set_masks(ctx, packed).astype(np.int64)
+    chunks: list[np.ndarray] = []
+    done = 0
+    while True:
+        size = min(batch, proc.max_trials - done)
+        draws = _draws(ctx, rngs, size)
+        both = _tile(draws, 2)
+        fit = _run(ctx, np.repeat(masks, size, axis=0), both).reshape(2, size)
+        chunks.append(fit)
+        done += size
+        trials = np.concatenate(chunks, axis=1)
+        se = trials[0].std(ddof=1) / math.sqrt(done)
+        if progress:
+            progress("confirm", min(done, want), want)
+        if done >= proc.max_trials or (done >= want and se <= proc.target_se):
+            return trials
+        if done >= want:  # the pilot's spread was too low: aim again from what is seen
+            want = min(
+                proc.max_trials, math.ceil(1.2 * (trials[0].std(ddof=1) / proc.target_se) ** 2)
+            )
+
+
+def search(cfg: Config | dict, proc: Procedure | None = None, progress: ProgressFn | None = None):
+    """The optimum of ``cfg`` (the module docstring gives the procedure)."""
+    from coevo.config import to_dict
+    from coevo.identity import code_digest
+
+    cfg = to_config(cfg) if isinstance(cfg, dict) else cfg
+    ctx = context(cfg)
+    proc = (proc or Procedure()).resolved(ctx.learned)
+    proc.check()
+    started = time.perf_counter()
+    timings: dict[str, float] = {}
+
+    def stage_done(name: str, t0: float) -> None:
+        timings[name] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    seed = cfg.seed
+    reps, counts, n_sets, exhaustive = enumerate_sets(ctx, proc, seed, progress)
+    stage_done("classes", t0)
+
+    t0 = time.perf_counter()
+    screen_draws = _draws(ctx, stage_streams(seed, "screen"), proc.screen_trials)
+    screen, _ = _common(ctx, reps, screen_draws, "screen", progress)
+    stage_done("screen", t0)
+
+    t0 = time.perf_counter()
+    refine_n = min(proc.refine, reps.shape[0])
+    best = np.argsort(-screen, kind="stable")[:refine_n]
+    refine_draws = _draws(ctx, stage_streams(seed, "refine"), proc.refine_trials)
+    refined, _ = _common(ctx, reps[best], refine_draws, "refine", progress)
+    stage_done("refine", t0)
+
+    t0 = time.perf_counter()
+    top_n = min(proc.top, refine_n)
+    top = best[np.argsort(-refined, kind="stable")[:top_n]]
+    select_draws = _draws(ctx, stage_streams(seed, "select"), proc.select_trials)
+    selected, select_trials = _common(ctx, reps[top], select_draws, "select", progress, True)
+    stage_done("select", t0)
+    order = np.argsort(-selected, kind="stable")
+    winner = top[order[0]]
+
+    t0 = time.perf_counter()
+    pilot_sd = float(select_trials[order[0]].std(ddof=1))
+    both = np.concatenate([reps[winner][None], hand_packed(ctx)])
+    confirmed = _confirm(ctx, both, proc, seed, progress, pilot_sd)
+    stage_done("confirm", t0)
+
+    n = confirmed.shape[1]
+    best_fitness = float(confirmed[0].mean())
+    best_se = float(confirmed[0].std(ddof=1) / math.sqrt(n))
+    diff = confirmed[0] - confirmed[1]
+    runner_ups = []
+    for rank, i in enumerate(order[: min(10, top_n)]):
+        d = select_trials[order[0]] - select_trials[i]
+        runner_ups.append(
+            {
+                "rank": rank + 1,
+                "select_fitness": float(selected[i]),
+                "select_se": float(select_trials[i].std(ddof=1) / math.sqrt(proc.select_trials)),
+                "winner_minus_this": float(d.mean()),
+                "winner_minus_this_se": float(d.std(ddof=1) / math.sqrt(d.size)) if rank else 0.0,
+                "screen_fitness": float(screen[top[i]]),
+                "refine_fitness": float(refined[np.flatnonzero(best == top[i])[0]]),
+                "sets_in_class": int(counts[top[i]]),
+                "behaviours": set_tables(ctx, reps[top[i]]),
+            }
+        )
+    summary = {
+        "best_fitness": best_fitness,
+        "best_se": best_se,
+        "best_trials": n,
+        "best_sd": float(confirmed[0].std(ddof=1)),
+        "target_se_met": best_se <= proc.target_se,
+        "best_behaviours": set_tables(ctx, reps[winner]),
+        "best_sets_in_class": int(counts[winner]),
+        "hand_fitness": float(confirmed[1].mean()),
+        "hand_se": float(confirmed[1].std(ddof=1) / math.sqrt(n)),
+        "best_minus_hand": float(diff.mean()),
+        "best_minus_hand_se": float(diff.std(ddof=1) / math.sqrt(n)),
+        "task": ctx.task.name,
+        "structure_mode": cfg.structure.mode.value,
+        "structure": list(cfg.structure.order) if not ctx.learned else None,
+        "identity": identity(to_dict(cfg)),
+        "exhaustive": bool(exhaustive),
+        "sets_searched": int(n_sets),
+        "sets_total": int(2**ctx.bits),
+        "behaviour_bits": int(ctx.bits),
+        "phenotype_classes": int(reps.shape[0]),
+        "episodes_simulated_per_trial": int(ctx.episodes),
+        "procedure": asdict(proc),
+        "stage_trials": {
+            "screen": int(reps.shape[0] * proc.screen_trials),
+            "refine": int(refine_n * proc.refine_trials),
+            "select": int(top_n * proc.select_trials),
+            "confirm": int(2 * n),
+        },
+        "seed": seed,
+        "screen_seed": {"seed": seed, "spawn_key": [STREAM_ROOT, STAGES.index("screen")]},
+        "runner_ups": runner_ups,
+        "robot_steps": int(ctx.robot_steps),
+        "seconds": time.perf_counter() - started,
+        "kernel_seconds": ctx.kernel_seconds,
+        "stage_seconds": timings,
+        "coevo_version": __version__,
+        "code_digest": code_digest(ctx.task.name),
+        "config": to_dict(cfg),
+    }
+    summary["robot_steps_per_s"] = ctx.robot_steps / max(summary["seconds"], 1e-9)
+    return Optimum(summary, _classes(ctx, reps, counts, screen))
+
+
+def _classes(ctx: Context, reps, counts, screen) -> dict[str, np.ndarray]:
+    """The screened distribution: one row per distinct screening fitness (bit-identical values
+    are one class of behaviour, however many phenotypes it merges), best first."""
+    values, first, inverse = np.unique(-screen, return_index=True, return_inverse=True)
+    sets = np.bincount(inverse, weights=counts, minlength=values.size).astype(np.int64)
+    phenotypes = np.bincount(inverse, minlength=values.size).astype(np.int64)
+    return {"fitness": -values, "sets": sets, "phenotypes": phenotypes, "set": reps[first]}

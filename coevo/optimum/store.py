@@ -1,0 +1,153 @@
+"""The optimum's files, and which optimum belongs to a run: its identity, what the expected trial
+fitness of a behaviour set depends on."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from coevo import tasks
+from coevo.config.convert import to_config
+from coevo.optimum.procedure import JSON_NAME, PARQUET_NAME, Procedure
+from coevo.optimum.sets import context, set_tables
+
+
+@dataclass
+class Optimum:
+    """The result: ``summary`` is what ``optimum.json`` holds, ``classes`` the screened
+    distribution (columns ``fitness``, ``sets``, ``phenotypes``, ``set``)."""
+
+    summary: dict
+    classes: dict[str, np.ndarray]
+
+
+def write(folder: Path | str, result: Optimum) -> Path:
+    """``optimum.json`` and ``optimum.parquet`` into ``folder`` (atomically, JSON last)."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    from coevo.results import write_atomic, write_json
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    c = result.classes
+    nbytes = c["set"].shape[1]
+    sets = pa.FixedSizeBinaryArray.from_buffers(
+        pa.binary(nbytes), len(c["fitness"]), [None, pa.py_buffer(c["set"].tobytes())]
+    )
+    table = pa.table(
+        {"fitness": c["fitness"], "sets": c["sets"], "phenotypes": c["phenotypes"], "set": sets}
+    )
+    write_atomic(folder / PARQUET_NAME, lambda tmp: pq.write_table(table, tmp))
+    write_json(folder / JSON_NAME, result.summary)
+    return folder / JSON_NAME
+
+
+def decode_set(config: dict, packed: bytes) -> dict[str, list[int]]:
+    """A ``set`` of ``optimum.parquet`` (bit j of the set is bit j % 8 of byte j // 8, behaviours
+    in the task's order, each over its states) as activity tables per behaviour name."""
+    ctx = context(to_config(config))
+    return set_tables(ctx, np.frombuffer(packed, dtype=np.uint8).copy())
+
+
+def identity(config: dict) -> dict:
+    """What an optimum depends on, from a resolved config dict: the task and all its
+    ``simulator.*`` keys, ``structure.mode``, and
+
+    - fixed: ``structure.order`` only (the episodes of a trial are independent and nothing is
+      learned, so the expected trial fitness depends neither on ``ga.episodes`` nor on
+      ``ga.fitness_episodes``);
+    - learned: ``structure.search``, ``structure.candidates`` (stochastic search only),
+      ``structure.epsilon``, ``structure.alpha0``, ``structure.alpha_decay``, ``ga.episodes`` and
+      ``ga.fitness_episodes``.
+
+    Not part of it: the seed, the case's behaviours (the optimum is over all behaviour sets, the
+    hand set included), every other ``ga.*`` key (they drive evolution, not a trial), and
+    ``structure.prior`` (the yardstick is the lifetime from V = 0; an inherited prior can beat it).
+    """
+    sim = dict(config.get("simulator") or {"name": "lifting"})
+    st, g = config.get("structure", {}), config.get("ga", {})
+    out: dict = {"simulator": sim, "structure.mode": st.get("mode", "learned")}
+    if out["structure.mode"] == "fixed":
+        out["structure.order"] = list(st.get("order") or tasks.get(sim["name"]).hand_order)
+        return out
+    search = st.get("search", "stochastic")
+    out.update(
+        {
+            "structure.search": search,
+            "structure.candidates": st.get("candidates", 20) if search == "stochastic" else None,
+            "structure.epsilon": float(st.get("epsilon", 0.0)),
+            "structure.alpha0": float(st.get("alpha0", 0.1)),
+            "structure.alpha_decay": float(st.get("alpha_decay", 0.99)),
+            "ga.episodes": int(g.get("episodes", 20)),
+            "ga.fitness_episodes": int(g.get("fitness_episodes", 6)),
+        }
+    )
+    return out
+
+
+def _canonical(value) -> str:
+    return json.dumps(value, sort_keys=True, default=str)
+
+
+def find_optimum(root: Path | str, config: dict) -> dict | None:
+    """The ``optimum.json`` below ``root`` (any depth) whose config has the same :func:`identity`
+    as ``config`` (a resolved config dict, e.g. a run's ``config.yaml``), or None. Among several,
+    an exhaustive search first, then the smallest ``best_se``. The dict gets a ``path`` key."""
+    return match_optimum(scan_optima(root), config)
+
+
+def scan_optima(root: Path | str) -> list[dict]:
+    """Every readable ``optimum.json`` below ``root`` (hidden folders skipped), each with its
+    ``path``, in path order: what :func:`match_optimum` chooses from (read once for many runs)."""
+    from coevo.results import read_json
+
+    found = []
+    for dirpath, dirnames, filenames in os.walk(root):
+        dirnames[:] = sorted(d for d in dirnames if not d.startswith("."))
+        if JSON_NAME not in filenames:
+            continue
+        path = Path(dirpath) / JSON_NAME
+        data = read_json(path)
+        if not isinstance(data, dict) or "best_fitness" not in data or "config" not in data:
+            continue
+        found.append({**data, "path": str(path)})
+    return found
+
+
+def match_optimum(optima: list[dict], config: dict) -> dict | None:
+    """The optimum of :func:`scan_optima`'s list with the same :func:`identity` as ``config``:
+    an exhaustive search first, then the smallest ``best_se``, then the path; None if none."""
+    want = _canonical(identity(config))
+    same = []
+    for data in optima:
+        try:
+            if _canonical(identity(data["config"])) == want:
+                same.append(data)
+        except (KeyError, TypeError, AttributeError, tasks.TaskError):
+            continue
+    if not same:
+        return None
+    same.sort(key=lambda d: (not d.get("exhaustive", False), d.get("best_se", math.inf), d["path"]))
+    return same[0]
+
+
+def previous(folder: Path | str, config: dict, proc: Procedure) -> str:
+    """What ``folder`` holds for this config and procedure: ``absent``, ``complete`` (the same
+    config and options, made by this code), ``stale`` (made by other code) or ``other`` (another
+    config or other options)."""
+    from coevo.identity import code_digest
+    from coevo.results import read_json
+
+    existing = read_json(Path(folder) / JSON_NAME)
+    if existing is None:
+        return "absent"
+    if existing.get("config") != config or existing.get("procedure") != asdict(proc):
+        return "other"
+    task = config["simulator"]["name"]
+    return "complete" if existing.get("code_digest") == code_digest(task) else "stale"
