@@ -231,3 +231,72 @@ def test_readme_analysis_runs(tree: Path) -> None:
     assert pq.read_metadata(Path(r.runs["path"][0]) / "generations.parquet").num_rows == G
     config = yaml.safe_load((Path(r.runs["path"][0]) / "config.yaml").read_text())
     assert config["ga"]["fitness_episodes"] == 3
+
+
+def test_case_defaults_are_the_schemas_to_dict_for_every_task() -> None:
+    """Made from the dataclasses without OmegaConf, the defaults are to_dict's to the type (an
+    int in a float field is a float, enums are strings), for every installed task and case."""
+    import dataclasses
+    import json
+
+    from coevo import tasks
+    from coevo.analysis.load import _plain_config
+    from coevo.config import BehavioursConf, Config, StructureConf
+    from coevo.tasks.contract import SimulatorConf
+
+    for name in tasks.names():
+        task = tasks.get(name)
+        found = case_defaults([(name, case) for case in CASES])
+        for case, (kind, mode) in CASES.items():
+            config = Config(
+                case=case,
+                simulator=task.params(),
+                behaviours=BehavioursConf(kind=kind),
+                structure=StructureConf(mode=mode, order=list(task.hand_order)),
+            )
+            assert json.dumps(found[(name, case)]) == json.dumps(to_dict(config)), (name, case)
+
+    @dataclasses.dataclass
+    class Params(SimulatorConf):  # a task's parameters with int defaults in float fields
+        rate: float = 1
+        maybe: float | None = 2
+        count: int = 3
+        flag: bool = True
+
+    plain = _plain_config(Config(simulator=Params()))
+    assert json.dumps(plain) == json.dumps(to_dict(Config(simulator=Params())))
+    assert (plain["simulator"]["rate"], plain["simulator"]["maybe"]) == (1.0, 2.0)
+    assert type(plain["simulator"]["count"]) is int and plain["simulator"]["flag"] is True
+
+
+def test_run_columns_read_one_runs_numbers(tmp_path: Path) -> None:
+    """Floats, integers as floats, nulls and a missing column as NaN; unreadable: one line."""
+    from coevo.analysis.load import run_columns
+
+    path = tmp_path / "t.parquet"
+    pd.DataFrame({"a": [1.5, None, 2.5], "b": pd.array([1, None, 3], dtype="Int64")}).to_parquet(
+        path, index=False
+    )
+    got = run_columns(path, ["a", "b", "c"])
+    np.testing.assert_array_equal(got["a"], [1.5, np.nan, 2.5])
+    np.testing.assert_array_equal(got["b"], [1.0, np.nan, 3.0])
+    np.testing.assert_array_equal(got["c"], [np.nan] * 3)
+    assert all(v.dtype == np.float64 for v in got.values())
+    path.write_bytes(b"PAR1 garbage")
+    with pytest.raises(AnalysisError, match=r"t\.parquet is unreadable"):
+        run_columns(path, ["a"])
+
+
+def test_group_structures_pool_the_runs_counts(tree: Path) -> None:
+    """A group's structures are the sum over its runs of each run's final structures."""
+    from coevo.analysis.load import final_structures
+    from coevo.analysis.plot import analyse
+
+    analysis = analyse(tree)
+    learning = [g for g in analysis.groups if g.learn]
+    assert learning
+    for g in learning:
+        runs = [final_structures(Path(p) / "trials.parquet", g.last) for p in g.runs["path"]]
+        expected = pd.concat(runs).groupby(level=0).sum().sort_index()
+        pd.testing.assert_series_equal(g.structures, expected, check_names=False)
+        assert g.structures.sum() == sum(r.sum() for r in runs)

@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -26,7 +27,7 @@ import pandas as pd
 
 from coevo.analysis import AnalysisError
 from coevo.analysis.cases import CASE_KEYS, case_colour, case_label, case_rank
-from coevo.analysis.load import Results, hashable, unknown_key
+from coevo.analysis.load import Results, hashable, run_columns, unknown_key
 from coevo.results import flatten, format_value
 
 GEN_COLUMNS = ("generation", "fitness_mean", "fitness_best", "p_hard", "p_soft")
@@ -116,35 +117,32 @@ def make_groups(results: Results, warnings: list[str]) -> list[Group]:
     whose generations are not 1..G, or whose G differs from its group's first run, is left out
     with a warning. Labels and ``same_as`` are set (:func:`label_groups`,
     :func:`mark_identical`)."""
-    table = results.table("generations", GEN_COLUMNS)
-    by_run = dict(iter(table.groupby("config_hash", sort=False)))
     groups = []
     for (task, case, variant), runs in results.runs.groupby(
         ["task", "case", "variant"], sort=False
     ):
         runs = runs.sort_values("seed", kind="stable")
         kept, rows, gens = [], [], None
-        for index, run in runs.iterrows():
-            frame = by_run[run["config_hash"]].sort_values("generation")
-            g = frame["generation"].to_numpy()
+        for index, path in zip(runs.index, runs["path"], strict=True):
+            # each run's own generations.parquet, in one read, straight to arrays
+            columns = run_columns(Path(path) / "generations.parquet", GEN_COLUMNS)
+            order = np.argsort(columns["generation"], kind="stable")
+            g = columns["generation"][order]
             if not np.array_equal(g, np.arange(1, len(g) + 1)):
-                warnings.append(f"skipped {run['path']}: generations.parquet is not 1..{len(g)}")
+                warnings.append(f"skipped {path}: generations.parquet is not 1..{len(g)}")
                 continue
             if gens is not None and len(g) != len(gens):
                 warnings.append(
-                    f"skipped {run['path']}: {len(g)} generations, its group's first run "
+                    f"skipped {path}: {len(g)} generations, its group's first run "
                     f"{runs.loc[kept[0], 'path']} has {len(gens)}"
                 )
                 continue
-            gens = g if gens is None else gens
+            gens = g.astype(np.int64) if gens is None else gens
             kept.append(index)
-            rows.append(frame)
+            rows.append({c: columns[c][order] for c in GEN_COLUMNS[1:]})
         if not kept:
             continue
-        values = {
-            c: np.vstack([f[c].to_numpy(dtype=float, na_value=np.nan) for f in rows])
-            for c in GEN_COLUMNS[1:]
-        }
+        values = {c: np.vstack([r[c] for r in rows]) for c in GEN_COLUMNS[1:]}
         chosen = runs.loc[kept].reset_index(drop=True)
         config = results.config(chosen["config_hash"].iloc[0])
         groups.append(

@@ -24,6 +24,7 @@ tables to :attr:`Results.runs`. A table that carries these columns already keeps
 from __future__ import annotations
 
 import difflib
+import functools
 import math
 import re
 from collections.abc import Iterable, Sequence
@@ -327,9 +328,11 @@ def case_defaults(pairs: Iterable[tuple[str, str]]) -> dict[tuple[str, str], dic
     compose it; None for a pair coevo cannot build here (a task that is not installed, a case it
     does not know). Built from the config schema (``coevo.config.Config``), whose defaults the
     files of ``conf/`` repeat (a test checks that the two agree), because composing with Hydra
-    takes about 0.2 s a case."""
+    takes about 0.2 s a case. The dict is :func:`coevo.config.to_dict`'s, made from the dataclasses
+    directly (:func:`_plain_config`): ``to_dict`` goes through OmegaConf, 0.3 s to import and
+    0.05 s a case (a test checks that the two agree for every task and case)."""
     from coevo import tasks
-    from coevo.config import CASES, BehavioursConf, Config, StructureConf, to_dict
+    from coevo.config import CASES, BehavioursConf, Config, StructureConf
 
     out: dict[tuple[str, str], dict | None] = {}
     for task_name, case in sorted(set(pairs)):
@@ -348,8 +351,41 @@ def case_defaults(pairs: Iterable[tuple[str, str]]) -> dict[tuple[str, str], dic
             behaviours=BehavioursConf(kind=kind),
             structure=StructureConf(mode=mode, order=list(task.hand_order)),
         )
-        out[(task_name, case)] = to_dict(config)
+        out[(task_name, case)] = _plain_config(config)
     return out
+
+
+def _plain_config(value: Any, hint: Any = None) -> Any:
+    """A config dataclass as the plain dict :func:`coevo.config.to_dict` gives: fields in order,
+    enums as their values, lists as lists, an int in a ``float`` field as a float."""
+    import dataclasses
+    import enum
+
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        hints = _field_hints(type(value))
+        return {
+            f.name: _plain_config(getattr(value, f.name), hints.get(f.name))
+            for f in dataclasses.fields(value)
+        }
+    if isinstance(value, enum.Enum):
+        return value.value
+    if isinstance(value, list | tuple):
+        return [_plain_config(v) for v in value]
+    if isinstance(value, dict):
+        return {k: _plain_config(v) for k, v in value.items()}
+    if isinstance(value, int) and not isinstance(value, bool) and hint in (float, float | None):
+        return float(value)
+    return value
+
+
+@functools.cache
+def _field_hints(cls: type) -> dict[str, Any]:
+    import typing
+
+    try:
+        return typing.get_type_hints(cls)
+    except (NameError, TypeError):  # an annotation that cannot be resolved here: no coercion
+        return {}
 
 
 # --------------------------------------------------------------------------- tables
@@ -375,34 +411,55 @@ def parquet_rows(path: Path) -> int:
         raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
 
 
-def read_parquet(path: Path, columns: Sequence[str] | None = None, filters=None):
-    """A pyarrow Table; ValueError (one line) if the file is missing or unreadable."""
+def open_parquet(path: Path):
+    """A ``pyarrow.parquet.ParquetFile`` (its footer read once, for the schema, the row count and
+    the data; close it, or use it in a ``with``); ValueError (one line) if the file is missing
+    or unreadable."""
     import pyarrow.parquet as pq
 
     try:
-        return pq.read_table(path, columns=list(columns) if columns else None, filters=filters)
+        return pq.ParquetFile(path)
     except FileNotFoundError:
         raise ValueError(f"{path.name} is missing") from None
+    except Exception as exc:  # pyarrow raises several types for a corrupt file
+        raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
+
+
+def _read(file, path: Path, columns: Sequence[str] | None):
+    """``columns`` (all for None) of an open ParquetFile; ValueError (one line) if unreadable."""
+    try:
+        return file.read(columns=list(columns) if columns is not None else None)
     except Exception as exc:
         raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
+
+
+def read_parquet(path: Path, columns: Sequence[str] | None = None, filters=None):
+    """A pyarrow Table; ValueError (one line) if the file is missing or unreadable."""
+    if filters is not None:
+        import pyarrow.parquet as pq
+
+        try:
+            return pq.read_table(path, columns=list(columns) if columns else None, filters=filters)
+        except FileNotFoundError:
+            raise ValueError(f"{path.name} is missing") from None
+        except Exception as exc:
+            raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
+    with open_parquet(path) as file:
+        return _read(file, path, list(columns) if columns else None)
 
 
 def _read_run_table(path: Path, run: Any, columns: Sequence[str] | None):
     """One run's table with the identity columns first (added where the file lacks them)."""
     import pyarrow as pa
-    import pyarrow.parquet as pq
 
     try:
-        names = pq.read_schema(path).names
-        wanted = [c for c in columns if c in names] if columns is not None else None
-        table = read_parquet(path, wanted) if wanted != [] else None
+        with open_parquet(path) as file:
+            names = file.schema_arrow.names
+            wanted = [c for c in columns if c in names] if columns is not None else None
+            table = _read(file, path, wanted) if wanted != [] else pa.table({})
+            n = file.metadata.num_rows
     except (OSError, ValueError) as exc:
         raise AnalysisError(f"{path}: {exc}") from None
-    if table is None:
-        n = parquet_rows(path)
-        table = pa.table({})
-    else:
-        n = table.num_rows
     identity = []
     for key in IDENTITY:
         if key in table.column_names:
@@ -413,24 +470,60 @@ def _read_run_table(path: Path, run: Any, columns: Sequence[str] | None):
     return pa.table(identity + [table[c] for c in rest], names=[*IDENTITY, *rest])
 
 
+def run_columns(path: Path, columns: Sequence[str]) -> dict[str, np.ndarray]:
+    """Numeric ``columns`` of one run's table as float arrays (NaN where null; all NaN for a
+    column the file lacks), read in one pass. AnalysisError (one line) if unreadable."""
+    try:
+        with open_parquet(path) as file:
+            names = set(file.schema_arrow.names)
+            table = _read(file, path, [c for c in columns if c in names])
+            n = file.metadata.num_rows
+    except (OSError, ValueError) as exc:
+        raise AnalysisError(f"{path}: {exc}") from None
+    out = {}
+    for c in columns:
+        if c in names:
+            column = table[c].to_numpy()  # nulls become NaN (integers become floats then)
+            out[c] = np.asarray(column, dtype=float) if column.dtype != float else column
+        else:
+            out[c] = np.full(n, np.nan)
+    return out
+
+
+def final_structure_values(path: Path, generation: int) -> list[Any]:
+    """The final structures (``"A>B>..."``) of the robots of every trial of ``generation`` of
+    one run: a pyarrow array per robot column. ValueError (one line) if the file is unreadable or
+    has no such rows."""
+    import pyarrow.compute as pc
+
+    with open_parquet(path) as file:
+        names = [n for n in file.schema_arrow.names if n.startswith("structure_r")]
+        if not names:
+            raise ValueError(f"{path.name} has no structure_r* columns")
+        table = _read(file, path, ["generation", *names])
+    table = table.filter(pc.equal(table["generation"], generation))
+    if table.num_rows == 0:
+        raise ValueError(f"{path.name} has no rows for generation {generation}")
+    return [table[n] for n in names]
+
+
+def structure_counts(columns: Sequence[Any]) -> pd.Series:
+    """Structure string -> number of robots, sorted by structure, of the arrays of
+    :func:`final_structure_values` (of one run, or of several runs pooled)."""
+    import pyarrow as pa
+
+    if len({c.type for c in columns}) == 1:  # one conversion for all
+        chunks = [chunk for c in columns for chunk in c.chunks]
+        values = pa.chunked_array(chunks, columns[0].type).to_pandas()
+    else:
+        values = pd.concat([c.to_pandas() for c in columns], ignore_index=True)
+    return values.astype(str).value_counts().sort_index()
+
+
 def final_structures(path: Path, generation: int) -> pd.Series:
     """How many robots (all robots of all trials of ``generation``) of one run ended in each
     structure: structure string -> count, sorted. ValueError (one line) if unreadable."""
-    import pyarrow.parquet as pq
-
-    try:
-        names = [n for n in pq.read_schema(path).names if n.startswith("structure_r")]
-    except FileNotFoundError:
-        raise ValueError(f"{path.name} is missing") from None
-    except Exception as exc:
-        raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
-    if not names:
-        raise ValueError(f"{path.name} has no structure_r* columns")
-    table = read_parquet(path, ["generation", *names], filters=[("generation", "==", generation)])
-    if table.num_rows == 0:
-        raise ValueError(f"{path.name} has no rows for generation {generation}")
-    values = pd.concat([table[n].to_pandas() for n in names], ignore_index=True).astype(str)
-    return values.value_counts().sort_index()
+    return structure_counts(final_structure_values(path, generation))
 
 
 def skip_reason(path: Path) -> str:
