@@ -162,3 +162,20 @@ def test_no_complete_runs(tmp_path: Path) -> None:
     message = _one_line_error(tmp_path)
     assert "no complete runs" in message and "incomplete" in message
     assert not (tmp_path / "figures").exists()
+
+
+def test_an_optimum_is_looked_for_as_coevo_optimum_does(tmp_path: Path) -> None:
+    """coevo.optimum (numba) is imported only for a tree that holds an optimum.json; a hidden
+    folder's does not count, as for scan_optima."""
+    from coevo import optimum
+    from coevo.analysis.plot import OPTIMUM_JSON, _has_optimum
+
+    assert OPTIMUM_JSON == optimum.JSON_NAME
+    (tmp_path / "a" / "seed=0").mkdir(parents=True)
+    assert not _has_optimum(tmp_path)
+    (tmp_path / ".old").mkdir()
+    (tmp_path / ".old" / OPTIMUM_JSON).write_text("{}")
+    assert not _has_optimum(tmp_path) and optimum.scan_optima(tmp_path) == []
+    (tmp_path / "a" / "opt").mkdir()
+    (tmp_path / "a" / "opt" / OPTIMUM_JSON).write_text("{}")
+    assert _has_optimum(tmp_path)

@@ -26,7 +26,14 @@ from coevo import results as R
 from coevo.analysis import AnalysisError
 from coevo.analysis.cases import case_label
 from coevo.analysis.groups import Group, check_by, make_groups, tasks_of
-from coevo.analysis.load import Results, final_structures, load, read_parquet, skip_reason
+from coevo.analysis.load import (
+    Results,
+    final_structure_values,
+    load,
+    read_parquet,
+    skip_reason,
+    structure_counts,
+)
 from coevo.analysis.stats import compare, summarise
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -113,19 +120,22 @@ def _attach_structures(groups: Sequence[Group], warnings: list[str]) -> None:
     for g in groups:
         if not g.learn:
             continue
-        counts = []
+        columns = []  # every run's robots' structures, counted once for the group
         for path in g.runs["path"]:
             try:
-                counts.append(final_structures(Path(path) / "trials.parquet", g.last))
+                columns += final_structure_values(Path(path) / "trials.parquet", g.last)
             except ValueError as exc:
                 warnings.append(f"structures: left out {path}: {exc}")
-        if counts:
-            g.structures = pd.concat(counts).groupby(level=0).sum().sort_index()
+        if columns:
+            g.structures = structure_counts(columns)
 
 
 def _attach_optima(root: Path, groups: Sequence[Group]) -> None:
     """Each group's optimum: the ``optimum.json`` below ``root`` of the same config
-    (:func:`coevo.optimum.find_optimum`; the tree is read once for all groups)."""
+    (:func:`coevo.optimum.find_optimum`; the tree is read once for all groups). coevo.optimum
+    (numba and the kernels, 0.6 s to import) is imported only when the tree holds one."""
+    if not _has_optimum(root):
+        return
     from coevo.optimum import match_optimum, scan_optima
 
     optima = scan_optima(root)
@@ -133,6 +143,19 @@ def _attach_optima(root: Path, groups: Sequence[Group]) -> None:
         return
     for g in groups:
         g.optimum = match_optimum(optima, g.config)
+
+
+OPTIMUM_JSON = "optimum.json"  # coevo.optimum.JSON_NAME (a test checks that they agree)
+
+
+def _has_optimum(root: Path) -> bool:
+    """Whether some folder below ``root`` (hidden ones skipped, as
+    :func:`coevo.optimum.scan_optima` does) holds an ``optimum.json``."""
+    for _, dirnames, filenames in os.walk(root):
+        if OPTIMUM_JSON in filenames:
+            return True
+        dirnames[:] = [d for d in dirnames if not d.startswith(".")]
+    return False
 
 
 # --------------------------------------------------------------------------- the trajectory
