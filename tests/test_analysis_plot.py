@@ -179,3 +179,23 @@ def test_an_optimum_is_looked_for_as_coevo_optimum_does(tmp_path: Path) -> None:
     (tmp_path / "a" / "opt").mkdir()
     (tmp_path / "a" / "opt" / OPTIMUM_JSON).write_text("{}")
     assert _has_optimum(tmp_path)
+
+
+def test_analyse_imports_neither_scipy_stats_nor_numba(tmp_path: Path) -> None:
+    """On a tree without an optimum, with groups of more than 8 seeds (the paper's 30) and no
+    ties (scipy.stats is imported only for small samples or ties, see coevo.analysis.pvalues)."""
+    import subprocess
+    import sys
+
+    for seed in range(10):
+        make_run(tmp_path, "evolve_learn", seed, shift=0.01 * seed)
+        make_run(tmp_path, "hand_fixed", seed, shift=-0.003 * seed)
+    code = (
+        "import sys\n"
+        "from coevo.analysis.plot import analyse\n"
+        f"a = analyse({str(tmp_path)!r})\n"
+        "assert len(a.comparisons) == 1 and a.comparisons['test'][0] == 'wilcoxon'\n"
+        "print(sorted(m for m in ('scipy.stats', 'numba', 'omegaconf') if m in sys.modules))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.stdout.strip() == "[]", done.stderr

@@ -19,6 +19,7 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
+from coevo.analysis import pvalues
 from coevo.analysis.groups import Group, case_families, label_order, tasks_of
 
 LEVEL = 0.95  # confidence level of every interval
@@ -203,9 +204,8 @@ def wilcoxon(d: np.ndarray) -> dict[str, float]:
     most 50 differences remain and none tie, all sign flips when ties or zeros leave at most 13,
     else the normal approximation. Returns ``n_pairs`` (non-zero differences), ``W`` (the sum of
     the ranks of the positive differences, W+), ``p_wilcoxon`` and ``rank_biserial_paired``
-    ((W+ - W-) / (W+ + W-), in [-1, 1])."""
-    from scipy import stats
-
+    ((W+ - W-) / (W+ + W-), in [-1, 1]). Computed by :mod:`coevo.analysis.pvalues`, as
+    scipy.stats computes them, without importing it."""
     d = np.asarray(d, dtype=float)
     d = d[d != 0]
     if len(d) == 0:
@@ -215,9 +215,14 @@ def wilcoxon(d: np.ndarray) -> dict[str, float]:
             "p_wilcoxon": math.nan,
             "rank_biserial_paired": math.nan,
         }
-    ranks = stats.rankdata(np.abs(d))
-    plus, minus = float(ranks[d > 0].sum()), float(ranks[d < 0].sum())
-    p = float(stats.wilcoxon(d, zero_method="wilcox", alternative="two-sided").pvalue)
+    if np.isnan(d).any():  # scipy.stats's ranks of NaN, its NaN p
+        from scipy import stats
+
+        ranks = stats.rankdata(np.abs(d))
+        plus, minus = float(ranks[d > 0].sum()), float(ranks[d < 0].sum())
+    else:
+        plus, minus = pvalues.rank_sums(d)
+    p = pvalues.wilcoxon(d)
     return {
         "n_pairs": len(d),
         "W": plus,
@@ -301,8 +306,6 @@ def _root(g: Group) -> str:
 
 def _pair(a: Group, b: Group) -> dict:
     """The comparison of two groups (see :func:`compare`)."""
-    from scipy import stats
-
     x, y = a.final(), b.final()
     na, nb = len(x), len(y)
     row: dict = {
@@ -334,8 +337,8 @@ def _pair(a: Group, b: Group) -> dict:
         return row
     with warnings.catch_warnings(), np.errstate(all="ignore"):
         warnings.simplefilter("ignore")
-        u, p_mwu = stats.mannwhitneyu(x, y, alternative="two-sided")
-        t, p_welch = stats.ttest_ind(x, y, equal_var=False)
+        u, p_mwu = pvalues.mannwhitneyu(x, y)  # scipy.stats's numbers, without its import
+        t, p_welch = pvalues.ttest_welch(x, y)
         pooled = math.sqrt(((na - 1) * x.var(ddof=1) + (nb - 1) * y.var(ddof=1)) / (na + nb - 2))
         d = (x.mean() - y.mean()) / pooled if pooled > 0 else math.nan
         row.update(
