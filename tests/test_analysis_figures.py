@@ -266,3 +266,41 @@ def test_mutation_rates_only_for_evolving_cases(groups) -> None:
         line = _by_gid(ax.get_lines(), f"{column}:{el}")
         np.testing.assert_allclose(line.get_ydata(), _matrix("evolve_learn", column).mean(axis=0))
     _no_overlap(fig)
+
+
+# --------------------------------------------------------------------------- saving
+
+
+@pytest.mark.parametrize("which", ["tree", "variants"])
+def test_saving_lays_out_once_as_savefig_tight_does(which: str, request, tmp_path: Path) -> None:
+    """draw.save and draw.png_bytes solve the layout once (draw.lay_out) and save with that
+    bounding box: the PNG is, byte for byte, what savefig(bbox_inches="tight") writes of the
+    same figure; the SVG has the same texts and shapes, the layout engine is gone after it."""
+    import io
+    import re
+
+    import matplotlib
+
+    from coevo.analysis import draw
+    from coevo.analysis.plot import build_figures
+
+    analysis = analyse(request.getfixturevalue(which))
+    ours, theirs = build_figures(analysis), build_figures(analysis)
+    for (name, _, fig), (_, _, same) in zip(ours, theirs, strict=True):
+        draw.save(fig, tmp_path, name, dpi=40)
+        assert fig.get_layout_engine() is None
+        reference = io.BytesIO()
+        same.savefig(
+            reference, format="png", dpi=40, metadata={"Software": None}, bbox_inches="tight"
+        )
+        assert (tmp_path / f"{name}.png").read_bytes() == reference.getvalue(), name
+        svg = io.BytesIO()
+        with matplotlib.rc_context({"svg.hashsalt": "coevo", "svg.fonttype": "none"}):
+            same.savefig(svg, format="svg", metadata={"Date": None}, bbox_inches="tight")
+
+        def content(text: str) -> list[str]:  # the elements and every text, not positions
+            return re.findall(r"<(\w+)", text) + re.findall(r">([^<]+)</text>", text)
+
+        assert content((tmp_path / f"{name}.svg").read_text()) == content(svg.getvalue().decode())
+        again = build_figures(analysis)[[n for n, _, _ in ours].index(name)][2]
+        assert draw.png_bytes(again, dpi=40) == reference.getvalue(), name

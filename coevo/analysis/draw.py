@@ -97,25 +97,52 @@ def legend_below(fig: Figure, handles: Sequence[Any], title: str | None = None) 
 
 def save(fig: Figure, out: Path, name: str, dpi: int = 150) -> list[Path]:
     """``name.png`` and ``name.svg`` in ``out``, each written atomically; reproducible bytes (no
-    dates, fixed SVG ids)."""
+    dates, fixed SVG ids). The layout is solved once (:func:`lay_out`, at the PNG's ``dpi``) for
+    both files: the PNG is what ``savefig(bbox_inches="tight")`` writes, to the byte; the SVG
+    takes the same layout instead of solving it again with text measured at 72 dpi (positions
+    within a fraction of a point of that), which saved a third of the drawing time."""
     import matplotlib
 
     written = []
     with matplotlib.rc_context({"svg.hashsalt": "coevo", "svg.fonttype": "none"}):
+        bbox = lay_out(fig, dpi)
         for ext, meta in (("png", {"Software": None}), ("svg", {"Date": None})):
             path = out / f"{name}.{ext}"
             write_atomic(
                 path,
                 lambda tmp, ext=ext, meta=meta: fig.savefig(
-                    tmp, format=ext, dpi=dpi, metadata=meta, bbox_inches="tight"
+                    tmp, format=ext, dpi=dpi, metadata=meta, bbox_inches=bbox
                 ),
             )
             written.append(path)
     return written
 
 
+def lay_out(fig: Figure, dpi: float) -> Any:
+    """Solve the figure's layout (its layout engine, text measured at ``dpi``) and fix it: the
+    engine is removed, so that saving does not solve it again. Returns the tight bounding box
+    (inches, with savefig's padding) that ``bbox_inches="tight"`` would crop to. What savefig
+    does first, but for a draw without rendering between the two (the bounding box computes
+    what it needs; a test checks that the PNG is savefig's, byte for byte)."""
+    import matplotlib
+
+    own = fig.get_dpi()
+    fig.set_dpi(dpi)
+    try:
+        engine = fig.get_layout_engine()
+        if engine is not None:
+            engine.execute(fig)
+        bbox = fig.get_tightbbox().padded(matplotlib.rcParams["savefig.pad_inches"])
+    finally:
+        fig.set_dpi(own)
+    fig.set_layout_engine(None)
+    return bbox
+
+
 def png_bytes(fig: Figure, dpi: int = 100) -> bytes:
-    """The figure as PNG bytes (for the HTML report)."""
+    """The figure as PNG bytes (for the HTML report): ``savefig(bbox_inches="tight")``'s, with
+    the layout solved by :func:`lay_out` (one pass fewer)."""
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=dpi, metadata={"Software": None}, bbox_inches="tight")
+    bbox = lay_out(fig, dpi)
+    fig.savefig(buffer, format="png", dpi=dpi, metadata={"Software": None}, bbox_inches=bbox)
     return buffer.getvalue()
