@@ -7,6 +7,8 @@
 - the kernel's speed-up over :mod:`coevo.reference` on the same trials, one thread, same process;
 - whole processes, each a fresh ``python -m coevo.cli``: ``coevo run case=evolve_learn`` (paper
   size, kernels cached), ``--help``, ``run --cfg`` and ``sweep seeds=0-29 --dry-run``;
+- with ``--plot``: ``coevo plot`` and ``coevo report`` of the paper's 120 runs (swept first in a
+  temporary folder, or ``--plot-tree DIR``), whole processes;
 - with ``--sweep``: the paper's sweep (4 cases x 30 seeds) with 2 workers x 1 thread (the
   default), 1 worker x 1 thread and 1 worker x all cores, their parallel efficiency, and the part
   of a run's time spent outside the kernel (draws, breeding, tables, Parquet, dispatch).
@@ -40,6 +42,8 @@ TARGETS = {
     "sweep_2w": (10.0, False),  # seconds, the paper's 120 runs, 2 workers
     "efficiency": (1.7, True),  # 1-worker time / 2-worker time at 1 thread each
     "overhead": (0.10, False),  # share of a run's time outside the kernel
+    "plot_process": (3.0, False),  # seconds, `coevo plot` of the paper's 120 runs, whole process
+    "report_process": (3.0, False),  # seconds, `coevo report` of the same tree
 }
 BENCH_TASKS = ("lifting", "navigation")
 
@@ -182,7 +186,33 @@ def sweep_time(seeds: int, jobs: int, threads: int, out: Path) -> tuple[float, d
     return wall, sums
 
 
-def main(repeats: int = 5, sweep: bool = False, seeds: int = 30, console: Console | None = None):
+def plot_times(repeats: int, tree: Path | None = None) -> tuple[float, float, int]:
+    """Median wall seconds of ``coevo plot TREE`` and ``coevo report TREE`` (fresh processes,
+    measured interleaved, into a temporary folder) and the number of runs. Without ``tree``, the
+    paper's sweep (4 cases x 30 seeds) is made first in a temporary folder (about a minute)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        if tree is None:
+            tree = Path(tmp) / "paper"
+            _process(["sweep", "seeds=0-29", "--out", str(tree), "--quiet"])
+        runs = sum(1 for _ in Path(tree).rglob("manifest.json"))
+        plot = ["plot", str(tree), "--out", str(Path(tmp) / "figures")]
+        report = ["report", str(tree), "--out", str(Path(tmp) / "report.html")]
+        _process(plot)  # the first reads the files from disk, later ones from the page cache
+        times: dict[str, list[float]] = {"plot": [], "report": []}
+        for _ in range(repeats):
+            times["plot"].append(_process(plot))
+            times["report"].append(_process(report))
+    return statistics.median(times["plot"]), statistics.median(times["report"]), runs
+
+
+def main(
+    repeats: int = 5,
+    sweep: bool = False,
+    seeds: int = 30,
+    console: Console | None = None,
+    plot: bool = False,
+    plot_tree: Path | None = None,
+):
     console = console or Console()
     import numba
 
@@ -239,6 +269,12 @@ def main(repeats: int = 5, sweep: bool = False, seeds: int = 30, console: Consol
             add("run time outside the kernel (2 workers)", outside * 100, "%", "overhead", 0.01)
             idle = 1 - sums["seconds"] / (2 * two)
             add("worker time outside runs (start-up, dispatch)", idle * 100, "%")
+
+    if plot or plot_tree is not None:
+        plot_s, report_s, runs = plot_times(repeats, plot_tree)
+        add(f"coevo plot of {runs} runs, whole process", plot_s, "s", "plot_process")
+        add(f"coevo report of {runs} runs, whole process", report_s, "s", "report_process")
+        add("  plot, seconds per run", plot_s / max(runs, 1) * 1e3, "ms")
 
     table = Table(title="coevo bench")
     for col in ("measure", "value", "unit", "target", "ok"):

@@ -941,11 +941,26 @@ def bench(
         bool, typer.Option("--sweep", help="Also time the paper's full sweep (4 x 30 runs).")
     ] = False,
     seeds: Annotated[int, typer.Option("--seeds", min=1, help="Seeds of the timed sweep.")] = 30,
+    plot: Annotated[
+        bool,
+        typer.Option("--plot", help="Also time coevo plot and report of the paper's 120 runs."),
+    ] = False,
+    plot_tree: Annotated[
+        Path | None,
+        typer.Option("--plot-tree", help="Time plot and report of this tree (implies --plot)."),
+    ] = None,
 ) -> None:
     from coevo import bench as b
 
     try:
-        b.main(repeats=repeats, sweep=sweep, seeds=seeds, console=out_console)
+        b.main(
+            repeats=repeats,
+            sweep=sweep,
+            seeds=seeds,
+            console=out_console,
+            plot=plot,
+            plot_tree=plot_tree,
+        )
     except b.BenchError as exc:
         _fail(str(exc), code=1)
 

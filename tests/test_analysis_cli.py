@@ -221,3 +221,20 @@ def test_cli_imports_nothing_heavy() -> None:
             [sys.executable, "-m", "coevo.cli", command, "--help"], capture_output=True, text=True
         )
         assert done.returncode == 0 and "--where" in done.stdout
+
+
+def test_bench_times_plot_and_report_as_whole_processes(tmp_path: Path) -> None:
+    """coevo bench --plot-tree DIR: both commands run (fresh processes) on the tree, which is
+    left as it was (they write into a temporary folder); the two targets are 3 s."""
+    from synthetic_runs import make_tree
+
+    from coevo import bench
+
+    tree = make_tree(tmp_path / "tree")
+    before = sorted(p.relative_to(tree) for p in tree.rglob("*"))
+    plot_s, report_s, runs = bench.plot_times(1, tree)
+    assert runs == 8 and plot_s > 0 and report_s > 0
+    assert sorted(p.relative_to(tree) for p in tree.rglob("*")) == before
+    assert bench.TARGETS["plot_process"] == bench.TARGETS["report_process"] == (3.0, False)
+    with pytest.raises(bench.BenchError, match="coevo plot"):
+        bench.plot_times(1, tmp_path / "missing")
