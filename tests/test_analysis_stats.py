@@ -113,6 +113,19 @@ def test_bootstrap_ci_is_the_documented_percentile_bootstrap() -> None:
     assert np.isnan(one_low).all() and np.isnan(one_high).all() and one_low.shape == (2,)
 
 
+def test_bootstrap_ci_in_blocks_is_the_whole_computation_to_the_bit() -> None:
+    """Large groups are resampled a block at a time: the same numbers as one array."""
+    rng = np.random.default_rng(7)
+    for shape in [(750, 40), (30, 40), (5,), (400,)]:
+        values = rng.normal(size=shape)
+        n = shape[0]
+        idx = np.random.default_rng(stats.BOOTSTRAP_SEED).integers(0, n, size=(stats.RESAMPLES, n))
+        means = values[idx].mean(axis=1)
+        low, high = np.quantile(means, [(1 - 0.95) / 2, (1 + 0.95) / 2], axis=0)
+        got = stats.bootstrap_ci(values)
+        assert np.array_equal(got[0], low) and np.array_equal(got[1], high), shape
+
+
 def test_generation_to_reach_from_a_negative_start() -> None:
     gens = np.arange(1, 6)
     # 90 % of the rise from -1 to -0.1 is 0.81: first reached at -0.18 (generation 3).

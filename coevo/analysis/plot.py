@@ -205,12 +205,15 @@ def _champions(analysis: Analysis, task: str) -> list[Champion]:
     """The runs to try for a task's trajectory figure: the seeds of its first group (the first
     case in the paper's order, its defaults first), best final mean fitness first."""
     first = analysis.of(task)[0]
-    order = sorted(range(first.n), key=lambda i: (-first.final()[i], first.seeds[i]))
+    final, seeds = first.final(), first.seeds
+    order = sorted(range(first.n), key=lambda i: (-final[i], seeds[i]))
+    rows = first.runs[["path", "config_hash", "seed"]].to_dict(
+        "records"
+    )  # one pass, not a row each
     out = []
     for i in order:
-        row = first.runs.iloc[i]
+        row = {**rows[i], "final_fitness_mean": float(final[i])}
         config = analysis.results.config(row["config_hash"])
-        row = {**row.to_dict(), "final_fitness_mean": float(first.final()[i])}
         out.append(Champion(Path(row["path"]), task, config, _title(first.name, row)))
     return out
 

@@ -51,9 +51,17 @@ def bootstrap_ci(
         return nan, nan.copy()
     rng = np.random.default_rng(seed)
     idx = rng.integers(0, n, size=(resamples, n))
-    means = values[idx].mean(axis=1)
+    # values[idx].mean(axis=1), a block of resamples at a time: the same numbers (each mean sums
+    # its own row), without an array of resamples x seeds x generations (500 MB for 750 seeds)
+    block = max(1, _BOOTSTRAP_BLOCK // max(1, values[0].size * n))
+    means = np.concatenate(
+        [values[idx[i : i + block]].mean(axis=1) for i in range(0, resamples, block)]
+    )
     low, high = np.quantile(means, [(1 - level) / 2, (1 + level) / 2], axis=0)
     return low, high
+
+
+_BOOTSTRAP_BLOCK = 2**20  # values a block of resamples of bootstrap_ci holds (8 MB)
 
 
 def generation_to_reach(
