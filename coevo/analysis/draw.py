@@ -125,7 +125,10 @@ def lay_out(fig: Figure, dpi: float) -> Any:
     does first, but for a draw without rendering between the two (the bounding box computes
     what it needs; a test checks that the PNG is savefig's, byte for byte)."""
     import matplotlib
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
 
+    if not isinstance(fig.canvas, FigureCanvasAgg):  # one renderer (and its text metrics) for
+        FigureCanvasAgg(fig)  # the layout and the bounding box, as within one savefig
     own = fig.get_dpi()
     fig.set_dpi(dpi)
     try:
