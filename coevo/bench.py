@@ -274,7 +274,6 @@ def main(
         plot_s, report_s, runs = plot_times(repeats, plot_tree)
         add(f"coevo plot of {runs} runs, whole process", plot_s, "s", "plot_process")
         add(f"coevo report of {runs} runs, whole process", report_s, "s", "report_process")
-        add("  plot, seconds per run", plot_s / max(runs, 1) * 1e3, "ms")
 
     table = Table(title="coevo bench")
     for col in ("measure", "value", "unit", "target", "ok"):
