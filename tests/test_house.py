@@ -155,4 +155,11 @@ def test_no_lazy_name_is_also_a_submodule():
         submodules = {p.stem for p in init.parent.glob("*.py")} | {
             p.name for p in init.parent.iterdir() if (p / "__init__.py").exists()
         }
-        assert not set(package.__dir__()) & submodules, name
+        served = set()
+        for attr in set(package.__dir__()) & submodules:  # those __getattr__ answers are lazy
+            try:
+                vars(package)["__getattr__"](attr)
+                served.add(attr)
+            except AttributeError:
+                pass  # a submodule imported by the package itself (coevo.version)
+        assert not served, name

@@ -26,20 +26,18 @@ tables)."""
 
 from __future__ import annotations
 
-import difflib
-import math
-import re
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from functools import cached_property
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pandas as pd
-import yaml
 
 from coevo import results as R
 from coevo.analysis.cases import case_rank
+from coevo.analysis.parquet import final_structures, open_parquet, parquet_rows, read_columns
+from coevo.analysis.where import hashable, parse_condition, plain, unknown_key, value_matches
 from coevo.config.case_defaults import defaults_or_none
 from coevo.config.convert import config_hash, flatten, format_value, group_hash
 from coevo.errors import AnalysisError
@@ -222,7 +220,7 @@ class Results:
             column = self.runs[key]
             hit = column.map(lambda v, value=value: value_matches(v, value)).to_numpy(bool)
             if not (keep & hit).any():
-                present = sorted({format_value(_plain(v)) for v in column[keep]})
+                present = sorted({format_value(plain(v)) for v in column[keep]})
                 shown = ", ".join(present[:8]) + (", ..." if len(present) > 8 else "")
                 raise AnalysisError(
                     f"--where {condition} matches no run ({key} here: {shown or 'none'})"
@@ -319,94 +317,25 @@ def _runs_frame(rows: list[dict], configs: dict[str, dict]) -> pd.DataFrame:
     return frame.iloc[order].reset_index(drop=True)
 
 
-def hashable(value: Any) -> Any:
-    """Lists become tuples, so that config values can be grouped and compared."""
-    if isinstance(value, list):
-        return tuple(hashable(v) for v in value)
-    return value
-
-
-def _plain(value: Any) -> Any:
-    if isinstance(value, tuple):
-        return [_plain(v) for v in value]
-    return value
-
-
-# --------------------------------------------------------------------------- tables
-
-
-def _reason(exc: BaseException) -> str:
-    """One short line from an exception."""
-    text = " ".join(str(exc).split()) or type(exc).__name__
-    text = re.sub(r"^Could not open Parquet input source '[^']*': ", "", text)
-    return text if len(text) <= 140 else text[:137] + "..."
-
-
-def parquet_rows(path: Path) -> int:
-    """The number of rows of a Parquet file, from its footer; ValueError (one line) if the file is
-    missing or unreadable."""
-    import pyarrow.parquet as pq
-
-    try:
-        return pq.read_metadata(path).num_rows
-    except FileNotFoundError:
-        raise ValueError(f"{path.name} is missing") from None
-    except Exception as exc:  # pyarrow raises several types for a corrupt file
-        raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
-
-
-def read_parquet(path: Path, columns: Sequence[str] | None = None, filters=None):
-    """A pyarrow Table; ValueError (one line) if the file is missing or unreadable."""
-    import pyarrow.parquet as pq
-
-    try:
-        return pq.read_table(path, columns=list(columns) if columns else None, filters=filters)
-    except FileNotFoundError:
-        raise ValueError(f"{path.name} is missing") from None
-    except Exception as exc:
-        raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
-
-
 def _read_run_table(path: Path, run: Any, columns: Sequence[str] | None):
     """One run's table with the identity columns first, their values from the runs frame (a run
     written before a column existed, or with a wrong one, reads as the runs frame says)."""
     import pyarrow as pa
-    import pyarrow.parquet as pq
 
     try:
-        names = pq.read_schema(path).names
-        wanted = [c for c in columns if c in names and c not in IDENTITY] if columns else None
-        table = read_parquet(path, wanted) if wanted != [] else None
+        with open_parquet(path) as file:
+            names = file.schema_arrow.names
+            wanted = [c for c in columns if c in names and c not in IDENTITY] if columns else None
+            table = read_columns(file, path, wanted) if wanted != [] else pa.table({})
+            n = file.metadata.num_rows
     except (OSError, ValueError) as exc:
         raise AnalysisError(f"{path}: {exc}") from None
-    n = parquet_rows(path) if table is None else table.num_rows
-    table = pa.table({}) if table is None else table
     identity = [
         pa.array(np.full(n, getattr(run, key), np.int64 if key == "seed" else object))
         for key in IDENTITY
     ]
     rest = [c for c in table.column_names if c not in IDENTITY]
     return pa.table(identity + [table[c] for c in rest], names=[*IDENTITY, *rest])
-
-
-def final_structures(path: Path, generation: int) -> pd.Series:
-    """How many robots (all robots of all trials of ``generation``) of one run ended in each
-    structure: structure string -> count, sorted. ValueError (one line) if unreadable."""
-    import pyarrow.parquet as pq
-
-    try:
-        names = [n for n in pq.read_schema(path).names if n.startswith("structure_r")]
-    except FileNotFoundError:
-        raise ValueError(f"{path.name} is missing") from None
-    except Exception as exc:
-        raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
-    if not names:
-        raise ValueError(f"{path.name} has no structure_r* columns")
-    table = read_parquet(path, ["generation", *names], filters=[("generation", "==", generation)])
-    if table.num_rows == 0:
-        raise ValueError(f"{path.name} has no rows for generation {generation}")
-    values = pd.concat([table[n].to_pandas() for n in names], ignore_index=True).astype(str)
-    return values.value_counts().sort_index()
 
 
 def skip_reason(path: Path) -> str:
@@ -422,64 +351,3 @@ def skip_reason(path: Path) -> str:
     if (path / R.MANIFEST).exists():
         return "manifest.json is unreadable or not complete"
     return "incomplete (no manifest.json)"
-
-
-# --------------------------------------------------------------------------- --where
-
-
-def parse_condition(condition: str) -> tuple[str, str]:
-    """``"KEY=VALUE"`` as (key, value); AnalysisError (one line) if malformed."""
-    key, sep, value = condition.partition("=")
-    key = key.strip()
-    if not sep or not key:
-        raise AnalysisError(
-            f"--where takes KEY=VALUE (e.g. structure.search=exact), got {condition!r}"
-        )
-    return key, value.strip()
-
-
-def unknown_key(key: str, columns: Iterable[str], option: str) -> str:
-    known = [c for c in columns if c != "path"]
-    close = difflib.get_close_matches(key, known, n=3, cutoff=0.85)
-    hint = (
-        f"did you mean {' or '.join(close)}?"
-        if close
-        else (
-            "keys: task, case, variant, seed, code_digest, coevo_version and the flattened config "
-            "keys (e.g. structure.search, ga.p_hard)"
-        )
-    )
-    return f"{option}: unknown key '{key}'; {hint}"
-
-
-def value_matches(actual: Any, text: str) -> bool:
-    """Whether a config value equals the value written ``text`` in an override."""
-    actual = _plain(actual)
-    if format_value(actual) == text or (actual is None and text in ("", "null", "None", "~")):
-        return True
-    try:
-        parsed = yaml.safe_load(text)
-    except yaml.YAMLError:
-        return False
-    return _same(actual, parsed) or (
-        isinstance(actual, int | float)
-        and not isinstance(actual, bool)
-        and _same_number(actual, text)
-    )
-
-
-def _same(a: Any, b: Any) -> bool:
-    if isinstance(a, bool) or isinstance(b, bool):
-        return isinstance(a, bool) and isinstance(b, bool) and a == b
-    if isinstance(a, int | float) and isinstance(b, int | float):
-        return float(a) == float(b) or (math.isnan(float(a)) and math.isnan(float(b)))
-    if isinstance(a, list) and isinstance(b, list):
-        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
-    return a == b
-
-
-def _same_number(a: float, text: str) -> bool:
-    try:
-        return float(a) == float(text)
-    except ValueError:
-        return False

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Annotated
 
 import typer
@@ -17,7 +18,16 @@ def command(
         bool, typer.Option("--sweep", help="Also time the paper's full sweep (4 x 30 runs).")
     ] = False,
     seeds: Annotated[int, typer.Option("--seeds", min=1, help="Seeds of the timed sweep.")] = 30,
+    plot: Annotated[
+        bool,
+        typer.Option("--plot", help="Also time coevo plot and report of the paper's 120 runs."),
+    ] = False,
+    plot_tree: Annotated[
+        Path | None,
+        typer.Option("--plot-tree", help="Time plot and report of this tree (implies --plot)."),
+    ] = None,
 ) -> None:
     from coevo import bench
 
-    bench.main(repeats=repeats, sweep=sweep, seeds=seeds, console=out)
+    bench.main(repeats=repeats, sweep=sweep, seeds=seeds, console=out, plot=plot,
+               plot_tree=plot_tree)  # fmt: skip

@@ -164,3 +164,40 @@ def test_no_complete_runs(tmp_path: Path) -> None:
     message = _one_line_error(tmp_path)
     assert "no complete runs" in message and "incomplete" in message
     assert not (tmp_path / "figures").exists()
+
+
+def test_an_optimum_is_looked_for_as_coevo_optimum_does(tmp_path: Path) -> None:
+    """coevo.optimum (numba) is imported only for a tree that holds an optimum.json; a hidden
+    folder's does not count, as for scan_optima."""
+    from coevo import optimum
+    from coevo.analysis.plot import OPTIMUM_JSON, _has_optimum
+
+    assert OPTIMUM_JSON == optimum.JSON_NAME
+    (tmp_path / "a" / "seed=0").mkdir(parents=True)
+    assert not _has_optimum(tmp_path)
+    (tmp_path / ".old").mkdir()
+    (tmp_path / ".old" / OPTIMUM_JSON).write_text("{}")
+    assert not _has_optimum(tmp_path) and optimum.scan_optima(tmp_path) == []
+    (tmp_path / "a" / "opt").mkdir()
+    (tmp_path / "a" / "opt" / OPTIMUM_JSON).write_text("{}")
+    assert _has_optimum(tmp_path)
+
+
+def test_analyse_imports_neither_scipy_stats_nor_numba(tmp_path: Path) -> None:
+    """On a tree without an optimum, with groups of more than 8 seeds (the paper's 30) and no
+    ties (scipy.stats is imported only for small samples or ties, see coevo.analysis.pvalues)."""
+    import subprocess
+    import sys
+
+    for seed in range(10):
+        make_run(tmp_path, "evolve_learn", seed, shift=0.01 * seed)
+        make_run(tmp_path, "hand_fixed", seed, shift=-0.003 * seed)
+    code = (
+        "import sys\n"
+        "from coevo.analysis.plot import analyse\n"
+        f"a = analyse({str(tmp_path)!r})\n"
+        "assert len(a.comparisons) == 1 and a.comparisons['test'][0] == 'wilcoxon'\n"
+        "print(sorted(m for m in ('scipy.stats', 'numba', 'omegaconf') if m in sys.modules))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.stdout.strip() == "[]", done.stderr

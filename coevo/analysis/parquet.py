@@ -1,0 +1,128 @@
+"""Reading one run's Parquet tables with pyarrow: row counts from the footer, columns as arrays,
+the final structures of a generation; every failure is a ValueError or AnalysisError of one
+line naming the file."""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from coevo.errors import AnalysisError
+
+
+def _reason(exc: BaseException) -> str:
+    """One short line from an exception."""
+    text = " ".join(str(exc).split()) or type(exc).__name__
+    text = re.sub(r"^Could not open Parquet input source '[^']*': ", "", text)
+    return text if len(text) <= 140 else text[:137] + "..."
+
+
+def parquet_rows(path: Path) -> int:
+    """The number of rows of a Parquet file, from its footer; ValueError (one line) if the file is
+    missing or unreadable."""
+    import pyarrow.parquet as pq
+
+    try:
+        return pq.read_metadata(path).num_rows
+    except FileNotFoundError:
+        raise ValueError(f"{path.name} is missing") from None
+    except Exception as exc:  # pyarrow raises several types for a corrupt file
+        raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
+
+
+def open_parquet(path: Path):
+    """A ``pyarrow.parquet.ParquetFile`` (its footer read once, for the schema, the row count and
+    the data; close it, or use it in a ``with``); ValueError (one line) if the file is missing
+    or unreadable."""
+    import pyarrow.parquet as pq
+
+    try:
+        return pq.ParquetFile(path)
+    except FileNotFoundError:
+        raise ValueError(f"{path.name} is missing") from None
+    except Exception as exc:  # pyarrow raises several types for a corrupt file
+        raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
+
+
+def read_columns(file, path: Path, columns: Sequence[str] | None):
+    """``columns`` (all for None) of an open ParquetFile; ValueError (one line) if unreadable."""
+    try:
+        return file.read(columns=list(columns) if columns is not None else None)
+    except Exception as exc:
+        raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
+
+
+def read_parquet(path: Path, columns: Sequence[str] | None = None, filters=None):
+    """A pyarrow Table; ValueError (one line) if the file is missing or unreadable."""
+    if filters is not None:
+        import pyarrow.parquet as pq
+
+        try:
+            return pq.read_table(path, columns=list(columns) if columns else None, filters=filters)
+        except FileNotFoundError:
+            raise ValueError(f"{path.name} is missing") from None
+        except Exception as exc:
+            raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
+    with open_parquet(path) as file:
+        return read_columns(file, path, list(columns) if columns else None)
+
+
+def run_columns(path: Path, columns: Sequence[str]) -> dict[str, np.ndarray]:
+    """Numeric ``columns`` of one run's table as float arrays (NaN where null; all NaN for a
+    column the file lacks), read in one pass. AnalysisError (one line) if unreadable."""
+    try:
+        with open_parquet(path) as file:
+            names = set(file.schema_arrow.names)
+            table = read_columns(file, path, [c for c in columns if c in names])
+            n = file.metadata.num_rows
+    except (OSError, ValueError) as exc:
+        raise AnalysisError(f"{path}: {exc}") from None
+    out = {}
+    for c in columns:
+        if c in names:
+            column = table[c].to_numpy()  # nulls become NaN (integers become floats then)
+            out[c] = np.asarray(column, dtype=float) if column.dtype != float else column
+        else:
+            out[c] = np.full(n, np.nan)
+    return out
+
+
+def final_structure_values(path: Path, generation: int) -> list[Any]:
+    """The final structures (``"A>B>..."``) of the robots of every trial of ``generation`` of
+    one run: a pyarrow array per robot column. ValueError (one line) if the file is unreadable or
+    has no such rows."""
+    import pyarrow.compute as pc
+
+    with open_parquet(path) as file:
+        names = [n for n in file.schema_arrow.names if n.startswith("structure_r")]
+        if not names:
+            raise ValueError(f"{path.name} has no structure_r* columns")
+        table = read_columns(file, path, ["generation", *names])
+    table = table.filter(pc.equal(table["generation"], generation))
+    if table.num_rows == 0:
+        raise ValueError(f"{path.name} has no rows for generation {generation}")
+    return [table[n] for n in names]
+
+
+def structure_counts(columns: Sequence[Any]) -> pd.Series:
+    """Structure string -> number of robots, sorted by structure, of the arrays of
+    :func:`final_structure_values` (of one run, or of several runs pooled)."""
+    import pyarrow as pa
+
+    if len({c.type for c in columns}) == 1:  # one conversion for all
+        chunks = [chunk for c in columns for chunk in c.chunks]
+        values = pa.chunked_array(chunks, columns[0].type).to_pandas()
+    else:
+        values = pd.concat([c.to_pandas() for c in columns], ignore_index=True)
+    return values.astype(str).value_counts().sort_index()
+
+
+def final_structures(path: Path, generation: int) -> pd.Series:
+    """How many robots (all robots of all trials of ``generation``) of one run ended in each
+    structure: structure string -> count, sorted. ValueError (one line) if unreadable."""
+    return structure_counts(final_structure_values(path, generation))
