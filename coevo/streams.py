@@ -1,4 +1,4 @@
-"""Named, independent random streams derived from the run's seed (SPEC 7).
+"""Named, independent random streams derived from the run's seed (docs/method.md §7).
 
 Every stream is ``SeedSequence(seed, spawn_key=(stream, generation))``: it depends on the seed, its
 name and the generation only, never on which worker runs the job, nor on how much another stream

@@ -11,8 +11,9 @@ def fitness_derivative(fbar: Sequence[float], m: int, l1: int, l2: int) -> float
 
         D = (sum_{k=m-L1}^{m} fbar(k) - sum_{k=m-L2}^{m-L1+1} fbar(k)) / |fbar(m)|
 
-    The absolute value keeps the sign of D meaningful when fitness is negative (SPEC 5). Defined
-    from m = L2 + 1 on. If fbar(m) is 0, D is 0 when the sums agree and +-inf otherwise.
+    The absolute value keeps the sign of D meaningful when fitness is negative
+    (docs/method.md §5). Defined from m = L2 + 1 on. If fbar(m) is 0, D is 0 when the sums agree
+    and +-inf otherwise.
     """
     if m < l2 + 1:
         raise ValueError(f"eq (26) needs m >= L2 + 1 = {l2 + 1}, got m = {m}")

@@ -145,7 +145,7 @@ def lifetimes(lo, hi, inp, world, p, out, trace, trace_ctrl, trace_reward):
         keep = 1.0 - a
         count = tally and e >= window
         for k in range(1, steps + 1):
-            # every robot perceives the state after step k-1 (SPEC 1.4) ...
+            # every robot perceives the state after step k-1 (docs/method.md §1.4) ...
             task.perceive(state, world, lo, e, p, percept)
             # ... and the highest active layer controls (subsumption); none active: -1
             if direct:  # one pass over every robot of every trial: (R, B) arrays flat

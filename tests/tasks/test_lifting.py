@@ -1,4 +1,5 @@
-"""The lifting task (SPEC 1, Tables 3-5): geometry, perception, actions, rewards (20)-(25)."""
+"""The lifting task (docs/method.md §1, Tables 3-5): geometry, perception, actions, rewards
+(20)-(25)."""
 
 from __future__ import annotations
 

@@ -162,7 +162,8 @@ def new_state(block: int):
 
 @njit(cache=True, error_model="numpy")
 def reset(state, world, t0, e, p) -> None:
-    """Episode ``e`` starts at the drawn heights ``world[0][t, e]``, at rest (SPEC 1.3)."""
+    """Episode ``e`` starts at the drawn heights ``world[0][t, e]``, at rest (docs/method.md
+    §1.3)."""
     z, v, g = state
     z_init = world[0]
     for b in range(g.shape[0]):
@@ -175,7 +176,8 @@ def reset(state, world, t0, e, p) -> None:
 @njit(cache=True, inline="always", error_model="numpy")
 def perceive(state, world, t0, e, p, out) -> None:
     """Each robot's joint percept ((bucket * 2 + at_goal) * 3 + rank) * 2 + tilted, from the
-    state after the previous step (SPEC 1.4); ranks 0 lowest .. 2 highest, ties by index."""
+    state after the previous step (docs/method.md §1.4); ranks 0 lowest .. 2 highest, ties by
+    index."""
     z, v, g = state
     z0, z1, z2, v0, v1, v2 = z[0], z[1], z[2], v[0], v[1], v[2]  # rows: the loop vectorises
     out0, out1, out2 = out[0], out[1], out[2]
