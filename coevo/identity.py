@@ -247,6 +247,12 @@ def kernel_files(task, text: str) -> list[Path]:
 
 
 def kernel_digest(task, text: str) -> str:
-    """16 hex digits over a generated kernel's text and every file it compiles (bytes)."""
+    """16 hex digits over a generated kernel's text and every file it compiles (bytes); once a
+    process, as the kernel is imported once a process."""
+    return _kernel_digest(task, text)
+
+
+@cache
+def _kernel_digest(task, text: str) -> str:
     digest = hashlib.sha256(text.encode())
     return _bytes_digest(kernel_files(task, text), digest).hexdigest()[:16]

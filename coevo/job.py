@@ -124,9 +124,8 @@ def execute(
             result = run(cfg, threads=threads, on_generation=on_generation, announce=announce)
             who = tables.identity(job.config, job.variant)
             manifest = tables.write_run(staging, result, job.config, who, job.overrides, job.code)
-            state.finish(staging)
             job.path.parent.mkdir(parents=True, exist_ok=True)
-            durable.swap_in(staging, job.path)
+            state.publish(staging, job.path)
         except BaseException as exc:
             shutil.rmtree(staging, ignore_errors=True)
             if isinstance(exc, Exception):

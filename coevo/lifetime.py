@@ -16,7 +16,6 @@ from __future__ import annotations
 import contextlib
 import math
 import os
-import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, fields
@@ -271,27 +270,30 @@ def prepare(task: Task, announce: Callable[[str], None] | None = None) -> float:
     """Compile (or load from the cache) everything a run of ``task`` calls, before the run's
     clock starts; returns the seconds it took. Processes that start at once compile once: the
     first takes the task's compile lock, the others wait for it and load the cache.
-    ``announce(line)`` is called once when it takes longer than a second (a first use)."""
-    from coevo.kernel import folder, module_for, name_of
+    ``announce(line)`` is called first when the kernel was not compiled here before
+    (:func:`coevo.kernel.is_compiled`)."""
+    from coevo import kernel
 
     started = time.perf_counter()
-    timer = None
-    if announce is not None:
-        line = (
+    name = kernel.name_of(task)
+    if name in _prepared:  # this process has it already
+        return 0.0
+    compiled = kernel.is_compiled(task)
+    if announce is not None and not compiled:
+        announce(
             f"compiling the {task.name} kernel (first use, about a minute; later runs load it "
             "from coevo's cache)"
         )
-        timer = threading.Timer(1.0, announce, args=(line,))
-        timer.daemon = True
-        timer.start()
-    try:
-        with _compile_lock(folder() / f"{name_of(task)}.lock"):
-            module_for(task)
-            _warm(task)
-    finally:
-        if timer is not None:
-            timer.cancel()
+    with _compile_lock(kernel.folder() / f"{name}.lock"):
+        kernel.module_for(task)
+        _warm(task)
+        if not compiled:
+            kernel.mark_compiled(task)
+    _prepared.add(name)
     return time.perf_counter() - started
+
+
+_prepared: set[str] = set()  # the kernels compiled or loaded in this process
 
 
 @contextlib.contextmanager

@@ -15,6 +15,7 @@ result beside it, keyed by numba on the file.
 from __future__ import annotations
 
 import importlib.util
+import json
 import os
 import sys
 from pathlib import Path
@@ -65,19 +66,55 @@ def module_for(task) -> ModuleType:
 
 
 def prune(task, keep: str) -> list[Path]:
-    """Remove the task's generated modules other than ``keep``, and their compiled code (numba's
-    index and data files in ``__pycache__``); returns what was removed."""
-    removed = []
+    """Remove the task's generated modules other than ``keep``, with their lock and ready files
+    and their compiled code (numba's files named after the module, in ``__pycache__`` or below
+    ``NUMBA_CACHE_DIR``); returns what was removed."""
     head = f"coevo_kernel_{task.name}_"
-    for path in folder().glob(f"{head}*.py"):
-        if path.stem != keep and len(path.stem) == len(keep):
-            removed.append(path)
-    cached = folder() / "__pycache__"
-    for old in list(removed):
-        removed += list(cached.glob(f"{old.stem}.*")) if cached.is_dir() else []
+    old = {
+        p.stem for p in folder().glob(f"{head}*.*") if p.stem != keep and len(p.stem) == len(keep)
+    }
+    places = [folder()]
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        places.append(Path(os.environ["NUMBA_CACHE_DIR"]))
+    removed = [
+        path
+        for place in places
+        if place.is_dir()
+        for path in place.rglob(f"{head}*")
+        if path.name.split(".")[0] in old
+    ]
     for path in removed:
         path.unlink(missing_ok=True)
     return removed
+
+
+def _stamp() -> str:
+    """What, besides the sources, decides whether numba can load a compiled kernel: its version,
+    Python's, the machine and the CPU target and cache folder asked for."""
+    import platform
+    from importlib.metadata import version
+
+    return json.dumps(
+        [version("numba"), sys.version, platform.machine(),
+         os.environ.get("NUMBA_CPU_NAME", ""), os.environ.get("NUMBA_CACHE_DIR", "")]
+    )  # fmt: skip
+
+
+def is_compiled(task) -> bool:
+    """Whether ``task``'s kernel was compiled here before, for these sources and this numba, so
+    that a run only loads it (a hint for what to announce: numba decides what it loads)."""
+    try:
+        return (folder() / f"{name_of(task)}.ready").read_text() == _stamp()
+    except OSError:
+        return False
+
+
+def mark_compiled(task) -> None:
+    """Record that ``task``'s kernel is compiled (after a first use)."""
+    path = folder() / f"{name_of(task)}.ready"
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(_stamp())
+    os.replace(tmp, path)
 
 
 def _write_once(path: Path, source: str) -> None:

@@ -115,12 +115,13 @@ def _exchange(a: Path, b: Path) -> bool:
     raise OSError(code, os.strerror(code), str(b))
 
 
-def swap_in(new: Path, path: Path) -> None:
-    """Put the complete folder ``new`` at ``path`` and remove what was there. With
-    ``RENAME_EXCHANGE`` one of the two complete folders is at ``path`` at every instant; without
-    it (e.g. NFS) the old one is first renamed to ``new``'s sibling ``<new>.old``, and a crash
-    between the two renames leaves the new run complete in ``new``, where the next attempt finds
-    it (:func:`coevo.results.state.recover`)."""
+def swap(new: Path, path: Path) -> Path | None:
+    """Put the complete folder ``new`` at ``path``; return where the folder that was there went
+    (for the caller to remove), or None. With ``RENAME_EXCHANGE`` one of the two complete folders
+    is at ``path`` at every instant and the old one goes to ``new``; without it (e.g. NFS) the old
+    one is first renamed to ``new``'s sibling ``<new>.old``, and a crash between the two renames
+    leaves the new run complete in ``new``, where the next attempt finds it
+    (:func:`coevo.results.state.recover`)."""
     if path.exists() and _exchange(new, path):
         old: Path | None = new
     else:
@@ -131,8 +132,7 @@ def swap_in(new: Path, path: Path) -> None:
             os.rename(path, old)
         os.rename(new, path)
     fsync(path.parent)
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
+    return old
 
 
 def check_writable(out: Path | str) -> None:

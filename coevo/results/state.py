@@ -21,7 +21,7 @@ from pathlib import Path
 
 import yaml
 
-from coevo.results.durable import load_yaml, read_json, swap_in, write_json, write_text
+from coevo.results.durable import fsync, load_yaml, read_json, swap, write_json, write_text
 from coevo.results.layout import (
     CHAMPION,
     CONFIG,
@@ -127,19 +127,44 @@ def prepare(path: Path, config: dict, overrides: Sequence[str]) -> None:
     write_text(path / OVERRIDES, dump_yaml(list(overrides)))
 
 
-def finish(staging: Path) -> None:
-    """Give a built run's tables their names (``X.parquet.part`` -> ``X.parquet``): the last step
-    before it is swapped in, so that no glob over the tree ever meets an unfinished table."""
+def finish(folder: Path) -> None:
+    """Give a run's tables their names (``X.parquet.part`` -> ``X.parquet``)."""
     for name in TABLES:
-        part = staging / (table_file(name) + PART)
+        part = folder / (table_file(name) + PART)
         if part.exists():
-            os.replace(part, staging / table_file(name))
+            os.replace(part, folder / table_file(name))
+
+
+def hide(folder: Path) -> None:
+    """The reverse of :func:`finish`: ``X.parquet`` -> ``X.parquet.part``."""
+    for name in TABLES:
+        table = folder / table_file(name)
+        if table.exists():
+            os.replace(table, folder / (table_file(name) + PART))
+
+
+def publish(staging: Path, path: Path) -> None:
+    """Swap a built run (its manifest written, its tables still ``X.parquet.part``) into ``path``
+    and name its tables only there, so that a glob over the tree (``**/*.parquet``, which also
+    enters hidden folders) meets no run outside its folder: neither the new one in the staging
+    area nor the old one on its way out, whose tables are renamed to ``.part`` in place first. A
+    run being redone is thus missing from a glob for some microseconds; a crash in between is
+    mended by :func:`recover`."""
+    if (path / MANIFEST).exists():
+        hide(path)
+    old = swap(staging, path)
+    finish(path)
+    fsync(path)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
 
 
 def recover(path: Path, staging: Path, legacy: bool = True) -> None:
     """Clear what killed processes left for the run of ``path`` (call it under the folder's lock):
     its staging folder and, with ``legacy``, the build folders older coevo left beside it. A
     complete run left there by a crash in the middle of a swap is moved into place first."""
+    if (path / MANIFEST).exists():
+        finish(path)  # a crash between the swap and the naming of the tables
     found = [p for p in (staging, staging.with_name(f"{staging.name}.old")) if p.is_dir()]
     if legacy:
         found += [p for p in legacy_leftovers(path) if p.is_dir()]
@@ -148,7 +173,8 @@ def recover(path: Path, staging: Path, legacy: bool = True) -> None:
             finish(candidate)
             manifest = read_json(candidate / MANIFEST)
             if manifest is not None and not damage(candidate, manifest):
-                swap_in(candidate, path)
+                hide(candidate)
+                publish(candidate, path)
                 break
     for folder in found:
         if folder.exists():

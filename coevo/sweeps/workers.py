@@ -148,12 +148,13 @@ def execute(
     by this very process cannot be waited for: such runs come back busy. A full disk stops the
     sweep (Stopped) after the runs in flight. The tasks' kernels are compiled (or loaded) here
     first, once (``announce(line)`` when one is compiled), so that the workers only load them."""
-    if jobs and not scheduler:  # compiled here, once: the workers load it from the cache
-        from coevo import tasks
+    if jobs and not scheduler:  # a first use compiles here, once: the workers load the cache
+        from coevo import kernel, tasks
         from coevo.lifetime import prepare
 
-        for name in sorted({job.task for job in jobs}):
-            prepare(tasks.get(name), announce)
+        for task in (tasks.get(name) for name in sorted({job.task for job in jobs})):
+            if not kernel.is_compiled(task):
+                prepare(task, announce)
     per_worker = threads_per_worker(n_jobs, threads) if not scheduler else (threads or 1)
     by_path = {str(j.path): j for j in jobs}
     outcomes: list[Outcome] = []

@@ -31,9 +31,10 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
-import numpy as np
+if TYPE_CHECKING:  # numpy is imported where it is used: a task's description needs none
+    import numpy as np
 
 MAX_BEHAVIOURS = 8  # structures are the n! orders of the behaviours; 8! = 40320
 PALETTE = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02", "#a6761d", "#666666")
@@ -170,6 +171,8 @@ def conformance(task: Task, params: Any | None = None) -> list[str]:
     if len(states) != n or min(states, default=0) < 1:
         problems.append("states must give a positive number of states for every behaviour")
         return problems
+    import numpy as np
+
     sop = np.asarray(task.state_of_percept(p))
     if sop.ndim != 2 or sop.shape[0] != n:
         problems.append(f"state_of_percept must be (behaviours={n}, percepts)")

@@ -44,7 +44,9 @@ def sandbox(tmp_path, monkeypatch):
     monkeypatch.setattr(identity, "kernel_files", lambda task, text: [helper])
     monkeypatch.setattr(generator, "folder", lambda: out)
     monkeypatch.setattr(generator, "_modules", {})
-    return helper, out
+    identity._kernel_digest.cache_clear()  # each test a new process
+    yield helper, out
+    identity._kernel_digest.cache_clear()
 
 
 def test_an_edited_source_gives_a_new_kernel_and_the_old_one_is_pruned(sandbox, monkeypatch):
@@ -57,6 +59,7 @@ def test_an_edited_source_gives_a_new_kernel_and_the_old_one_is_pruned(sandbox, 
     (cached / f"{first}.evaluate-1.py311.nbi").write_text("index")
     (cached / f"{other}.evaluate-1.py311.nbi").write_text("index")
     monkeypatch.setattr(generator, "_modules", {})
+    identity._kernel_digest.cache_clear()  # a new process
     helper.write_text("X = 2\n")
     second = generator.module_for(lifting).__name__
     assert first != second and first.startswith("coevo_kernel_lifting_")
