@@ -9,6 +9,9 @@
   size, kernels cached), ``--help``, ``run --cfg`` and ``sweep seeds=0-29 --dry-run``;
 - with ``--plot``: ``coevo plot`` and ``coevo report`` of the paper's 120 runs (swept first in a
   temporary folder, or ``--plot-tree DIR``), whole processes;
+- with ``--resume``: resuming a sweep whose runs are all complete, 100 to 10,000 runs in one
+  folder (copies of one real run, their tables hard links), whole processes: the cost per run
+  must not grow with the number of runs;
 - with ``--sweep``: the paper's sweep (4 cases x 30 seeds) with 2 workers x 1 thread (the
   default), 1 worker x 1 thread and 1 worker x all cores, their parallel efficiency, and the part
   of a run's time spent outside the kernel (draws, breeding, tables, Parquet, dispatch).
@@ -46,6 +49,7 @@ TARGETS = {
     "overhead": (0.10, False),  # share of a run's time outside the kernel
     "plot_process": (3.0, False),  # seconds, `coevo plot` of the paper's 120 runs, whole process
     "report_process": (3.0, False),  # seconds, `coevo report` of the same tree
+    "resume_run": (1.0, False),  # ms a complete run adds to a resume, 100 to 10,000 runs
 }
 BENCH_TASKS = ("lifting", "navigation")
 
@@ -203,6 +207,54 @@ def plot_times(repeats: int, tree: Path | None = None) -> tuple[float, float, in
     return statistics.median(times["plot"]), statistics.median(times["report"]), runs
 
 
+RESUME_SIZES = (100, 1000, 10_000)
+
+
+def clone_runs(first: Path, seeds: range) -> None:
+    """Complete runs of seeds ``seeds`` beside the run folder ``first``: its files with the seed
+    changed in the config and the manifest (whose identity and file records follow), its tables
+    hard links (no disk)."""
+    import yaml
+
+    from coevo.config.convert import config_hash
+    from coevo.results.durable import file_record
+
+    config = yaml.safe_load((first / "config.yaml").read_text())
+    manifest = json.loads((first / "manifest.json").read_text())
+    links = [p for p in first.iterdir() if p.suffix == ".parquet"]
+    for seed in seeds:
+        folder = first.with_name(f"seed={seed}")
+        folder.mkdir()
+        for p in links:
+            os.link(p, folder / p.name)
+        for name in ("overrides.yaml", "champion.json"):
+            (folder / name).write_bytes((first / name).read_bytes())
+        config["seed"] = seed
+        (folder / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+        manifest.update(seed=seed, config_hash=config_hash(config))
+        manifest["files"]["config.yaml"] = file_record(folder / "config.yaml")
+        (folder / "manifest.json").write_text(json.dumps(manifest))
+
+
+def resume_times(repeats: int, sizes: tuple[int, ...] = RESUME_SIZES) -> dict[int, float]:
+    """Median wall seconds of ``coevo sweep case=hand_fixed seeds=0-<n-1>`` over ``n`` complete
+    runs in one folder (nothing to compute: the plan, the state of every run, the decision),
+    for every ``n`` of ``sizes``."""
+    out: dict[int, float] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        tree = Path(tmp) / "tree"
+        _process(["run", "case=hand_fixed", "seed=0", "--out", str(tree), "--quiet"])
+        (first,) = tree.rglob("seed=0")
+        made = 1
+        for n in sorted(sizes):
+            clone_runs(first, range(made, n))
+            made = n
+            args = ["sweep", "case=hand_fixed", f"seeds=0-{n - 1}", "--out", str(tree), "-q"]
+            _process(args)  # the page cache warm
+            out[n] = statistics.median(_process(args) for _ in range(repeats))
+    return out
+
+
 def main(
     repeats: int = 5,
     sweep: bool = False,
@@ -210,6 +262,7 @@ def main(
     console: Console | None = None,
     plot: bool = False,
     plot_tree: Path | None = None,
+    resume: bool = False,
 ):
     console = console or Console()
     import numba
@@ -272,6 +325,15 @@ def main(
         plot_s, report_s, runs = plot_times(repeats, plot_tree)
         add(f"coevo plot of {runs} runs, whole process", plot_s, "s", "plot_process")
         add(f"coevo report of {runs} runs, whole process", report_s, "s", "report_process")
+
+    if resume:
+        times = resume_times(max(3, repeats // 2))
+        smallest = min(times)
+        for n, seconds in times.items():
+            add(f"resume of {n:,} complete runs, whole process", seconds, "s")
+            if n != smallest:  # the cost of the runs beyond the smallest tree, per run
+                per_run = (seconds - times[smallest]) / (n - smallest)
+                add(f"  per run, {smallest:,} -> {n:,} runs", per_run * 1e3, "ms", "resume_run")
 
     table = Table(title="coevo bench")
     for col in ("measure", "value", "unit", "target", "ok"):

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
 
-from coevo.config.case_defaults import defaults
+from coevo.config.case_defaults import shared
 from coevo.config.convert import config_hash, to_config
 from coevo.config.effective import fold
 from coevo.errors import ResultsError
@@ -75,7 +75,7 @@ def make_job(config: dict, overrides: Sequence[str], out: Path | str) -> Job:
     """The job of a composed config. Keys that cannot change the run's numbers are folded to the
     defaults of its case and task first (:func:`coevo.config.effective.fold`); the rest name the
     folder's variant segment (the keys whose values differ from those defaults)."""
-    reference = defaults(config["case"], config["simulator"]["name"])
+    reference = shared(config["case"], config["simulator"]["name"])
     config, notes = fold(config, reference)
     variant = layout.variant(config, reference)
     path = layout.run_dir(out, config["case"], config["seed"], variant)

@@ -26,8 +26,11 @@ def command(
         Path | None,
         typer.Option("--plot-tree", help="Time plot and report of this tree (implies --plot)."),
     ] = None,
+    resume: Annotated[
+        bool, typer.Option("--resume", help="Also time resuming 100 to 10,000 complete runs.")
+    ] = False,
 ) -> None:
     from coevo import bench
 
     bench.main(repeats=repeats, sweep=sweep, seeds=seeds, console=out, plot=plot,
-               plot_tree=plot_tree)  # fmt: skip
+               plot_tree=plot_tree, resume=resume)  # fmt: skip

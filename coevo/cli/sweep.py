@@ -199,8 +199,8 @@ def print_summary(planned, outcomes, wall: float) -> None:
             if o is not None and not o.ok:
                 failed += 1
                 continue
-            manifest = read_json(job.path / MANIFEST)
-            if manifest is None or job.status() != "complete":
+            manifest = read_json(job.path / MANIFEST)  # complete: planned so, or run now
+            if manifest is None or manifest.get("status") != "complete":
                 continue
             finals.append(manifest["final_fitness_mean"])
             seconds += manifest.get("timings", {}).get("seconds", 0.0)

@@ -89,12 +89,13 @@ def ignored(config: dict) -> dict[str, str]:
 
 def fold(config: dict, reference: dict) -> tuple[dict, list[str]]:
     """``config`` with every ignored key set to its value in ``reference`` (the defaults of the
-    run's case and task), and a note for each key that was changed."""
-    folded = deepcopy(config)
-    notes = []
+    run's case and task), and a note for each key that was changed; ``config`` itself when no key
+    changes (do not change it, copy it)."""
+    folded, notes = config, []
     for key, reason in ignored(config).items():
         value, default = _get(config, key), _get(reference, key)
         if value != default and default is not None:
+            folded = deepcopy(config) if folded is config else folded  # copied once, if at all
             _set(folded, key, default)
             notes.append(f"{key}={_format(value)} is ignored: {reason}")
     return folded, notes

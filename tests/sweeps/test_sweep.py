@@ -318,3 +318,21 @@ def test_a_seed_beyond_int64_is_refused_before_any_work(tmp_path):
     with pytest.raises(ConfigError, match="must be in"):
         plan(["case=hand_fixed", "seed=9223372036854775807,9223372036854775808"], tmp_path)
     assert not any(tmp_path.iterdir())
+
+
+def test_the_resume_benchmark_clones_complete_runs(tmp_path: Path) -> None:
+    """coevo bench --resume: the copies of one run are complete runs of their seeds (so the
+    resume it times computes nothing) and their tables are the first run's, hard-linked."""
+    from coevo import bench
+    from coevo.api import plan_sweep
+
+    overrides = ["case=hand_fixed", *TINY]
+    r = runner.invoke(app, ["run", *overrides, "seed=0", "--out", str(tmp_path), "-q"])
+    assert r.exit_code == 0, r.output
+    (first,) = tmp_path.rglob("seed=0")
+    bench.clone_runs(first, range(1, 4))
+    planned = plan_sweep([*overrides, "seeds=0-3"], tmp_path)
+    assert planned.states == ["complete"] * 4 and planned.todo == []
+    copy = first.with_name("seed=3") / "trials.parquet"
+    assert copy.stat().st_ino == (first / "trials.parquet").stat().st_ino
+    assert bench.TARGETS["resume_run"] == (1.0, False)
