@@ -6,14 +6,18 @@ are referred to directly, in real files (a kernel taking a task's functions as a
 recompile in every process), so each task gets its own copy of the template, naming the task's
 kernel module, written into coevo's cache folder (``kernels/``) under a name that hashes the
 template and every file the copy compiles: an edited source never loads a stale compiled kernel.
-When a task's copy is written, the task's older copies and their compiled code are removed.
+When a task's copy is written, the task's copies that no process has used for
+[`PRUNE_AFTER`][] seconds are removed with their compiled code; two checkouts of coevo that
+share the cache folder keep each other's kernels (a copy's use is the time stamp of its
+``.used`` file, touched by every process that imports it).
 
-:func:`module_for` gives the module of a task; numba compiles it on first use and caches the
+[`module_for`][] gives the module of a task; numba compiles it on first use and caches the
 result beside it, keyed by numba on the file.
 """
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
 import json
 import os
@@ -23,6 +27,7 @@ from types import ModuleType
 
 TEMPLATE = Path(__file__).resolve().with_name("lifetime.tmpl.py")
 TASK_LINE = "import coevo_task_kernel as task  # coevo:task"
+PRUNE_AFTER = 7 * 24 * 3600  # seconds without a use after which a task's other kernels go
 _modules: dict[str, ModuleType] = {}
 
 
@@ -36,7 +41,7 @@ def text(task) -> str:
 
 def name_of(task) -> str:
     """The generated module's name: ``coevo_kernel_<task>_<digest>``, the digest of its text and
-    of every file it compiles (:func:`coevo.identity.kernel_digest`)."""
+    of every file it compiles ([`coevo.identity.kernel_digest`][])."""
     from coevo.identity import kernel_digest
 
     return f"coevo_kernel_{task.name}_{kernel_digest(task, text(task))}"
@@ -57,6 +62,7 @@ def module_for(task) -> ModuleType:
     if not path.exists():
         _write_once(path, text(task))
         prune(task, keep=name)
+    _touch(folder() / f"{name}.used")
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     sys.modules[name] = module
@@ -65,14 +71,34 @@ def module_for(task) -> ModuleType:
     return module
 
 
-def prune(task, keep: str) -> list[Path]:
-    """Remove the task's generated modules other than ``keep``, with their lock and ready files
-    and their compiled code (numba's files named after the module, in ``__pycache__`` or below
+def _touch(path: Path) -> None:
+    with contextlib.suppress(OSError):  # a read-only cache still runs; no use is recorded
+        path.touch()
+
+
+def _last_use(stem: str) -> float:
+    """When a generated module was last imported (or written, if it never was)."""
+    times = []
+    for suffix in (".used", ".py"):
+        with contextlib.suppress(OSError):
+            times.append((folder() / f"{stem}{suffix}").stat().st_mtime)
+    return max(times, default=0.0)
+
+
+def prune(task, keep: str, after: float | None = None) -> list[Path]:
+    """Remove the task's generated modules other than ``keep`` that no process has used for
+    ``after`` seconds (default [`PRUNE_AFTER`][]), with their lock, ready and use files and their
+    compiled code (numba's files named after the module, in ``__pycache__`` or below
     ``NUMBA_CACHE_DIR``); returns what was removed."""
+    import time
+
+    after = PRUNE_AFTER if after is None else after
     head = f"coevo_kernel_{task.name}_"
     old = {
         p.stem for p in folder().glob(f"{head}*.*") if p.stem != keep and len(p.stem) == len(keep)
     }
+    now = time.time()
+    old = {stem for stem in old if now - _last_use(stem) >= after}
     places = [folder()]
     if os.environ.get("NUMBA_CACHE_DIR"):
         places.append(Path(os.environ["NUMBA_CACHE_DIR"]))

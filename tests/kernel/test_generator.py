@@ -6,6 +6,7 @@ code."""
 from __future__ import annotations
 
 import importlib.util
+import os
 from pathlib import Path
 
 import pytest
@@ -61,12 +62,35 @@ def test_an_edited_source_gives_a_new_kernel_and_the_old_one_is_pruned(sandbox, 
     monkeypatch.setattr(generator, "_modules", {})
     identity._kernel_digest.cache_clear()  # a new process
     helper.write_text("X = 2\n")
+    monkeypatch.setattr(generator, "PRUNE_AFTER", 0.0)  # the old one's last use is long past
     second = generator.module_for(lifting).__name__
     assert first != second and first.startswith("coevo_kernel_lifting_")
     assert {p.stem for p in out.glob("coevo_kernel_*.py")} == {second, other}  # pruned: first
     left = {p.name for p in cached.iterdir()}
     assert f"{other}.evaluate-1.py311.nbi" in left  # another task's compiled code stays
     assert not any(name.startswith(first) for name in left)  # the old one's is gone
+
+
+def test_a_kernel_another_checkout_used_lately_is_kept(sandbox, monkeypatch):
+    """Two checkouts of coevo (two versions of a source) share the cache folder: each writing
+    its copy must not remove the other's, or they recompile in turn."""
+    helper, out = sandbox
+    lifting = tasks.get("lifting")
+    first = generator.module_for(lifting).__name__
+    monkeypatch.setattr(generator, "_modules", {})
+    identity._kernel_digest.cache_clear()
+    helper.write_text("X = 2\n")  # the other checkout's sources
+    second = generator.module_for(lifting).__name__
+    assert {first, second} <= {p.stem for p in out.glob("coevo_kernel_lifting_*.py")}
+    assert (out / f"{second}.used").exists()
+    week = generator.PRUNE_AFTER
+    for suffix in (".py", ".used"):  # the first copy unused for more than a week
+        path = out / f"{first}{suffix}"
+        stat = path.stat()
+
+        os.utime(path, (stat.st_atime - week - 60, stat.st_mtime - week - 60))
+    assert generator.prune(lifting, keep=second)
+    assert not (out / f"{first}.py").exists() and (out / f"{second}.py").exists()
 
 
 def test_the_same_sources_give_the_same_kernel_written_once(sandbox, monkeypatch):
