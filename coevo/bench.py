@@ -4,7 +4,7 @@
   structure), for every built-in task, on one thread and on all cores; the thread scaling of
   lifting, from interleaved measurements;
 - a full paper-size evolve_learn run, compute only, and its robot-steps/s;
-- the kernel's speed-up over :mod:`coevo.reference` on the same trials, one thread, same process;
+- the kernel's speed-up over [`coevo.reference`][] on the same trials, one thread, same process;
 - whole processes, each a fresh ``python -m coevo.cli``: ``coevo run case=evolve_learn`` (paper
   size, kernels cached), ``--help``, ``run --cfg`` and ``sweep seeds=0-29 --dry-run``;
 - with ``--plot``: ``coevo plot`` and ``coevo report`` of the paper's 120 runs (swept first in a
@@ -263,7 +263,10 @@ def main(
     plot: bool = False,
     plot_tree: Path | None = None,
     resume: bool = False,
+    csv: Path | None = None,
 ):
+    """Measure, print the table and return its rows; with ``csv``, also write them there
+    (measure, value, unit, target, ok: the docs' performance table is made from that file)."""
     console = console or Console()
     import numba
 
@@ -339,12 +342,32 @@ def main(
     for col in ("measure", "value", "unit", "target", "ok"):
         table.add_column(col, justify="right" if col in ("value", "target") else "left")
     for name, value, unit, goal, scale, ok in rows:
-        target = "" if goal is None else f"{'>=' if goal[1] else '<='} {goal[0] / scale:g}"
+        target = target_text(goal, scale)
         mark = "" if ok is None else ("[green]yes[/]" if ok else "[red]no[/]")
         text = f"{value:,.3g}" if abs(value) < 1000 else f"{value:,.0f}"
         table.add_row(name, text, unit, target, mark)
     console.print(table)
+    if csv is not None:
+        write_csv(rows, csv)
     return rows
+
+
+def target_text(goal: tuple[float, bool] | None, scale: float) -> str:
+    """A target as the table writes it: ``>= 200`` or ``<= 1``, in the row's unit."""
+    return "" if goal is None else f"{'>=' if goal[1] else '<='} {goal[0] / scale:g}"
+
+
+def write_csv(rows: list[tuple], path: Path) -> None:
+    """The bench's rows as CSV, the target written as the table shows it."""
+    import csv
+
+    with open(path, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["measure", "value", "unit", "target", "ok"])
+        for name, value, unit, goal, scale, ok in rows:
+            target = target_text(goal, scale)
+            writer.writerow([name.strip(), f"{value:.4g}", unit, target,
+                             "" if ok is None else ("yes" if ok else "no")])  # fmt: skip
 
 
 if __name__ == "__main__":

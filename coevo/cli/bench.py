@@ -29,8 +29,11 @@ def command(
     resume: Annotated[
         bool, typer.Option("--resume", help="Also time resuming 100 to 10,000 complete runs.")
     ] = False,
+    csv: Annotated[
+        Path | None, typer.Option("--csv", help="Also write the table to this CSV file.")
+    ] = None,
 ) -> None:
     from coevo import bench
 
     bench.main(repeats=repeats, sweep=sweep, seeds=seeds, console=out, plot=plot,
-               plot_tree=plot_tree, resume=resume)  # fmt: skip
+               plot_tree=plot_tree, resume=resume, csv=csv)  # fmt: skip
