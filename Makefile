@@ -4,7 +4,7 @@ VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test demo lint format bench mutation clean
+.PHONY: install test docs demo lint format bench mutation clean
 
 install: $(STAMP)
 
@@ -14,8 +14,12 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[dev]'
 	touch $(STAMP)
 
-test: $(STAMP)
+test: docs
 	$(BIN)/python -m pytest -q
+
+# The docs site into site/, strictly: every link, anchor and cross-reference must resolve.
+docs: $(STAMP)
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --quiet --site-dir site
 
 # A real, small sweep of the four cases (5 seeds, paper-size runs), then the figures, in demo/
 # (its own tree, git-ignored: never mixed with your runs in outputs/).
@@ -42,4 +46,4 @@ bench: $(STAMP)
 	$(BIN)/coevo bench
 
 clean:
-	rm -rf $(VENV) dist build .pytest_cache .ruff_cache mutants
+	rm -rf $(VENV) dist build site .pytest_cache .ruff_cache mutants

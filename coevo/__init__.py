@@ -3,7 +3,7 @@ Araabi, IEEE CEC 2006), with the paper's multi-robot object-lifting task, as a c
 experiment tool.
 
 From Python, what the commands do: ``coevo.run(overrides, out=...)``, ``coevo.sweep(overrides,
-out=..., jobs=...)`` and ``coevo.load(folder)`` (:mod:`coevo.api`), imported on first use so that
+out=..., jobs=...)`` and ``coevo.load(folder)`` ([`coevo.api`][]), imported on first use so that
 ``import coevo`` stays cheap."""
 
 from __future__ import annotations

@@ -6,10 +6,12 @@
 >>> s.generations.groupby(["task", "case", "variant"]).fitness_mean.last()
 
 They take the overrides and options of ``coevo run`` and ``coevo sweep``, make the same decisions
-about complete, stale and damaged runs, and return what :func:`load` gives for their runs (a
-:class:`~coevo.analysis.load.Results`). Errors are raised as :class:`~coevo.errors.CoevoError`
+about complete, stale and damaged runs, and return what [`load`][] gives for their runs (a
+[`Results`][coevo.analysis.load.Results]). Errors are raised as
+[`CoevoError`][coevo.errors.CoevoError]
 subclasses (the command line prints the same message in one line); runs of a sweep that fail
-raise :class:`~coevo.errors.RunsFailed` once the others are done. The command line is a thin layer
+raise [`RunsFailed`][coevo.errors.RunsFailed] once the others are done. The command line is a thin
+layer
 over the functions below."""
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from coevo.errors import RunsFailed
 
 
 def load(root: Path | str):
-    """Every complete run below ``root``, as tidy frames (:func:`coevo.analysis.load.load`)."""
+    """Every complete run below ``root``, as tidy frames ([`coevo.analysis.load.load`][])."""
     from coevo.analysis.load import load as load_tree
 
     return load_tree(root)
@@ -30,7 +32,7 @@ def load(root: Path | str):
 
 def plan_run(overrides: Sequence[str] = (), out: Path | str = "outputs"):
     """The job of ``coevo run OVERRIDES --out OUT``: composed, validated, folded and placed
-    (:class:`coevo.job.Job`); nothing is written."""
+    ([`coevo.job.Job`][]); nothing is written."""
     from coevo.config.composition import compose
     from coevo.config.overrides import check_single
     from coevo.job import make_job

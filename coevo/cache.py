@@ -4,7 +4,7 @@ Everything coevo keeps between processes lives in one folder, ``$XDG_CACHE_HOME/
 default ``~/.cache/coevo``; ``COEVO_CACHE_DIR`` names another): the generated kernel modules and
 their compiled code (``kernels/``), the compositions of configs and the expansions of sweeps
 (``compose/``), and the syntax-tree digests of the sources (``digests.json``). Each entry is keyed
-on everything that can change it (:mod:`coevo.identity`), so a stale entry is never read; ``coevo
+on everything that can change it ([`coevo.identity`][]), so a stale entry is never read; ``coevo
 cache clear`` removes the folder. A cache that cannot be read or written only makes coevo slower.
 """
 

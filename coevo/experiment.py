@@ -9,7 +9,7 @@ modules.
         adapt the mutation rates (26, 27) and breed every pool
 
 The hand-designed cases run the same loop with the behaviours of Table 2 and no breeding. The run
-returns its tables; writing them is :mod:`coevo.results`' job.
+returns its tables; writing them is [`coevo.results`][]' job.
 """
 
 from __future__ import annotations
@@ -57,8 +57,8 @@ Columns = dict[str, np.ndarray]  # a table: ordered columns of equal length (2-D
 
 @dataclass
 class RunResult:
-    """The tables of one run (see the README for every column), as columns: a run needs no
-    pandas (0.3 s of imports); :attr:`generations`, :attr:`trials` and :attr:`trajectory` give
+    """The tables of one run (docs/results.md has every column), as columns: a run needs no
+    pandas (0.3 s of imports); [`generations`][], [`trials`][] and [`trajectory`][] give
     them as DataFrames."""
 
     tables: dict[str, Columns]  # "generations", "trials", "trajectory"
@@ -115,7 +115,7 @@ def run(
     steps_per_generation = g.trials * g.episodes * task.robots * sim.steps
     names = _names(task, perms)
     learn = st.mode == Mode.learned
-    inherit = learn and st.prior == Prior.inherited  # structure.prior (README, Beyond the paper)
+    inherit = learn and st.prior == Prior.inherited  # structure.prior (docs/beyond.md)
     tally = evolve and g.credit == Credit.lifetime  # ga.credit=lifetime needs the kernel's tally
     prior_table: np.ndarray | None = None  # the inherited table for the next generation
 

@@ -1,17 +1,17 @@
 """What makes a run stale, and what every cache is keyed on: the one place that decides it.
 
-- :func:`code_digest` (in every manifest): the syntax trees of the code that computes a run's
-  numbers: :data:`SCIENCE`, the task's own modules, and every coevo module these import (found by
+- [`code_digest`][] (in every manifest): the syntax trees of the code that computes a run's
+  numbers: [`SCIENCE`][], the task's own modules, and every coevo module these import (found by
   reading the imports, so no list is kept by hand); every module of the task's own package,
   wherever it is installed (a plug-in task is part of its runs' identity as coevo's own tasks
   are); and the templates (``*.tmpl.py``, read as text, not imported: the kernel's) in the
   folders of those modules.
   Comments, docstrings and formatting do not change it; a folder made by other code is stale and
   redone.
-- :func:`installation_digest`: the bytes of the whole installed coevo package (its sources and
+- [`installation_digest`][]: the bytes of the whole installed coevo package (its sources and
   ``conf/``), of every task package that can be loaded, and the versions of Python, Hydra and
-  OmegaConf: the key of the caches of compositions and sweep expansions (:mod:`coevo.cache`).
-- :func:`kernel_digest`: the bytes of what a task's compiled kernel is built from.
+  OmegaConf: the key of the caches of compositions and sweep expansions ([`coevo.cache`][]).
+- [`kernel_digest`][]: the bytes of what a task's compiled kernel is built from.
 """
 
 from __future__ import annotations

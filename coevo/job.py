@@ -1,5 +1,5 @@
 """One job: a config becomes a run folder. The single code path of ``coevo run``, of every sweep
-worker and of ``coevo.run``, and the resume policy of all (:mod:`coevo.results.state`): under the
+worker and of ``coevo.run``, and the resume policy of all ([`coevo.results.state`][]): under the
 folder's lock, the job reads the folder's state and skips it (complete), refuses it (another
 config, or unreadable: unless forced) or (re)computes it in the staging area and swaps it in."""
 
@@ -48,7 +48,7 @@ class Job:
 
     @property
     def code(self) -> str:
-        """The code digest of the run's task (:func:`coevo.identity.code_digest`)."""
+        """The code digest of the run's task ([`coevo.identity.code_digest`][])."""
         from coevo.identity import code_digest
 
         return code_digest(self.task)
@@ -58,13 +58,13 @@ class Job:
         return layout.staging_dir(self.out, self.path)
 
     def status(self) -> str:
-        """The state of the job's folder (:func:`coevo.results.state.status`)."""
+        """The state of the job's folder ([`coevo.results.state.status`][])."""
         return state.status(self.path, self.hash, self.code)
 
 
 @dataclass
 class Done:
-    """What :func:`execute` did: ``computed`` False when the run was complete already."""
+    """What [`execute`][] did: ``computed`` False when the run was complete already."""
 
     manifest: dict
     computed: bool
@@ -73,7 +73,7 @@ class Done:
 
 def make_job(config: dict, overrides: Sequence[str], out: Path | str) -> Job:
     """The job of a composed config. Keys that cannot change the run's numbers are folded to the
-    defaults of its case and task first (:func:`coevo.config.effective.fold`); the rest name the
+    defaults of its case and task first ([`coevo.config.effective.fold`][]); the rest name the
     folder's variant segment (the keys whose values differ from those defaults)."""
     reference = shared(config["case"], config["simulator"]["name"])
     config, notes = fold(config, reference)

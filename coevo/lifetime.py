@@ -1,10 +1,10 @@
 """The hot path's Python side: draw a batch's randomness, run the task's compiled kernel on it.
 
-:func:`evaluate` runs every trial of a generation in one call of the task's kernel
-(:mod:`coevo.kernel`), :func:`replay` one recorded episode of a finished agent. All randomness is
-drawn beforehand (:func:`draw_lifetimes`), so a lifetime is a pure function of its inputs: the
+[`evaluate`][] runs every trial of a generation in one call of the task's kernel
+([`coevo.kernel`][]), [`replay`][] one recorded episode of a finished agent. All randomness is
+drawn beforehand ([`draw_lifetimes`][]), so a lifetime is a pure function of its inputs: the
 same draws give the same numbers whatever the number of threads, and the same numbers as the
-plain implementation in :mod:`coevo.reference`. :func:`prepare` compiles a task's kernel once,
+plain implementation in [`coevo.reference`][]. [`prepare`][] compiles a task's kernel once,
 before any run's clock starts (later processes load it from the cache).
 
 Array shapes: T trials, E episodes, R robots, K stochastic-search candidates, n behaviours, P
@@ -271,7 +271,7 @@ def prepare(task: Task, announce: Callable[[str], None] | None = None) -> float:
     clock starts; returns the seconds it took. Processes that start at once compile once: the
     first takes the task's compile lock, the others wait for it and load the cache.
     ``announce(line)`` is called first when the kernel was not compiled here before
-    (:func:`coevo.kernel.is_compiled`)."""
+    ([`coevo.kernel.is_compiled`][])."""
     from coevo import kernel
 
     started = time.perf_counter()

@@ -4,9 +4,9 @@ task's literal description, every equation as printed.
 
 The method's part (subsumption, Zero-Order learning, the structure search) is written here; the
 task's part comes from the task's *reference module* (``Task.reference``, e.g.
-:mod:`coevo.tasks.lifting.reference`): ``reset(world, t, e, sim) -> state``,
+[`coevo.tasks.lifting.reference`][]): ``reset(world, t, e, sim) -> state``,
 ``behaviour_state(state, i, b, sim) -> int``, ``act(state, i, b, sim)`` and
-``advance(state, k, sim) -> rewards``. It shares nothing with the kernel in :mod:`coevo.kernel`
+``advance(state, k, sim) -> rewards``. It shares nothing with the kernel in [`coevo.kernel`][]
 but the input draws and the order of the structures (``itertools.permutations``), so it serves as
 the tests' oracle (both must return identical numbers on the same draws) and as the benchmark's
 baseline.
@@ -21,7 +21,7 @@ import numpy as np
 
 
 def structure_value(V: list[list[float]], structure) -> float:
-    """Eq (8): the sum over layers of V[layer][behaviour in that layer]."""
+    """Eq (8): the sum over layers of ``V[layer][behaviour in that layer]``."""
     total = 0.0
     for layer, b in enumerate(structure):
         total += V[layer][b]
@@ -103,7 +103,7 @@ def lifetime(ref, sim, activity, world, t, draws, *, learn, fixed, epsilon, exac
 
 def evaluate(task, sim, activity, draws, alpha, *, learn, fixed=0, epsilon=0.0, exact=False,
              prior=None, credit_window=None):  # fmt: skip
-    """Every trial of a batch, one after the other: the contract of :func:`coevo.lifetime.evaluate`
+    """Every trial of a batch, one after the other: the contract of [`coevo.lifetime.evaluate`][]
     but taking per-behaviour activity tables ``(T, n, states)`` instead of percept masks."""
     from coevo.lifetime import Lifetimes
 

@@ -1,4 +1,4 @@
-"""The "Beyond the paper" table and figure (README), from a results tree.
+"""The "Beyond the paper" table and figure (docs/beyond.md), from a results tree.
 
     coevo sweep seeds=0-29 --out /tmp/beyond --jobs 2            # the paper's four cases
     coevo sweep case=evolve_learn,hand_learn seeds=0-29 structure.prior=inherited \\
@@ -26,9 +26,10 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from coevo.jobs import case_defaults
+from coevo.config.case_defaults import shared
 from coevo.optimum import find_optimum
-from coevo.results import find_runs, variant
+from coevo.results.layout import variant
+from coevo.results.tree import find_runs
 
 LABELS = {
     "": "the paper",
@@ -59,9 +60,9 @@ def _without_task(name: str | None) -> str:
 
 def load(root: Path) -> pd.DataFrame:
     """One row per run: case, variant, seed, its config and its curve of generation means."""
-    runs, _ = find_runs(root)
+    runs = find_runs(root).complete
     keys = {(r.config["case"], r.config["simulator"]["name"]) for r in runs}
-    defaults = case_defaults(keys)
+    defaults = {k: shared(*k) for k in keys}
     rows = []
     for r in runs:
         ref = defaults[(r.config["case"], r.config["simulator"]["name"])]

@@ -1,4 +1,5 @@
-"""Whole-process timings of two coevo source trees, interleaved in one sitting (README, Speed).
+"""Whole-process timings of two coevo source trees, interleaved in one sitting
+(docs/performance.md).
 
     python scripts/speed_before_after.py BEFORE_TREE AFTER_TREE [--repeats 5] [--sweeps 2]
 

@@ -22,3 +22,60 @@ def test_adding_a_task_shows_the_example_files_exactly():
     }
     for name, code in shown:
         assert code == (ROOT / "examples" / "corridor" / name).read_text(), name
+
+
+def shown_commands(page: str) -> list[str]:
+    """The ``coevo`` command lines of a page's bash blocks, in order, comments dropped."""
+    doc = (ROOT / "docs" / page).read_text()
+    lines = []
+    for block in re.findall(r"^```bash\n(.*?)^```", doc, re.S | re.M):
+        for line in block.splitlines():
+            line = line.split("  #")[0].strip()
+            if line.startswith("coevo "):
+                lines.append(line)
+    return lines
+
+
+def test_every_command_of_getting_started_runs_as_shown(tmp_path, monkeypatch):
+    """Each command the getting-started page shows, in its order, on a small config (the
+    overrides of tests/conftest.py appended to every command that runs the method), exits 0;
+    and so does its Python example."""
+    import shlex
+
+    from conftest import SMALL
+    from typer.testing import CliRunner
+
+    from coevo.cli import app
+
+    commands = shown_commands("getting-started.md")
+    assert [c.split()[1] for c in commands] == ["run", "run", "run", "sweep", "plot"]
+    monkeypatch.chdir(tmp_path)
+    runner = CliRunner()
+    for line in commands:
+        args = shlex.split(line)[1:]
+        if args[0] in ("run", "sweep"):
+            args += SMALL
+        result = runner.invoke(app, args)
+        assert result.exit_code == 0, f"{line}: {result.output}"
+    assert (tmp_path / "outputs" / "figures" / "summary.csv").exists()
+    doc = (ROOT / "docs" / "getting-started.md").read_text()
+    (code,) = re.findall(r"^```python\n(.*?)^```", doc, re.S | re.M)
+    small = ", ".join(repr(s) for s in SMALL)
+    code = code.replace('["seeds=0-4"]', f'["seeds=0-1", {small}]')
+    assert "seeds=0-1" in code
+    exec(compile(code, "getting-started.md", "exec"), {})
+
+
+def test_the_citation_file_names_the_paper_and_this_version():
+    import yaml
+
+    from coevo.version import __version__
+
+    cff = yaml.safe_load((ROOT / "CITATION.cff").read_text())
+    assert cff["version"] == __version__  # bumped with the package
+    paper = cff["preferred-citation"]
+    assert paper["year"] == 2006 and "CEC 2006" in paper["collection-title"]
+    assert [a["family-names"] for a in paper["authors"]] == [
+        "Farahmand", "Nili Ahmadabadi", "Lucas", "Araabi"]  # fmt: skip
+    readme = (ROOT / "README.md").read_text()
+    assert "CEC 2006" in readme and len(readme.splitlines()) <= 200

@@ -23,7 +23,7 @@ def subsumption_controller(mask: int, structure) -> int:
 @cache
 def controller_codes(n: int) -> np.ndarray:
     """``codes[p, mask]`` = ``layer * 16 + behaviour`` of the layer controlling structure p
-    (a row of :func:`coevo.agent.structure.permutations`) under the activity bit mask, or -1 when
+    (a row of [`coevo.agent.structure.permutations`][]) under the activity bit mask, or -1 when
     no layer is active: every structure's subsumption table, ``(n!, 2**n)`` int8; read-only."""
     from coevo.agent.structure import permutations
 

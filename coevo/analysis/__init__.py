@@ -1,19 +1,20 @@
 """Reading, comparing and drawing a tree of results (``coevo plot``, ``coevo report``,
 ``coevo.load``). One concern a module:
 
-- :mod:`~coevo.analysis.load`: ``load(DIR)``, tidy pandas frames of a whole tree of run folders,
+- [`load`][coevo.analysis.load]: ``load(DIR)``, tidy pandas frames of a whole tree of run folders,
   and ``--where`` filters;
-- :mod:`~coevo.analysis.cases`: the paper's cases: order, names, labels, colours (the one place);
-- :mod:`~coevo.analysis.groups`: runs grouped by task, case and variant; labels naming only what
+- [`cases`][coevo.analysis.cases]: the paper's cases: order, names, labels, colours (the one place);
+- [`groups`][coevo.analysis.groups]: runs grouped by task, case and variant; labels naming only what
   varies; facets;
-- :mod:`~coevo.analysis.stats`: bootstrap intervals, the summary, the pairwise tests within
+- [`stats`][coevo.analysis.stats]: bootstrap intervals, the summary, the pairwise tests within
   families;
-- :mod:`~coevo.analysis.fig_fitness`, :mod:`~coevo.analysis.fig_final`,
-  :mod:`~coevo.analysis.fig_structures`, :mod:`~coevo.analysis.fig_mutation`: one figure each
+- [`fig_fitness`][coevo.analysis.fig_fitness], [`fig_final`][coevo.analysis.fig_final],
+  [`fig_structures`][coevo.analysis.fig_structures], [`fig_mutation`][coevo.analysis.fig_mutation]:
+  one figure each
   (the trajectory figure is the task's own: ``Task.figure``);
-- :mod:`~coevo.analysis.plot`: what ``coevo plot`` does, from a folder to files;
-- :mod:`~coevo.analysis.terminal`: the summary printed in the terminal;
-- :mod:`~coevo.analysis.report`: the self-contained HTML page of ``coevo report``.
+- [`plot`][coevo.analysis.plot]: what ``coevo plot`` does, from a folder to files;
+- [`terminal`][coevo.analysis.terminal]: the summary printed in the terminal;
+- [`report`][coevo.analysis.report]: the self-contained HTML page of ``coevo report``.
 
 Nothing here imports matplotlib, pandas or scipy at import time of this package."""
 

@@ -97,7 +97,7 @@ def legend_below(fig: Figure, handles: Sequence[Any], title: str | None = None) 
 
 def save(fig: Figure, out: Path, name: str, dpi: int = 150) -> list[Path]:
     """``name.png`` and ``name.svg`` in ``out``, each written atomically; reproducible bytes (no
-    dates, fixed SVG ids). The layout is solved once (:func:`lay_out`, at the PNG's ``dpi``) for
+    dates, fixed SVG ids). The layout is solved once ([`lay_out`][], at the PNG's ``dpi``) for
     both files: the PNG is what ``savefig(bbox_inches="tight")`` writes, to the byte; the SVG
     takes the same layout instead of solving it again with text measured at 72 dpi (positions
     within a fraction of a point of that), which saved a third of the drawing time."""
@@ -144,7 +144,7 @@ def lay_out(fig: Figure, dpi: float) -> Any:
 
 def png_bytes(fig: Figure, dpi: int = 100) -> bytes:
     """The figure as PNG bytes (for the HTML report): ``savefig(bbox_inches="tight")``'s, with
-    the layout solved by :func:`lay_out` (one pass fewer)."""
+    the layout solved by [`lay_out`][] (one pass fewer)."""
     buffer = io.BytesIO()
     bbox = lay_out(fig, dpi)
     fig.savefig(buffer, format="png", dpi=dpi, metadata={"Software": None}, bbox_inches=bbox)

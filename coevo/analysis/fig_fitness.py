@@ -1,5 +1,5 @@
 """Fig. 3: the mean over seeds of each generation's mean fitness (eq 13), per group, in small
-multiples (:func:`coevo.analysis.groups.facets`)."""
+multiples ([`coevo.analysis.groups.facets`][])."""
 
 from __future__ import annotations
 
@@ -45,7 +45,7 @@ def fitness_figure(
     each group's ``ga.mutation_off_after`` (gid ``mutation_off:<g>``); and, as a ceiling, a
     dash-dot line at each group's optimum (``coevo optimum`` of its config, found in the tree:
     ``Group.optimum``), one per distinct optimum of a panel (gid ``optimum:<path>``), labelled
-    with its value and structure. Panels (:func:`facets`): one per variant by default; the legend
+    with its value and structure. Panels ([`facets`][]): one per variant by default; the legend
     is a row of its own below them."""
     if band not in ("ci", "std"):
         raise ValueError(f"band must be 'ci' or 'std', not {band!r}")

@@ -5,12 +5,12 @@ A group's **label** names only the config keys that vary among the groups of its
 those only the ones whose value differs from the case's defaults (``structure.search=exact``); a
 group at the defaults in all of them is ``defaults``. With one variant per task there is nothing to
 tell apart and the label is empty. Keys equal across all groups but not at their defaults (say
-``ga.generations=10`` everywhere) are named once, by :func:`common_changes`, never in labels.
+``ga.generations=10`` everywhere) are named once, by [`common_changes`][], never in labels.
 
 Only the keys that can matter in a group's case count
-(:func:`coevo.config.effective.ignored`): a sweep that sets ``ga.population=4`` gives its evolving
+([`coevo.config.effective.ignored`][]): a sweep that sets ``ga.population=4`` gives its evolving
 cases that key and its hand-designed ones not (their runs fold it away), yet all four belong to
-one variant. So a **family of cases** (:func:`case_families`) is anchored on a group and holds,
+one variant. So a **family of cases** ([`case_families`][]) is anchored on a group and holds,
 of every case, the one group that agrees with the anchor on every key both use: a fixed-structure
 case, which ignores the search keys, is the control in the family of every search variant."""
 
@@ -115,10 +115,10 @@ class Group:
 
 def make_groups(results: Results, warnings: list[str]) -> list[Group]:
     """The groups of a tree, in order: task, case (paper order), variant (defaults first, see
-    :func:`label_order`). A run
+    [`label_order`][]). A run
     whose generations are not 1..G, or whose G differs from its group's first run, is left out
-    with a warning. Labels and ``same_as`` are set (:func:`label_groups`,
-    :func:`mark_identical`)."""
+    with a warning. Labels and ``same_as`` are set ([`label_groups`][],
+    [`mark_identical`][])."""
     groups = []
     for (task, case, variant), runs in results.runs.groupby(
         ["task", "case", "variant"], sort=False
@@ -187,7 +187,7 @@ def _variant_keys(config: dict, case: str) -> dict[str, Any]:
 
 
 def _relevant_keys(config: dict, case: str) -> dict[str, Any]:
-    """:func:`_variant_keys` without the keys the run's case cannot use."""
+    """[`_variant_keys`][] without the keys the run's case cannot use."""
     from coevo.config.effective import ignored
 
     try:

@@ -6,21 +6,23 @@
 >>> r.generations     # every run's generations.parquet, with task, variant and config_hash
 >>> r.where("structure.search=exact", "case=hand_learn").runs
 
-The runs are found by :func:`coevo.results.find_runs` (a folder with a complete manifest). A
+The runs are found by [`coevo.results.find_runs`][coevo.results.tree.find_runs] (a folder with a
+complete manifest). A
 complete run whose config has no case or seed, whose Parquet tables are missing or unreadable, or
 whose generations table holds another number of rows than ``ga.generations``, is skipped with one
-line in :attr:`Results.warnings`; so is a second copy of a run (same config hash, e.g. in two
+line in [`Results.warnings`][]; so is a second copy of a run (same config hash, e.g. in two
 sweeps). Only the files' footers are read for that, so loading the runs of a large tree is fast;
 the tables are read when first asked for (each once).
 
-**Identity** of a run, in every frame (:data:`coevo.results.IDENTITY`): ``task`` (=
+**Identity** of a run, in every frame ([`coevo.results.IDENTITY`][coevo.results.tables.IDENTITY]):
+``task`` (=
 ``simulator.name``), ``case``, ``variant``, ``seed``, ``group_hash`` and ``config_hash``.
 ``variant`` names the keys whose values differ from the defaults of the run's case and task, as the
 run folder does (``structure.candidates=60,structure.search=exact``; empty for the defaults); it is
 the manifest's ``variant`` when the writer recorded one, else it is derived from ``config.yaml``
 the way the writer names the folder. ``group_hash`` is the same for the runs of one experiment
 (all but the seed), ``config_hash`` identifies one run and joins the tables to
-:attr:`Results.runs`. The identity columns of every table come from :attr:`Results.runs`, whatever
+[`Results.runs`][]. The identity columns of every table come from [`Results.runs`][], whatever
 a file holds (runs written by a sweep of coevo before 0.2 carry an empty variant in their
 tables)."""
 
@@ -102,8 +104,8 @@ def load(root: Path | str) -> Results:
 
 
 class Results:
-    """The complete runs of a tree: :attr:`runs`, the lazily read tables :attr:`generations`,
-    :attr:`trials` and :attr:`trajectory`, and what was skipped (:attr:`warnings`)."""
+    """The complete runs of a tree: [`runs`][], the lazily read tables [`generations`][],
+    [`trials`][] and [`trajectory`][], and what was skipped ([`warnings`][])."""
 
     def __init__(
         self,
@@ -339,7 +341,8 @@ def _read_run_table(path: Path, run: Any, columns: Sequence[str] | None):
 
 
 def skip_reason(path: Path) -> str:
-    """Why a run folder that :func:`coevo.results.find_runs` did not find complete is skipped."""
+    """Why a run folder that [`coevo.results.find_runs`][coevo.results.tree.find_runs] did not find
+    complete is skipped."""
     failed = R.read_json(path / R.FAILED)
     if failed is not None:
         error = " ".join(str(failed.get("error", "")).split())

@@ -111,7 +111,7 @@ def final_structure_values(path: Path, generation: int) -> list[Any]:
 
 def structure_counts(columns: Sequence[Any]) -> pd.Series:
     """Structure string -> number of robots, sorted by structure, of the arrays of
-    :func:`final_structure_values` (of one run, or of several runs pooled)."""
+    [`final_structure_values`][] (of one run, or of several runs pooled)."""
     import pyarrow as pa
 
     if len({c.type for c in columns}) == 1:  # one conversion for all

@@ -1,10 +1,10 @@
 """What ``coevo plot`` does: a results folder in, figures and tables out.
 
-:func:`analyse` loads a tree (:func:`coevo.analysis.load.load`), keeps the runs ``--where``
+[`analyse`][] loads a tree ([`coevo.analysis.load.load`][]), keeps the runs ``--where``
 selects, groups them (task, case, variant), reads the learned structures, and computes the summary
-and the comparisons. :func:`build_figures` draws every figure of an analysis; :func:`make_figures`
+and the comparisons. [`build_figures`][] draws every figure of an analysis; [`make_figures`][]
 writes them (PNG and SVG) with ``summary.csv`` and ``comparisons.csv``. Every figure function
-takes loaded data and returns a :class:`matplotlib.figure.Figure`, so tests can inspect what is
+takes loaded data and returns a ``matplotlib.figure.Figure``, so tests can inspect what is
 drawn. numpy, scipy and matplotlib warnings are silenced: what the user needs to know is in the
 ``warnings`` lines (one per skipped run)."""
 
@@ -126,7 +126,8 @@ def _attach_structures(groups: Sequence[Group], warnings: list[str]) -> None:
 
 def _attach_optima(root: Path, groups: Sequence[Group]) -> None:
     """Each group's optimum: the ``optimum.json`` below ``root`` of the same config
-    (:func:`coevo.optimum.find_optimum`; the tree is read once for all groups). coevo.optimum
+    ([`coevo.optimum.find_optimum`][coevo.optimum.store.find_optimum]; the tree is read once for
+    all groups). coevo.optimum
     (numba and the kernels, 0.6 s to import) is imported only when the tree holds one."""
     if not _has_optimum(root):
         return
@@ -144,7 +145,7 @@ OPTIMUM_JSON = "optimum.json"  # coevo.optimum.JSON_NAME (a test checks that the
 
 def _has_optimum(root: Path) -> bool:
     """Whether some folder below ``root`` (hidden ones skipped, as
-    :func:`coevo.optimum.scan_optima` does) holds an ``optimum.json``."""
+    [`coevo.optimum.scan_optima`][] does) holds an ``optimum.json``."""
     for _, dirnames, filenames in os.walk(root):
         if OPTIMUM_JSON in filenames:
             return True
@@ -300,7 +301,7 @@ def build_figures(
 
 @dataclass
 class PlotReport:
-    """What :func:`make_figures` did."""
+    """What [`make_figures`][] did."""
 
     files: list[Path]  # every file written
     summary: pd.DataFrame  # what summary.csv holds

@@ -1,4 +1,4 @@
-"""The three tests of :func:`coevo.analysis.stats.compare` without importing ``scipy.stats``:
+"""The three tests of [`coevo.analysis.stats.compare`][] without importing ``scipy.stats``:
 the Mann-Whitney U test, Welch's t test and the Wilcoxon signed-rank test, two-sided, computed
 as ``scipy.stats.mannwhitneyu(x, y)``, ``scipy.stats.ttest_ind(x, y, equal_var=False)`` and
 ``scipy.stats.wilcoxon(d)`` compute them (their defaults), step by step, so that every number is

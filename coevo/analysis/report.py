@@ -357,7 +357,7 @@ def write_report(
     run: Path | str | None = None,
     dpi: int = 90,
 ) -> Path:
-    """Analyse the runs below ``root`` (see :func:`coevo.analysis.plot.make_figures` for
+    """Analyse the runs below ``root`` (see [`coevo.analysis.plot.make_figures`][] for
     ``where``, ``by`` and ``run``) and write the page to ``out`` (default ``root/report.html``),
     atomically. AnalysisError (one line) for bad input or an unwritable ``out``; nothing is
     written then."""

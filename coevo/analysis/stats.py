@@ -1,5 +1,5 @@
 """Statistics over seeds: bootstrap intervals, the summary of every group, and the pairwise tests
-within families (README, "Statistical choices", says why each is done so).
+within families (docs/figures.md, "Statistical choices", says why each is done so).
 
 The unit is the seed: a run gives one number per generation. A **family** is a set of groups whose
 pairwise comparisons mean something together: the cases of one variant of a task, or the variants
@@ -113,19 +113,21 @@ SUMMARY_COLUMNS = [
 
 
 def summarise(groups: Sequence[Group]) -> pd.DataFrame:
-    """One row per group, over its seeds (README, ``summary.csv``, says what each column is):
+    """One row per group, over its seeds (docs/figures.md, ``summary.csv``, says what each
+    column is):
 
     - ``final_mean``: mean over seeds of the final generation's mean trial fitness (eq 13);
       ``final_std`` the sample standard deviation over seeds; ``final_ci_low``/``_high`` its 95 %
-      percentile bootstrap interval (:func:`bootstrap_ci`, the band of Fig. 3 at the last
+      percentile bootstrap interval ([`bootstrap_ci`][], the band of Fig. 3 at the last
       generation); NaN for one run;
     - ``final_best_mean``: mean over seeds of the final generation's best trial (the dotted line);
     - ``last6_mean``: mean over seeds of each seed's mean over its last 6 generations;
     - ``best_trial`` with ``best_seed``, ``best_generation``: the best single trial of the group;
-    - ``gen_to_90``: :func:`generation_to_reach` on the curve of Fig. 3 (mean over seeds); empty
+    - ``gen_to_90``: [`generation_to_reach`][] on the curve of Fig. 3 (mean over seeds); empty
       when the curve rises by no more than ``final_std`` (flat, as the hand cases);
     - ``optimum``, ``optimum_se``: the ``best_fitness`` and ``best_se`` of the group's optimum
-      (``coevo optimum``, :func:`coevo.optimum.find_optimum` in the tree) and ``final_of_optimum``
+      (``coevo optimum``, [`coevo.optimum.find_optimum`][coevo.optimum.store.find_optimum] in the
+      tree) and ``final_of_optimum``
       = ``final_mean / optimum``; empty without one."""
     rows = []
     for g in groups:
@@ -200,7 +202,7 @@ def wilcoxon(d: np.ndarray) -> dict[str, float]:
     most 50 differences remain and none tie, all sign flips when ties or zeros leave at most 13,
     else the normal approximation. Returns ``n_pairs`` (non-zero differences), ``W`` (the sum of
     the ranks of the positive differences, W+), ``p_wilcoxon`` and ``rank_biserial_paired``
-    ((W+ - W-) / (W+ + W-), in [-1, 1]). Computed by :mod:`coevo.analysis.pvalues`, as
+    ((W+ - W-) / (W+ + W-), in [-1, 1]). Computed by [`coevo.analysis.pvalues`][], as
     scipy.stats computes them, without importing it."""
     d = np.asarray(d, dtype=float)
     d = d[d != 0]
@@ -263,7 +265,7 @@ COMPARISON_COLUMNS = [
 
 def families(groups: Sequence[Group]) -> list[tuple[str, str, str, list[Group]]]:
     """(task, family, within, members) for every family of two or more groups: ``"cases"`` of
-    one variant (:func:`coevo.analysis.groups.case_families`; ``within`` = the anchor's variant,
+    one variant ([`coevo.analysis.groups.case_families`][]; ``within`` = the anchor's variant,
     ``""`` for the defaults), then ``"variants"`` of one case (``within`` = the case)."""
     out = []
     for task in tasks_of(groups):
@@ -278,8 +280,9 @@ def families(groups: Sequence[Group]) -> list[tuple[str, str, str, list[Group]]]
 
 
 def compare(groups: Sequence[Group]) -> pd.DataFrame:
-    """Every pair (a, b) of every family (:func:`families`), compared on the per-seed final
-    generation mean fitness. README, ``comparisons.csv``, says what each column is. In short:
+    """Every pair (a, b) of every family ([`families`][]), compared on the per-seed final
+    generation mean fitness. docs/figures.md, ``comparisons.csv``, says what each column is.
+    In short:
     ``p`` is the p-value of ``test`` (``wilcoxon`` when a and b have the same seeds, else
     ``mannwhitney``), ``p_holm`` is ``p`` with Holm's adjustment within the family; the
     Mann-Whitney U, Welch t and Hedges' g columns are computed for every tested pair; pairs with a
@@ -301,7 +304,7 @@ def _root(g: Group) -> str:
 
 
 def _pair(a: Group, b: Group) -> dict:
-    """The comparison of two groups (see :func:`compare`)."""
+    """The comparison of two groups (see [`compare`][])."""
     x, y = a.final(), b.final()
     na, nb = len(x), len(y)
     row: dict = {

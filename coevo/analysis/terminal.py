@@ -37,7 +37,7 @@ def _p(x: float) -> str:
 
 
 def variants_of(summary: pd.DataFrame, task: str) -> list[str]:
-    """The variants (labels) of a task, defaults first (the order of :func:`label_order`). A
+    """The variants (labels) of a task, defaults first (the order of [`label_order`][]). A
     label names only keys its case uses, so the cases of one sweep share a row even when a key
     of the sweep means nothing in some of them (the hand-designed cases ignore ``ga.*``)."""
     s = summary[summary["task"] == task]
@@ -141,7 +141,7 @@ def _share(row) -> str:
 
 
 def fitness_table(summary: pd.DataFrame, task: str, comparisons: pd.DataFrame | None = None):
-    """:func:`matrix` as a rich Table."""
+    """[`matrix`][] as a rich Table."""
     from rich.markup import escape
     from rich.table import Table
 
@@ -158,7 +158,7 @@ def fitness_table(summary: pd.DataFrame, task: str, comparisons: pd.DataFrame | 
 
 def family_lines(summary: pd.DataFrame, comparisons: pd.DataFrame, task: str) -> list[str]:
     """One line per family of the task: its groups (variants by their row letter in
-    :func:`matrix`) from the highest final mean to the lowest; between neighbours ``>`` when
+    [`matrix`][]) from the highest final mean to the lowest; between neighbours ``>`` when
     their Holm-adjusted p is below 0.05, ``~`` when not, ``=`` for the same numbers seed by
     seed, ``?`` when one of them has a single run (no test)."""
     s = summary[summary["task"] == task]

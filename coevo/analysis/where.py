@@ -22,7 +22,7 @@ def hashable(value: Any) -> Any:
 
 
 def plain(value: Any) -> Any:
-    """Tuples back to lists (the inverse of :func:`hashable`)."""
+    """Tuples back to lists (the inverse of [`hashable`][])."""
     if isinstance(value, tuple):
         return [plain(v) for v in value]
     return value

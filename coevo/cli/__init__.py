@@ -1,5 +1,5 @@
-"""The ``coevo`` command line (:mod:`coevo.cli.commands`): one module a command, each a thin
-layer over the library (:mod:`coevo.api`)."""
+"""The ``coevo`` command line ([`coevo.cli.commands`][]): one module a command, each a thin
+layer over the library ([`coevo.api`][])."""
 
 from coevo.exports import lazy
 

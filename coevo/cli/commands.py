@@ -1,8 +1,8 @@
 """The ``coevo`` command line: one module a command, each a thin layer over the library (what a
-command does, a notebook can do: :mod:`coevo.api`). It parses, reports and exits: every
-:class:`~coevo.errors.CoevoError` is caught once, by :class:`Commands`, and becomes one line on
+command does, a notebook can do: [`coevo.api`][]). It parses, reports and exits: every
+[`CoevoError`][coevo.errors.CoevoError] is caught once, by [`Commands`][], and becomes one line on
 stderr and its exit code (2: bad input, nothing written; 1: work failed or could not go on; 130:
-interrupted); :func:`main` does the same for click's usage errors."""
+interrupted); [`main`][] does the same for click's usage errors."""
 
 from __future__ import annotations
 

@@ -1,14 +1,15 @@
 """The experiment's configuration: the schema (the one home of every default), Hydra composition
 over ``conf/``, the checks made before any work, the effective config, and conversions.
 
-- :mod:`~coevo.config.schema`: the dataclasses, their defaults and the cases;
-- :mod:`~coevo.config.composition`: Hydra's Compose API, the composition cache, one-line errors;
-- :mod:`~coevo.config.validate`: ranges and rules between keys;
-- :mod:`~coevo.config.effective`: keys a case ignores, folded to its defaults;
-- :mod:`~coevo.config.case_defaults`: the default config of a case of a task;
-- :mod:`~coevo.config.convert`: dicts and typed configs, hashes, flat keys;
-- :mod:`~coevo.config.overrides`: the keys of overrides, and the checks before composing;
-- :mod:`~coevo.config.options`: the config groups and ``conf/``.
+- [`schema`][coevo.config.schema]: the dataclasses, their defaults and the cases;
+- [`composition`][coevo.config.composition]: Hydra's Compose API, the composition cache, one-line
+  errors;
+- [`validate`][coevo.config.validate]: ranges and rules between keys;
+- [`effective`][coevo.config.effective]: keys a case ignores, folded to its defaults;
+- [`case_defaults`][coevo.config.case_defaults]: the default config of a case of a task;
+- [`convert`][coevo.config.convert]: dicts and typed configs, hashes, flat keys;
+- [`overrides`][coevo.config.overrides]: the keys of overrides, and the checks before composing;
+- [`options`][coevo.config.options]: the config groups and ``conf/``.
 """
 
 from coevo.exports import lazy

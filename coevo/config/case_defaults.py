@@ -38,13 +38,13 @@ def defaults(case: str, task: str) -> dict:
 
 
 def shared(case: str, task: str) -> dict:
-    """:func:`defaults` without the copy, for readers that change nothing (one a run of a sweep:
+    """[`defaults`][] without the copy, for readers that change nothing (one a run of a sweep:
     the copy would be most of a resume's cost)."""
     return _defaults(case, task)
 
 
 def defaults_or_none(case: str, task: str) -> dict | None:
-    """:func:`defaults`, or None for a case or task that cannot be built here (a plug-in task
+    """[`defaults`][], or None for a case or task that cannot be built here (a plug-in task
     that is not installed)."""
     try:
         return defaults(case, task)

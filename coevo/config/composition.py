@@ -1,15 +1,17 @@
 """Composing configs: Hydra's Compose API over ``conf/`` and the structured schema, then the checks
-of :mod:`coevo.config.validate`. A composed config is a plain, resolved dict.
+of [`coevo.config.validate`][]. A composed config is a plain, resolved dict.
 
-The schema (:class:`~coevo.config.schema.Config`), the cases (:data:`~coevo.config.schema.CASES`)
+The schema ([`Config`][coevo.config.schema.Config]), the cases
+([`CASES`][coevo.config.schema.CASES])
 and every task's parameters (group ``simulator``) are registered in Hydra's ConfigStore, so an
 unknown key, an unknown option or a wrong type is caught while composing. Every failure becomes a
-:class:`~coevo.errors.ConfigError` of one line, with the nearest key or option when there is one.
+[`ConfigError`][coevo.errors.ConfigError] of one line, with the nearest key or option when there is
+one.
 
 A composition costs a tenth of a second and Hydra's import and initialisation a quarter more:
 most of a ``--cfg``, a ``--dry-run`` or a short run. A composition without interpolations is a
 pure function of its overrides and of the installation, so it is kept in coevo's cache folder
-(``compose/``) under :func:`coevo.identity.installation_digest` and the overrides, and read back
+(``compose/``) under [`coevo.identity.installation_digest`][] and the overrides, and read back
 without Hydra. ``COEVO_COMPOSE_CACHE=0`` turns that off.
 """
 
@@ -111,7 +113,7 @@ def _compose_with_hydra(lists: list[list[str]]) -> list[dict]:
 
 def _checked(data: Any, overrides: Sequence[str]) -> dict:
     """The composed dict with ``structure.order`` filled in (the task's hand structure when
-    unset), after every check of the schema and of :func:`~coevo.config.validate.validate`."""
+    unset), after every check of the schema and of [`validate`][coevo.config.validate.validate]."""
     if not isinstance(data, dict):
         raise ConfigError("the composed config is not a mapping")
     config = to_config(data, check=False)  # types and keys; the order filled in
@@ -133,7 +135,7 @@ def _cache_path(words: Sequence[str]) -> Path | None:
 
 
 def cache_get(words: Sequence[str]) -> Any:
-    """What :func:`cache_put` kept under ``words`` for this installation, else None."""
+    """What [`cache_put`][] kept under ``words`` for this installation, else None."""
     from coevo import cache
 
     path = _cache_path(words)

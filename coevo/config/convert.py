@@ -1,9 +1,9 @@
-"""Configs as plain dicts and as typed :class:`~coevo.config.schema.Config` objects, their hashes,
+"""Configs as plain dicts and as typed [`Config`][coevo.config.schema.Config] objects, their hashes,
 and the flat ``key.path = value`` form of them.
 
 A composed config travels as a plain, resolved dict (enums as strings): that is what is hashed,
-written to ``config.yaml`` and sent to workers. :func:`to_config` makes the typed object a run
-uses, checking every key and type; :func:`to_dict` goes back."""
+written to ``config.yaml`` and sent to workers. [`to_config`][] makes the typed object a run
+uses, checking every key and type; [`to_dict`][] goes back."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ from coevo.tasks.contract import SimulatorConf
 def to_config(data: dict, check: bool = True) -> Config:
     """The typed Config of a plain config dict; ConfigError for an unknown key or a wrong type.
     Missing keys take the schema's defaults; ``structure.order`` unset is the task's hand
-    structure. ``check``: also the ranges and rules of :func:`coevo.config.validate.validate`."""
+    structure. ``check``: also the ranges and rules of [`coevo.config.validate.validate`][]."""
     from coevo.config.validate import validate
 
     if isinstance(data, dict) and "simulator" not in data:  # the paper's task, its defaults
@@ -59,7 +59,7 @@ def config_hash(cfg: Config | dict) -> str:
 
 
 def group_hash(cfg: Config | dict) -> str:
-    """:func:`config_hash` of the config without its seed: the runs of one experiment, whatever
+    """[`config_hash`][] of the config without its seed: the runs of one experiment, whatever
     their seeds, share it."""
     data = dict(to_dict(cfg))
     data.pop("seed", None)

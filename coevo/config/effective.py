@@ -2,8 +2,8 @@
 
 Some keys cannot matter in some cases: nothing evolves in the hand-designed cases, nothing is
 learned with a fixed structure, the exact search tries every structure whatever
-``structure.candidates`` says, and so on (:func:`ignored`). Such keys are *folded* to the defaults
-of the run's case and task (:func:`fold`) before the run's config hash, folder and variant are
+``structure.candidates`` says, and so on ([`ignored`][]). Such keys are *folded* to the defaults
+of the run's case and task ([`fold`][]) before the run's config hash, folder and variant are
 made, with a one-line note naming each, so that ``coevo run case=hand_fixed ga.p_hard=0.5`` is the
 default hand_fixed run and a sweep over such a key runs each distinct run once. The folded config
 is what runs and what ``config.yaml`` records; ``overrides.yaml`` keeps what was typed.
@@ -79,7 +79,7 @@ def ignored(config: dict) -> dict[str, str]:
                 out[key] = "structure.epsilon=1 draws every episode's structure at random"
         elif st["search"] == "exact":
             out["structure.candidates"] = "structure.search=exact tries every structure"
-    # The options beyond the paper (README, Beyond the paper): each weight acts only with its rule.
+    # The options beyond the paper (docs/beyond.md): each weight acts only with its rule.
     if st.get("prior", "none") != "inherited":
         out.setdefault("structure.prior_weight", "structure.prior is not inherited")
     if ga.get("credit", "shared") != "lifetime":

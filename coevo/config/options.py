@@ -1,7 +1,7 @@
 """Where coevo's config files are, and the config groups with their options: what ``--help``
-needs, without importing OmegaConf, numpy or any task (:mod:`coevo.config.composition` does the
+needs, without importing OmegaConf, numpy or any task ([`coevo.config.composition`][] does the
 rest). The groups ``behaviours``, ``structure`` and ``ga`` are files of ``conf/``; ``case`` comes
-from :data:`coevo.config.schema.CASES` and ``simulator`` from the task registry."""
+from [`coevo.config.schema.CASES`][] and ``simulator`` from the task registry."""
 
 from __future__ import annotations
 

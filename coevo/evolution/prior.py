@@ -7,7 +7,7 @@ tables ``V`` (eq 11) of the best tenth of the generation's trials (by trial fitn
 least one trial), over those trials and all their robots, with equal weights. Every robot of every
 trial of the next generation starts from ``prior_weight`` times that table instead of zeros, and
 the prior's best structure (the maximum of eq 8 under the table) is one of its search candidates in
-every episode (see :func:`inject_candidate`). Generation 1 has no previous generation: its robots
+every episode (see [`inject_candidate`][]). Generation 1 has no previous generation: its robots
 start from zeros, as in the paper.
 """
 

@@ -5,17 +5,17 @@ keeps its own Zero-Order table V and picks its own structure at the start of eve
 trials of a generation are independent, so they run in blocks (in parallel over numba threads), and
 within a block every step is taken for all of its trials at once, batch-last, so that the task's
 functions and the Zero-Order update vectorise across trials. All randomness is drawn beforehand
-(:func:`coevo.lifetime.draw_lifetimes`): the kernel is a pure function of its inputs, and the
+([`coevo.lifetime.draw_lifetimes`][]): the kernel is a pure function of its inputs, and the
 numbers do not depend on the number of threads or on how trials are cut into blocks.
 
 This file is a template, not a module (its name cannot be imported). It names its task in one
-line (marked ``coevo:task``); :mod:`coevo.kernel` writes a copy of it per task, with that line
+line (marked ``coevo:task``); [`coevo.kernel`][] writes a copy of it per task, with that line
 naming the task's kernel module, into coevo's cache folder, so that numba compiles the task's
 functions into the loop by direct reference and caches the result on disk (a kernel taking the
 task's functions as arguments would recompile in every process).
 
-Inputs and outputs are two named tuples of arrays and numbers (:class:`coevo.lifetime.Inputs`,
-:class:`coevo.lifetime.Outputs`), their fields documented there; the task's draws (``world``) and
+Inputs and outputs are two named tuples of arrays and numbers ([`coevo.lifetime.Inputs`][],
+[`coevo.lifetime.Outputs`][]), their fields documented there; the task's draws (``world``) and
 constants (``p``) come beside them, because numba's parallel loops take only flat named tuples.
 
 Array shapes: T trials, E episodes, R robots, K stochastic-search candidates, n behaviours (and
@@ -23,10 +23,10 @@ layers), n! structures, P joint percepts, S steps, B trials in a block.
 
 Who controls is decided by table look-up: every structure's subsumption table, from the activity
 mask (one bit a behaviour) to ``layer * 16 + behaviour`` of the controlling layer (-1: none), is
-tabulated once (:func:`coevo.agent.subsumption.controller_codes`, ``codes`` (n!, 2**n)); at the
+tabulated once ([`coevo.agent.subsumption.controller_codes`][], ``codes`` (n!, 2**n)); at the
 start of an episode each robot's row of it is mapped, when the task has at most ``DIRECT`` joint
 percepts, straight from the percept to that code; int8 tables, so that a block's tables stay in
-the L1 cache. The stochastic search (:func:`coevo.reference.choose`: the first strict maximum) is
+the L1 cache. The stochastic search ([`coevo.reference.choose`][]: the first strict maximum) is
 written with selects instead of branches.
 """
 
@@ -43,8 +43,8 @@ DIRECT = 1024  # joint percepts up to which each robot's episode table maps perc
 
 @njit(cache=True, error_model="numpy")
 def lifetimes(lo, hi, inp, world, p, out, trace, trace_ctrl, trace_reward):
-    """The lifetimes of trials ``lo .. hi-1`` (``inp``, ``out``: :class:`coevo.lifetime.Inputs`,
-    :class:`coevo.lifetime.Outputs`; ``world``, ``p``: the task's draws and constants). With a
+    """The lifetimes of trials ``lo .. hi-1`` (``inp``, ``out``: [`coevo.lifetime.Inputs`][],
+    [`coevo.lifetime.Outputs`][]; ``world``, ``p``: the task's draws and constants). With a
     non-empty ``trace`` (S+1, R, .) trial ``lo``'s first episode is recorded step by step
     (``task.record``), with the controlling layer and reward of every robot (``trace_ctrl``,
     ``trace_reward``, (S+1, R))."""
@@ -220,7 +220,7 @@ def lifetimes(lo, hi, inp, world, p, out, trace, trace_ctrl, trace_reward):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _value5(V_flat, packed, p):
-    """:func:`coevo.agent.structure.flat_value` for five layers, unrolled: the same additions in
+    """[`coevo.agent.structure.flat_value`][] for five layers, unrolled: the same additions in
     the same order; ``packed[p]`` holds structure p's five offsets, layer l in byte l."""
     o = packed[np.uint64(p)]  # unsigned indices: no wrap-around of negative ones to compute
     m = np.uint64(255)
@@ -236,7 +236,7 @@ def _value5(V_flat, packed, p):
 @njit(cache=True, parallel=True, error_model="numpy")
 def evaluate(block, inp, world, p, out):
     """Every trial's lifetime, in blocks of ``block`` trials spread over numba's threads. A
-    non-empty ``out.trace`` records the first episode of trial 0 (see :func:`lifetimes`): the one
+    non-empty ``out.trace`` records the first episode of trial 0 (see [`lifetimes`][]): the one
     compiled entry point serves runs and replays alike."""
     T = inp.masks.shape[0]
     trace, trace_ctrl, trace_reward = out.trace, out.trace_ctrl, out.trace_reward

@@ -2,7 +2,8 @@
 
 A behaviour's phenotype is its greedy activity table (eq 16), so a task has ``2 ** bits`` behaviour
 sets, ``bits`` being the sum of its behaviours' states (lifting: 1 + 6 + 2 + 6 + 6 = 21, navigation
-2 + 4 + 8 + 2 = 16). :func:`search` finds the best of them, exhaustively when there are at most
+2 + 4 + 8 + 2 = 16). [`search`][coevo.optimum.stages.search] finds the best of them, exhaustively
+when there are at most
 ``Procedure.exhaustive_limit`` sets, else among a uniform sample of ``Procedure.sample`` sets, in
 four stages:
 

@@ -1,5 +1,5 @@
 """How the optimum is searched: the procedure's options, its stages and their random streams
-(the package's docstring, :mod:`coevo.optimum`, gives the procedure)."""
+(the package's docstring, [`coevo.optimum`][], gives the procedure)."""
 
 from __future__ import annotations
 

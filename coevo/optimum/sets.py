@@ -101,7 +101,7 @@ def set_tables(ctx: Context, packed: np.ndarray) -> dict[str, list[int]]:
 
 def set_masks(ctx: Context, packed: np.ndarray) -> np.ndarray:
     """The percept masks of packed sets, ``(C, percepts)`` uint8 (as
-    :func:`coevo.agent.behaviours.percept_masks`, straight from the bits)."""
+    [`coevo.agent.behaviours.percept_masks`][], straight from the bits)."""
     columns = (ctx.offsets[:, None] + ctx.sop).astype(np.int64)  # (n, P) bit of each behaviour
     out = np.empty((packed.shape[0], ctx.sop.shape[1]), dtype=np.uint8)
     _masks_of(np.ascontiguousarray(packed), columns, out)

@@ -1,4 +1,4 @@
-"""The four stages of the search: screen, refine, select, confirm (:mod:`coevo.optimum`)."""
+"""The four stages of the search: screen, refine, select, confirm ([`coevo.optimum`][])."""
 
 from __future__ import annotations
 

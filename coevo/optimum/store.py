@@ -96,7 +96,7 @@ def _canonical(value) -> str:
 
 
 def find_optimum(root: Path | str, config: dict) -> dict | None:
-    """The ``optimum.json`` below ``root`` (any depth) whose config has the same :func:`identity`
+    """The ``optimum.json`` below ``root`` (any depth) whose config has the same [`identity`][]
     as ``config`` (a resolved config dict, e.g. a run's ``config.yaml``), or None. Among several,
     an exhaustive search first, then the smallest ``best_se``. The dict gets a ``path`` key."""
     return match_optimum(scan_optima(root), config)
@@ -104,7 +104,7 @@ def find_optimum(root: Path | str, config: dict) -> dict | None:
 
 def scan_optima(root: Path | str) -> list[dict]:
     """Every readable ``optimum.json`` below ``root`` (hidden folders skipped), each with its
-    ``path``, in path order: what :func:`match_optimum` chooses from (read once for many runs)."""
+    ``path``, in path order: what [`match_optimum`][] chooses from (read once for many runs)."""
     from coevo.results import read_json
 
     found = []
@@ -121,7 +121,7 @@ def scan_optima(root: Path | str) -> list[dict]:
 
 
 def match_optimum(optima: list[dict], config: dict) -> dict | None:
-    """The optimum of :func:`scan_optima`'s list with the same :func:`identity` as ``config``:
+    """The optimum of [`scan_optima`][]'s list with the same [`identity`][] as ``config``:
     an exhaustive search first, then the smallest ``best_se``, then the path; None if none."""
     want = _canonical(identity(config))
     same = []

@@ -1,11 +1,11 @@
 """Run folders: their layout, durable writes, their state, their tables and finding them.
 
-- :mod:`~coevo.results.layout`: folder and file names, the variant segment, the staging area;
-- :mod:`~coevo.results.durable`: atomic, flushed writes and the folder swap;
-- :mod:`~coevo.results.state`: what a folder holds and what is done with it (the resume policy);
-- :mod:`~coevo.results.tables`: the tables as Parquet with the run's identity, the manifest;
-- :mod:`~coevo.results.tree`: the run folders below a root;
-- :mod:`~coevo.results.lock`: one writer a run folder.
+- [`layout`][coevo.results.layout]: folder and file names, the variant segment, the staging area;
+- [`durable`][coevo.results.durable]: atomic, flushed writes and the folder swap;
+- [`state`][coevo.results.state]: what a folder holds and what is done with it (the resume policy);
+- [`tables`][coevo.results.tables]: the tables as Parquet with the run's identity, the manifest;
+- [`tree`][coevo.results.tree]: the run folders below a root;
+- [`lock`][coevo.results.lock]: one writer a run folder.
 """
 
 from coevo.exports import lazy

@@ -121,7 +121,7 @@ def swap(new: Path, path: Path) -> Path | None:
     is at ``path`` at every instant and the old one goes to ``new``; without it (e.g. NFS) the old
     one is first renamed to ``new``'s sibling ``<new>.old``, and a crash between the two renames
     leaves the new run complete in ``new``, where the next attempt finds it
-    (:func:`coevo.results.state.recover`)."""
+    ([`coevo.results.state.recover`][])."""
     if path.exists() and _exchange(new, path):
         old: Path | None = new
     else:

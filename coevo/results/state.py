@@ -136,7 +136,7 @@ def finish(folder: Path) -> None:
 
 
 def hide(folder: Path) -> None:
-    """The reverse of :func:`finish`: ``X.parquet`` -> ``X.parquet.part``."""
+    """The reverse of [`finish`][]: ``X.parquet`` -> ``X.parquet.part``."""
     for name in TABLES:
         table = folder / table_file(name)
         if table.exists():
@@ -149,7 +149,7 @@ def publish(staging: Path, path: Path) -> None:
     enters hidden folders) meets no run outside its folder: neither the new one in the staging
     area nor the old one on its way out, whose tables are renamed to ``.part`` in place first. A
     run being redone is thus missing from a glob for some microseconds; a crash in between is
-    mended by :func:`recover`."""
+    mended by [`recover`][]."""
     if (path / MANIFEST).exists():
         hide(path)
     old = swap(staging, path)

@@ -1,6 +1,6 @@
 """A run's tables as Parquet, and its manifest.
 
-Every table starts with the run's identity (:data:`IDENTITY`), one type a column in every file of
+Every table starts with the run's identity ([`IDENTITY`][]), one type a column in every file of
 every tree: ``task``, ``case``, ``variant`` (the folder segment, ``""`` for a case's defaults),
 ``seed`` (int64), ``group_hash`` (the config without its seed: the runs of one experiment share
 it) and ``config_hash`` (the whole config: one run). So any set of tables of any trees,
@@ -128,7 +128,7 @@ def write_run(
     staging: Path, result, config: dict, who: Identity, overrides: Sequence[str], code: str
 ) -> dict:
     """Write a finished run into its staging folder (made by
-    :func:`coevo.results.state.prepare`): the tables (as ``X.parquet.part``), the champion, then
+    [`coevo.results.state.prepare`][]): the tables (as ``X.parquet.part``), the champion, then
     the manifest, which records every file under its final name with its size and SHA-256, last;
     each flushed to disk. Returns the manifest."""
     for name in TABLES:

@@ -1,8 +1,9 @@
 """Sweeps: Hydra sweep overrides -> runs -> joblib workers (loky here, dask on a cluster).
 
-- :mod:`~coevo.sweeps.grid`: the cartesian product of the axes (pure);
-- :mod:`~coevo.sweeps.planning`: every run composed and placed before any work; the resume decision;
-- :mod:`~coevo.sweeps.workers`: the runs sent to the workers, their outcomes.
+- [`grid`][coevo.sweeps.grid]: the cartesian product of the axes (pure);
+- [`planning`][coevo.sweeps.planning]: every run composed and placed before any work; the resume
+  decision;
+- [`workers`][coevo.sweeps.workers]: the runs sent to the workers, their outcomes.
 """
 
 from coevo.exports import lazy

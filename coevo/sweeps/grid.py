@@ -3,7 +3,7 @@
 ``seeds=A-B`` (inclusive) and ``seeds=A,B,C`` are sugar for a ``seed`` axis, and a sweep that
 names no ``case`` runs all of them. Axes are ``a,b,c``, ``choice(...)``, ``range(a,b[,step])``
 and ``glob(...)`` over a config group's options; ``interval()`` is continuous and refused. A key
-given twice counts once, the last time. :func:`expand` is pure: the same overrides give the same
+given twice counts once, the last time. [`expand`][] is pure: the same overrides give the same
 runs, in the same order (the product in the order the axes were given)."""
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 (two runs never share one), and the resume decision: which runs go to the workers.
 
 The decision costs the same for every run, however many share a folder: each run's state is read
-from its own files (:func:`coevo.results.state.status`), and each parent folder is listed once
+from its own files ([`coevo.results.state.status`][]), and each parent folder is listed once
 for the build folders older coevo may have left there."""
 
 from __future__ import annotations
@@ -87,7 +87,7 @@ def _mark_legacy(jobs: Sequence[Job]) -> None:
 
 
 def states_of(jobs: Sequence[Job]) -> list[str]:
-    """The state of each job's folder (:func:`coevo.results.state.status`)."""
+    """The state of each job's folder ([`coevo.results.state.status`][])."""
     return [job.status() for job in jobs]
 
 

@@ -1,8 +1,8 @@
 """Running a sweep's jobs over joblib workers: loky processes here, or a Dask cluster.
 
-A worker gets a :class:`~coevo.job.Job` (a plain config dict and its folder), runs it through
-:func:`coevo.job.execute` (the code path of ``coevo run``), writes its own folder and returns a
-small :class:`Outcome`. A run's numbers depend only on its config and seed, so the backend and
+A worker gets a [`Job`][coevo.job.Job] (a plain config dict and its folder), runs it through
+[`coevo.job.execute`][] (the code path of ``coevo run``), writes its own folder and returns a
+small [`Outcome`][]. A run's numbers depend only on its config and seed, so the backend and
 the number of workers change nothing but the time taken."""
 
 from __future__ import annotations

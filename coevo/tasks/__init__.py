@@ -1,4 +1,4 @@
-"""The task registry: ``simulator.name`` -> a :class:`~coevo.tasks.contract.Task`.
+"""The task registry: ``simulator.name`` -> a [`Task`][coevo.tasks.contract.Task].
 
 coevo's own tasks are listed in ``BUILTIN``; a task in another installed package registers through
 the entry-point group ``coevo.tasks``, whose entries load to a ``Task``::
@@ -6,7 +6,7 @@ the entry-point group ``coevo.tasks``, whose entries load to a ``Task``::
     [project.entry-points."coevo.tasks"]
     corridor = "coevo_corridor:TASK"
 
-Looking a task up imports only its description, never numba (see :mod:`coevo.tasks.contract`).
+Looking a task up imports only its description, never numba (see [`coevo.tasks.contract`][]).
 """
 
 from __future__ import annotations

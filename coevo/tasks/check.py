@@ -1,6 +1,7 @@
-"""The conformance check every task passes: its description (:func:`contract.conformance`), its
-modules against the :class:`~coevo.tasks.contract.KernelModule` and
-:class:`~coevo.tasks.contract.ReferenceModule` protocols (every function there, with its number
+"""The conformance check every task passes: its description ([`contract.conformance`][]), its
+modules against the [`KernelModule`][coevo.tasks.contract.KernelModule] and
+[`ReferenceModule`][coevo.tasks.contract.ReferenceModule] protocols (every function there, with its
+number
 of arguments), then its kernel on a small batch, in the four cases of the method, against its
 plain reference when it has one. ``coevo tasks --check`` runs it; so does the test suite, for
 every task. Each problem is one line saying where, and by how much."""

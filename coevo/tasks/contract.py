@@ -4,13 +4,13 @@ The method (behaviours as greedy tables, purely parallel subsumption, Zero-Order
 learning, fitness sharing and breeding) is written once, for any task. A task supplies three
 things; ``docs/adding-a-task.md`` walks through one.
 
-**The description**, a :class:`Task` (cheap to import: composing a config or printing help never
-imports numba): its parameters (a :class:`SimulatorConf` subclass: the ``simulator.*`` keys), the
+**The description**, a [`Task`][] (cheap to import: composing a config or printing help never
+imports numba): its parameters (a [`SimulatorConf`][] subclass: the ``simulator.*`` keys), the
 robots of a team, its behaviours and the number of percept states of each, the map from a robot's
 joint percept to each behaviour's state (M_i of eq 1), the hand-designed activity tables and
-structure, and, apart, how it is shown (:class:`Presentation`).
+structure, and, apart, how it is shown ([`Presentation`][]).
 
-**The kernel module** (``Task.kernel``, a :class:`KernelModule`): numba functions
+**The kernel module** (``Task.kernel``, a [`KernelModule`][]): numba functions
 (``@njit(cache=True)``) that the generic lifetime kernel calls by direct reference, each acting on
 a *block* of trials at once (arrays batch-last: ``(robots, block)``), and ``draw_world``. Its
 optional attributes: ``Params``, the named tuple of constants the numba functions take, filled
@@ -19,7 +19,7 @@ constants); ``TRACE``, the names of what ``record`` writes; ``trajectory(columns
 replayed episode's table (units, derived columns); ``BLOCK``, the most trials a block steps
 together (default 64).
 
-**The reference module** (``Task.reference``, optional, a :class:`ReferenceModule`): the task
+**The reference module** (``Task.reference``, optional, a [`ReferenceModule`][]): the task
 written plainly, one trial at a time, against which ``coevo tasks --check`` and the tests hold the
 kernel.
 
@@ -80,7 +80,7 @@ class KernelModule(Protocol):
 
 @runtime_checkable
 class ReferenceModule(Protocol):
-    """The task written plainly, one trial at a time (the oracle of :mod:`coevo.reference`).
+    """The task written plainly, one trial at a time (the oracle of [`coevo.reference`][]).
     ``state`` is any Python object the module keeps; ``i`` a robot, ``b`` a behaviour."""
 
     def reset(self, world, t: int, e: int, sim) -> Any:

@@ -212,7 +212,7 @@ def test_coevo_load_is_lazy() -> None:
 
 
 def test_readme_analysis_runs(tree: Path) -> None:
-    """The five lines of the README's analysis, on the synthetic tree."""
+    """The analysis lines of docs/results.md, on the synthetic tree."""
     r = coevo.load(tree)
     last = r.generations[r.generations["generation"] == r.generations["generation"].max()]
     final = last.merge(r.runs[["config_hash", "structure.search"]], on="config_hash")

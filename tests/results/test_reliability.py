@@ -1,5 +1,5 @@
 """Results are never lost: redo by swap, durable writes, damaged and unreadable folders, races,
-mixed code versions, errors that used to trace back, a full disk, Ctrl-C (README: Reliability)."""
+mixed code versions, errors that used to trace back, a full disk, Ctrl-C (docs/reliability.md)."""
 
 from __future__ import annotations
 

@@ -1,7 +1,7 @@
 """The paper's task: three robots lift a bulky object to a goal height, keeping it level
 (Section IV, Tables 2-5), with no communication. This module is the task's description (the
-contract of :mod:`coevo.tasks.contract`); its numba functions, its draws and its trajectory are in
-:mod:`coevo.tasks.lifting.kernel`.
+contract of [`coevo.tasks.contract`][]); its numba functions, its draws and its trajectory are in
+[`coevo.tasks.lifting.kernel`][].
 
 Robots hold the object at the corners of an equilateral triangle of side ``s`` in the horizontal
 plane: robot 0 at (0, 0), robot 1 at (s, 0), robot 2 at (s/2, s*sqrt(3)/2). Robot i has height

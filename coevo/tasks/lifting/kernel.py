@@ -1,4 +1,4 @@
-"""The lifting task's numba functions (the kernel half of :mod:`coevo.tasks.lifting`), each acting
+"""The lifting task's numba functions (the kernel half of [`coevo.tasks.lifting`][]), each acting
 on a block of trials at once; arrays are batch-last, ``(robots, block)``, so the loops over trials
 vectorise.
 
@@ -8,7 +8,7 @@ over trials index 1-D rows taken at the top of each function (``z0 = z[0]`` ...)
 those, not ``z[i, b]`` on the 2-D arrays (measured: half the time). Tilts are
 compared through their tangent: tau > tau0 iff g > tan(tau0), and tau(k) - tau(k-1) < -d iff
 g(k-1) > tan(d) and g(k) < tan(atan(g(k-1)) - d) = (g(k-1) - tan d) / (1 + g(k-1) tan d). That is
-exact in real arithmetic and spares an ``atan`` per step; :mod:`coevo.tasks.lifting.reference`
+exact in real arithmetic and spares an ``atan`` per step; [`coevo.tasks.lifting.reference`][]
 works in degrees, literally, and the tests check both give the same rewards.
 
 ``error_model="numpy"``: a division by zero gives inf or nan instead of raising, so that the loops
@@ -77,7 +77,7 @@ def draw_world(rng: np.random.Generator, trials: int, episodes: int, p: LiftingC
 
 def trajectory(columns: dict[str, np.ndarray], p: LiftingConf) -> dict[str, np.ndarray]:
     """The replayed episode's table: heights, integer velocities and the tilt in degrees (in
-    the slope's place), correctly rounded (:mod:`coevo.crmath`): the same bits on any machine."""
+    the slope's place), correctly rounded ([`coevo.crmath`][]): the same bits on any machine."""
     out = {}
     for name, values in columns.items():
         if name == "slope":
@@ -97,7 +97,7 @@ def tilt_slope(z0: float, z1: float, z2: float, side: float) -> float:
 
 @njit(cache=True, inline="always", error_model="numpy")
 def slope_fast(z0: float, z1: float, z2: float, p, pow2: bool) -> float:
-    """:func:`tilt_slope` with the division by ``side`` made a multiplication by ``1 / side``
+    """[`tilt_slope`][] with the division by ``side`` made a multiplication by ``1 / side``
     when ``pow2`` (side a power of two, where both give the same bits: the reciprocal is exact).
     ``pow2`` is a constant where it is called, so each loop keeps only one of the two."""
     gx = (z1 - z0) * p.inv_side if pow2 else (z1 - z0) / p.side

@@ -1,8 +1,8 @@
 """The paper's introductory example as a test bed: mobile robots navigate a grid arena with walls
 and obstacles to a goal, with an obstacle-avoidance behaviour and a go-forward behaviour each in
 its own pool (plus seeking the goal and stopping there). Settled in ``docs/tasks/navigation.md``;
-this module is the task's description, :mod:`coevo.tasks.navigation.kernel` its numba functions
-and :mod:`coevo.tasks.navigation.reference` its plain version.
+this module is the task's description, [`coevo.tasks.navigation.kernel`][] its numba functions
+and [`coevo.tasks.navigation.reference`][] its plain version.
 
 The arena is ``size`` x ``size`` free cells inside a border wall; obstacle segments of 1 to
 ``max_length`` cells are placed with a free cell between any two and between any one and the wall,

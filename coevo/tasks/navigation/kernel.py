@@ -1,4 +1,4 @@
-"""The navigation task's numba functions (the kernel half of :mod:`coevo.tasks.navigation`), each
+"""The navigation task's numba functions (the kernel half of [`coevo.tasks.navigation`][]), each
 acting on a block of trials at once, batch-last; and the layout builder behind its ``draw_world``.
 
 The state of a block is ``(x, y, heading, distance)``, each (3, B) int64: every robot's cell,

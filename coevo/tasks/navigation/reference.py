@@ -1,8 +1,9 @@
 """The navigation task written plainly, one trial, one robot at a time, every behaviour's perception
 read literally from docs/tasks/navigation.md: the tests' oracle for
-:mod:`coevo.tasks.navigation.kernel`, through :mod:`coevo.reference`.
+[`coevo.tasks.navigation.kernel`][], through [`coevo.reference`][].
 
-A state is a dict: the layout (``grid`` rows indexed [y][x], ``goal``), each robot's ``x``, ``y``,
+A state is a dict: the layout (``grid`` rows indexed ``[y][x]``, ``goal``), each robot's ``x``,
+``y``,
 ``heading``, Manhattan ``distance`` to the goal before the step, and whether its move was a
 ``bump``.
 """
