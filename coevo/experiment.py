@@ -8,8 +8,11 @@ modules.
         trial fitness (13), shared to the behaviours that took part (14)
         adapt the mutation rates (26, 27) and breed every pool
 
-The hand-designed cases run the same loop with the behaviours of Table 2 and no breeding. The run
-returns its tables; writing them is :mod:`coevo.results`' job.
+The hand-designed cases run the same loop with the behaviours of Table 2 and no breeding. The
+alternatives of ``ga.method`` (docs/method.md §8) change only the draw and the breeding: ``joint``
+keeps one pool of whole behaviour sets (:mod:`coevo.evolution.joint`), ``random`` draws fresh sets
+every trial and breeds none (:mod:`coevo.evolution.random_search`). The run returns its tables;
+writing them is :mod:`coevo.results`' job.
 """
 
 from __future__ import annotations
@@ -24,15 +27,17 @@ import numpy as np
 from coevo import tasks
 from coevo.agent.behaviours import greedy_activity, hand_q_tables, percept_masks, stack_activity
 from coevo.agent.structure import alpha_schedule, permutations, structure_index
-from coevo.config.schema import Config, Credit, Kind, Mode, Prior, Search
+from coevo.config.schema import Config, Credit, Kind, Method, Mode, Prior, Search
 from coevo.evolution.fitness import (
     lifetime_credit,
     optimistic_fitness,
     share_fitness,
     trial_fitness,
 )
+from coevo.evolution.joint import breed_sets, draw_sets, set_fitness
 from coevo.evolution.pools import breed, draw_trials, init_pools
 from coevo.evolution.prior import inherited_prior, inject_candidate, prior_structure
+from coevo.evolution.random_search import random_sets
 from coevo.evolution.schedule import fitness_derivative, mutation_on, mutation_rate_step
 from coevo.lifetime import (
     draw_lifetimes,
@@ -110,13 +115,15 @@ def run(
     states, state_of_percept = task.states(sim), task.state_of_percept(sim)
     width = max(states)
     evolve = cfg.behaviours.kind == Kind.evolved
+    method = g.method if evolve else None  # ga.method: the hand behaviours are not searched
+    breeds = method in (Method.esp, Method.joint)
     fixed = structure_index(task.index(st.order), perms)
     alpha = alpha_schedule(st.alpha0, st.alpha_decay, g.episodes)
     steps_per_generation = g.trials * g.episodes * task.robots * sim.steps
     names = _names(task, perms)
     learn = st.mode == Mode.learned
     inherit = learn and st.prior == Prior.inherited  # structure.prior (README, Beyond the paper)
-    tally = evolve and g.credit == Credit.lifetime  # ga.credit=lifetime needs the kernel's tally
+    tally = method == Method.esp and g.credit == Credit.lifetime  # needs the kernel's tally
     prior_table: np.ndarray | None = None  # the inherited table for the next generation
 
     pools = init_pools(stream(cfg.seed, "init"), g.population, states, g.init_sigma)
@@ -130,7 +137,7 @@ def run(
     for m in range(1, g.generations + 1):
         t0 = time.perf_counter()
         rng = generation_streams(cfg.seed, m)
-        members, tables = _behaviour_sets(pools if evolve else None, hand, rng["draws"], g)
+        members, tables = _behaviour_sets(method, pools, hand, rng, g, states)
         activity = stack_activity([greedy_activity(q) for q in tables], width)  # eq (16)
         masks = percept_masks(activity, state_of_percept)
         exact = st.search == Search.exact
@@ -168,29 +175,31 @@ def run(
             history[key].append(value)
         # the rates that bred this population (row 1: the initial rates)
         bred = [r if mutation_on(m, g.mutation_off_after) else 0.0 for r in rates]
-        row["p_hard"], row["p_soft"] = bred if evolve else (math.nan, math.nan)
+        row["p_hard"], row["p_soft"] = bred if breeds else (math.nan, math.nan)
 
-        if evolve and m < g.generations:
+        if breeds and m < g.generations:
             if m >= g.adapt.l2 + 1:  # eqs (26), (27)
                 a = g.adapt
                 d = fitness_derivative(fbar, m, a.l1, a.l2)
                 rates = [mutation_rate_step(p, d, a.eta, a.theta, a.kappa, a.gamma) for p in rates]
             mutate = mutation_on(m + 1, g.mutation_off_after)
-            credit = _credit(g, members, fitness, life)
-            pools = [
-                breed(
-                    pool,
-                    credit[b],
-                    rng["breed"],
-                    elites=g.elites,
-                    p_crossover=g.p_crossover,
-                    p_hard=rates[0] if mutate else 0.0,
-                    p_soft=rates[1] if mutate else 0.0,
-                    soft_scale=g.soft_scale,
-                    init_sigma=g.init_sigma,
-                )
-                for b, pool in enumerate(pools)
-            ]
+            operators = dict(
+                elites=g.elites,
+                p_crossover=g.p_crossover,
+                p_hard=rates[0] if mutate else 0.0,
+                p_soft=rates[1] if mutate else 0.0,
+                soft_scale=g.soft_scale,
+                init_sigma=g.init_sigma,
+            )
+            if method == Method.joint:  # one pool of whole sets (docs/method.md §8)
+                own = set_fitness(members[:, 0], fitness, g.population)
+                pools = breed_sets(pools, own, rng["breed"], **operators)
+            else:
+                credit = _credit(g, members, fitness, life)
+                pools = [
+                    breed(pool, credit[b], rng["breed"], **operators)
+                    for b, pool in enumerate(pools)
+                ]
         row["seconds"] = time.perf_counter() - t0
         row["robot_steps_per_s"] = steps_per_generation / row["seconds"]
         rows.append(row)
@@ -246,13 +255,18 @@ def _names(task: Task, perms: np.ndarray) -> _Names:
     )
 
 
-def _behaviour_sets(pools, hand, rng: np.random.Generator, g) -> tuple[np.ndarray, list]:
-    """Each trial's behaviour set: the individual drawn from each pool ``(T, n)`` (ESP-style)
-    and the Q-tables ``[(T, states_b, 2)]``; with no pools, the hand-designed set (members -1)."""
-    if pools is None:
+def _behaviour_sets(method, pools, hand, rng, g, states) -> tuple[np.ndarray, list]:
+    """Each trial's behaviour set: the individual drawn from each pool ``(T, n)`` and the Q-tables
+    ``[(T, states_b, 2)]``. ``esp``: one draw per pool; ``joint``: one individual (whole set) per
+    trial; ``random``: fresh sets from the generation's ``init`` stream (trial t takes set t);
+    with no method (the hand-designed behaviours), the hand set (members -1)."""
+    if method is None:
         members = np.full((g.trials, len(hand)), -1, dtype=np.int64)
         return members, [np.broadcast_to(q, (g.trials, *q.shape)) for q in hand]
-    members = draw_trials(rng, g.trials, g.population, len(pools), g.sampling.value)
+    if method == Method.random:
+        return random_sets(rng["init"], g.trials, states, g.init_sigma)
+    draw = draw_sets if method == Method.joint else draw_trials
+    members = draw(rng["draws"], g.trials, g.population, len(pools), g.sampling.value)
     return members, [pool[members[:, b]] for b, pool in enumerate(pools)]
 
 

@@ -36,6 +36,7 @@ __getattr__, __dir__ = lazy(
         "Credit": "schema",
         "GAConf": "schema",
         "Kind": "schema",
+        "Method": "schema",
         "Mode": "schema",
         "Prior": "schema",
         "Sampling": "schema",

@@ -22,11 +22,15 @@ from coevo.config.convert import format_value
 
 # Keys of the co-evolution: they only act through breeding and trial draws of evolved behaviours.
 EVOLUTION_KEYS = (
-    "ga.population", "ga.elites", "ga.p_crossover", "ga.p_hard", "ga.p_soft", "ga.soft_scale",
-    "ga.init_sigma", "ga.sampling", "ga.mutation_off_after", "ga.adapt.eta", "ga.adapt.theta",
-    "ga.adapt.kappa", "ga.adapt.gamma", "ga.adapt.l1", "ga.adapt.l2", "ga.credit",
-    "ga.credit_weight",
+    "ga.method", "ga.population", "ga.elites", "ga.p_crossover", "ga.p_hard", "ga.p_soft",
+    "ga.soft_scale", "ga.init_sigma", "ga.sampling", "ga.mutation_off_after", "ga.adapt.eta",
+    "ga.adapt.theta", "ga.adapt.kappa", "ga.adapt.gamma", "ga.adapt.l1", "ga.adapt.l2",
+    "ga.credit", "ga.credit_weight",
 )  # fmt: skip
+# Keys random search uses (docs/method.md §8): it draws fresh sets like the initial pools.
+RANDOM_KEYS = ("ga.method", "ga.init_sigma")
+# Keys that only act through the per-behaviour credit, which the one pool of sets does not use.
+CREDIT_KEYS = ("ga.credit", "ga.credit_weight")
 # Keys that only act through mutation (eqs 17, 18 and the rate adaptation 26, 27).
 MUTATION_KEYS = (
     "ga.p_hard", "ga.p_soft", "ga.soft_scale", "ga.adapt.eta", "ga.adapt.theta", "ga.adapt.kappa",
@@ -64,9 +68,17 @@ def ignored(config: dict) -> dict[str, str]:
     if config["behaviours"]["kind"] == "hand":
         for key in EVOLUTION_KEYS:
             out[key] = f"case {case} runs the hand-designed behaviours: nothing evolves"
-    elif ga["mutation_off_after"] == 0:
-        for key in MUTATION_KEYS:
-            out[key] = "ga.mutation_off_after=0: no generation is bred with mutation"
+    elif ga.get("method", "esp") == "random":
+        for key in EVOLUTION_KEYS:
+            if key not in RANDOM_KEYS:
+                out[key] = "ga.method=random breeds nothing: every trial draws a fresh set"
+    else:
+        if ga.get("method", "esp") == "joint":
+            for key in CREDIT_KEYS:
+                out[key] = "ga.method=joint: a set's fitness is eq (14) for the whole set"
+        if ga["mutation_off_after"] == 0:
+            for key in MUTATION_KEYS:
+                out[key] = "ga.mutation_off_after=0: no generation is bred with mutation"
     if st["mode"] == "fixed":
         for key in LEARNING_KEYS:
             out[key] = f"case {case} has a fixed structure: nothing is learned"

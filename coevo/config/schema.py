@@ -46,6 +46,14 @@ class Credit(StrEnum):
     optimistic = "optimistic"  # an individual's fitness is the best trial it joined
 
 
+class Method(StrEnum):
+    """How the behaviours are searched (``ga.method``, docs/method.md §8)."""
+
+    esp = "esp"  # one pool per behaviour kind, ESP-style co-evolution (Section III, the paper)
+    joint = "joint"  # one pool of whole behaviour sets, bred with the same operators
+    random = "random"  # fresh random behaviour sets ~ N(0, init_sigma^2) every trial, no breeding
+
+
 class Prior(StrEnum):
     none = "none"  # every newborn robot starts with V = 0 (the paper)
     inherited = "inherited"  # newborns start from the previous generation's best learned V
@@ -85,6 +93,7 @@ class AdaptConf:
 class GAConf:
     """Co-evolution (Section III, Table 5)."""
 
+    method: Method = Method.esp  # esp (the paper), joint (one pool of whole sets) or random search
     generations: int = 40
     population: int = 20  # individuals per behaviour pool
     trials: int = 100  # trials per generation (N)
