@@ -17,6 +17,7 @@ from coevo.experiment import run
 # switch-off of mutation would act if they mattered.
 BASE = [*SMALL, "ga.generations=6", "ga.adapt.l1=1", "ga.adapt.l2=3", "ga.mutation_off_after=5"]
 ALTERNATIVE = {  # a value for every foldable key that differs from BASE's
+    "ga.method": "joint",
     "ga.population": 6,
     "ga.elites": 0,
     "ga.p_crossover": 0.1,
@@ -54,6 +55,9 @@ SETTINGS = [  # (case, extra overrides): every rule of coevo.config.effective.ig
     # the options beyond the paper, where only the case folds their weight
     ("hand_learn", ["ga.credit=lifetime"]),
     ("evolve_fixed", ["structure.prior=inherited"]),
+    # the alternatives of ga.method (docs/method.md §8)
+    ("evolve_learn", ["ga.method=random"]),
+    ("evolve_fixed", ["ga.method=joint"]),
 ]
 TIMING = ["seconds", "robot_steps_per_s"]
 # Where a rate-adaptation key acts at all (eq 27 takes a branch only past its thresholds): gamma
@@ -151,3 +155,21 @@ def test_a_sweep_runs_each_effective_run_once(tmp_path):
     (fixed,) = (j for j in jobs if j.config["case"] == "hand_fixed")
     assert fixed.planned == 3 and fixed.config["structure"]["candidates"] == 20
     assert any("structure.candidates=80 is ignored" in n for n in fixed.notes)
+
+
+def test_methods_fold_what_they_ignore():
+    """Random search keeps only the initial distribution of the co-evolution keys; the one pool
+    of sets has no per-behaviour credit; the hand behaviours have no method."""
+    from coevo.config.effective import EVOLUTION_KEYS
+
+    random = ignored(to_dict(compose(["ga.method=random"])))
+    assert set(EVOLUTION_KEYS) - set(random) == {"ga.method", "ga.init_sigma"}
+    joint = ignored(to_dict(compose(["ga.method=joint"])))
+    assert {"ga.credit", "ga.credit_weight"} <= set(joint) and "ga.p_hard" not in joint
+    assert "ga.credit" not in ignored(to_dict(compose([])))
+    reference = to_dict(compose(["case=hand_learn"]))
+    folded, notes = fold(to_dict(compose(["case=hand_learn", "ga.method=random"])), reference)
+    assert folded == reference and notes == [
+        "ga.method=random is ignored: case hand_learn runs the hand-designed behaviours: nothing "
+        "evolves"
+    ]
