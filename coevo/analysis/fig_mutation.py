@@ -1,5 +1,5 @@
 """The mutation rates p_hard (eq 17) and p_soft (eq 18) over generations, for the evolving
-groups."""
+groups that breed (not random search, ``ga.method=random``)."""
 
 from __future__ import annotations
 
@@ -22,7 +22,7 @@ def mutation_figure(groups: Sequence[Group]) -> Figure:
     is the rate that bred generation g's population (row 1: the initial rates)."""
     from matplotlib.ticker import MaxNLocator
 
-    evolving = [g for g in groups if g.evolve and g.same_as is None]
+    evolving = [g for g in groups if g.breeds and g.same_as is None]  # random search: no rates
     twins = {g.key: [t.label for t in groups if t.same_as == g.key] for g in evolving}
     styles = {label: i for i, label in enumerate(dict.fromkeys(g.label for g in evolving))}
     fig = draw.figure(figsize=(10, 4.6))

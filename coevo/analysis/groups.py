@@ -84,6 +84,11 @@ class Group:
         return (self.config.get("behaviours") or {}).get("kind") == "evolved"
 
     @property
+    def breeds(self) -> bool:
+        """Evolving by a method that breeds (``ga.method`` esp or joint, not random search)."""
+        return self.evolve and (self.config.get("ga") or {}).get("method") != "random"
+
+    @property
     def learn(self) -> bool:
         return (self.config.get("structure") or {}).get("mode") == "learned"
 
@@ -95,7 +100,7 @@ class Group:
     def mutation_off_after(self) -> int | None:
         """The run's ``ga.mutation_off_after`` when mutation switches off before the end."""
         off = self.flat.get("ga.mutation_off_after")
-        if not self.evolve or off is None or int(off) >= self.last:
+        if not self.breeds or off is None or int(off) >= self.last:
             return None
         return int(off)
 

@@ -293,7 +293,7 @@ def build_figures(
                     out.append(("structures" + suffix, task, fig))
                 except ValueError as exc:  # structures that are not orders of its behaviours
                     warnings.append(f"structures: no figure for task {task}: {exc}")
-            if any(g.evolve for g in groups):
+            if any(g.breeds for g in groups):
                 out.append(("mutation_rates" + suffix, task, mutation_figure(groups)))
     return out
 

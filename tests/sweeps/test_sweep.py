@@ -141,6 +141,20 @@ def test_workers_resume_and_give_identical_tables(tmp_path):
     assert_same_tree(one, two)
 
 
+def test_workers_give_identical_tables_for_every_method(tmp_path):
+    """ga.method=joint and random (docs/method.md §8) are as deterministic as the co-evolution."""
+    one, two = tmp_path / "one", tmp_path / "two"
+    longer = [k if not k.startswith("ga.generations") else "ga.generations=4" for k in TINY]
+    args = ["case=evolve_learn,evolve_fixed", "seeds=0-1", "ga.method=joint,random", *longer]
+    for out, jobs in ((one, "1"), (two, "2")):
+        r = sweep(*args, "--out", str(out), "-j", jobs, "-q")
+        assert r.exit_code == 0, r.output
+    assert len(tree(one)) == 8
+    assert_same_tree(one, two)
+    for champion in one.rglob("champion.json"):  # the bred or drawn tables too
+        assert champion.read_text() == (two / champion.relative_to(one)).read_text()
+
+
 def test_a_failing_run_does_not_stop_the_others(tmp_path, monkeypatch):
     import coevo.experiment
 
