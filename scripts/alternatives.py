@@ -96,7 +96,9 @@ def paired(a: pd.Series, b: pd.Series) -> tuple[float, float]:
 def table(runs: pd.DataFrame, ceiling: dict[str, float]) -> pd.DataFrame:
     out = []
     for task, of_task in runs.groupby("task", sort=False):
-        groups = {k: g.set_index("seed").sort_index() for k, g in of_task.groupby(["case", "variant"])}
+        groups = {
+            k: g.set_index("seed").sort_index() for k, g in of_task.groupby(["case", "variant"])
+        }
         top = ceiling.get(task, math.nan)
         rows = []
         for (case, variant), g in groups.items():
@@ -130,11 +132,10 @@ def markdown(t: pd.DataFrame) -> str:
         "|---|---|---|---|---|---|---|---|",
     ]
     for r in t.itertuples():
-        best = (
-            ""
-            if math.isnan(r.best_so_far_mean)
-            else f"{pm(r.best_so_far_mean, r.best_so_far_ci)} ({100 * r.best_so_far_of_ceiling:.1f} %)"
-        )
+        best = ""
+        if not math.isnan(r.best_so_far_mean):
+            share = 100 * r.best_so_far_of_ceiling
+            best = f"{pm(r.best_so_far_mean, r.best_so_far_ci)} ({share:.1f} %)"
         lines.append(
             f"| {r.task} | {r.case} | {r.variant} | {r.seeds} | "
             f"{pm(r.final_mean, r.final_ci)} ({100 * r.final_of_ceiling:.1f} %) | {best} | "
