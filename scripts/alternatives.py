@@ -66,6 +66,11 @@ def budget(config: dict) -> int:
     return ga["trials"] * ga["episodes"] * config["simulator"]["steps"] * robots
 
 
+def _without_assess(variant: str) -> str:
+    """A variant's name without ``ga.assess=N``: the assessment only watches the search."""
+    return ",".join(p for p in variant.split(",") if p and not p.startswith("ga.assess="))
+
+
 def per_run(results) -> pd.DataFrame:
     """One row per run: its group, seed, final fitness, final best-so-far and curves."""
     gens = results.generations
@@ -75,7 +80,7 @@ def per_run(results) -> pd.DataFrame:
         best = g["best_so_far"].to_numpy() if "best_so_far" in g else None
         config = results.config(g["config_hash"].iloc[0])
         rows.append({
-            "task": task, "case": case, "variant": variant, "seed": seed,
+            "task": task, "case": case, "variant": _without_assess(variant), "seed": seed,
             "final": g["fitness_mean"].iloc[-1],
             "best_so_far": math.nan if best is None else best[-1],
             "curve": g["fitness_mean"].to_numpy(), "best_curve": best,
