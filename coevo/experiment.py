@@ -39,6 +39,12 @@ from coevo.evolution.pools import breed, draw_trials, init_pools
 from coevo.evolution.prior import inherited_prior, inject_candidate, prior_structure
 from coevo.evolution.random_search import random_sets
 from coevo.evolution.schedule import fitness_derivative, mutation_on, mutation_rate_step
+from coevo.evolution.structures import (
+    breed_structures,
+    random_structures,
+    selection,
+    structure_rows,
+)
 from coevo.lifetime import (
     draw_lifetimes,
     evaluate,
@@ -55,6 +61,8 @@ GENERATION_COLUMNS = [
     "generation", "fitness_mean", "fitness_std", "fitness_best", "fitness_min", "fitness_median",
     "p_hard", "p_soft", "structure_mode", "structure_share", "seconds", "robot_steps_per_s",
 ]  # fmt: skip
+# with ga.assess > 0 (docs/method.md §9), after the columns above
+ASSESS_COLUMNS = ["assessed", "best_so_far", "assess_robot_steps"]
 
 
 Columns = dict[str, np.ndarray]  # a table: ordered columns of equal length (2-D: a list column)
@@ -125,19 +133,35 @@ def run(
     inherit = learn and st.prior == Prior.inherited  # structure.prior (README, Beyond the paper)
     tally = method == Method.esp and g.credit == Credit.lifetime  # needs the kernel's tally
     prior_table: np.ndarray | None = None  # the inherited table for the next generation
+    evolved_structure = st.mode == Mode.evolved  # docs/method.md §9
+    structure_pool = evolved_structure and method != Method.random  # random: fresh every trial
+    breeds_any = breeds or structure_pool
 
     pools = init_pools(stream(cfg.seed, "init"), g.population, states, g.init_sigma)
+    spool = (
+        random_structures(stream(cfg.seed, "structures"), g.population, task.n)
+        if structure_pool
+        else None
+    )
+    best_so_far = -math.inf
+    best_set: dict | None = None
     hand = hand_q_tables(task.hand_activity(sim), states)
     rates = [g.p_hard, g.p_soft]  # the adaptive rates p_hard, p_soft (eq 27)
     fbar: list[float] = []
     rows: list[dict] = []
     history: dict[str, list[np.ndarray]] = {"members": [], "fitness": [], "final": [], "ep": []}
+    if evolved_structure:
+        history["structure_ind"] = []
     kernel_seconds = 0.0
 
     for m in range(1, g.generations + 1):
         t0 = time.perf_counter()
         rng = generation_streams(cfg.seed, m)
         members, tables = _behaviour_sets(method, pools, hand, rng, g, states)
+        trial_structures = None  # (T,) the structure individual of each trial (§9)
+        if evolved_structure:
+            trial_structures, drawn = _structure_draws(method, spool, members, rng, g, task.n)
+            fixed = np.repeat(structure_rows(drawn, perms)[:, None], task.robots, axis=1)
         activity = stack_activity([greedy_activity(q) for q in tables], width)  # eq (16)
         masks = percept_masks(activity, state_of_percept)
         exact = st.search == Search.exact
@@ -153,6 +177,7 @@ def run(
             epsilon=st.epsilon,
         )  # fmt: skip  (only the draws this lifetime uses: no number changes)
         prior = None
+        start_table = prior_table  # the table this generation's newborns start from
         if prior_table is not None:  # newborns start from the previous generation's tables
             shape = (g.trials, task.robots, task.n, task.n)
             prior = np.broadcast_to(st.prior_weight * prior_table, shape)
@@ -171,13 +196,16 @@ def run(
         fbar.append(float(fitness.mean()))
         row = {"generation": m, "fitness_mean": fbar[-1], "fitness_best": float(fitness.max())}
         final = life.structures[:, -1, :]  # (T, R) structure of each robot's last episode
-        for key, value in zip(history, (members, fitness, final, life.episode_reward), strict=True):
+        done = (members, fitness, final, life.episode_reward, trial_structures)
+        for key, value in zip(history, done, strict=False):  # structure_ind: evolved only (§9)
             history[key].append(value)
         # the rates that bred this population (row 1: the initial rates)
         bred = [r if mutation_on(m, g.mutation_off_after) else 0.0 for r in rates]
         row["p_hard"], row["p_soft"] = bred if breeds else (math.nan, math.nan)
+        if structure_pool and not breeds:  # the structures alone breed: swap at p_hard (§9)
+            row["p_hard"] = bred[0]
 
-        if breeds and m < g.generations:
+        if breeds_any and m < g.generations:
             if m >= g.adapt.l2 + 1:  # eqs (26), (27)
                 a = g.adapt
                 d = fitness_derivative(fbar, m, a.l1, a.l2)
@@ -191,22 +219,51 @@ def run(
                 soft_scale=g.soft_scale,
                 init_sigma=g.init_sigma,
             )
+            chosen = None
             if method == Method.joint:  # one pool of whole sets (docs/method.md §8)
                 own = set_fitness(members[:, 0], fitness, g.population)
-                pools = breed_sets(pools, own, rng["breed"], **operators)
-            else:
+                if structure_pool:  # the structure is part of the set: the same parents
+                    chosen = selection(own, rng["breed"], g.population - g.elites, g.p_crossover)
+                pools = breed_sets(pools, own, rng["breed"], chosen=chosen, **operators)
+            elif breeds:
                 credit = _credit(g, members, fitness, life)
                 pools = [
                     breed(pool, credit[b], rng["breed"], **operators)
                     for b, pool in enumerate(pools)
                 ]
-        row["seconds"] = time.perf_counter() - t0
+            if structure_pool:  # eq (14) for the structures, then OX and swap mutation (§9)
+                own = share_fitness(trial_structures, fitness, g.population)
+                spool = breed_structures(
+                    spool, own, rng["structures"], elites=g.elites, p_crossover=g.p_crossover,
+                    p_hard=operators["p_hard"], chosen=chosen,
+                )  # fmt: skip
+        a0 = time.perf_counter()
+        if g.assess > 0:  # bookkeeping, not search: its own stream, its own count of steps
+            best = int(np.argmax(fitness))
+            assessed = _assess(
+                cfg, task, masks[best], life.structures[best, -1], alpha, start_table, m
+            )
+            row["assessed"] = assessed
+            row["assess_robot_steps"] = g.assess * g.episodes * task.robots * sim.steps
+            if assessed > best_so_far:
+                best_so_far = assessed
+                best_set = {"generation": m, "trial": best, "assessed": assessed,
+                            "structures": life.structures[best, -1].tolist(),
+                            "individuals": members[best].tolist()}  # fmt: skip
+            row["best_so_far"] = best_so_far
+        row["seconds"] = a0 - t0  # the search's time (the assessment's is not)
         row["robot_steps_per_s"] = steps_per_generation / row["seconds"]
         rows.append(row)
         if on_generation is not None:
             on_generation({**row, "generations": g.generations})
 
     champion, trajectory = _champion(cfg, task, names, tables, masks, members, fitness, life)
+    if trial_structures is not None:
+        champion["structure_individual"] = int(trial_structures[int(np.argmax(fitness))])
+    if best_set is not None:
+        perm_rows = perms[np.asarray(best_set.pop("structures"))]
+        best_set["structures"] = [[task.behaviours[b] for b in row] for row in perm_rows]
+        champion["best_so_far"] = best_set
     timings = {
         "seconds": time.perf_counter() - started,
         "kernel_seconds": kernel_seconds,
@@ -214,9 +271,9 @@ def run(
         "compile_seconds": compile_seconds,
     }
     stats = _generation_stats(np.stack(history["fitness"]), np.stack(history["final"]), names)
+    columns = GENERATION_COLUMNS + (ASSESS_COLUMNS if g.assess > 0 else [])
     generations = {
-        c: stats[c] if c in stats else np.array([row[c] for row in rows])
-        for c in GENERATION_COLUMNS
+        c: stats[c] if c in stats else np.array([row[c] for row in rows]) for c in columns
     }
     tables = {
         "generations": generations,
@@ -270,6 +327,43 @@ def _behaviour_sets(method, pools, hand, rng, g, states) -> tuple[np.ndarray, li
     return members, [pool[members[:, b]] for b, pool in enumerate(pools)]
 
 
+def _structure_draws(method, spool, members, rng, g, n) -> tuple[np.ndarray, np.ndarray]:
+    """Each trial's evolved structure (docs/method.md §9): the structure individual ``(T,)`` and
+    the structure ``(T, n)``. ``esp`` and the hand behaviours: one draw from the structure pool,
+    as from a behaviour pool; ``joint``: the structure of the trial's whole set; ``random``: a
+    fresh random structure a trial (individual t is trial t's)."""
+    if method == Method.random:
+        return np.arange(g.trials), random_structures(rng["structures"], g.trials, n)
+    if method == Method.joint:
+        index = members[:, 0]
+    else:
+        index = draw_trials(rng["structures"], g.trials, g.population, 1, g.sampling.value)[:, 0]
+    return index, spool[index]
+
+
+def _assess(cfg, task, mask, structures, alpha, prior_table, generation) -> float:
+    """The mean trial fitness (eq 13) of one behaviour set on ``ga.assess`` fresh trials from the
+    ``assess`` stream (docs/method.md §9): with its structures when they are not learned, else
+    learning them from the generation's start (its prior, if any), as its trial did."""
+    g, st, sim = cfg.ga, cfg.structure, cfg.simulator
+    one = stream(cfg.seed, "assess", generation)
+    rngs = dict.fromkeys(("world", "search", "ties", "explore"), one)
+    learn = st.mode == Mode.learned
+    exact = st.search == Search.exact
+    draws = draw_lifetimes(rngs, task, sim, g.assess, g.episodes, st.candidates, learn=learn,
+                           exact=exact, epsilon=st.epsilon)  # fmt: skip
+    start = None
+    if prior_table is not None and learn:
+        shape = (g.assess, task.robots, task.n, task.n)
+        start = np.broadcast_to(st.prior_weight * prior_table, shape)
+        if st.search == Search.stochastic:
+            inject_candidate(draws.candidates, prior_structure(prior_table, permutations(task.n)))
+    masks = np.repeat(np.asarray(mask)[None], g.assess, axis=0)
+    life = evaluate(task, sim, masks, draws, alpha, learn=learn, fixed=structures,
+                    epsilon=st.epsilon, exact=exact, prior=start)  # fmt: skip
+    return float(trial_fitness(life.episode_reward, g.fitness_episodes).mean())
+
+
 def _generation_stats(fitness: np.ndarray, final: np.ndarray, names: _Names) -> Columns:
     """The generation table's statistics of every generation at once: ``fitness`` (G, T) trial
     fitness, ``final`` (G, T, R) each robot's structure in its last episode."""
@@ -296,6 +390,8 @@ def _trials_table(history: dict[str, list[np.ndarray]], trials: int, task, names
     }
     for b, name in enumerate(task.behaviours):
         data[f"ind_{name}"] = members[:, b]
+    if "structure_ind" in history:  # the structure individual of each trial (§9)
+        data["ind_structure"] = np.concatenate(history["structure_ind"])
     data["fitness"] = np.concatenate(history["fitness"])
     for i in range(final.shape[1]):
         data[f"structure_r{i}"] = names.structures[final[:, i]]

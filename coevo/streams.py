@@ -12,7 +12,13 @@ from __future__ import annotations
 
 import numpy as np
 
-STREAMS = ("init", "breed", "draws", "world", "search", "ties", "explore", "replay")
+# A new stream goes at the end: a stream's seed holds its index, so the others keep theirs.
+# ``structures``: the evolved structure pool (docs/method.md §9); ``assess``: the re-evaluation
+# of each generation's best set (``ga.assess``).
+STREAMS = (
+    "init", "breed", "draws", "world", "search", "ties", "explore", "replay", "structures",
+    "assess",
+)  # fmt: skip
 
 
 def stream(seed: int, name: str, generation: int = 0) -> np.random.Generator:

@@ -4,21 +4,25 @@ everywhere."""
 
 from __future__ import annotations
 
-from coevo.config import CASES
+from coevo.config import CASES, PAPER_CASES
 
-CASE_ORDER = tuple(CASES)  # 1) .. 4) as in the paper
+CASE_ORDER = tuple(PAPER_CASES)  # 1) .. 4) as in the paper (other cases come after)
 CASE_KEYS = CASES  # case -> (behaviours.kind, structure.mode): what the case itself sets
 CASE_LABELS = {  # as in the caption of the paper's Fig. 3
     "evolve_learn": "1) beh. evolution & str. learning",
     "evolve_fixed": "2) beh. evolution & hand-designed str.",
     "hand_learn": "3) hand-designed beh. & str. learning",
     "hand_fixed": "4) hand-designed beh. & str.",
+    "evolve_evolve": "beh. evolution & str. evolution",  # docs/method.md §9
+    "hand_evolve": "hand-designed beh. & str. evolution",
 }
 CASE_COLOURS = {  # fixed per case (matplotlib's first four), whatever else is in the results
     "evolve_learn": "#1f77b4",
     "evolve_fixed": "#ff7f0e",
     "hand_learn": "#2ca02c",
     "hand_fixed": "#d62728",
+    "evolve_evolve": "#9467bd",
+    "hand_evolve": "#8c564b",
 }
 _OTHER_COLOURS = ("#7f7f7f", "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#9467bd")
 

@@ -28,6 +28,7 @@ __getattr__, __dir__ = lazy(
         "conf_dir": "options",
         "groups": "options",
         "CASES": "schema",
+        "PAPER_CASES": "schema",
         "SEED_MAX": "schema",
         "AdaptConf": "schema",
         "BehavioursConf": "schema",

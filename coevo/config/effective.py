@@ -36,6 +36,13 @@ MUTATION_KEYS = (
     "ga.p_hard", "ga.p_soft", "ga.soft_scale", "ga.adapt.eta", "ga.adapt.theta", "ga.adapt.kappa",
     "ga.adapt.gamma", "ga.adapt.l1", "ga.adapt.l2",
 )  # fmt: skip
+# Keys the evolved structure pool uses when the behaviours are hand-designed (docs/method.md §9):
+# its draws, selection, OX crossover, and swap mutation at the adapted hard-mutation rate.
+STRUCTURE_POOL_KEYS = (
+    "ga.population", "ga.elites", "ga.p_crossover", "ga.p_hard", "ga.sampling",
+    "ga.mutation_off_after", "ga.adapt.eta", "ga.adapt.theta", "ga.adapt.kappa",
+    "ga.adapt.gamma", "ga.adapt.l1", "ga.adapt.l2",
+)  # fmt: skip
 # Keys of structure learning: they only act when the structure is learned.
 LEARNING_KEYS = (
     "structure.search", "structure.candidates", "structure.epsilon", "structure.alpha0",
@@ -65,9 +72,16 @@ def ignored(config: dict) -> dict[str, str]:
     out: dict[str, str] = {}
     case = config.get("case")
     ga, st = config["ga"], config["structure"]
+    evolved_structure = st["mode"] == "evolved"
     if config["behaviours"]["kind"] == "hand":
         for key in EVOLUTION_KEYS:
+            if evolved_structure and key in STRUCTURE_POOL_KEYS:
+                continue  # the structure pool is bred with them (docs/method.md §9)
             out[key] = f"case {case} runs the hand-designed behaviours: nothing evolves"
+        if evolved_structure and ga["mutation_off_after"] == 0:
+            for key in MUTATION_KEYS:
+                if key in STRUCTURE_POOL_KEYS:
+                    out[key] = "ga.mutation_off_after=0: no generation is bred with mutation"
     elif ga.get("method", "esp") == "random":
         for key in EVOLUTION_KEYS:
             if key not in RANDOM_KEYS:
@@ -82,6 +96,9 @@ def ignored(config: dict) -> dict[str, str]:
     if st["mode"] == "fixed":
         for key in LEARNING_KEYS:
             out[key] = f"case {case} has a fixed structure: nothing is learned"
+    elif evolved_structure:
+        for key in (*LEARNING_KEYS, "structure.order"):
+            out[key] = f"case {case} evolves its structure: nothing is learned"
     else:
         out["structure.order"] = (
             f"case {case} learns its structure (structure.order is the fixed one)"

@@ -28,6 +28,7 @@ class Mode(StrEnum):
 
     learned = "learned"  # Zero-Order learning during the lifetime (Section II)
     fixed = "fixed"  # the fixed structure ``structure.order``
+    evolved = "evolved"  # inherited: a genetic pool of structures, one drawn a trial (§9)
 
 
 class Search(StrEnum):
@@ -66,7 +67,8 @@ class BehavioursConf:
 
 @dataclass
 class StructureConf:
-    mode: Mode = Mode.learned  # learned (Zero-Order, eq 12) or fixed (`order`)
+    # learned (Zero-Order, eq 12), fixed (`order`) or evolved (a pool of structures, §9)
+    mode: Mode = Mode.learned
     search: Search = Search.stochastic  # the per-episode structure choice (eq 4, 8)
     candidates: int = 20  # K, structures drawn per episode by the stochastic search
     epsilon: float = 0.0  # probability of a uniformly random structure in an episode
@@ -109,6 +111,9 @@ class GAConf:
     mutation_off_after: int = 34  # last generation bred with mutation
     credit: Credit = Credit.shared  # per-behaviour fitness: shared (eq 14), lifetime, optimistic
     credit_weight: float = 0.5  # lifetime: weight of the behaviour's own rewards in its credit
+    # re-evaluate each generation's best trial's set on this many fresh trials (0: off), for
+    # the columns assessed and best_so_far (docs/method.md §9); not counted in the search's steps
+    assess: int = 0
     adapt: AdaptConf = field(default_factory=AdaptConf)
 
 
@@ -132,10 +137,16 @@ class Case(NamedTuple):
     structure: str
 
 
-# The paper's four cases, in the order of its Fig. 3 (1-4).
-CASES = {
+# The paper's four cases, in the order of its Fig. 3 (1-4): what a sweep runs when it names none.
+PAPER_CASES = {
     "evolve_learn": Case("evolved", "learned"),
     "evolve_fixed": Case("evolved", "fixed"),
     "hand_learn": Case("hand", "learned"),
     "hand_fixed": Case("hand", "fixed"),
+}
+# Every case: the paper's, then those with an evolved structure (docs/method.md §9).
+CASES = {
+    **PAPER_CASES,
+    "evolve_evolve": Case("evolved", "evolved"),
+    "hand_evolve": Case("hand", "evolved"),
 }

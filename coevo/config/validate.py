@@ -34,6 +34,7 @@ RANGES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "ga.init_sigma": (lambda v: v > 0, "must be > 0"),
     "ga.credit_weight": (lambda v: 0 <= v <= 1, "must be in [0, 1]"),
     "ga.mutation_off_after": NON_NEGATIVE,
+    "ga.assess": NON_NEGATIVE,
     "ga.adapt.eta": UNIT,
     "ga.adapt.kappa": (lambda v: v >= 1, "must be >= 1"),
     "ga.adapt.theta": NON_NEGATIVE,

@@ -10,7 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from coevo.evolution.fitness import share_fitness
-from coevo.evolution.pools import draw_trials, roulette
+from coevo.evolution.pools import draw_trials
+from coevo.evolution.structures import selection
 
 
 def draw_sets(
@@ -41,6 +42,7 @@ def breed_sets(
     p_soft: float,
     soft_scale: float,
     init_sigma: float,
+    chosen: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> list[np.ndarray]:
     """The next generation of the one pool of sets (the rules of
     :func:`~coevo.evolution.pools.breed`, on sets).
@@ -49,13 +51,14 @@ def breed_sets(
     roulette on the set fitness; with ``p_crossover`` (one draw per child) every behaviour's table
     is eq (19) of the parents' tables, with its own ``alpha ~ U(0, 1)``, else the child is a copy
     of parent 1; then each behaviour's table on its own: with ``p_hard`` a fresh table (eq 17), or
-    else with ``p_soft`` soft mutation (eq 18). All draws are taken whatever the rates."""
+    else with ``p_soft`` soft mutation (eq 18). All draws are taken whatever the rates.
+    ``chosen``: the selection (:func:`~coevo.evolution.structures.selection`) already drawn
+    from ``rng``, so that an evolved structure, part of the set, is bred from the same parents."""
     population = pools[0].shape[0]
     n = population - elites
-    order = np.argsort(-fitness, kind="stable")
-    parent1 = roulette(np.asarray(fitness, dtype=np.float64), rng.random(n))
-    parent2 = roulette(np.asarray(fitness, dtype=np.float64), rng.random(n))
-    cross = rng.random(n) < p_crossover
+    if chosen is None:
+        chosen = selection(fitness, rng, n, p_crossover)
+    order, parent1, parent2, cross = chosen
     out = []
     for pool in pools:
         alpha = rng.random(n)[:, None, None]

@@ -16,7 +16,7 @@ from collections.abc import Sequence
 
 from coevo.config.composition import cache_get, cache_put
 from coevo.config.overrides import check_keys, key_of, parse, value_of
-from coevo.config.schema import CASES
+from coevo.config.schema import PAPER_CASES
 from coevo.errors import ConfigError, SweepError
 
 MAX_RUNS = 100_000  # the largest sweep that is planned (every run composed and listed)
@@ -72,7 +72,7 @@ def _expand(overrides: Sequence[str]) -> list[list[str]]:
 
     overrides = desugar_seeds(overrides)
     if not any(key_of(o) == "case" for o in overrides):
-        overrides = ["case=" + ",".join(CASES), *overrides]
+        overrides = ["case=" + ",".join(PAPER_CASES), *overrides]
     try:
         parsed = [_unglob(o) for o in parse(overrides)]
     except ConfigError as exc:
