@@ -86,9 +86,11 @@ def validate(cfg: Config, given: Iterable[str] = (), data: dict | None = None) -
     case = CASES.get(cfg.case)
     kind, mode = cfg.behaviours.kind.value, cfg.structure.mode.value
     if case is not None and case != (kind, mode):
+        meant = next((name for name, c in CASES.items() if c == (kind, mode)), "...")
         raise ConfigError(
             f"case={cfg.case} means behaviours.kind={case.behaviours} and structure.mode="
-            f"{case.structure}, but the config has {kind} and {mode}; pick the case with case=..."
+            f"{case.structure}, but the config has {kind} and {mode}; pick the case with "
+            f"case={meant}"
         )
     task = task_of(cfg.simulator.name)
     if task.check is not None:

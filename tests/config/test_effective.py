@@ -58,6 +58,12 @@ SETTINGS = [  # (case, extra overrides): every rule of coevo.config.effective.ig
     # the alternatives of ga.method (docs/method.md §8)
     ("evolve_learn", ["ga.method=random"]),
     ("evolve_fixed", ["ga.method=joint"]),
+    # an evolved structure (docs/method.md §9): nothing is learned; with the hand behaviours only
+    # the structure pool's keys count
+    ("evolve_evolve", []),
+    ("hand_evolve", []),
+    ("hand_evolve", ["ga.mutation_off_after=0"]),
+    ("evolve_evolve", ["ga.method=random"]),
 ]
 TIMING = ["seconds", "robot_steps_per_s"]
 # Where a rate-adaptation key acts at all (eq 27 takes a branch only past its thresholds): gamma
@@ -173,3 +179,32 @@ def test_methods_fold_what_they_ignore():
         "ga.method=random is ignored: case hand_learn runs the hand-designed behaviours: nothing "
         "evolves"
     ]
+
+
+@pytest.mark.parametrize("key", ["ga.population", "ga.elites", "ga.p_crossover", "ga.p_hard",
+                                 "ga.sampling", "ga.mutation_off_after"])  # fmt: skip
+def test_the_structure_pools_keys_count_with_the_hand_behaviours(base_runs, key):
+    """hand_evolve breeds its structure pool with these keys (docs/method.md §9): not folded, and
+    each changes the numbers."""
+    from coevo.config.effective import STRUCTURE_POOL_KEYS
+
+    assert key in STRUCTURE_POOL_KEYS
+    assert key not in ignored(to_dict(compose(overrides("hand_evolve", []))))
+    extra = ["ga.p_hard=0.9"] if key == "ga.mutation_off_after" else []
+    base = run(to_config(compose(overrides("hand_evolve", extra))))
+    changed = run(to_config(compose([*overrides("hand_evolve", extra), _alt(key)])))
+    assert differs(changed, base), f"{key} changes nothing in hand_evolve"
+
+
+def test_an_evolved_structure_folds_the_learning_keys_and_the_order():
+    config = to_dict(compose(["case=hand_evolve", "structure.candidates=5", "ga.p_soft=0.1"]))
+    folded, notes = fold(config, to_dict(compose(["case=hand_evolve"])))
+    assert folded == to_dict(compose(["case=hand_evolve"]))
+    assert notes == [
+        "ga.p_soft=0.1 is ignored: case hand_evolve runs the hand-designed behaviours: nothing "
+        "evolves",
+        "structure.candidates=5 is ignored: case hand_evolve evolves its structure: nothing is "
+        "learned",
+    ]
+    keys = ignored(to_dict(compose(["case=evolve_evolve"])))
+    assert "structure.order" in keys and "structure.search" in keys and "ga.p_soft" not in keys

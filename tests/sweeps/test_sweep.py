@@ -336,3 +336,21 @@ def test_the_resume_benchmark_clones_complete_runs(tmp_path: Path) -> None:
     copy = first.with_name("seed=3") / "trials.parquet"
     assert copy.stat().st_ino == (first / "trials.parquet").stat().st_ino
     assert bench.TARGETS["resume_run"] == (1.0, False)
+
+
+def test_evolved_structures_and_assessment_sweep_alike_with_one_or_two_jobs(tmp_path):
+    """structure=evolved (both cases) and ga.assess through coevo sweep: the same tables whatever
+    the number of workers, and the variants name ga.assess (docs/method.md §9)."""
+    import coevo
+
+    args = ["case=evolve_evolve,hand_evolve", "seeds=0-1", "ga.assess=0,2", *TINY]
+    for jobs in ("1", "2"):
+        assert sweep(*args, "--out", str(tmp_path / jobs), "--jobs", jobs, "-q").exit_code == 0
+    assert_same_tree(tmp_path / "1", tmp_path / "2")
+    r = coevo.load(tmp_path / "1")
+    assert sorted(set(r.runs.case)) == ["evolve_evolve", "hand_evolve"] and len(r.runs) == 8
+    on = r.generations.variant.str.contains("ga.assess=2")
+    assert on.any() and (~on).any()
+    assert r.generations[on].best_so_far.notna().all()
+    assert r.generations[~on].best_so_far.isna().all()  # the column only in the runs with it
+    assert "ind_structure" in r.trials.columns
