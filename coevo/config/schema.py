@@ -67,8 +67,7 @@ class BehavioursConf:
 
 @dataclass
 class StructureConf:
-    # learned (Zero-Order, eq 12), fixed (`order`) or evolved (a pool of structures, §9)
-    mode: Mode = Mode.learned
+    mode: Mode = Mode.learned  # learned (Zero-Order, eq 12), fixed (`order`) or evolved (a pool)
     search: Search = Search.stochastic  # the per-episode structure choice (eq 4, 8)
     candidates: int = 20  # K, structures drawn per episode by the stochastic search
     epsilon: float = 0.0  # probability of a uniformly random structure in an episode
@@ -111,9 +110,8 @@ class GAConf:
     mutation_off_after: int = 34  # last generation bred with mutation
     credit: Credit = Credit.shared  # per-behaviour fitness: shared (eq 14), lifetime, optimistic
     credit_weight: float = 0.5  # lifetime: weight of the behaviour's own rewards in its credit
-    # re-evaluate each generation's best trial's set on this many fresh trials (0: off), for
-    # the columns assessed and best_so_far (docs/method.md §9); not counted in the search's steps
-    assess: int = 0
+    # (docs/method.md §9: the re-evaluation's trials are not counted in the search's steps)
+    assess: int = 0  # fresh trials re-evaluating each generation's best set (0: off): best_so_far
     adapt: AdaptConf = field(default_factory=AdaptConf)
 
 
