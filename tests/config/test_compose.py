@@ -72,7 +72,9 @@ def test_overrides_and_hash():
 
 def test_groups_are_listed():
     g = groups()
-    assert g["case"] == ["evolve_learn", "evolve_fixed", "hand_learn", "hand_fixed"]  # paper order
+    paper = ["evolve_learn", "evolve_fixed", "hand_learn", "hand_fixed"]  # the paper's order
+    assert g["case"] == [*paper, "evolve_evolve", "hand_evolve"]  # then docs/method.md §9's
+    assert sorted(g["structure"]) == ["evolved", "fixed", "learned"]
     assert {"lifting", "navigation"} <= set(g["simulator"])
     assert not any(o.endswith("_schema") for opts in g.values() for o in opts)
     assert set(g) == {"behaviours", "case", "ga", "simulator", "structure"}
@@ -82,7 +84,7 @@ def test_groups_are_listed():
 @pytest.mark.parametrize(
     "override, message",
     [
-        ("case=nope", "unknown option 'nope' for case; choose one of: evolve_fixed, evolve_learn"),
+        ("case=nope", "unknown option 'nope' for case; choose one of: evolve_evolve, evolve_fixed"),
         ("ga.foo=1", "unknown key 'ga.foo'"),
         ("ga.generations=abc", "ga.generations"),
         ("structure.search=greedy", "structure.search"),
