@@ -72,6 +72,7 @@ def test_every_robot_of_a_trial_runs_the_trials_structure(monkeypatch, case, ext
 
 def test_the_structure_pool_is_credited_by_eq_14_and_changes(monkeypatch):
     cfg, r, _, bred = spied(monkeypatch)
+    assert len(bred) == cfg.ga.generations - 1  # bred after every generation but the last
     for m, (pool, got, out) in enumerate(bred, start=1):
         t = r.trials[r.trials.generation == m]
         joined = t.groupby("ind_structure")["fitness"].mean()  # mean of the trials it joined
@@ -82,6 +83,32 @@ def test_the_structure_pool_is_credited_by_eq_14_and_changes(monkeypatch):
         assert (
             out[: cfg.ga.elites] == pool[np.argsort(-got, kind="stable")[: cfg.ga.elites]]
         ).all()
+
+
+def test_joint_breeds_a_sets_structure_from_the_sets_parents(monkeypatch):
+    """ga.method=joint: the structure is part of the whole set. Without crossover and mutation
+    every child is a copy of one parent set: its structure is that parent's."""
+    sets = []
+    real = experiment.breed_sets
+
+    def spy(pools, fitness, rng, **kwargs):
+        out = real(pools, fitness, rng, **kwargs)
+        sets.append(([p.copy() for p in pools], [p.copy() for p in out]))
+        return out
+
+    monkeypatch.setattr(experiment, "breed_sets", spy)
+    extra = ("ga.method=joint", "ga.p_crossover=0", "ga.mutation_off_after=0")
+    cfg, _, _, bred = spied(monkeypatch, *extra)
+    assert len(sets) == len(bred) == cfg.ga.generations - 1
+    for (pools, children), (spool, _, structures) in zip(sets, bred, strict=True):
+        for j in range(cfg.ga.population):
+            parents = [
+                k
+                for k in range(cfg.ga.population)
+                if all((c[j] == p[k]).all() for c, p in zip(children, pools, strict=True))
+            ]
+            assert parents  # a copy of a parent set (a pool may hold copies of one set) ...
+            assert any((structures[j] == spool[k]).all() for k in parents)  # ... and its structure
 
 
 def test_random_search_draws_fresh_structures_and_breeds_none(monkeypatch):
