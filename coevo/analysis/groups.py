@@ -32,7 +32,10 @@ from coevo.analysis.parquet import run_columns
 from coevo.analysis.where import hashable, unknown_key
 from coevo.config.convert import flatten, format_value
 
-GEN_COLUMNS = ("generation", "fitness_mean", "fitness_best", "p_hard", "p_soft")
+# assessed and best_so_far: NaN for a run without ga.assess (docs/method.md §9)
+GEN_COLUMNS = (
+    "generation", "fitness_mean", "fitness_best", "p_hard", "p_soft", "assessed", "best_so_far",
+)  # fmt: skip
 _NOT_VARIANT = {"seed", "case", "simulator.name"}  # identity, not variant keys
 _MISSING = object()
 

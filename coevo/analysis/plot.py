@@ -263,6 +263,7 @@ def build_figures(
     paper's names (``fig3_fitness``); several tasks get ``fig3_fitness_<task>``. AnalysisError if
     ``run`` cannot be drawn."""
     from coevo import tasks
+    from coevo.analysis.fig_best import assessed, best_figure
     from coevo.analysis.fig_final import final_figure
     from coevo.analysis.fig_fitness import TITLE, fitness_figure
     from coevo.analysis.fig_mutation import mutation_figure
@@ -295,6 +296,8 @@ def build_figures(
                     warnings.append(f"structures: no figure for task {task}: {exc}")
             if any(g.evolve for g in groups):
                 out.append(("mutation_rates" + suffix, task, mutation_figure(groups)))
+            if any(assessed(g) for g in groups):  # runs with ga.assess > 0
+                out.append(("best_so_far" + suffix, task, best_figure(groups)))
     return out
 
 

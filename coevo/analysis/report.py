@@ -54,6 +54,11 @@ CAPTIONS = {
         "The mutation rates p_hard (eq. 17) and p_soft (eq. 18) over generations, mean over seeds; "
         "the value at generation g is the rate that bred generation g's population."
     ),
+    "best_so_far": (
+        "Best so far (ga.assess, docs/method.md §9): each generation's best trial's set "
+        "re-evaluated on fresh trials (dotted), and the running best of those (solid), mean over "
+        "seeds; the re-evaluations are not part of the search."
+    ),
 }
 _BY = {
     "variant": "one panel per variant, the cases in it",

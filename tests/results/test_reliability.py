@@ -652,7 +652,8 @@ def test_empty_and_huge_sweeps_are_refused_at_once(tmp_path, overrides, message)
 
 def test_glob_sweeps_config_group_options():
     runs = sweeps.expand(["case=glob(hand_*)", "seed=0"])
-    assert runs == [["case=hand_learn", "seed=0"], ["case=hand_fixed", "seed=0"]]  # paper order
+    cases = ["hand_learn", "hand_fixed", "hand_evolve"]  # paper order, then docs/method.md §9's
+    assert runs == [[f"case={c}", "seed=0"] for c in cases]
 
 
 def test_a_key_given_twice_counts_once_and_its_first_sweep_is_never_listed():

@@ -1,0 +1,68 @@
+"""The re-evaluated best-so-far (``ga.assess``, docs/method.md §9) over generations, for the
+groups whose runs have it."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from coevo.analysis import draw
+from coevo.analysis.groups import Group, common_changes
+from coevo.analysis.stats import bootstrap_ci
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
+
+
+def assessed(group: Group) -> bool:
+    """Whether the group's runs re-evaluated their best sets (every value of ``best_so_far``)."""
+    return bool(np.isfinite(group.values["best_so_far"]).all())
+
+
+def best_figure(groups: Sequence[Group]) -> Figure:
+    """For every group with ``best_so_far``: the mean over seeds of the best-so-far re-evaluated
+    fitness (solid, gid ``best_so_far:<key>``) with its 95 % bootstrap band over seeds (gid
+    ``band_best_so_far:<key>``; none for one run), and the mean of each generation's re-evaluated
+    best set (thin dotted, gid ``assessed:<key>``)."""
+    from matplotlib.ticker import MaxNLocator
+
+    shown = [g for g in groups if assessed(g)]  # (a twin of the same search without it: none)
+    styles = {label: i for i, label in enumerate(dict.fromkeys(g.label for g in shown))}
+    fig = draw.figure(figsize=(8.0, 5.0))
+    ax = fig.subplots()
+    banded = False
+    for g in shown:
+        gens, best = g.matrix("best_so_far")
+        if g.n > 1:
+            low, high = bootstrap_ci(best)
+            ax.fill_between(gens, low, high, color=g.colour, alpha=0.18, linewidth=0,
+                            gid=f"band_best_so_far:{g.key}")  # fmt: skip
+            banded = True
+        style = draw.style(styles[g.label])
+        ax.plot(gens, best.mean(axis=0), color=g.colour, linewidth=1.8, linestyle=style,
+                gid=f"best_so_far:{g.key}", label=f"{g.name} (n={g.n})")  # fmt: skip
+        _, each = g.matrix("assessed")
+        ax.plot(gens, each.mean(axis=0), color=g.colour, linewidth=0.9, linestyle=":",
+                gid=f"assessed:{g.key}")  # fmt: skip
+    ax.set_xlabel("generation")
+    ax.set_ylabel("re-evaluated fitness (eq. 13)")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.grid(alpha=0.3)
+    if not shown:
+        ax.text(0.5, 0.5, "no runs with ga.assess > 0 in these results", transform=ax.transAxes,
+                ha="center", va="center")  # fmt: skip
+    else:
+        draw.legend_below(fig, list(ax.get_lines())[::2])
+    what = "; shaded: 95 % bootstrap CI" if banded else ""
+    heading = (
+        f"Best so far, re-evaluated on fresh trials (mean over seeds{what}; dotted: each "
+        "generation's best set)"
+    )
+    heading = draw.wrap(heading, 110)
+    caption = common_changes(groups)
+    if caption:
+        heading += "\n" + draw.wrap("all runs: " + ", ".join(caption), 110)
+    fig.suptitle(heading, fontsize="medium")
+    return fig
