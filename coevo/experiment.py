@@ -27,6 +27,7 @@ import numpy as np
 from coevo import tasks
 from coevo.agent.behaviours import greedy_activity, hand_q_tables, percept_masks, stack_activity
 from coevo.agent.structure import alpha_schedule, permutations, structure_index
+from coevo.assessment import assess
 from coevo.config.schema import Config, Credit, Kind, Method, Mode, Prior, Search
 from coevo.evolution.fitness import (
     lifetime_credit,
@@ -41,6 +42,7 @@ from coevo.evolution.random_search import random_sets
 from coevo.evolution.schedule import fitness_derivative, mutation_on, mutation_rate_step
 from coevo.evolution.structures import (
     breed_structures,
+    draw_structures,
     random_structures,
     selection,
     structure_rows,
@@ -160,7 +162,9 @@ def run(
         members, tables = _behaviour_sets(method, pools, hand, rng, g, states)
         trial_structures = None  # (T,) the structure individual of each trial (§9)
         if evolved_structure:
-            trial_structures, drawn = _structure_draws(method, spool, members, rng, g, task.n)
+            trial_structures, drawn = draw_structures(
+                rng["structures"], spool, members, g.trials, g.sampling.value, method
+            )
             fixed = np.repeat(structure_rows(drawn, perms)[:, None], task.robots, axis=1)
         activity = stack_activity([greedy_activity(q) for q in tables], width)  # eq (16)
         masks = percept_masks(activity, state_of_percept)
@@ -240,7 +244,7 @@ def run(
         a0 = time.perf_counter()
         if g.assess > 0:  # bookkeeping, not search: its own stream, its own count of steps
             best = int(np.argmax(fitness))
-            assessed = _assess(
+            assessed = assess(
                 cfg, task, masks[best], life.structures[best, -1], alpha, start_table, m
             )
             row["assessed"] = assessed
@@ -325,43 +329,6 @@ def _behaviour_sets(method, pools, hand, rng, g, states) -> tuple[np.ndarray, li
     draw = draw_sets if method == Method.joint else draw_trials
     members = draw(rng["draws"], g.trials, g.population, len(pools), g.sampling.value)
     return members, [pool[members[:, b]] for b, pool in enumerate(pools)]
-
-
-def _structure_draws(method, spool, members, rng, g, n) -> tuple[np.ndarray, np.ndarray]:
-    """Each trial's evolved structure (docs/method.md §9): the structure individual ``(T,)`` and
-    the structure ``(T, n)``. ``esp`` and the hand behaviours: one draw from the structure pool,
-    as from a behaviour pool; ``joint``: the structure of the trial's whole set; ``random``: a
-    fresh random structure a trial (individual t is trial t's)."""
-    if method == Method.random:
-        return np.arange(g.trials), random_structures(rng["structures"], g.trials, n)
-    if method == Method.joint:
-        index = members[:, 0]
-    else:
-        index = draw_trials(rng["structures"], g.trials, g.population, 1, g.sampling.value)[:, 0]
-    return index, spool[index]
-
-
-def _assess(cfg, task, mask, structures, alpha, prior_table, generation) -> float:
-    """The mean trial fitness (eq 13) of one behaviour set on ``ga.assess`` fresh trials from the
-    ``assess`` stream (docs/method.md §9): with its structures when they are not learned, else
-    learning them from the generation's start (its prior, if any), as its trial did."""
-    g, st, sim = cfg.ga, cfg.structure, cfg.simulator
-    one = stream(cfg.seed, "assess", generation)
-    rngs = dict.fromkeys(("world", "search", "ties", "explore"), one)
-    learn = st.mode == Mode.learned
-    exact = st.search == Search.exact
-    draws = draw_lifetimes(rngs, task, sim, g.assess, g.episodes, st.candidates, learn=learn,
-                           exact=exact, epsilon=st.epsilon)  # fmt: skip
-    start = None
-    if prior_table is not None and learn:
-        shape = (g.assess, task.robots, task.n, task.n)
-        start = np.broadcast_to(st.prior_weight * prior_table, shape)
-        if st.search == Search.stochastic:
-            inject_candidate(draws.candidates, prior_structure(prior_table, permutations(task.n)))
-    masks = np.repeat(np.asarray(mask)[None], g.assess, axis=0)
-    life = evaluate(task, sim, masks, draws, alpha, learn=learn, fixed=structures,
-                    epsilon=st.epsilon, exact=exact, prior=start)  # fmt: skip
-    return float(trial_fitness(life.episode_reward, g.fitness_episodes).mean())
 
 
 def _generation_stats(fitness: np.ndarray, final: np.ndarray, names: _Names) -> Columns:

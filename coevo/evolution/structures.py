@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from coevo.evolution.pools import roulette
+from coevo.evolution.pools import draw_trials, roulette
 
 
 def random_structures(rng: np.random.Generator, count: int, n: int) -> np.ndarray:
@@ -26,6 +26,23 @@ def structure_rows(structures: np.ndarray, perms: np.ndarray) -> np.ndarray:
     structures = np.asarray(structures)
     hits = (structures[:, None, :] == perms[None, :, :]).all(axis=2)
     return hits.argmax(axis=1).astype(np.int64)
+
+
+def draw_structures(
+    rng: np.random.Generator, pool: np.ndarray | None, members: np.ndarray, trials: int,
+    sampling: str, method: str | None,
+) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Each trial's structure individual ``(trials,)`` and structure ``(trials, n)``. ``esp`` and
+    the hand behaviours (``method`` None): one draw from the pool, as from a behaviour pool
+    (``ga.sampling``); ``joint``: the structure of the trial's whole set (``members[:, 0]``);
+    ``random``: a fresh random structure a trial (individual t is trial t's)."""
+    if method == "random":
+        return np.arange(trials), random_structures(rng, trials, members.shape[1])
+    if method == "joint":
+        index = members[:, 0]
+    else:
+        index = draw_trials(rng, trials, pool.shape[0], 1, sampling)[:, 0]
+    return index, pool[index]
 
 
 def order_crossover(p1: np.ndarray, p2: np.ndarray, lo: int, hi: int) -> np.ndarray:

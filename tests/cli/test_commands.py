@@ -129,7 +129,7 @@ def test_help_shows_examples_and_groups():
 @pytest.mark.parametrize(
     "args, message",
     [
-        (["case=nope"], "choose one of: evolve_fixed, evolve_learn, hand_fixed, hand_learn"),
+        (["case=nope"], "choose one of: evolve_evolve, evolve_fixed, evolve_learn, hand_evolve"),
         (["ga.foo=1"], "unknown key 'ga.foo'"),
         (["ga.generations=abc"], "ga.generations"),
         (["ga.p_soft=1.2"], "ga.p_soft=1.2 is out of range"),
