@@ -45,6 +45,13 @@ class Context:
 
 
 def context(cfg: Config) -> Context:
+    if cfg.structure.mode == Mode.evolved:  # docs/method.md §9: no optimum over a structure pool
+        from coevo.errors import ConfigError
+
+        raise ConfigError(
+            f"coevo optimum takes a fixed or a learned structure, not case={cfg.case} "
+            "(structure.mode=evolved); for one structure use case=evolve_fixed structure.order=..."
+        )
     task = tasks.get(cfg.simulator.name)
     sim, st, g = cfg.simulator, cfg.structure, cfg.ga
     states = tuple(int(s) for s in task.states(sim))

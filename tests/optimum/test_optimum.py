@@ -342,3 +342,15 @@ def test_plot_without_an_optimum_has_no_ceiling(tmp_path, small_overrides):
     assert analysis.summary["final_of_optimum"].isna().all()
     (fig3,) = [fig for name, _, fig in build_figures(analysis) if name == "fig3_fitness"]
     assert not [ln for ax in fig3.axes for ln in ax.get_lines() if "optimum" in str(ln.get_gid())]
+
+
+def test_an_evolved_structure_has_no_optimum_and_says_so(tmp_path):
+    """docs/method.md §9: coevo optimum searches sets for a fixed or a learned structure; with a
+    pool of structures it refuses in one line and writes nothing."""
+    from typer.testing import CliRunner
+
+    from coevo.cli import app
+
+    r = CliRunner().invoke(app, ["optimum", "case=hand_evolve", "--out", str(tmp_path / "o")])
+    assert r.exit_code != 0 and "not case=hand_evolve (structure.mode=evolved)" in r.output
+    assert not (tmp_path / "o").exists()
