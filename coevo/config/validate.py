@@ -35,6 +35,7 @@ RANGES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "ga.init_sigma": (lambda v: v > 0, "must be > 0"),
     "ga.credit_weight": (lambda v: 0 <= v <= 1, "must be in [0, 1]"),
     "ga.mutation_off_after": NON_NEGATIVE,
+    "ga.assess": NON_NEGATIVE,
     "ga.adapt.eta": UNIT,
     "ga.adapt.kappa": (lambda v: v >= 1, "must be >= 1"),
     "ga.adapt.theta": NON_NEGATIVE,
@@ -86,9 +87,11 @@ def validate(cfg: Config, given: Iterable[str] = (), data: dict | None = None) -
     case = CASES.get(cfg.case)
     kind, mode = cfg.behaviours.kind.value, cfg.structure.mode.value
     if case is not None and case != (kind, mode):
+        meant = next((name for name, c in CASES.items() if c == (kind, mode)), "...")
         raise ConfigError(
             f"case={cfg.case} means behaviours.kind={case.behaviours} and structure.mode="
-            f"{case.structure}, but the config has {kind} and {mode}; pick the case with case=..."
+            f"{case.structure}, but the config has {kind} and {mode}; pick the case with "
+            f"case={meant}"
         )
     task = task_of(cfg.simulator.name)
     if task.check is not None:
