@@ -22,7 +22,7 @@ from coevo.analysis import AnalysisError
 from coevo.analysis.cases import CASE_ORDER, case_colour, case_label, case_short
 from coevo.analysis.groups import Group, common_changes
 from coevo.analysis.plot import Analysis, analyse, build_figures, check_run, quiet
-from coevo.analysis.terminal import DIFFERENCES, family_lines, matrix
+from coevo.analysis.terminal import DIFFERENCES, family_lines, legend, matrix
 from coevo.config.convert import flatten, format_value, seed_list
 from coevo.config.overrides import key_of
 from coevo.version import __version__
@@ -87,12 +87,13 @@ COMPARISONS_SHOWN = [
     ("diff", "mean a - b"),
     ("p", "p"),
     ("p_holm", "p Holm"),
+    ("p_floor", "floor"),
     ("rank_biserial_paired", "r (paired)"),
     ("a12", "A12"),
     ("hedges_g", "Hedges g"),
     ("note", "note"),
 ]
-_P_COLUMNS = {"p", "p_holm", "p_mwu", "p_welch", "p_wilcoxon"}
+_P_COLUMNS = {"p", "p_holm", "p_mwu", "p_welch", "p_wilcoxon", "p_floor"}
 _SHARES = {"final_of_optimum"}  # shown as percentages
 # shown only when some group has a value (coevo optimum)
 _WHEN_KNOWN = {"optimum", "final_of_optimum"}
@@ -289,6 +290,7 @@ def render(analysis: Analysis, figures: Sequence[tuple[str, str, Any]], dpi: int
                 "name": task,
                 "matrix": matrix(analysis.summary, task, analysis.comparisons),
                 "lines": family_lines(analysis.summary, analysis.comparisons, task),
+                "legend": legend(analysis.summary, analysis.comparisons, task),
                 "common": common_changes(mine),
                 "figures": [f for f in images if f["task"] == task],
             }

@@ -258,6 +258,7 @@ COMPARISON_COLUMNS = [
     "rank_biserial_paired",
     "p",
     "note",
+    "p_floor",
 ]
 
 
@@ -293,7 +294,47 @@ def compare(groups: Sequence[Group]) -> pd.DataFrame:
         p = [r["p"] for r in rows[start:]]
         for r, adjusted in zip(rows[start:], holm(p), strict=True):
             r["p_holm"] = float(adjusted)
+        _floors(rows[start:])
     return pd.DataFrame(rows, columns=COMPARISON_COLUMNS)
+
+
+def smallest_p(test: str, n_pairs: int, n_a: int, n_b: int) -> float:
+    """The smallest two-sided p ``test`` can give with these sample sizes, whatever the data:
+    ``2 / 2^n`` for the Wilcoxon signed-rank test of ``n_pairs`` differences (every difference of
+    one sign; 0.0625 at n = 5, so below 6 pairs no data reaches 0.05); for the Mann-Whitney U test
+    the smaller of the exact test's ``2 / C(n_a + n_b, n_a)`` (the two samples apart) and the
+    normal approximation's at the two samples apart with every sample's values tied (the tie
+    correction at its largest: the approximation scipy uses when there are ties); NaN for no
+    test."""
+    if test == "wilcoxon":
+        return min(1.0, 2.0 / 2.0**n_pairs)
+    if test != "mannwhitney":
+        return math.nan
+    exact = 2.0 / math.comb(n_a + n_b, n_a)
+    n = n_a + n_b
+    ties = (n_a**3 - n_a + n_b**3 - n_b) / (n * (n - 1))
+    spread = math.sqrt(n_a * n_b / 12 * ((n + 1) - ties))
+    z = (n_a * n_b / 2 - 0.5) / spread if spread > 0 else math.inf
+    return min(1.0, exact, math.erfc(z / math.sqrt(2)))
+
+
+def _floors(rows: list[dict]) -> None:
+    """``p_floor`` of a family's rows: the smallest ``p_holm`` each pair could get with its
+    sample sizes, whatever the data. Holm's adjusted p of a pair is at least its own p and at
+    least m times the family's smallest p (m tests), so the floor is the larger of its
+    :func:`smallest_p` and m times the family's smallest. A pair whose floor is at or above
+    ``ALPHA`` cannot be called different with these seeds: its ``note`` says so."""
+    least = {id(r): smallest_p(r["test"], r["n_pairs"], r["n_a"], r["n_b"]) for r in rows}
+    tested = [v for v in least.values() if not math.isnan(v)]
+    family = len(tested) * min(tested) if tested else math.nan
+    for r in rows:
+        own = least[id(r)]
+        r["p_floor"] = math.nan if math.isnan(own) else min(1.0, max(own, family))
+        if r["p_floor"] >= ALPHA:
+            r["note"] = (
+                f"too few seeds: p_holm >= {r['p_floor']:.3g} whatever the data, no test can "
+                f"reach {ALPHA:g}"
+            )
 
 
 def _root(g: Group) -> str:
@@ -320,6 +361,7 @@ def _pair(a: Group, b: Group) -> dict:
         "test": "",
         "note": "",
         "p": math.nan,
+        "p_floor": math.nan,
     }
     nan = ("U", "p_mwu", "a12", "rank_biserial", "t_welch", "p_welch", "hedges_g", "W")
     row.update(dict.fromkeys((*nan, "p_wilcoxon", "rank_biserial_paired"), math.nan))

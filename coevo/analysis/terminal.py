@@ -12,7 +12,7 @@ import pandas as pd
 
 from coevo.analysis.cases import case_short
 from coevo.analysis.groups import common_changes, label_order
-from coevo.analysis.stats import ALPHA
+from coevo.analysis.stats import ALPHA, smallest_p
 
 if TYPE_CHECKING:  # pragma: no cover
     from rich.console import Console
@@ -160,7 +160,9 @@ def family_lines(summary: pd.DataFrame, comparisons: pd.DataFrame, task: str) ->
     """One line per family of the task: its groups (variants by their row letter in
     :func:`matrix`) from the highest final mean to the lowest; between neighbours ``>`` when
     their Holm-adjusted p is below 0.05, ``~`` when not, ``=`` for the same numbers seed by
-    seed, ``?`` when one of them has a single run (no test)."""
+    seed, ``?`` when one of them has a single run (no test). A pair that cannot reach p < 0.05
+    with its seeds, whatever the data, shows its floor (``(p 0.375, floor 0.375)``, see
+    :func:`coevo.analysis.stats.smallest_p`); :func:`legend` says what the marks mean."""
     s = summary[summary["task"] == task]
     rows = {_key(r.case, r.variant): r for r in s.itertuples(index=False)}
     c = comparisons[comparisons["task"] == task]
@@ -192,14 +194,67 @@ def family_lines(summary: pd.DataFrame, comparisons: pd.DataFrame, task: str) ->
                 relation, p = "?", " (1 run: no test)" if "one run" in r.note else ""
             else:
                 relation = ">" if r.p_holm < ALPHA else "~"
-                p = f" (p {_p(r.p_holm)})"
+                floor = getattr(r, "p_floor", math.nan)
+                low = f", floor {_p(floor)}" if floor >= ALPHA else ""
+                p = f" (p {_p(r.p_holm)}{low})"
             text += f" {relation} {name(k)} {rows[k].final_mean:.3f}{p}"
-        if family == "cases":
-            label = _label_of(summary, task, within)
-            head = f"cases of {letter[label]}" if label in letter else "cases"
-        else:
-            head = f"variants of {case_short(within)}"
-        lines.append(f"{head}: {text}")
+        lines.append(f"{_head(summary, task, family, within)}: {text}")
+    return lines
+
+
+def _head(summary: pd.DataFrame, task: str, family: str, within: str) -> str:
+    """How a family line starts: ``cases``, ``cases of (b)`` or ``variants of 3) hand_learn``."""
+    if family == "cases":
+        label, letter = _label_of(summary, task, within), letters(summary, task)
+        return f"cases of {letter[label]}" if label in letter else "cases"
+    return f"variants of {case_short(within)}"
+
+
+def legend(summary: pd.DataFrame, comparisons: pd.DataFrame, task: str) -> list[str]:
+    """The lines under :func:`family_lines`: what ``?`` and ``=`` mean (when they are shown), and
+    for every family with pairs that cannot reach p < 0.05 with their seeds, why (the smallest
+    p of the test with so few seeds, times Holm's factor) and how many paired seeds would do."""
+    c = comparisons[comparisons["task"] == task]
+    if c.empty:
+        return []
+    lines = []
+    if c["note"].str.startswith("one run").any():
+        lines.append("'?': a group of a single run: no spread, so no test (run two seeds or more)")
+    if c["note"].str.startswith("same numbers").any():
+        lines.append("'=': the same numbers seed by seed (one experiment twice): no test")
+    if "p_floor" not in c:
+        return lines
+    stuck = c[c["p_floor"] >= ALPHA]
+    if stuck.empty:
+        return lines
+    lines.append(
+        f"'floor': the smallest p_holm a pair can get with its seeds, whatever the data (at or "
+        f"above {ALPHA:g}: no difference can show)"
+    )
+    for (family, within), rows in stuck.groupby(["family", "within"], sort=False):
+        m = int(((c["family"] == family) & (c["within"] == within) & (c["test"] != "")).sum())
+        what = f"{len(rows)} of {m} pairs cannot" if len(rows) < m else f"no pair (of {m}) can"
+        why = []
+        paired = rows[rows["test"] == "wilcoxon"]
+        if len(paired):
+            n = int(paired["n_pairs"].min())
+            why.append(
+                f"the paired Wilcoxon test's smallest two-sided p with {n} pairs is 2/2^{n} = "
+                f"{2 / 2**n:.3g}"
+            )
+        unpaired = rows[rows["test"] == "mannwhitney"]
+        if len(unpaired):
+            na, nb = (int(v) for v in unpaired.iloc[0][["n_a", "n_b"]])
+            least = smallest_p("mannwhitney", 0, na, nb)
+            why.append(f"the Mann-Whitney test's smallest with {na} and {nb} seeds is {least:.3g}")
+        text = f"{_head(summary, task, family, within)}: {what} reach p < {ALPHA:g}: "
+        text += "; ".join(why)
+        if m > 1:
+            text += f", and Holm over {m} tests multiplies the smallest by {m}"
+        if len(paired):
+            need = next(k for k in range(1, 64) if m * 2 / 2**k < ALPHA)
+            text += f" ({need} paired seeds or more give every test a chance)"
+        lines.append(text)
     return lines
 
 
@@ -227,6 +282,8 @@ def print_report(report: PlotReport, console: Console, warn: Console | None = No
             console.print(DIFFERENCES + ":", soft_wrap=True)
             for line in lines:
                 console.print("  " + escape(line), soft_wrap=True)
+            for line in legend(summary, comparisons, task):
+                console.print("  " + escape(line), soft_wrap=True, style="dim")
     for line in report.warnings[:MAX_WARNINGS]:
         warn.print(f"[yellow]warning:[/] {escape(line)}", highlight=False, soft_wrap=True)
     if len(report.warnings) > MAX_WARNINGS:

@@ -138,6 +138,16 @@ def test_report_to_a_folder_is_an_error(tree: Path, tmp_path: Path) -> None:
         write_report(tree, out=tmp_path)
 
 
+def test_page_says_when_the_seeds_are_too_few_to_differ(page: str) -> None:
+    """The synthetic tree has 3 seeds a group: no pair can reach p < 0.05; the page says so
+    under the family lines, and the comparison tables show each pair's floor."""
+    assert '<ul class="legend">' in page
+    assert "the smallest p_holm a pair can get with its seeds, whatever the data" in page
+    assert "no pair (of 3) can reach p &lt; 0.05" in page
+    assert "<th>floor</th>" in page
+    assert "too few seeds: p_holm &gt;= " in page
+
+
 @pytest.mark.skipif(shutil.which("chromium") is None, reason="chromium is not installed")
 def test_a_real_browser_lays_the_page_out(page: str, tmp_path: Path) -> None:
     """Headless chromium with its network features off loads the page; the screenshot has the

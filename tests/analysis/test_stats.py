@@ -218,6 +218,37 @@ def test_holm_covers_only_the_family() -> None:
     assert var["p_holm"] == var["p"]
 
 
+def test_few_seeds_set_a_floor_under_p() -> None:
+    """With n pairs the smallest two-sided Wilcoxon p is 2/2^n: 5 seeds all one way give 0.0625,
+    never below 0.05, and comparisons.csv says so (p_floor, note); 6 seeds can (2/64)."""
+    for n, floor in ((5, 2 / 32), (6, 2 / 64)):
+        seeds = range(n)
+        base = np.linspace(0.1, 0.5, n)
+        c = stats.compare(
+            [group("evolve_learn", "", seeds, base + 1), group("hand_fixed", "", seeds, base)]
+        )
+        row = c.iloc[0]
+        assert row["test"] == "wilcoxon" and row["p"] == pytest.approx(floor)
+        assert row["p_floor"] == pytest.approx(floor)
+        assert row["note"].startswith("too few seeds") == (n == 5)
+    assert stats.smallest_p("wilcoxon", 5, 5, 5) == 2 / 32
+    assert stats.smallest_p("mannwhitney", 0, 4, 4) == pytest.approx(0.013124, abs=1e-6)
+    assert stats.smallest_p("mannwhitney", 0, 9, 9) == pytest.approx(2 / 48620)
+    assert math.isnan(stats.smallest_p("", 0, 1, 5))
+
+
+def test_the_floor_of_a_family_is_holm_over_its_smallest() -> None:
+    """Four cases of 5 seeds: 6 tests, each at least 0.0625, so p_holm at least 6 x 0.0625."""
+    seeds = range(5)
+    base = np.linspace(0.1, 0.5, 5)
+    cases = ("evolve_learn", "evolve_fixed", "hand_learn", "hand_fixed")
+    c = stats.compare([group(k, "", seeds, base + i) for i, k in enumerate(cases)])
+    assert len(c) == 6
+    np.testing.assert_allclose(c["p_floor"], 0.375)
+    np.testing.assert_allclose(c["p_holm"], 0.375)  # every seed one way: p_holm at its floor
+    assert (c["p_floor"] <= c["p_holm"]).all()
+
+
 def test_identical_groups_are_not_tested() -> None:
     seeds = range(5)
     a = group("hand_fixed", "", seeds, [1.0, 1.1, 0.9, 1.2, 1.0])

@@ -11,7 +11,7 @@ from rich.console import Console
 from synthetic_runs import make_run, make_tree
 
 from coevo.analysis.plot import make_figures
-from coevo.analysis.terminal import family_lines, matrix, print_report
+from coevo.analysis.terminal import family_lines, legend, matrix, print_report
 
 
 @pytest.fixture(scope="module")
@@ -46,14 +46,44 @@ def test_family_lines_by_hand(report) -> None:
     # hand_fixed, the same seeds: Wilcoxon on d = -0.6, -0.6, -0.3, p = 2/8; hand_learn vs
     # hand_fixed: p = 2/10. Holm over the three: 0.6 each. hand_learn (c) vs (a): d = 0.1, 0.1,
     # p = 2/4 (its family's only test).
+    # Every pair is below 6 seeds: each shows its floor, the smallest p_holm its seeds allow
+    # (Mann-Whitney of 2 and 3 seeds: exact 2/10, 0.0956 with every sample tied; x 3 for Holm).
     assert family_lines(report.summary, report.comparisons, "lifting") == [
-        "cases of (a): 4) hand_fixed 1.000 ~ 3) hand_learn 0.750 (p 0.600) ~ 1) evolve_learn "
-        "0.500 (p 0.600)",
+        "cases of (a): 4) hand_fixed 1.000 ~ 3) hand_learn 0.750 (p 0.600, floor 0.287) ~ "
+        "1) evolve_learn 0.500 (p 0.600, floor 0.287)",
         # hand_fixed ignores the search: the control of (c) too (seeds 0-1 vs 0-2: Mann-Whitney)
-        "cases of (c): 4) hand_fixed 1.000 ~ 3) hand_learn 0.850 (p 0.236)",
-        "variants of 3) hand_learn: (c) 0.850 ~ (a) 0.750 (p 0.500)",
+        "cases of (c): 4) hand_fixed 1.000 ~ 3) hand_learn 0.850 (p 0.236, floor 0.096)",
+        "variants of 3) hand_learn: (c) 0.850 ~ (a) 0.750 (p 0.500, floor 0.500)",
         "variants of 4) hand_fixed: (a) 1.000 = (b)",
     ]
+
+
+def test_legend_says_what_the_marks_mean_and_why_no_pair_can_differ(report) -> None:
+    lines = legend(report.summary, report.comparisons, "lifting")
+    assert lines[0] == "'=': the same numbers seed by seed (one experiment twice): no test"
+    assert lines[1].startswith("'floor': the smallest p_holm a pair can get with its seeds")
+    assert lines[2] == (
+        "cases of (a): no pair (of 3) can reach p < 0.05: the paired Wilcoxon test's smallest "
+        "two-sided p with 3 pairs is 2/2^3 = 0.25; the Mann-Whitney test's smallest with 3 and 2 "
+        "seeds is 0.0956, and Holm over 3 tests multiplies the smallest by 3 "
+        "(7 paired seeds or more give every test a chance)"
+    )
+    assert [line.split(":")[0] for line in lines[3:]] == [
+        "cases of (c)",
+        "variants of 3) hand_learn",
+    ]
+
+
+def test_a_single_run_is_explained_under_the_table(tmp_path: Path) -> None:
+    """'?' (a group of one run: no test) gets its legend line under the table."""
+    root = make_tree(tmp_path / "results")
+    make_run(root, "hand_learn", 0, {"structure.search": "exact"})
+    report = make_figures(root, out=tmp_path / "figures", dpi=30)
+    console = Console(record=True, width=200)
+    print_report(report, console)
+    text = console.export_text()
+    assert " ? " in text
+    assert "'?': a group of a single run: no spread, so no test" in text
 
 
 def test_print_report(report) -> None:
