@@ -143,13 +143,9 @@ OPTIMUM_JSON = "optimum.json"  # coevo.optimum.JSON_NAME (a test checks that the
 
 
 def _has_optimum(root: Path) -> bool:
-    """Whether some folder below ``root`` (hidden ones skipped, as
+    """Whether some folder below ``root`` (hidden ones skipped, symbolic links followed, as
     :func:`coevo.optimum.scan_optima` does) holds an ``optimum.json``."""
-    for _, dirnames, filenames in os.walk(root):
-        if OPTIMUM_JSON in filenames:
-            return True
-        dirnames[:] = [d for d in dirnames if not d.startswith(".")]
-    return False
+    return any(OPTIMUM_JSON in names for _, _, names in R.walk_followed(root))
 
 
 # --------------------------------------------------------------------------- the trajectory

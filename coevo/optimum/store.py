@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -103,13 +102,13 @@ def find_optimum(root: Path | str, config: dict) -> dict | None:
 
 
 def scan_optima(root: Path | str) -> list[dict]:
-    """Every readable ``optimum.json`` below ``root`` (hidden folders skipped), each with its
-    ``path``, in path order: what :func:`match_optimum` chooses from (read once for many runs)."""
-    from coevo.results import read_json
+    """Every readable ``optimum.json`` below ``root`` (hidden folders skipped; symbolic links to
+    folders followed, each real folder once), each with its ``path``, in path order: what
+    :func:`match_optimum` chooses from (read once for many runs)."""
+    from coevo.results import read_json, walk_followed
 
     found = []
-    for dirpath, dirnames, filenames in os.walk(root):
-        dirnames[:] = sorted(d for d in dirnames if not d.startswith("."))
+    for dirpath, _, filenames in walk_followed(root):
         if JSON_NAME not in filenames:
             continue
         path = Path(dirpath) / JSON_NAME

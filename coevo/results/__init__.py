@@ -42,5 +42,6 @@ __getattr__, __dir__ = lazy(
         "Run": "tree",
         "find_runs": "tree",
         "load_champion": "tree",
+        "walk_followed": "tree",
     },
 )

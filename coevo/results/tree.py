@@ -66,9 +66,10 @@ def run_folders(root: Path) -> Iterator[Path]:
             yield Path(dirpath)
 
 
-def walk(root: Path | str) -> Iterator[tuple[str, list[str]]]:
-    """(folder, file names) of every folder below ``root`` but hidden ones and ``figures/``, and
-    below none that holds a run; symbolic links to folders are followed, each real folder once."""
+def walk_followed(root: Path | str) -> Iterator[tuple[str, list[str], list[str]]]:
+    """``os.walk(root)`` in sorted order without hidden folders, following symbolic links to
+    folders, each real folder once (a link back up the tree, a loop, is not entered twice). The
+    caller may prune ``dirnames`` in place, as with ``os.walk``."""
     seen: set[str] = set()
     for dirpath, dirnames, filenames in os.walk(root, followlinks=True):
         real = os.path.realpath(dirpath)
@@ -76,7 +77,15 @@ def walk(root: Path | str) -> Iterator[tuple[str, list[str]]]:
             dirnames[:] = []
             continue
         seen.add(real)
-        dirnames[:] = sorted(d for d in dirnames if not d.startswith(".") and d != "figures")
+        dirnames[:] = sorted(d for d in dirnames if not d.startswith("."))
+        yield dirpath, dirnames, filenames
+
+
+def walk(root: Path | str) -> Iterator[tuple[str, list[str]]]:
+    """(folder, file names) of every folder below ``root`` but hidden ones and ``figures/``, and
+    below none that holds a run; symbolic links to folders are followed, each real folder once."""
+    for dirpath, dirnames, filenames in walk_followed(root):
+        dirnames[:] = [d for d in dirnames if d != "figures"]
         if {MANIFEST, FAILED, CONFIG}.intersection(filenames):
             dirnames[:] = []
         yield dirpath, filenames

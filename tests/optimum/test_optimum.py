@@ -254,6 +254,24 @@ def test_find_optimum_matches_the_effective_config(tmp_path):
     assert path == str(tmp_path / "a" / "fixed" / "optimum.json")
 
 
+def test_find_optimum_follows_a_symlinked_folder_once(tmp_path):
+    """An optimum kept elsewhere and linked into the tree is found; a link back up the tree (a
+    loop) is entered once, not forever."""
+    from coevo.analysis.plot import _has_optimum
+
+    tree, elsewhere = tmp_path / "tree", tmp_path / "elsewhere"
+    (tree / "runs").mkdir(parents=True)
+    fake(elsewhere / "fixed", ["case=hand_fixed"], 1.146)
+    assert not _has_optimum(tree) and optimum.scan_optima(tree) == []
+    (tree / "optima").symlink_to(elsewhere, target_is_directory=True)
+    (elsewhere / "fixed" / "loop").symlink_to(tree, target_is_directory=True)
+    assert _has_optimum(tree)
+    found = optimum.scan_optima(tree)
+    assert [d["path"] for d in found] == [str(tree / "optima" / "fixed" / "optimum.json")]
+    config = to_dict(compose(["case=evolve_fixed"]))
+    assert optimum.find_optimum(tree, config)["best_fitness"] == 1.146
+
+
 def test_find_optimum_reads_a_runs_config_yaml(tmp_path, small_overrides):
     import yaml
 
