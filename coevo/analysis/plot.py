@@ -3,10 +3,11 @@
 :func:`analyse` loads a tree (:func:`coevo.analysis.load.load`), keeps the runs ``--where``
 selects, groups them (task, case, variant), reads the learned structures, and computes the summary
 and the comparisons. :func:`build_figures` draws every figure of an analysis; :func:`make_figures`
-writes them (PNG and SVG) with ``summary.csv`` and ``comparisons.csv``. Every figure function
-takes loaded data and returns a :class:`matplotlib.figure.Figure`, so tests can inspect what is
-drawn. numpy, scipy and matplotlib warnings are silenced: what the user needs to know is in the
-``warnings`` lines (one per skipped run)."""
+writes them (PNG and SVG) with ``summary.csv`` and ``comparisons.csv``, and removes the figures
+an earlier plot left in the folder that this one did not draw (:func:`stale_figures`). Every
+figure function takes loaded data and returns a :class:`matplotlib.figure.Figure`, so tests can
+inspect what is drawn. numpy, scipy and matplotlib warnings are silenced: what the user needs to
+know is in the ``warnings`` lines (one per skipped run)."""
 
 from __future__ import annotations
 
@@ -306,6 +307,40 @@ class PlotReport:
     skipped: int  # run folders skipped (incomplete, failed, corrupt, duplicate)
     out: Path
     analysis: Analysis | None = None
+    removed: list[Path] = field(default_factory=list)  # stale figures of an earlier plot
+
+
+def figure_names(tasks: Sequence[str]) -> set[str]:
+    """Every file name a figure of coevo plot can have, for a tree of these tasks or of one of
+    them: ``fig3_fitness.png``, ``fig3_fitness_<task>.svg`` ..."""
+    suffixes = ["", *(f"_{t}" for t in tasks)]
+    return {f"{stem}{s}.{ext}" for stem in FIGURES for s in suffixes for ext in ("png", "svg")}
+
+
+def earlier_tasks(out: Path) -> set[str]:
+    """The tasks of the ``summary.csv`` an earlier ``coevo plot`` wrote into ``out`` (none
+    without a readable one)."""
+    import csv
+
+    try:
+        with open(out / "summary.csv", newline="") as f:
+            return {row["task"] for row in csv.DictReader(f) if row.get("task")}
+    except (OSError, csv.Error, KeyError, UnicodeDecodeError):
+        return set()
+
+
+def stale_figures(out: Path, written: Sequence[Path], tasks: Sequence[str]) -> list[Path]:
+    """The figures an earlier ``coevo plot`` left in ``out`` that this one did not write: files
+    whose names are coevo's own (:func:`figure_names`) for the tasks of this tree, of the
+    earlier plot (``tasks``: both) and the installed ones; any other file is left alone."""
+    from coevo import tasks as registry
+
+    try:
+        known = {*registry.names(), *tasks}
+    except Exception:  # a broken task package: the others still count
+        known = set(tasks)
+    mine = figure_names(sorted(known)) - {p.name for p in written}
+    return sorted(p for p in out.iterdir() if p.name in mine and p.is_file())
 
 
 def prepare_out(out: Path) -> Path:
@@ -346,12 +381,16 @@ def make_figures(
     figures = build_figures(analysis, champion)  # all drawn before anything is written
     out = prepare_out(Path(out) if out is not None else root / "figures")
     files: list[Path] = []
+    before = earlier_tasks(out)
     try:
         with quiet():
             for name, _, fig in figures:
                 files += draw.save(fig, out, name, dpi)
         files.append(_write_csv(analysis.summary, out / "summary.csv"))
         files.append(_write_csv(analysis.comparisons, out / "comparisons.csv"))
+        removed = stale_figures(out, files, [*analysis.tasks, *before])
+        for path in removed:
+            path.unlink(missing_ok=True)
     except OSError as exc:
         raise AnalysisError(f"cannot write into {out}: {exc.strerror or exc}") from None
     return PlotReport(
@@ -363,4 +402,5 @@ def make_figures(
         analysis.skipped,
         out,
         analysis,
+        removed,
     )

@@ -288,10 +288,17 @@ def print_report(report: PlotReport, console: Console, warn: Console | None = No
         warn.print(f"[yellow]warning:[/] {escape(line)}", highlight=False, soft_wrap=True)
     if len(report.warnings) > MAX_WARNINGS:
         warn.print(f"[yellow]warning:[/] ... and {len(report.warnings) - MAX_WARNINGS} more")
+    removed = getattr(report, "removed", [])
+    gone = (
+        f"; removed {len(removed)} figure file{'s' * (len(removed) != 1)} of an earlier plot "
+        "that this one did not draw"
+        if removed
+        else ""
+    )
     console.print(
         escape(
             f"{report.runs} runs used, {report.skipped} skipped; {len(report.files)} files in "
-            f"{report.out} (full tables: summary.csv, comparisons.csv)"
+            f"{report.out} (full tables: summary.csv, comparisons.csv){gone}"
         ),
         soft_wrap=True,
     )

@@ -24,6 +24,8 @@ PLOT_EPILOG = (
     "  structures.png/.svg        learned structures: layers x behaviours, next to the hand one\n"
     "  mutation_rates.png/.svg    p_hard and p_soft over generations\n"
     "  summary.csv, comparisons.csv\n"
+    "A tree of several tasks gets fig3_fitness_<task>.png ...; figures an earlier plot wrote\n"
+    "there and this one did not draw are removed (coevo's figure names only).\n"
     "\b\nExamples:\n"
     "  coevo plot outputs/\n"
     "  coevo plot outputs/ --where structure.search=exact --where case=hand_learn\n"

@@ -114,6 +114,44 @@ def test_tasks_are_never_drawn_or_compared_together(tmp_path: Path) -> None:
         assert row.task == "lifting"  # othertask has one group: nothing to compare it with
 
 
+def _other_task(root: Path, seeds=range(2)) -> None:
+    for seed in seeds:
+        path = make_run(root / "other", "hand_fixed", seed)
+        config = yaml.safe_load((path / "config.yaml").read_text())
+        config["simulator"]["name"] = "othertask"
+        (path / "config.yaml").write_text(yaml.safe_dump(config))
+        manifest = path / "manifest.json"
+        manifest.write_text(manifest.read_text().replace('"config_hash": "', '"config_hash": "o'))
+
+
+def test_a_second_task_removes_the_figures_of_the_first_plot(tmp_path: Path) -> None:
+    """A tree of one task gets fig3_fitness.png ...; once it holds two, plot writes
+    fig3_fitness_<task>.png ... and removes the unsuffixed figures it wrote before, and only
+    those: the count printed is the files present, and a user's files stay."""
+    make_tree(tmp_path)
+    out = tmp_path / "figures"
+    first = make_figures(tmp_path, out=out, dpi=30)
+    assert len(first.files) == 12 and first.removed == []
+    mine = ["notes.png", "fig3_fitness_draft.png", "structures.pdf", "fig3_fitness.png.bak"]
+    for name in mine:
+        (out / name).write_text("the user's")
+    _other_task(tmp_path)
+    second = make_figures(tmp_path, out=out, dpi=30)
+    present = {p.name for p in out.iterdir()} - set(mine)
+    assert present == {p.name for p in second.files}
+    assert sorted(p.name for p in second.removed) == sorted(
+        p.name for p in first.files if not p.name.endswith(".csv")
+    )
+    assert all((out / name).read_text() == "the user's" for name in mine)
+    # and back to one task: the suffixed figures of the second plot go
+    shutil.rmtree(tmp_path / "other")
+    third = make_figures(tmp_path, out=out, dpi=30)
+    assert {p.name for p in out.iterdir()} - set(mine) == {p.name for p in third.files}
+    assert {p.name for p in third.removed} == {
+        p.name for p in second.files if not p.name.endswith(".csv")
+    }
+
+
 def test_structures_that_do_not_fit_the_task_are_a_warning(tree: Path, monkeypatch) -> None:
     other = dataclasses.replace(
         tasks.get("lifting"),
