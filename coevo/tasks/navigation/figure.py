@@ -1,6 +1,7 @@
 """The navigation task's trajectory figure: one replayed episode of a champion. One panel per robot
 shows the arena (walls and obstacles), the goal, the robot's start and its path, each move and turn
-coloured by the behaviour in control; below, each robot's distance to the goal over the steps.
+coloured by the behaviour in control; below, each robot's distance to the goal over the steps, in
+the robot's own colour and line style (never a behaviour's colour).
 
 The layout is drawn again from the run's ``replay`` stream, exactly as the run drew it (the figure
 checks that the robots' first cells agree with the table)."""
@@ -17,6 +18,14 @@ from coevo.tasks.navigation import TASK, NavigationConf
 
 HEADING_MARKERS = ("^", ">", "v", "<")  # north, east, south, west
 NONE_COLOUR = "#bbbbbb"
+# Robots: their own colours and line styles, none a behaviour's (TASK.colour), none grey (the
+# walls, "none") or gold (the goal): a robot's distance line is not read as a behaviour.
+ROBOT_STYLES = (("black", "-"), ("#8c564b", "--"), ("#17becf", "-."), ("#e377c2", ":"))
+
+
+def robot_style(robot: int) -> tuple[str, str]:
+    """(colour, line style) of a robot."""
+    return ROBOT_STYLES[robot % len(ROBOT_STYLES)]
 
 
 def layout(config: dict):
@@ -73,11 +82,20 @@ def trajectory_figure(
         label = f"robot {i}"
         if structures is not None and i < len(structures):
             label += "\n" + ">".join(TASK.abbreviation(n) for n in structures[i])
-        ax.set_title(label, fontsize=9)
+        ax.set_title(label, fontsize=9, color=robot_style(i)[0])
     ax = fig.add_subplot(grid_spec[1, :])
     for i in robots:
         path = frame[frame["robot"] == i].sort_values("step")
-        ax.plot(path["step"], path["distance"], label=f"robot {i}", lw=1.5)
+        colour, style = robot_style(i)
+        ax.plot(
+            path["step"],
+            path["distance"],
+            label=f"robot {i}",
+            lw=1.5,
+            color=colour,
+            linestyle=style,
+            gid=f"distance:{i}",
+        )
     ax.set_xlabel("step")
     ax.set_ylabel("distance to goal")
     ax.set_ylim(bottom=0)
