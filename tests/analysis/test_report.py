@@ -148,6 +148,66 @@ def test_page_says_when_the_seeds_are_too_few_to_differ(page: str) -> None:
     assert "too few seeds: p_holm &gt;= " in page
 
 
+def _style(page: str) -> str:
+    return re.sub(r"\s+", " ", page[page.index("<style>") : page.index("</style>")])
+
+
+def test_the_wide_tables_are_made_to_fit(page: str) -> None:
+    """The summary and comparison tables carry class ``data``: a smaller font, tighter cells,
+    headers that wrap and group names that wrap anywhere, inside a box that scrolls
+    sideways if they are still wider (a 1280 px window has about 1180 px for them)."""
+    style = _style(page)
+    assert "table.data { font-size: 0.8em; }" in style
+    assert "table.data th { white-space: normal;" in style
+    assert "table.data td.text { overflow-wrap: anywhere; }" in style
+    assert "#summary-table td:first-child { min-width: 16ch; max-width: 34ch; }" in style
+    assert ".wide { overflow-x: auto;" in style
+    assert '<div class="wide">\n<table id="summary-table" class="data">' in page
+    comparisons = page[page.index('<h2 id="comparisons">') : page.index('<h2 id="groups">')]
+    assert comparisons.count('<table class="data">') == comparisons.count("<table")
+    assert comparisons.count('<div class="wide">') == comparisons.count("<table")
+
+
+_MEASURE = """<script>
+window.addEventListener('load', () => {
+  const t = document.getElementById('summary-table');
+  const pre = document.createElement('pre');
+  pre.id = 'measured';
+  pre.textContent = [document.documentElement.scrollWidth, window.innerWidth,
+    Math.round(t.getBoundingClientRect().width), t.parentElement.clientWidth,
+    t.parentElement.scrollWidth].join(' ');
+  document.body.appendChild(pre);
+});
+</script>"""
+
+
+@pytest.mark.skipif(shutil.which("chromium") is None, reason="chromium is not installed")
+def test_the_summary_table_fits_a_1280_px_window(tmp_path: Path) -> None:
+    """A tree with long group names (variants of two keys): in a 1280 px window the summary
+    table is no wider than its box, which does not scroll, and the page does not either. The
+    measuring script is added to a copy (the page itself has none)."""
+    root = make_tree(tmp_path / "results")
+    for case in ("evolve_learn", "hand_learn"):
+        for seed in (0, 1, 2):
+            changes = {"structure.search": "exact", "structure.candidates": 5}
+            make_run(root, case, seed, changes, shift=0.05)
+    html = tmp_path / "measured.html"
+    html.write_text(write_report(root, dpi=30).read_text().replace("</body>", _MEASURE + "</body>"))
+    profile = tempfile.mkdtemp(dir=tmp_path)
+    done = subprocess.run(
+        ["chromium", "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         f"--user-data-dir={profile}", "--window-size=1280,2000", "--virtual-time-budget=3000",
+         "--dump-dom", html.as_uri()],
+        capture_output=True, text=True, timeout=120, env={**os.environ, "HOME": str(tmp_path)},
+    )  # fmt: skip
+    found = re.search(r'<pre id="measured">([\d ]+)</pre>', done.stdout)
+    assert found, done.stderr[-2000:]
+    page_width, window, table, box, scrolled = map(int, found.group(1).split())
+    assert window == 1280 and page_width <= window
+    assert table <= box and scrolled <= box
+
+
 @pytest.mark.skipif(shutil.which("chromium") is None, reason="chromium is not installed")
 def test_a_real_browser_lays_the_page_out(page: str, tmp_path: Path) -> None:
     """Headless chromium with its network features off loads the page; the screenshot has the
