@@ -12,6 +12,8 @@
   :mod:`~coevo.analysis.fig_structures`, :mod:`~coevo.analysis.fig_mutation`: one figure each
   (the trajectory figure is the task's own: ``Task.figure``);
 - :mod:`~coevo.analysis.plot`: what ``coevo plot`` does, from a folder to files;
+  :mod:`~coevo.analysis.outdir` its figures folder (stale figures of an earlier plot);
+  :mod:`~coevo.analysis.parallel` the figures drawn over the cores;
 - :mod:`~coevo.analysis.terminal`: the summary printed in the terminal;
 - :mod:`~coevo.analysis.report`: the self-contained HTML page of ``coevo report``.
 

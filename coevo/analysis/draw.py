@@ -1,13 +1,17 @@
 """What the figures share: a matplotlib Figure without pyplot, line styles, the mutation-off
-marker, the fitness axis label, legends that sit outside the axes, and saving."""
+marker, the fitness axis label, legends that sit outside the axes, saving, warnings silenced
+(:func:`quiet`), and jobs run in forked workers (:func:`in_parallel`)."""
 
 from __future__ import annotations
 
+import contextlib
 import io
+import os
 import textwrap
-from collections.abc import Sequence
+import warnings as _warnings
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from coevo.results import write_atomic
 
@@ -20,6 +24,24 @@ if TYPE_CHECKING:  # pragma: no cover
 # best trial.
 STYLES: tuple[Any, ...] = ("-", "--", "-.", (0, (5, 1.5, 1, 1.5, 1, 1.5)), (0, (8, 2)), (0, (3, 3)))
 LEGEND_CHAR_PT = 4.2  # rough width of a character of the legend's "small" font, in points
+
+
+@contextlib.contextmanager
+def quiet() -> Iterator[None]:
+    """No numpy, scipy or matplotlib warning reaches the terminal."""
+    import logging
+
+    import numpy as np
+
+    log = logging.getLogger("matplotlib")
+    level = log.level
+    log.setLevel(logging.ERROR)
+    try:
+        with _warnings.catch_warnings(), np.errstate(all="ignore"):
+            _warnings.simplefilter("ignore")
+            yield
+    finally:
+        log.setLevel(level)
 
 
 def figure(**kwargs: Any) -> Figure:
@@ -149,3 +171,52 @@ def png_bytes(fig: Figure, dpi: int = 100) -> bytes:
     bbox = lay_out(fig, dpi)
     fig.savefig(buffer, format="png", dpi=dpi, metadata={"Software": None}, bbox_inches=bbox)
     return buffer.getvalue()
+
+
+T = TypeVar("T")
+_JOBS: Sequence[Callable[[], Any]] = ()  # what forked workers run (they inherit it)
+
+
+def cores() -> int:
+    """The cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover (not Linux)
+        return os.cpu_count() or 1
+
+
+def in_parallel(jobs: Sequence[Callable[[], T]], workers: int | None = None) -> list[T]:
+    """``[job() for job in jobs]``, the jobs shared among ``workers`` forked processes (default:
+    one per core; never more than there are jobs), handed out one at a time as each finishes.
+    The workers are forks of this process: they inherit the jobs and the figures they close
+    over (nothing is pickled but the results). With one worker, one job, or where there is no
+    fork, the jobs run here, one after the other. An exception of a job is raised here."""
+    import multiprocessing
+
+    n = min(len(jobs), cores() if workers is None else max(1, workers))
+    if n < 2 or "fork" not in multiprocessing.get_all_start_methods():
+        return [job() for job in jobs]
+    warm_up()
+    global _JOBS
+    _JOBS = jobs
+    try:
+        with multiprocessing.get_context("fork").Pool(n) as pool:
+            return pool.map(_run_job, range(len(jobs)), chunksize=1)
+    finally:
+        _JOBS = ()
+
+
+def _run_job(i: int) -> Any:
+    return _JOBS[i]()
+
+
+def warm_up() -> None:
+    """Load what matplotlib loads when it first draws text (the font list, the fonts, their
+    caches) here, once, rather than in every forked worker."""
+    fig = figure(figsize=(1, 1))
+    ax = fig.add_subplot()
+    ax.set_title("warm", fontsize="small")
+    ax.set_xlabel("warm $x$")
+    lay_out(fig, 72)
+    io_ = io.BytesIO()
+    fig.savefig(io_, format="png", dpi=10)

@@ -11,46 +11,28 @@ know is in the ``warnings`` lines (one per skipped run)."""
 
 from __future__ import annotations
 
-import contextlib
 import importlib
-import os
-import warnings as _warnings
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
 import pandas as pd
 
 from coevo import results as R
 from coevo.analysis import AnalysisError
 from coevo.analysis.cases import case_label
+from coevo.analysis.draw import quiet
 from coevo.analysis.groups import Group, check_by, make_groups, tasks_of
 from coevo.analysis.load import Results, load, skip_reason
+from coevo.analysis.outdir import FIGURES as FIGURES  # where it was
+from coevo.analysis.outdir import earlier_tasks, prepare_out, stale_figures, write_csv
+from coevo.analysis.parallel import FigureJob, FigurePlan, drawn_in_parallel
 from coevo.analysis.parquet import final_structure_values, read_parquet, structure_counts
 from coevo.analysis.stats import compare, summarise
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
-
-FIGURES = ("fig3_fitness", "final_fitness", "fig4_trajectory", "structures", "mutation_rates")
-
-
-@contextlib.contextmanager
-def quiet() -> Iterator[None]:
-    """No numpy, scipy or matplotlib warning reaches the terminal."""
-    import logging
-
-    log = logging.getLogger("matplotlib")
-    level = log.level
-    log.setLevel(logging.ERROR)
-    try:
-        with _warnings.catch_warnings(), np.errstate(all="ignore"):
-            _warnings.simplefilter("ignore")
-            yield
-    finally:
-        log.setLevel(level)
 
 
 @dataclass
@@ -253,46 +235,82 @@ def trajectory_figure(
 # --------------------------------------------------------------------------- figures
 
 
-def build_figures(
-    analysis: Analysis, run: Champion | None = None, warnings: list[str] | None = None
-) -> list[tuple[str, str, Figure]]:
-    """(file stem, task, figure) for every figure of every task. A tree of one task gets the
-    paper's names (``fig3_fitness``); several tasks get ``fig3_fitness_<task>``. AnalysisError if
-    ``run`` cannot be drawn."""
+def figure_jobs(
+    analysis: Analysis, run: Champion | None = None
+) -> list[tuple[str, str, FigureJob]]:
+    """(file stem, task, job) for every figure of every task, in the order of
+    :func:`build_figures`: each job draws its figure (None when there is none to draw) and
+    appends its warnings to the list it is given, so that jobs can run in other processes."""
     from coevo import tasks
     from coevo.analysis.fig_final import final_figure
     from coevo.analysis.fig_fitness import TITLE, fitness_figure
     from coevo.analysis.fig_mutation import mutation_figure
     from coevo.analysis.fig_structures import structures_figure
 
-    warnings = analysis.warnings if warnings is None else warnings
     several = len(analysis.tasks) > 1
-    out = []
-    with quiet():
-        for task in analysis.tasks:
-            groups = analysis.of(task)
-            suffix = f"_{task}" if several else ""
-            prefix = f"{task}: " if several else ""
-            fig3 = fitness_figure(groups, by=analysis.by, title=prefix + TITLE)
-            out.append(("fig3_fitness" + suffix, task, fig3))
-            final = final_figure(groups, title=prefix + "Final fitness per group")
-            out.append(("final_fitness" + suffix, task, final))
-            fig4 = trajectory_figure(analysis, task, run, warnings)
-            if fig4 is not None:
-                out.append(("fig4_trajectory" + suffix, task, fig4))
-            try:
-                description = tasks.get(task)
-            except tasks.TaskError:
-                description = None
-            if description is not None and any(g.learn for g in groups):
+    out: list[tuple[str, str, FigureJob]] = []
+    for task in analysis.tasks:
+        groups = analysis.of(task)
+        suffix = f"_{task}" if several else ""
+        prefix = f"{task}: " if several else ""
+
+        def fig3(_, groups=groups, prefix=prefix):
+            return fitness_figure(groups, by=analysis.by, title=prefix + TITLE)
+
+        def final(_, groups=groups, prefix=prefix):
+            return final_figure(groups, title=prefix + "Final fitness per group")
+
+        def fig4(warnings, task=task):
+            return trajectory_figure(analysis, task, run, warnings)
+
+        out.append(("fig3_fitness" + suffix, task, fig3))
+        out.append(("final_fitness" + suffix, task, final))
+        out.append(("fig4_trajectory" + suffix, task, fig4))
+        try:
+            description = tasks.get(task)
+        except tasks.TaskError:
+            description = None
+        if description is not None and any(g.learn for g in groups):
+
+            def structures(warnings, groups=groups, description=description, task=task):
                 try:
-                    fig = structures_figure(groups, description)
-                    out.append(("structures" + suffix, task, fig))
+                    return structures_figure(groups, description)
                 except ValueError as exc:  # structures that are not orders of its behaviours
                     warnings.append(f"structures: no figure for task {task}: {exc}")
-            if any(g.evolve for g in groups):
-                out.append(("mutation_rates" + suffix, task, mutation_figure(groups)))
+                    return None
+
+            out.append(("structures" + suffix, task, structures))
+        if any(g.evolve for g in groups):
+            out.append(("mutation_rates" + suffix, task, lambda _, g=groups: mutation_figure(g)))
     return out
+
+
+def build_figures(
+    analysis: Analysis, run: Champion | None = None, warnings: list[str] | None = None
+) -> list[tuple[str, str, Figure]]:
+    """(file stem, task, figure) for every figure of every task. A tree of one task gets the
+    paper's names (``fig3_fitness``); several tasks get ``fig3_fitness_<task>``. AnalysisError if
+    ``run`` cannot be drawn."""
+    warnings = analysis.warnings if warnings is None else warnings
+    out = []
+    with quiet():
+        for stem, task, job in figure_jobs(analysis, run):
+            fig = job(warnings)
+            if fig is not None:
+                out.append((stem, task, fig))
+    return out
+
+
+def plan_figures(analysis: Analysis, run: Champion | None = None) -> FigurePlan:
+    """The figure jobs of an analysis; a ``run``'s trajectory figure is drawn here, first, so
+    that its AnalysisError comes before anything is written."""
+    plan = FigurePlan(figure_jobs(analysis, run))
+    if run is not None:
+        for i, (stem, task, job) in enumerate(plan.jobs):
+            if stem.startswith("fig4_trajectory") and task == run.task:
+                with quiet():
+                    plan.ready[i] = job(analysis.warnings)
+    return plan
 
 
 @dataclass
@@ -310,55 +328,6 @@ class PlotReport:
     removed: list[Path] = field(default_factory=list)  # stale figures of an earlier plot
 
 
-def figure_names(tasks: Sequence[str]) -> set[str]:
-    """Every file name a figure of coevo plot can have, for a tree of these tasks or of one of
-    them: ``fig3_fitness.png``, ``fig3_fitness_<task>.svg`` ..."""
-    suffixes = ["", *(f"_{t}" for t in tasks)]
-    return {f"{stem}{s}.{ext}" for stem in FIGURES for s in suffixes for ext in ("png", "svg")}
-
-
-def earlier_tasks(out: Path) -> set[str]:
-    """The tasks of the ``summary.csv`` an earlier ``coevo plot`` wrote into ``out`` (none
-    without a readable one)."""
-    import csv
-
-    try:
-        with open(out / "summary.csv", newline="") as f:
-            return {row["task"] for row in csv.DictReader(f) if row.get("task")}
-    except (OSError, csv.Error, KeyError, UnicodeDecodeError):
-        return set()
-
-
-def stale_figures(out: Path, written: Sequence[Path], tasks: Sequence[str]) -> list[Path]:
-    """The figures an earlier ``coevo plot`` left in ``out`` that this one did not write: files
-    whose names are coevo's own (:func:`figure_names`) for the tasks of this tree, of the
-    earlier plot (``tasks``: both) and the installed ones; any other file is left alone."""
-    from coevo import tasks as registry
-
-    try:
-        known = {*registry.names(), *tasks}
-    except Exception:  # a broken task package: the others still count
-        known = set(tasks)
-    mine = figure_names(sorted(known)) - {p.name for p in written}
-    return sorted(p for p in out.iterdir() if p.name in mine and p.is_file())
-
-
-def prepare_out(out: Path) -> Path:
-    """Create the output folder; AnalysisError (one line) if it cannot be created or written."""
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise AnalysisError(f"--out {out} cannot be created: {exc.strerror or exc}") from None
-    if not os.access(out, os.W_OK):
-        raise AnalysisError(f"--out {out} cannot be written")
-    return out
-
-
-def _write_csv(frame: pd.DataFrame, path: Path) -> Path:
-    R.write_atomic(path, lambda tmp: frame.to_csv(tmp, index=False))
-    return path
-
-
 def make_figures(
     root: Path | str,
     out: Path | str | None = None,
@@ -366,28 +335,32 @@ def make_figures(
     by: str = "variant",
     run: Path | str | None = None,
     dpi: int = 150,
+    jobs: int | None = None,
 ) -> PlotReport:
     """Read every run below ``root`` (those ``where`` selects), and write the figures (PNG and
     SVG), ``summary.csv`` and ``comparisons.csv`` into ``out`` (default ``root/figures``).
     ``by``: the facet of Fig. 3; ``run``: the run folder of the trajectory figure (default: the best
-    seed of the first case present, at its defaults); ``dpi``: of the PNG files. AnalysisError
-    (one line) for a missing folder, no usable run, a bad ``where``, ``by`` or ``run``, or an
-    unwritable ``out``; nothing is written then."""
+    seed of the first case present, at its defaults); ``dpi``: of the PNG files; ``jobs``: the
+    processes that draw and save the figures (default: one per core; 1: this one alone).
+    AnalysisError (one line) for a missing folder, no usable run, a bad ``where``, ``by`` or
+    ``run``, or an unwritable ``out``; nothing is written then."""
     from coevo.analysis import draw
 
     root = Path(root)
     analysis = analyse(root, where, by)
     champion = check_run(run) if run is not None else None
-    figures = build_figures(analysis, champion)  # all drawn before anything is written
+    plan = plan_figures(analysis, champion)  # the --run figure drawn before anything is written
     out = prepare_out(Path(out) if out is not None else root / "figures")
     files: list[Path] = []
     before = earlier_tasks(out)
     try:
-        with quiet():
-            for name, _, fig in figures:
-                files += draw.save(fig, out, name, dpi)
-        files.append(_write_csv(analysis.summary, out / "summary.csv"))
-        files.append(_write_csv(analysis.comparisons, out / "comparisons.csv"))
+        saved = drawn_in_parallel(
+            analysis.warnings, plan, lambda name, fig: draw.save(fig, out, name, dpi), jobs
+        )
+        for _, _, paths in saved:
+            files += paths
+        files.append(write_csv(analysis.summary, out / "summary.csv"))
+        files.append(write_csv(analysis.comparisons, out / "comparisons.csv"))
         removed = stale_figures(out, files, [*analysis.tasks, *before])
         for path in removed:
             path.unlink(missing_ok=True)

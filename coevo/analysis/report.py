@@ -21,7 +21,7 @@ from coevo import results as R
 from coevo.analysis import AnalysisError
 from coevo.analysis.cases import CASE_ORDER, case_colour, case_label, case_short
 from coevo.analysis.groups import Group, common_changes
-from coevo.analysis.plot import Analysis, analyse, build_figures, check_run, quiet
+from coevo.analysis.plot import Analysis, analyse, check_run, drawn_in_parallel, plan_figures, quiet
 from coevo.analysis.terminal import DIFFERENCES, family_lines, legend, matrix
 from coevo.config.convert import flatten, format_value, seed_list
 from coevo.config.overrides import key_of
@@ -258,11 +258,18 @@ def group_info(g: Group, analysis: Analysis) -> dict:
 
 def render(analysis: Analysis, figures: Sequence[tuple[str, str, Any]], dpi: int = 90) -> str:
     """The HTML page of an analysis and its figures ((stem, task, Figure) triples)."""
+    from coevo.analysis import draw
+
+    with quiet():
+        pngs = [(stem, task, draw.png_bytes(fig, dpi)) for stem, task, fig in figures]
+    return render_pngs(analysis, pngs)
+
+
+def render_pngs(analysis: Analysis, pngs: Sequence[tuple[str, str, bytes]]) -> str:
+    """The HTML page of an analysis and its figures as PNG bytes ((stem, task, bytes))."""
     from importlib.resources import files
 
     from jinja2 import Environment, StrictUndefined
-
-    from coevo.analysis import draw
 
     env = Environment(
         autoescape=True, undefined=StrictUndefined, trim_blocks=True, lstrip_blocks=True
@@ -270,18 +277,17 @@ def render(analysis: Analysis, figures: Sequence[tuple[str, str, Any]], dpi: int
     template = env.from_string((files("coevo.analysis") / "templates" / TEMPLATE).read_text())
     by = _BY.get(analysis.by, f"one panel per value of {analysis.by}")
     images = []
-    with quiet():
-        for stem, task, fig in figures:
-            kind = next((k for k in CAPTIONS if stem.startswith(k)), stem)
-            png = base64.b64encode(draw.png_bytes(fig, dpi)).decode("ascii")
-            images.append(
-                {
-                    "id": stem,
-                    "task": task,
-                    "caption": CAPTIONS.get(kind, "").format(by=by),
-                    "src": f"data:image/png;base64,{png}",
-                }
-            )
+    for stem, task, data in pngs:
+        kind = next((k for k in CAPTIONS if stem.startswith(k)), stem)
+        png = base64.b64encode(data).decode("ascii")
+        images.append(
+            {
+                "id": stem,
+                "task": task,
+                "caption": CAPTIONS.get(kind, "").format(by=by),
+                "src": f"data:image/png;base64,{png}",
+            }
+        )
     tasks = []
     for task in analysis.tasks:
         mine = analysis.of(task)
@@ -358,11 +364,12 @@ def write_report(
     by: str = "variant",
     run: Path | str | None = None,
     dpi: int = 90,
+    jobs: int | None = None,
 ) -> Path:
     """Analyse the runs below ``root`` (see :func:`coevo.analysis.plot.make_figures` for
-    ``where``, ``by`` and ``run``) and write the page to ``out`` (default ``root/report.html``),
-    atomically. AnalysisError (one line) for bad input or an unwritable ``out``; nothing is
-    written then."""
+    ``where``, ``by``, ``run`` and ``jobs``) and write the page to ``out`` (default
+    ``root/report.html``), atomically. AnalysisError (one line) for bad input or an unwritable
+    ``out``; nothing is written then."""
     root = Path(root)
     analysis = analyse(root, where, by)
     champion = check_run(run) if run is not None else None
@@ -373,7 +380,11 @@ def write_report(
         R.check_writable(out.parent)
     except R.ResultsError as exc:
         raise AnalysisError(str(exc)) from None
-    html = render(analysis, build_figures(analysis, champion), dpi)
+    from coevo.analysis import draw
+
+    plan = plan_figures(analysis, champion)  # the --run figure drawn before anything is written
+    pngs = drawn_in_parallel(analysis.warnings, plan, lambda _, fig: draw.png_bytes(fig, dpi), jobs)
+    html = render_pngs(analysis, pngs)
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
         R.write_text(out, html)

@@ -239,3 +239,32 @@ def test_analyse_imports_neither_scipy_stats_nor_numba(tmp_path: Path) -> None:
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.stdout.strip() == "[]", done.stderr
+
+
+def test_figures_drawn_in_parallel_are_the_same_bytes(tree: Path, tmp_path: Path) -> None:
+    """Two forked workers draw and save the figures: the same files, byte for byte, and the
+    same warnings in the same order, as one process alone."""
+    one = make_figures(tree, out=tmp_path / "one", dpi=30, jobs=1)
+    two = make_figures(tree, out=tmp_path / "two", dpi=30, jobs=2)
+    assert [p.name for p in one.files] == [p.name for p in two.files]
+    for a, b in zip(one.files, two.files, strict=True):
+        assert a.read_bytes() == b.read_bytes(), a.name
+    assert one.warnings == two.warnings
+
+
+def test_in_parallel_keeps_the_order_and_raises_what_a_job_raises() -> None:
+    import os
+
+    from coevo.analysis import draw
+
+    def boom():
+        raise ValueError("job 2")
+
+    jobs = [lambda i=i: (i, os.getpid()) for i in range(5)]
+    done = draw.in_parallel(jobs, 2)
+    assert [i for i, _ in done] == list(range(5))
+    if "fork" in __import__("multiprocessing").get_all_start_methods():
+        assert os.getpid() not in {pid for _, pid in done}  # drawn in the workers
+    assert [pid for _, pid in draw.in_parallel(jobs, 1)] == [os.getpid()] * 5
+    with pytest.raises(ValueError, match="job 2"):
+        draw.in_parallel([*jobs[:2], boom], 2)
