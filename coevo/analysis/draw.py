@@ -189,12 +189,14 @@ def in_parallel(jobs: Sequence[Callable[[], T]], workers: int | None = None) -> 
     """``[job() for job in jobs]``, the jobs shared among ``workers`` forked processes (default:
     one per core; never more than there are jobs), handed out one at a time as each finishes.
     The workers are forks of this process: they inherit the jobs and the figures they close
-    over (nothing is pickled but the results). With one worker, one job, or where there is no
-    fork, the jobs run here, one after the other. An exception of a job is raised here."""
+    over (nothing is pickled but the results). With one worker, one job, in a daemon process
+    (a pool's worker) or where there is no fork, the jobs run here, one after the other. An
+    exception of a job is raised here."""
     import multiprocessing
 
     n = min(len(jobs), cores() if workers is None else max(1, workers))
-    if n < 2 or "fork" not in multiprocessing.get_all_start_methods():
+    daemon = multiprocessing.current_process().daemon  # a pool's worker may not have its own
+    if n < 2 or daemon or "fork" not in multiprocessing.get_all_start_methods():
         return [job() for job in jobs]
     warm_up()
     global _JOBS
