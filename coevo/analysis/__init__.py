@@ -13,6 +13,8 @@
   one figure each
   (the trajectory figure is the task's own: ``Task.figure``);
 - [`plot`][coevo.analysis.plot]: what ``coevo plot`` does, from a folder to files;
+  [`outdir`][coevo.analysis.outdir] its figures folder (stale figures of an earlier plot);
+  [`parallel`][coevo.analysis.parallel] the figures drawn over the cores;
 - [`terminal`][coevo.analysis.terminal]: the summary printed in the terminal;
 - [`report`][coevo.analysis.report]: the self-contained HTML page of ``coevo report``.
 

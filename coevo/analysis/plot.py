@@ -3,53 +3,36 @@
 [`analyse`][] loads a tree ([`coevo.analysis.load.load`][]), keeps the runs ``--where``
 selects, groups them (task, case, variant), reads the learned structures, and computes the summary
 and the comparisons. [`build_figures`][] draws every figure of an analysis; [`make_figures`][]
-writes them (PNG and SVG) with ``summary.csv`` and ``comparisons.csv``. Every figure function
-takes loaded data and returns a ``matplotlib.figure.Figure``, so tests can inspect what is
-drawn. numpy, scipy and matplotlib warnings are silenced: what the user needs to know is in the
-``warnings`` lines (one per skipped run)."""
+writes them (PNG and SVG) with ``summary.csv`` and ``comparisons.csv``, and removes the figures
+an earlier plot left in the folder that this one did not draw ([`stale_figures`][]). Every
+figure function takes loaded data and returns a ``matplotlib.figure.Figure``, so tests can
+inspect what is drawn. numpy, scipy and matplotlib warnings are silenced: what the user needs to
+know is in the ``warnings`` lines (one per skipped run)."""
 
 from __future__ import annotations
 
-import contextlib
 import importlib
-import os
-import warnings as _warnings
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
 import pandas as pd
 
 from coevo import results as R
 from coevo.analysis import AnalysisError
 from coevo.analysis.cases import case_label
+from coevo.analysis.draw import quiet
 from coevo.analysis.groups import Group, check_by, make_groups, tasks_of
 from coevo.analysis.load import Results, load, skip_reason
+from coevo.analysis.outdir import FIGURES as FIGURES  # where it was
+from coevo.analysis.outdir import earlier_tasks, prepare_out, stale_figures, write_csv
+from coevo.analysis.parallel import FigureJob, FigurePlan, drawn_in_parallel
 from coevo.analysis.parquet import final_structure_values, read_parquet, structure_counts
 from coevo.analysis.stats import compare, summarise
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
-
-FIGURES = ("fig3_fitness", "final_fitness", "fig4_trajectory", "structures", "mutation_rates")
-
-
-@contextlib.contextmanager
-def quiet() -> Iterator[None]:
-    """No numpy, scipy or matplotlib warning reaches the terminal."""
-    import logging
-
-    log = logging.getLogger("matplotlib")
-    level = log.level
-    log.setLevel(logging.ERROR)
-    try:
-        with _warnings.catch_warnings(), np.errstate(all="ignore"):
-            _warnings.simplefilter("ignore")
-            yield
-    finally:
-        log.setLevel(level)
 
 
 @dataclass
@@ -144,13 +127,9 @@ OPTIMUM_JSON = "optimum.json"  # coevo.optimum.JSON_NAME (a test checks that the
 
 
 def _has_optimum(root: Path) -> bool:
-    """Whether some folder below ``root`` (hidden ones skipped, as
+    """Whether some folder below ``root`` (hidden ones skipped, symbolic links followed, as
     [`coevo.optimum.scan_optima`][] does) holds an ``optimum.json``."""
-    for _, dirnames, filenames in os.walk(root):
-        if OPTIMUM_JSON in filenames:
-            return True
-        dirnames[:] = [d for d in dirnames if not d.startswith(".")]
-    return False
+    return any(OPTIMUM_JSON in names for _, _, names in R.walk_followed(root))
 
 
 # --------------------------------------------------------------------------- the trajectory
@@ -257,12 +236,12 @@ def trajectory_figure(
 # --------------------------------------------------------------------------- figures
 
 
-def build_figures(
-    analysis: Analysis, run: Champion | None = None, warnings: list[str] | None = None
-) -> list[tuple[str, str, Figure]]:
-    """(file stem, task, figure) for every figure of every task. A tree of one task gets the
-    paper's names (``fig3_fitness``); several tasks get ``fig3_fitness_<task>``. AnalysisError if
-    ``run`` cannot be drawn."""
+def figure_jobs(
+    analysis: Analysis, run: Champion | None = None
+) -> list[tuple[str, str, FigureJob]]:
+    """(file stem, task, job) for every figure of every task, in the order of
+    [`build_figures`][]: each job draws its figure (None when there is none to draw) and
+    appends its warnings to the list it is given, so that jobs can run in other processes."""
     from coevo import tasks
     from coevo.analysis.fig_best import assessed, best_figure
     from coevo.analysis.fig_final import final_figure
@@ -270,36 +249,72 @@ def build_figures(
     from coevo.analysis.fig_mutation import mutation_figure
     from coevo.analysis.fig_structures import structures_figure
 
-    warnings = analysis.warnings if warnings is None else warnings
     several = len(analysis.tasks) > 1
-    out = []
-    with quiet():
-        for task in analysis.tasks:
-            groups = analysis.of(task)
-            suffix = f"_{task}" if several else ""
-            prefix = f"{task}: " if several else ""
-            fig3 = fitness_figure(groups, by=analysis.by, title=prefix + TITLE)
-            out.append(("fig3_fitness" + suffix, task, fig3))
-            final = final_figure(groups, title=prefix + "Final fitness per group")
-            out.append(("final_fitness" + suffix, task, final))
-            fig4 = trajectory_figure(analysis, task, run, warnings)
-            if fig4 is not None:
-                out.append(("fig4_trajectory" + suffix, task, fig4))
-            try:
-                description = tasks.get(task)
-            except tasks.TaskError:
-                description = None
-            if description is not None and any(g.learn for g in groups):
+    out: list[tuple[str, str, FigureJob]] = []
+    for task in analysis.tasks:
+        groups = analysis.of(task)
+        suffix = f"_{task}" if several else ""
+        prefix = f"{task}: " if several else ""
+
+        def fig3(_, groups=groups, prefix=prefix):
+            return fitness_figure(groups, by=analysis.by, title=prefix + TITLE)
+
+        def final(_, groups=groups, prefix=prefix):
+            return final_figure(groups, title=prefix + "Final fitness per group")
+
+        def fig4(warnings, task=task):
+            return trajectory_figure(analysis, task, run, warnings)
+
+        out.append(("fig3_fitness" + suffix, task, fig3))
+        out.append(("final_fitness" + suffix, task, final))
+        out.append(("fig4_trajectory" + suffix, task, fig4))
+        try:
+            description = tasks.get(task)
+        except tasks.TaskError:
+            description = None
+        if description is not None and any(g.learn for g in groups):
+
+            def structures(warnings, groups=groups, description=description, task=task):
                 try:
-                    fig = structures_figure(groups, description)
-                    out.append(("structures" + suffix, task, fig))
+                    return structures_figure(groups, description)
                 except ValueError as exc:  # structures that are not orders of its behaviours
                     warnings.append(f"structures: no figure for task {task}: {exc}")
-            if any(g.breeds for g in groups):
-                out.append(("mutation_rates" + suffix, task, mutation_figure(groups)))
-            if any(assessed(g) for g in groups):  # runs with ga.assess > 0
-                out.append(("best_so_far" + suffix, task, best_figure(groups)))
+                    return None
+
+            out.append(("structures" + suffix, task, structures))
+        if any(g.breeds for g in groups):
+            out.append(("mutation_rates" + suffix, task, lambda _, g=groups: mutation_figure(g)))
+        if any(assessed(g) for g in groups):  # runs with ga.assess > 0
+            out.append(("best_so_far" + suffix, task, lambda _, g=groups: best_figure(g)))
     return out
+
+
+def build_figures(
+    analysis: Analysis, run: Champion | None = None, warnings: list[str] | None = None
+) -> list[tuple[str, str, Figure]]:
+    """(file stem, task, figure) for every figure of every task. A tree of one task gets the
+    paper's names (``fig3_fitness``); several tasks get ``fig3_fitness_<task>``. AnalysisError if
+    ``run`` cannot be drawn."""
+    warnings = analysis.warnings if warnings is None else warnings
+    out = []
+    with quiet():
+        for stem, task, job in figure_jobs(analysis, run):
+            fig = job(warnings)
+            if fig is not None:
+                out.append((stem, task, fig))
+    return out
+
+
+def plan_figures(analysis: Analysis, run: Champion | None = None) -> FigurePlan:
+    """The figure jobs of an analysis; a ``run``'s trajectory figure is drawn here, first, so
+    that its AnalysisError comes before anything is written."""
+    plan = FigurePlan(figure_jobs(analysis, run))
+    if run is not None:
+        for i, (stem, task, job) in enumerate(plan.jobs):
+            if stem.startswith("fig4_trajectory") and task == run.task:
+                with quiet():
+                    plan.ready[i] = job(analysis.warnings)
+    return plan
 
 
 @dataclass
@@ -314,22 +329,7 @@ class PlotReport:
     skipped: int  # run folders skipped (incomplete, failed, corrupt, duplicate)
     out: Path
     analysis: Analysis | None = None
-
-
-def prepare_out(out: Path) -> Path:
-    """Create the output folder; AnalysisError (one line) if it cannot be created or written."""
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise AnalysisError(f"--out {out} cannot be created: {exc.strerror or exc}") from None
-    if not os.access(out, os.W_OK):
-        raise AnalysisError(f"--out {out} cannot be written")
-    return out
-
-
-def _write_csv(frame: pd.DataFrame, path: Path) -> Path:
-    R.write_atomic(path, lambda tmp: frame.to_csv(tmp, index=False))
-    return path
+    removed: list[Path] = field(default_factory=list)  # stale figures of an earlier plot
 
 
 def make_figures(
@@ -339,27 +339,35 @@ def make_figures(
     by: str = "variant",
     run: Path | str | None = None,
     dpi: int = 150,
+    jobs: int | None = None,
 ) -> PlotReport:
     """Read every run below ``root`` (those ``where`` selects), and write the figures (PNG and
     SVG), ``summary.csv`` and ``comparisons.csv`` into ``out`` (default ``root/figures``).
     ``by``: the facet of Fig. 3; ``run``: the run folder of the trajectory figure (default: the best
-    seed of the first case present, at its defaults); ``dpi``: of the PNG files. AnalysisError
-    (one line) for a missing folder, no usable run, a bad ``where``, ``by`` or ``run``, or an
-    unwritable ``out``; nothing is written then."""
+    seed of the first case present, at its defaults); ``dpi``: of the PNG files; ``jobs``: the
+    processes that draw and save the figures (default: one per core; 1: this one alone).
+    AnalysisError (one line) for a missing folder, no usable run, a bad ``where``, ``by`` or
+    ``run``, or an unwritable ``out``; nothing is written then."""
     from coevo.analysis import draw
 
     root = Path(root)
     analysis = analyse(root, where, by)
     champion = check_run(run) if run is not None else None
-    figures = build_figures(analysis, champion)  # all drawn before anything is written
+    plan = plan_figures(analysis, champion)  # the --run figure drawn before anything is written
     out = prepare_out(Path(out) if out is not None else root / "figures")
     files: list[Path] = []
+    before = earlier_tasks(out)
     try:
-        with quiet():
-            for name, _, fig in figures:
-                files += draw.save(fig, out, name, dpi)
-        files.append(_write_csv(analysis.summary, out / "summary.csv"))
-        files.append(_write_csv(analysis.comparisons, out / "comparisons.csv"))
+        saved = drawn_in_parallel(
+            analysis.warnings, plan, lambda name, fig: draw.save(fig, out, name, dpi), jobs
+        )
+        for _, _, paths in saved:
+            files += paths
+        files.append(write_csv(analysis.summary, out / "summary.csv"))
+        files.append(write_csv(analysis.comparisons, out / "comparisons.csv"))
+        removed = stale_figures(out, files, [*analysis.tasks, *before])
+        for path in removed:
+            path.unlink(missing_ok=True)
     except OSError as exc:
         raise AnalysisError(f"cannot write into {out}: {exc.strerror or exc}") from None
     return PlotReport(
@@ -371,4 +379,5 @@ def make_figures(
         analysis.skipped,
         out,
         analysis,
+        removed,
     )

@@ -114,6 +114,44 @@ def test_tasks_are_never_drawn_or_compared_together(tmp_path: Path) -> None:
         assert row.task == "lifting"  # othertask has one group: nothing to compare it with
 
 
+def _other_task(root: Path, seeds=range(2)) -> None:
+    for seed in seeds:
+        path = make_run(root / "other", "hand_fixed", seed)
+        config = yaml.safe_load((path / "config.yaml").read_text())
+        config["simulator"]["name"] = "othertask"
+        (path / "config.yaml").write_text(yaml.safe_dump(config))
+        manifest = path / "manifest.json"
+        manifest.write_text(manifest.read_text().replace('"config_hash": "', '"config_hash": "o'))
+
+
+def test_a_second_task_removes_the_figures_of_the_first_plot(tmp_path: Path) -> None:
+    """A tree of one task gets fig3_fitness.png ...; once it holds two, plot writes
+    fig3_fitness_<task>.png ... and removes the unsuffixed figures it wrote before, and only
+    those: the count printed is the files present, and a user's files stay."""
+    make_tree(tmp_path)
+    out = tmp_path / "figures"
+    first = make_figures(tmp_path, out=out, dpi=30)
+    assert len(first.files) == 12 and first.removed == []
+    mine = ["notes.png", "fig3_fitness_draft.png", "structures.pdf", "fig3_fitness.png.bak"]
+    for name in mine:
+        (out / name).write_text("the user's")
+    _other_task(tmp_path)
+    second = make_figures(tmp_path, out=out, dpi=30)
+    present = {p.name for p in out.iterdir()} - set(mine)
+    assert present == {p.name for p in second.files}
+    assert sorted(p.name for p in second.removed) == sorted(
+        p.name for p in first.files if not p.name.endswith(".csv")
+    )
+    assert all((out / name).read_text() == "the user's" for name in mine)
+    # and back to one task: the suffixed figures of the second plot go
+    shutil.rmtree(tmp_path / "other")
+    third = make_figures(tmp_path, out=out, dpi=30)
+    assert {p.name for p in out.iterdir()} - set(mine) == {p.name for p in third.files}
+    assert {p.name for p in third.removed} == {
+        p.name for p in second.files if not p.name.endswith(".csv")
+    }
+
+
 def test_structures_that_do_not_fit_the_task_are_a_warning(tree: Path, monkeypatch) -> None:
     other = dataclasses.replace(
         tasks.get("lifting"),
@@ -201,3 +239,32 @@ def test_analyse_imports_neither_scipy_stats_nor_numba(tmp_path: Path) -> None:
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.stdout.strip() == "[]", done.stderr
+
+
+def test_figures_drawn_in_parallel_are_the_same_bytes(tree: Path, tmp_path: Path) -> None:
+    """Two forked workers draw and save the figures: the same files, byte for byte, and the
+    same warnings in the same order, as one process alone."""
+    one = make_figures(tree, out=tmp_path / "one", dpi=30, jobs=1)
+    two = make_figures(tree, out=tmp_path / "two", dpi=30, jobs=2)
+    assert [p.name for p in one.files] == [p.name for p in two.files]
+    for a, b in zip(one.files, two.files, strict=True):
+        assert a.read_bytes() == b.read_bytes(), a.name
+    assert one.warnings == two.warnings
+
+
+def test_in_parallel_keeps_the_order_and_raises_what_a_job_raises() -> None:
+    import os
+
+    from coevo.analysis import draw
+
+    def boom():
+        raise ValueError("job 2")
+
+    jobs = [lambda i=i: (i, os.getpid()) for i in range(5)]
+    done = draw.in_parallel(jobs, 2)
+    assert [i for i, _ in done] == list(range(5))
+    if "fork" in __import__("multiprocessing").get_all_start_methods():
+        assert os.getpid() not in {pid for _, pid in done}  # drawn in the workers
+    assert [pid for _, pid in draw.in_parallel(jobs, 1)] == [os.getpid()] * 5
+    with pytest.raises(ValueError, match="job 2"):
+        draw.in_parallel([*jobs[:2], boom], 2)
