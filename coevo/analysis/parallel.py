@@ -14,7 +14,8 @@ FigureJob = Callable[[list[str]], Any]  # draws one figure (None: none), appends
 
 @dataclass
 class FigurePlan:
-    """The figures to draw ([`figure_jobs`][coevo.analysis.plot.figure_jobs]), with those drawn already (by index)."""
+    """The figures to draw ([`figure_jobs`][coevo.analysis.plot.figure_jobs]), with those
+    drawn already (by index)."""
 
     jobs: list[tuple[str, str, FigureJob]]
     ready: dict[int, Any] = field(default_factory=dict)
@@ -27,8 +28,8 @@ def drawn_in_parallel(
     jobs: int | None = None,
 ) -> list[tuple[str, str, Any]]:
     """(stem, task, ``finish(stem, figure)``) for every figure of the plan, in its order (that
-    of [`build_figures`][coevo.analysis.plot.build_figures]), each figure drawn and finished (saved, or made PNG bytes) in one
-    of ``jobs`` forked processes ([`coevo.analysis.draw.in_parallel`][]; default: one per
+    of [`build_figures`][coevo.analysis.plot.build_figures]), each figure drawn and finished
+    (saved, or made PNG bytes) in one of ``jobs`` forked processes ([`coevo.analysis.draw.in_parallel`][]; default: one per
     core); the jobs' warnings are added to ``warnings``, in the order of the figures."""
 
     def work(i: int) -> tuple[Any, list[str]]:
