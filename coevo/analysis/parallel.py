@@ -29,8 +29,9 @@ def drawn_in_parallel(
 ) -> list[tuple[str, str, Any]]:
     """(stem, task, ``finish(stem, figure)``) for every figure of the plan, in its order (that
     of [`build_figures`][coevo.analysis.plot.build_figures]), each figure drawn and finished
-    (saved, or made PNG bytes) in one of ``jobs`` forked processes ([`coevo.analysis.draw.in_parallel`][]; default: one per
-    core); the jobs' warnings are added to ``warnings``, in the order of the figures."""
+    (saved, or made PNG bytes) in one of ``jobs`` forked processes
+    ([`coevo.analysis.draw.in_parallel`][]; default: one per core); the jobs' warnings are
+    added to ``warnings``, in the order of the figures."""
 
     def work(i: int) -> tuple[Any, list[str]]:
         stem, _, job = plan.jobs[i]
