@@ -64,6 +64,7 @@ nav:
   - The method:
       - The method, settled: method.md
       - Beyond the paper: beyond.md
+      - Against the alternatives: alternatives.md
       - Tasks: tasks/index.md
       - Navigation: tasks/navigation.md
       - Adding a task: adding-a-task.md

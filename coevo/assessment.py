@@ -15,13 +15,17 @@ from coevo.lifetime import draw_lifetimes, evaluate
 from coevo.streams import stream
 
 
-def assess(cfg, task, mask, structures, alpha, prior_table, generation) -> float:
+def assess_stream(cfg, generation: int) -> np.random.Generator:
+    """The generation's ``assess`` stream: every draw of its assessments, one after the other."""
+    return stream(cfg.seed, "assess", generation)
+
+
+def assess(cfg, task, mask, structures, alpha, prior_table, one: np.random.Generator) -> float:
     """The mean trial fitness (eq 13) of one behaviour set (its percept ``mask``) on ``ga.assess``
-    fresh trials of generation ``generation``: with ``structures`` (one a robot) when the structure
-    is not learned, else learning them from the generation's start (``prior_table``, if any), as
-    its trial did."""
+    fresh trials drawn from ``one`` (the generation's [`assess_stream`][]): with ``structures``
+    (one a robot) when the structure is not learned, else learning them from the generation's
+    start (``prior_table``, if any), as its trial did."""
     g, st, sim = cfg.ga, cfg.structure, cfg.simulator
-    one = stream(cfg.seed, "assess", generation)
     rngs = dict.fromkeys(("world", "search", "ties", "explore"), one)  # in that order
     learn = st.mode == Mode.learned
     exact = st.search == Search.exact

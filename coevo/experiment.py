@@ -27,7 +27,7 @@ import numpy as np
 from coevo import tasks
 from coevo.agent.behaviours import greedy_activity, hand_q_tables, percept_masks, stack_activity
 from coevo.agent.structure import alpha_schedule, permutations, structure_index
-from coevo.assessment import assess
+from coevo.assessment import assess, assess_stream
 from coevo.config.schema import Config, Credit, Kind, Method, Mode, Prior, Search
 from coevo.evolution.fitness import (
     lifetime_credit,
@@ -145,7 +145,7 @@ def run(
         if structure_pool
         else None
     )
-    best_so_far = -math.inf
+    chosen_by = best_so_far = -math.inf  # the incumbent's assessed mean, and its own value
     best_set: dict | None = None
     hand = hand_q_tables(task.hand_activity(sim), states)
     rates = [g.p_hard, g.p_soft]  # the adaptive rates p_hard, p_soft (eq 27)
@@ -244,17 +244,20 @@ def run(
         a0 = time.perf_counter()
         if g.assess > 0:  # bookkeeping, not search: its own stream, its own count of steps
             best = int(np.argmax(fitness))
-            assessed = assess(
-                cfg, task, masks[best], life.structures[best, -1], alpha, start_table, m
-            )
+            one = assess_stream(cfg, m)
+            args = (cfg, task, masks[best], life.structures[best, -1], alpha, start_table, one)
+            assessed = assess(*args)  # chooses the incumbent
             row["assessed"] = assessed
-            row["assess_robot_steps"] = g.assess * g.episodes * task.robots * sim.steps
-            if assessed > best_so_far:
-                best_so_far = assessed
+            lifetimes = g.assess
+            if assessed > chosen_by:  # a new incumbent: its value from draws of its own
+                chosen_by, best_so_far = assessed, assess(*args)
+                lifetimes += g.assess
                 best_set = {"generation": m, "trial": best, "assessed": assessed,
+                            "best_so_far": best_so_far,
                             "structures": life.structures[best, -1].tolist(),
                             "individuals": members[best].tolist()}  # fmt: skip
             row["best_so_far"] = best_so_far
+            row["assess_robot_steps"] = lifetimes * g.episodes * task.robots * sim.steps
         row["seconds"] = a0 - t0  # the search's time (the assessment's is not)
         row["robot_steps_per_s"] = steps_per_generation / row["seconds"]
         rows.append(row)

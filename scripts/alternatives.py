@@ -39,7 +39,7 @@ BEST_HYBRID = ("evolve_learn", "structure.prior=inherited,structure.search=exact
 def ceilings(root: Path, given: dict[str, float]) -> dict[str, float]:
     """The largest optimum found below ``root`` for each task (``given`` wins)."""
     out: dict[str, float] = {}
-    for folder, files in walk_followed(root):
+    for folder, _, files in walk_followed(root):
         if "optimum.json" in files:
             o = json.loads((Path(folder) / "optimum.json").read_text())
             task = o["task"]

@@ -154,13 +154,17 @@ def test_assess_adds_its_columns_and_changes_nothing_else(case, extra):
     pd.testing.assert_frame_equal(on.trials, off.trials)
     pd.testing.assert_frame_equal(on.trajectory, off.trajectory)
     g = on.generations
-    assert (g.best_so_far.to_numpy() == np.maximum.accumulate(g.assessed.to_numpy())).all()
-    assert (np.diff(g.best_so_far) >= 0).all()
+    # the incumbent changes where a generation's assessed mean beats every earlier one ...
+    assessed = g.assessed.to_numpy()
+    new = assessed > np.concatenate([[-np.inf], np.maximum.accumulate(assessed)[:-1]])
+    assert new[0] and (np.diff(g.best_so_far)[~new[1:]] == 0).all()  # ... and only there
+    # its value comes from draws of its own, not the lucky ones that chose it
+    assert (g.best_so_far[new] != g.assessed[new]).all()
     cfg = small_config(case, *extra)
     steps = 3 * cfg.ga.episodes * tasks.get(cfg.simulator.name).robots * cfg.simulator.steps
-    assert (g.assess_robot_steps == steps).all()
+    assert (g.assess_robot_steps == np.where(new, 2 * steps, steps)).all()
     best = on.champion["best_so_far"]
-    assert best["assessed"] == g.best_so_far.iloc[-1]
+    assert best["best_so_far"] == g.best_so_far.iloc[-1]
     assert g.assessed.iloc[best["generation"] - 1] == best["assessed"]
 
 

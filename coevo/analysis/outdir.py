@@ -11,8 +11,8 @@ from typing import Any
 from coevo import results as R
 from coevo.analysis import AnalysisError
 
-FIGURES = ("fig3_fitness", "final_fitness", "fig4_trajectory", "structures", "mutation_rates",
-           "best_so_far")  # fmt: skip
+FIGURES = ("fig3_fitness", "final_fitness", "fig4_trajectory", "structures", "mutation_rates")
+OPTIONAL_FIGURES = ("best_so_far",)  # drawn for runs with ga.assess > 0 only
 
 
 def prepare_out(out: Path) -> Path:
@@ -36,7 +36,8 @@ def figure_names(tasks: Sequence[str]) -> set[str]:
     """Every file name a figure of coevo plot can have, for a tree of these tasks or of one of
     them: ``fig3_fitness.png``, ``fig3_fitness_<task>.svg`` ..."""
     suffixes = ["", *(f"_{t}" for t in tasks)]
-    return {f"{stem}{s}.{ext}" for stem in FIGURES for s in suffixes for ext in ("png", "svg")}
+    stems = (*FIGURES, *OPTIONAL_FIGURES)
+    return {f"{stem}{s}.{ext}" for stem in stems for s in suffixes for ext in ("png", "svg")}
 
 
 def earlier_tasks(out: Path) -> set[str]:

@@ -56,7 +56,8 @@ CAPTIONS = {
     ),
     "best_so_far": (
         "Best so far (ga.assess, docs/method.md §9): each generation's best trial's set "
-        "re-evaluated on fresh trials (dotted), and the running best of those (solid), mean over "
+        "re-evaluated on fresh trials (dotted), and the best of those so far valued on trials of "
+        "its own (solid), mean over "
         "seeds; the re-evaluations are not part of the search."
     ),
 }

@@ -268,3 +268,11 @@ def test_in_parallel_keeps_the_order_and_raises_what_a_job_raises() -> None:
     assert [pid for _, pid in draw.in_parallel(jobs, 1)] == [os.getpid()] * 5
     with pytest.raises(ValueError, match="job 2"):
         draw.in_parallel([*jobs[:2], boom], 2)
+
+
+def test_the_stale_figure_names_include_the_optional_figures() -> None:
+    from coevo.analysis.outdir import figure_names
+
+    names = figure_names(["lifting", "navigation"])
+    assert {"best_so_far.png", "best_so_far_navigation.svg", "fig3_fitness_lifting.png"} <= names
+    assert "summary.csv" not in names  # tables are rewritten, never removed as stale
