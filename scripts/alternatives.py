@@ -67,8 +67,10 @@ def budget(config: dict) -> int:
 
 
 def _without_assess(variant: str) -> str:
-    """A variant's name without ``ga.assess=N``: the assessment only watches the search."""
-    return ",".join(p for p in variant.split(",") if p and not p.startswith("ga.assess="))
+    """A variant's name without ``ga.assess=N`` (the assessment only watches the search) and
+    ``simulator=NAME``."""
+    drop = ("ga.assess=", "simulator=")  # the task is a column of its own
+    return ",".join(p for p in variant.split(",") if p and not p.startswith(drop))
 
 
 def per_run(results) -> pd.DataFrame:
