@@ -315,7 +315,10 @@ def test_option_combinations_never_trace_back(command, data):
         if command in ("run", "sweep") and data.draw(st.booleans()):
             argv[1:1] = ["--out", paths.get(r := data.draw(st.sampled_from([*ROOTS, ""])), r)]
         before = sorted(p.name for p in Path(tmp).rglob("*")), sorted(os.listdir())
-        check(argv)
+        # typer's completion options exit 1 in one line where no shell can be detected (as in
+        # this process): the environment, not the input
+        completion = {"--show-completion", "--install-completion"} & set(argv)
+        check(argv, allowed=(0, 1, 2) if completion else (0, 2))
         after = sorted(p.name for p in Path(tmp).rglob("*")), sorted(os.listdir())
         assert after == before, argv  # nothing written, here or in the working folder
 
