@@ -152,33 +152,42 @@ def markdown(t: pd.DataFrame) -> str:
 
 
 def figure(runs: pd.DataFrame, ceiling: dict[str, float], out: Path) -> None:
+    """Per task, a column: the mean trial fitness (top) and the best-so-far (bottom), mean over
+    seeds against robot-steps, the ceiling dash-dotted."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     tasks = list(dict.fromkeys(runs["task"]))
-    fig, axes = plt.subplots(1, len(tasks), figsize=(6.5 * len(tasks), 4.6), squeeze=False)
-    for ax, task in zip(axes[0], tasks, strict=True):
+    keys = sorted({(c, v) for c, v in zip(runs["case"], runs["variant"], strict=True)})
+    colours = {k: plt.get_cmap("tab20")(i % 20) for i, k in enumerate(keys)}
+    fig, axes = plt.subplots(2, len(tasks), figsize=(6.5 * len(tasks), 8.2), squeeze=False)
+    for col, task in enumerate(tasks):
         of_task = runs[runs["task"] == task]
-        for i, ((case, variant), g) in enumerate(of_task.groupby(["case", "variant"])):
-            colour = f"C{i % 10}"
-            curve = np.mean(np.stack(g["curve"].to_list()), axis=0)
-            x = np.arange(1, curve.size + 1) * g["budget"].iloc[0] / 1e6
+        for (case, variant), g in of_task.groupby(["case", "variant"]):
             label = case if not variant else f"{case} [{variant}]"
-            ax.plot(x, curve, color=colour, lw=1.4, label=label)
+            x = np.arange(1, len(g["curve"].iloc[0]) + 1) * g["budget"].iloc[0] / 1e6
+            style = "--" if case.startswith("hand") else "-"
+            curve = np.mean(np.stack(g["curve"].to_list()), axis=0)
+            axes[0, col].plot(x, curve, color=colours[case, variant], ls=style, lw=1.3,
+                              label=label)  # fmt: skip
             if g["best_curve"].notna().all():
                 best = np.mean(np.stack(g["best_curve"].to_list()), axis=0)
-                ax.plot(x, best, color=colour, lw=1.0, ls=":")
-        if task in ceiling:
-            ax.axhline(ceiling[task], color="black", ls="-.", lw=1.0)
-            ax.text(x[0], ceiling[task], f" ceiling {ceiling[task]:.3f}", va="bottom", fontsize=8)
-        ax.set_title(f"{task}: mean trial fitness (solid), best-so-far re-evaluated (dotted)")
-        ax.set_xlabel("robot-steps (millions)")
-        ax.set_ylabel("fitness (eq 13)")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
+                axes[1, col].plot(x, best, color=colours[case, variant], ls=style, lw=1.3)
+        for row, what in enumerate(("mean trial fitness", "best-so-far, re-evaluated")):
+            ax = axes[row, col]
+            if task in ceiling:
+                ax.axhline(ceiling[task], color="black", ls="-.", lw=1.0)
+                ax.annotate(f"ceiling {ceiling[task]:.3f}", (0.01, ceiling[task]), fontsize=8,
+                            xycoords=("axes fraction", "data"), va="bottom")  # fmt: skip
+            ax.set_title(f"{task}: {what}", fontsize=10)
+            ax.set_xlabel("robot-steps (millions)")
+            ax.set_ylabel("fitness (eq 13)")
+            ax.grid(alpha=0.3)
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.12, 1, 1))
     fig.savefig(out, dpi=90)
 
 
