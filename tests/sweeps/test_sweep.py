@@ -184,10 +184,16 @@ def _command(out: Path, quiet: bool = True) -> list[str]:
             "--out", str(out), "-j", "2", *(["-q"] if quiet else [])]  # fmt: skip
 
 
+def _default_sigint() -> None:
+    """Ctrl-C as a terminal delivers it, also where the suite runs with SIGINT ignored (a
+    shell's background job inherits SIG_IGN, and a program keeps an ignored SIGINT ignored)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(out: Path, quiet: bool = True) -> subprocess.Popen:
     return subprocess.Popen(
         _command(out, quiet), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-        start_new_session=True,
+        start_new_session=True, preexec_fn=_default_sigint,
     )  # fmt: skip
 
 
