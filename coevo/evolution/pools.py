@@ -49,7 +49,7 @@ def breed(
     soft_scale: float,
     init_sigma: float,
 ) -> np.ndarray:
-    """The next generation of one pool (``docs/choices.md``, co-evolution).
+    """The next generation of one pool (docs/method.md §5, co-evolution).
 
     The ``elites`` best are copied unchanged. Every other child: parent 1 by roulette; with
     ``p_crossover`` a second parent by roulette and eq (19), else a copy of parent 1; then with
