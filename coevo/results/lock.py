@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import time
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -19,18 +20,22 @@ except ImportError:  # not POSIX: no folder locks
 
 
 @contextlib.contextmanager
-def locked(path: Path) -> Iterator[None]:
-    """Hold the lock of a run folder (RunBusy if another process holds it). The lock file names
-    the holder's pid."""
+def locked(path: Path, wait: float = 0.0) -> Iterator[None]:
+    """Hold the lock of a run folder (RunBusy if another process still holds it after ``wait``
+    seconds). The lock file names the holder's pid."""
     lock = lock_path(path)
     lock.parent.mkdir(parents=True, exist_ok=True)
     fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o644)
     try:
-        if fcntl is not None:
+        deadline = time.monotonic() + wait
+        while fcntl is not None:
             try:
                 fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
             except BlockingIOError:
-                raise RunBusy(f"{path} is being written by another coevo process") from None
+                if time.monotonic() >= deadline:
+                    raise RunBusy(f"{path} is being written by another coevo process") from None
+                time.sleep(0.02)
         os.ftruncate(fd, 0)
         os.write(fd, f"{os.getpid()}\n".encode())
         yield

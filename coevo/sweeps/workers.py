@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,7 +19,9 @@ from coevo.errors import RunBusy, Stopped, SweepError
 from coevo.job import Job
 from coevo.job import execute as execute_job
 from coevo.results.durable import disk_full
-from coevo.results.lock import holder, wait_free
+from coevo.results.layout import MANIFEST, lock_path
+from coevo.results.lock import holder, locked, wait_free
+from coevo.results.state import finish
 
 
 @dataclass
@@ -156,9 +159,25 @@ def execute(
             if not kernel.is_compiled(task):
                 prepare(task, announce)
     per_worker = threads_per_worker(n_jobs, threads) if not scheduler else (threads or 1)
-    by_path = {str(j.path): j for j in jobs}
+    try:
+        return _run(list(jobs), backend, scheduler, n_jobs, per_worker, force, on_outcome, on_wait)
+    except KeyboardInterrupt:
+        settle(jobs)
+        raise
+
+
+def _run(
+    pending: list[Job],
+    backend: str,
+    scheduler: str | None,
+    n_jobs: int,
+    per_worker: int,
+    force: bool,
+    on_outcome: Callable[[Outcome], None] | None,
+    on_wait: Callable[[int], None] | None,
+) -> list[Outcome]:
+    by_path = {str(j.path): j for j in pending}
     outcomes: list[Outcome] = []
-    pending = list(jobs)
     with _backend(backend, scheduler, n_jobs) as n:
         while pending:
             busy = []
@@ -184,6 +203,24 @@ def execute(
                 wait_free(Path(outcome.path))
             pending, force = [by_path[o.path] for o in busy], False
     return outcomes
+
+
+def settle(jobs: Sequence[Job], timeout: float = 10.0) -> None:
+    """After an interruption: wait (up to ``timeout`` seconds in all) for the runs in flight to
+    stop, which drops their locks, and name the tables of a run that was swapped in but whose
+    tables were not yet named (a worker stopped between the two steps of
+    [`coevo.results.state.publish`][]), so that every run folder holding a manifest is complete
+    and the count of finished runs is final."""
+    deadline = time.monotonic() + timeout
+    for job in jobs:
+        if not lock_path(job.path).exists():
+            continue  # never started
+        try:
+            with locked(job.path, wait=max(0.0, deadline - time.monotonic())):
+                if (job.path / MANIFEST).exists():
+                    finish(job.path)
+        except RunBusy:  # another coevo process is writing it: its own business
+            pass
 
 
 def _stream(jobs: Sequence[Job], n: int, backend: str, threads: int, force: bool):

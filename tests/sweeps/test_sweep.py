@@ -374,3 +374,40 @@ def test_evolved_structures_and_assessment_sweep_alike_with_one_or_two_jobs(tmp_
     assert r.generations[on].best_so_far.notna().all()
     assert r.generations[~on].best_so_far.isna().all()  # the column only in the runs with it
     assert "ind_structure" in r.trials.columns
+
+
+def test_settle_names_the_tables_of_a_run_stopped_between_swap_and_naming(tmp_path):
+    """A worker stopped after the swap and before its tables were named leaves a manifest beside
+    ``X.parquet.part``; after an interruption the sweep names them, so whatever holds a manifest
+    is complete and the printed count of finished runs is the count on disk."""
+    import multiprocessing
+
+    from coevo.results.layout import PART
+    from coevo.results.lock import locked
+    from coevo.sweeps.workers import settle
+
+    args = ("case=hand_fixed", "seeds=0-1", *TINY, "--out", str(tmp_path), "-j", "1", "-q")
+    assert sweep(*args).exit_code == 0
+    jobs = plan(desugar_seeds(["case=hand_fixed", "seeds=0-1", *TINY]), tmp_path)
+    half = jobs[0].path
+    for table in half.glob("*.parquet"):
+        table.rename(table.with_name(table.name + PART))
+    assert jobs[0].status() == "damaged"
+    ready, release = multiprocessing.Event(), multiprocessing.Event()
+
+    def hold() -> None:  # another coevo process writing the second run
+        with locked(jobs[1].path):
+            ready.set()
+            release.wait(30)
+
+    other = multiprocessing.get_context("fork").Process(target=hold)
+    other.start()
+    try:
+        assert ready.wait(30)
+        t0 = time.monotonic()
+        settle(jobs, timeout=0.5)
+        assert 0.4 < time.monotonic() - t0 < 5  # waited for the held lock, then gave up on it
+    finally:
+        release.set()
+        other.join()
+    assert [job.status() for job in jobs] == ["complete", "complete"]
