@@ -20,11 +20,13 @@ def assess_stream(cfg, generation: int) -> np.random.Generator:
     return stream(cfg.seed, "assess", generation)
 
 
-def assess(cfg, task, mask, structures, alpha, prior_table, one: np.random.Generator) -> float:
+def assess(cfg, task, mask, structures, alpha, prior_table, one: np.random.Generator,
+           q=None) -> float:  # fmt: skip
     """The mean trial fitness (eq 13) of one behaviour set (its percept ``mask``) on ``ga.assess``
     fresh trials drawn from ``one`` (the generation's [`assess_stream`][]): with ``structures``
     (one a robot) when the structure is not learned, else learning them from the generation's
-    start (``prior_table``, if any), as its trial did."""
+    start (``prior_table``, if any), as its trial did. With learned behaviours, ``q`` (R, n, W, 2):
+    the team's tables, frozen (docs/method.md §10), instead of ``mask``."""
     g, st, sim = cfg.ga, cfg.structure, cfg.simulator
     rngs = dict.fromkeys(("world", "search", "ties", "explore"), one)  # in that order
     learn = st.mode == Mode.learned
@@ -38,6 +40,7 @@ def assess(cfg, task, mask, structures, alpha, prior_table, one: np.random.Gener
         if st.search == Search.stochastic:
             inject_candidate(draws.candidates, prior_structure(prior_table, permutations(task.n)))
     masks = np.repeat(np.asarray(mask)[None], g.assess, axis=0)
+    frozen = {} if q is None else {"q": np.repeat(np.asarray(q)[None], g.assess, axis=0)}
     life = evaluate(task, sim, masks, draws, alpha, learn=learn, fixed=structures,
-                    epsilon=st.epsilon, exact=exact, prior=start)  # fmt: skip
+                    epsilon=st.epsilon, exact=exact, prior=start, **frozen)  # fmt: skip
     return float(trial_fitness(life.episode_reward, g.fitness_episodes).mean())

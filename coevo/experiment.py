@@ -11,8 +11,10 @@ modules.
 The hand-designed cases run the same loop with the behaviours of Table 2 and no breeding. The
 alternatives of ``ga.method`` (docs/method.md §8) change only the draw and the breeding: ``joint``
 keeps one pool of whole behaviour sets ([`coevo.evolution.joint`][]), ``random`` draws fresh sets
-every trial and breeds none ([`coevo.evolution.random_search`][]). The run returns its tables;
-writing them is [`coevo.results`][]' job.
+every trial and breeds none ([`coevo.evolution.random_search`][]). With learned behaviours
+(``behaviours.kind=learned``, docs/method.md §10) nothing evolves: trial t of every generation is
+the same team living on, its robots' behaviour tables (and structure tables) carried from one
+generation to the next. The run returns its tables; writing them is [`coevo.results`][]' job.
 """
 
 from __future__ import annotations
@@ -50,14 +52,11 @@ from coevo.evolution.structures import (
 from coevo.lifetime import (
     draw_lifetimes,
     evaluate,
-    kernel_module,
     prepare,
-    replay,
     set_threads,
-    trace_names,
 )
+from coevo.run_tables import Columns, champion_of, generation_stats, names_of, trials_table
 from coevo.streams import generation_streams, stream
-from coevo.tasks.contract import Task
 
 GENERATION_COLUMNS = [
     "generation", "fitness_mean", "fitness_std", "fitness_best", "fitness_min", "fitness_median",
@@ -65,9 +64,6 @@ GENERATION_COLUMNS = [
 ]  # fmt: skip
 # with ga.assess > 0 (docs/method.md §9), after the columns above
 ASSESS_COLUMNS = ["assessed", "best_so_far", "assess_robot_steps"]
-
-
-Columns = dict[str, np.ndarray]  # a table: ordered columns of equal length (2-D: a list column)
 
 
 @dataclass
@@ -125,14 +121,15 @@ def run(
     states, state_of_percept = task.states(sim), task.state_of_percept(sim)
     width = max(states)
     evolve = cfg.behaviours.kind == Kind.evolved
+    learned = cfg.behaviours.kind == Kind.learned  # docs/method.md §10: one long lifetime a team
     method = g.method if evolve else None  # ga.method: the hand behaviours are not searched
     breeds = method in (Method.esp, Method.joint)
     fixed = structure_index(task.index(st.order), perms)
     alpha = alpha_schedule(st.alpha0, st.alpha_decay, g.episodes)
     steps_per_generation = g.trials * g.episodes * task.robots * sim.steps
-    names = _names(task, perms)
+    names = names_of(task, perms)
     learn = st.mode == Mode.learned
-    inherit = learn and st.prior == Prior.inherited  # structure.prior (docs/beyond.md)
+    inherit = learn and st.prior == Prior.inherited and not learned  # docs/beyond.md
     tally = method == Method.esp and g.credit == Credit.lifetime  # needs the kernel's tally
     prior_table: np.ndarray | None = None  # the inherited table for the next generation
     evolved_structure = st.mode == Mode.evolved  # docs/method.md §9
@@ -155,6 +152,10 @@ def run(
     if evolved_structure:
         history["structure_ind"] = []
     kernel_seconds = 0.0
+    shape_q = (g.trials, task.robots, task.n, width, 2)
+    q_tables = np.zeros(shape_q) if learned else None  # each robot's behaviours (§10)
+    values = None  # the robots' V at the end of the last generation
+    lifetime_alpha = alpha_schedule(st.alpha0, st.alpha_decay, g.generations * g.episodes)
 
     for m in range(1, g.generations + 1):
         t0 = time.perf_counter()
@@ -179,6 +180,7 @@ def run(
             learn=learn,
             exact=exact,
             epsilon=st.epsilon,
+            behaviour_epsilon=cfg.behaviours.epsilon if learned else 0.0,
         )  # fmt: skip  (only the draws this lifetime uses: no number changes)
         prior = None
         start_table = prior_table  # the table this generation's newborns start from
@@ -187,13 +189,21 @@ def run(
             prior = np.broadcast_to(st.prior_weight * prior_table, shape)
             if st.search == Search.stochastic:
                 inject_candidate(draws.candidates, prior_structure(prior_table, perms))
+        living = {}  # learned behaviours: the team lives on from where it was (§10)
+        if learned:
+            living = dict(q=q_tables, beta=cfg.behaviours.alpha,
+                          behaviour_epsilon=cfg.behaviours.epsilon)  # fmt: skip
+            if learn and values is not None:
+                prior = values
         k0 = time.perf_counter()
         life = evaluate(
-            task, sim, masks, draws, alpha,
+            task, sim, masks, draws,
+            lifetime_alpha[(m - 1) * g.episodes : m * g.episodes] if learned else alpha,
             learn=learn, fixed=fixed, epsilon=st.epsilon, exact=exact, prior=prior,
-            credit_window=g.fitness_episodes if tally else None,
+            credit_window=g.fitness_episodes if tally else None, **living,
         )  # fmt: skip
         kernel_seconds += time.perf_counter() - k0
+        q_tables, values = life.q, life.values
         fitness = trial_fitness(life.episode_reward, g.fitness_episodes)  # eq (13)
         if inherit:
             prior_table = inherited_prior(life.values, fitness)
@@ -246,6 +256,8 @@ def run(
             best = int(np.argmax(fitness))
             one = assess_stream(cfg, m)
             args = (cfg, task, masks[best], life.structures[best, -1], alpha, start_table, one)
+            if learned:  # the team's behaviours, frozen (§10)
+                args = (*args, q_tables[best])
             assessed = assess(*args)  # chooses the incumbent
             row["assessed"] = assessed
             lifetimes = g.assess
@@ -256,6 +268,8 @@ def run(
                             "best_so_far": best_so_far,
                             "structures": life.structures[best, -1].tolist(),
                             "individuals": members[best].tolist()}  # fmt: skip
+                if learned:
+                    best_set["q"] = q_tables[best].tolist()
             row["best_so_far"] = best_so_far
             row["assess_robot_steps"] = lifetimes * g.episodes * task.robots * sim.steps
         row["seconds"] = a0 - t0  # the search's time (the assessment's is not)
@@ -264,7 +278,8 @@ def run(
         if on_generation is not None:
             on_generation({**row, "generations": g.generations})
 
-    champion, trajectory = _champion(cfg, task, names, tables, masks, members, fitness, life)
+    champion, trajectory = champion_of(cfg, task, names, tables, masks, members, fitness, life,
+                                     q_tables)  # fmt: skip
     if trial_structures is not None:
         champion["structure_individual"] = int(trial_structures[int(np.argmax(fitness))])
     if best_set is not None:
@@ -277,14 +292,14 @@ def run(
         "robot_steps": g.generations * steps_per_generation,
         "compile_seconds": compile_seconds,
     }
-    stats = _generation_stats(np.stack(history["fitness"]), np.stack(history["final"]), names)
+    stats = generation_stats(np.stack(history["fitness"]), np.stack(history["final"]), names)
     columns = GENERATION_COLUMNS + (ASSESS_COLUMNS if g.assess > 0 else [])
     generations = {
         c: stats[c] if c in stats else np.array([row[c] for row in rows]) for c in columns
     }
     tables = {
         "generations": generations,
-        "trials": _trials_table(history, g.trials, task, names),
+        "trials": trials_table(history, g.trials, task, names),
         "trajectory": trajectory,
     }
     return RunResult(tables, champion, timings)
@@ -303,22 +318,6 @@ def _credit(g, members: np.ndarray, fitness: np.ndarray, life) -> list[np.ndarra
     return [share_fitness(members[:, b], fitness, g.population) for b in range(n)]  # eq (14)
 
 
-@dataclass(frozen=True)
-class _Names:
-    """Display names of a task's structures and controlling behaviours."""
-
-    structures: np.ndarray  # (n!,) "A>B>C" for every structure, highest layer first
-    control: np.ndarray  # (n + 1,) behaviour names, then "none" (index -1)
-
-
-def _names(task: Task, perms: np.ndarray) -> _Names:
-    b = task.behaviours
-    return _Names(
-        np.array([">".join(b[i] for i in perm) for perm in perms]),
-        np.array([*b, "none"]),
-    )
-
-
 def _behaviour_sets(method, pools, hand, rng, g, states) -> tuple[np.ndarray, list]:
     """Each trial's behaviour set: the individual drawn from each pool ``(T, n)`` and the Q-tables
     ``[(T, states_b, 2)]``. ``esp``: one draw per pool; ``joint``: one individual (whole set) per
@@ -332,85 +331,3 @@ def _behaviour_sets(method, pools, hand, rng, g, states) -> tuple[np.ndarray, li
     draw = draw_sets if method == Method.joint else draw_trials
     members = draw(rng["draws"], g.trials, g.population, len(pools), g.sampling.value)
     return members, [pool[members[:, b]] for b, pool in enumerate(pools)]
-
-
-def _generation_stats(fitness: np.ndarray, final: np.ndarray, names: _Names) -> Columns:
-    """The generation table's statistics of every generation at once: ``fitness`` (G, T) trial
-    fitness, ``final`` (G, T, R) each robot's structure in its last episode."""
-    G, T = fitness.shape
-    S = len(names.structures)
-    keys = final.reshape(G, -1) + S * np.arange(G)[:, None]  # (generation, structure) pairs
-    counts = np.bincount(keys.ravel(), minlength=G * S).reshape(G, S)
-    return {
-        "fitness_std": fitness.std(axis=1, ddof=1) if T > 1 else np.zeros(G),
-        "fitness_min": fitness.min(axis=1),
-        "fitness_median": np.median(fitness, axis=1),
-        "structure_mode": names.structures[counts.argmax(axis=1)],
-        "structure_share": counts.max(axis=1) / final[0].size,
-    }
-
-
-def _trials_table(history: dict[str, list[np.ndarray]], trials: int, task, names) -> Columns:
-    members = np.concatenate(history["members"])
-    final = np.concatenate(history["final"])
-    generations = len(history["fitness"])
-    data: Columns = {
-        "generation": np.repeat(np.arange(1, generations + 1), trials),
-        "trial": np.tile(np.arange(trials), generations),
-    }
-    for b, name in enumerate(task.behaviours):
-        data[f"ind_{name}"] = members[:, b]
-    if "structure_ind" in history:  # the structure individual of each trial (§9)
-        data["ind_structure"] = np.concatenate(history["structure_ind"])
-    data["fitness"] = np.concatenate(history["fitness"])
-    for i in range(final.shape[1]):
-        data[f"structure_r{i}"] = names.structures[final[:, i]]
-    data["episode_reward"] = np.concatenate(history["ep"])  # (rows, episodes): a list column
-    return data
-
-
-def _champion(cfg, task, names, tables, masks, members, fitness, life):
-    """The best trial of the final generation, and one replayed episode of it (Fig. 4)."""
-    best = int(np.argmax(fitness))
-    structures = life.structures[best, -1]
-    perms = permutations(task.n)
-    champion = {
-        "case": cfg.case,
-        "seed": cfg.seed,
-        "generation": cfg.ga.generations,
-        "trial": best,
-        "fitness": float(fitness[best]),
-        "behaviour_order": list(task.behaviours),
-        "behaviours": {
-            name: {
-                "individual": int(members[best, b]),
-                "q": np.asarray(tables[b][best]).tolist(),
-                "activity": greedy_activity(tables[b][best]).tolist(),
-            }
-            for b, name in enumerate(task.behaviours)
-        },
-        "structures": [[task.behaviours[b] for b in perms[p]] for p in structures],
-        "values": life.values[best].tolist(),
-    }
-    module = kernel_module(task)
-    world = module.draw_world(stream(cfg.seed, "replay"), 1, 1, cfg.simulator)
-    rec = replay(task, cfg.simulator, masks[best], structures, world)
-    steps, robots = rec["ctrl"].shape
-    layer = rec["ctrl"]  # (steps, R) controlling layer, -1 for none
-    behaviour = perms[structures][np.arange(robots), np.maximum(layer, 0)]
-    behaviour = np.where(layer >= 0, behaviour, -1)
-    data: Columns = {
-        "step": np.repeat(np.arange(steps), robots),
-        "robot": np.tile(np.arange(robots), steps),
-    }
-    for j, name in enumerate(trace_names(task)):
-        data[name] = rec["trace"][:, :, j].ravel()
-    data["layer"] = layer.ravel()
-    data["controlling"] = names.control[behaviour.ravel()]
-    data["reward"] = rec["reward"].ravel()
-    if hasattr(module, "trajectory"):
-        data = module.trajectory(data, cfg.simulator)
-    labels = getattr(module, "WORLD", [f"world{i}" for i in range(len(world))])
-    replayed = {name: np.asarray(a)[0, 0].tolist() for name, a in zip(labels, world, strict=False)}
-    champion["replay"] = {**replayed, "episode_reward": rec["episode_reward"]}
-    return champion, data

@@ -18,7 +18,7 @@ import math
 import os
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 from typing import NamedTuple
 
 import numpy as np
@@ -39,6 +39,9 @@ class Draws:
     tie_u: np.ndarray  # (T, E, R) U[0,1) tie-breaks of the exact search
     eps_u: np.ndarray  # (T, E, R) U[0,1) epsilon-greedy draws
     eps_pick: np.ndarray  # (T, E, R) the random structure taken when exploring
+    # (T, E, S, R, n) U[0,1) exploration draws of learned behaviours (docs/method.md §10); else
+    # (T, 0, 0, 0, 0)
+    beh_u: np.ndarray = field(default_factory=lambda: np.zeros((0, 0, 0, 0, 0)))
 
     def subset(self, trials) -> Draws:
         """The draws of some trials (an index array or slice), contiguous."""
@@ -60,6 +63,7 @@ class Lifetimes:
     values: np.ndarray  # (T, R, n, n) each robot's final Zero-Order table V[layer, behaviour]
     credit_sum: np.ndarray  # (T, n) rewards received while each behaviour controlled (window)
     credit_steps: np.ndarray  # (T, n) robot-steps each behaviour controlled (window)
+    q: np.ndarray | None = None  # (T, R, n, W, 2) learned behaviours' final tables (§10)
 
 
 class Inputs(NamedTuple):
@@ -82,6 +86,11 @@ class Inputs(NamedTuple):
     exact: bool  # the exact search (else the stochastic one)
     window: int  # credit is tallied from this episode on
     tally: bool  # tally each behaviour's rewards while it controls
+    sop: np.ndarray  # (n, P) int64 each behaviour's own state at each joint percept
+    beh_u: np.ndarray  # (T, E, S, R, n) exploration draws of learned behaviours, or empty
+    qlearn: bool  # the behaviours are learned in the lifetime (docs/method.md §10): ``out.Q``
+    beta: float  # their learning rate (behaviours.alpha)
+    beh_epsilon: float  # their exploration rate (behaviours.epsilon)
 
 
 class Outputs(NamedTuple):
@@ -90,6 +99,7 @@ class Outputs(NamedTuple):
     ep_reward: np.ndarray  # (T, E) mean team reward per step of each episode
     structures: np.ndarray  # (T, E, R) int64
     V: np.ndarray  # (T, R, n, n) the robots' Zero-Order tables (their initial values on entry)
+    Q: np.ndarray  # (T, R, n, W, 2) learned behaviours' tables (initial on entry), or (0, ...)
     credit_sum: np.ndarray  # (T, n)
     credit_steps: np.ndarray  # (T, n) int64
     trace: np.ndarray  # (S+1, R, len(TRACE)) the replayed episode (empty when not replaying)
@@ -123,7 +133,7 @@ def trace_names(task: Task) -> tuple[str, ...]:
 def draw_lifetimes(
     rngs: dict[str, np.random.Generator], task: Task, params, trials: int, episodes: int,
     candidates: int, *, learn: bool = True, exact: bool | None = None,
-    epsilon: float | None = None,
+    epsilon: float | None = None, behaviour_epsilon: float = 0.0,
 ) -> Draws:  # fmt: skip
     """Draw a batch's randomness, each kind from its own stream (common random numbers: the task's
     draws do not depend on the search settings, nor the candidates on the task).
@@ -131,7 +141,9 @@ def draw_lifetimes(
     Draws a lifetime cannot use are skipped (zeros in their place): all but the task's with a
     fixed structure, the candidates with the exact search (``exact=True``), the tie-breaks with
     the stochastic one (``exact=False``), the exploration draws when ``epsilon=0``. Each kind
-    comes from its own stream, so skipping one changes no other number. ``None``: draw it."""
+    comes from its own stream, so skipping one changes no other number. ``None``: draw it.
+    ``behaviour_epsilon`` > 0: the exploration draws of learned behaviours (docs/method.md §10),
+    from the ``behaviours`` stream."""
     shape = (trials, episodes, task.robots)
     n_structures = math.factorial(task.n)
     world = kernel_module(task).draw_world(rngs["world"], trials, episodes, params)
@@ -148,6 +160,9 @@ def draw_lifetimes(
         eps_pick=rngs["explore"].integers(0, n_structures, shape, dtype=np.int64)
         if explore
         else np.zeros(shape, np.int64),
+        beh_u=rngs["behaviours"].random((*shape[:2], int(params.steps), task.robots, task.n))
+        if behaviour_epsilon > 0.0
+        else np.zeros((trials, 0, 0, 0, 0)),
     )
 
 
@@ -169,14 +184,17 @@ def _fixed(fixed, trials: int, robots: int) -> np.ndarray:
 
 
 def _inputs(task, params, masks, draws: Draws, alpha, *, learn, fixed, epsilon, exact,
-            window, tally) -> Inputs:  # fmt: skip
+            window, tally, qlearn=False, beta=0.0, behaviour_epsilon=0.0) -> Inputs:  # fmt: skip
     T, _, R = draws.tie_u.shape
     n = task.n
+    sop = task.state_of_percept(params) if qlearn else np.zeros((n, 0))
     return Inputs(
         np.ascontiguousarray(masks, dtype=np.uint8), draws.candidates, draws.tie_u, draws.eps_u,
         draws.eps_pick, _fixed(fixed, T, R), np.ascontiguousarray(alpha, np.float64),
         permutations(n), value_offsets(n), controller_codes(n), int(params.steps), bool(learn),
         float(epsilon), bool(exact), int(window), bool(tally),
+        np.ascontiguousarray(sop, np.int64), np.ascontiguousarray(draws.beh_u, np.float64),
+        bool(qlearn), float(beta), float(behaviour_epsilon),
     )  # fmt: skip
 
 
@@ -194,13 +212,19 @@ def evaluate(
     prior: np.ndarray | None = None,
     credit_window: int | None = None,
     block: int | None = None,
+    q: np.ndarray | None = None,
+    beta: float = 0.0,
+    behaviour_epsilon: float = 0.0,
 ) -> Lifetimes:
     """Run every trial's lifetime. ``masks`` (T, P): one behaviour set a trial; ``fixed``: the
     structure (a row index of ``permutations(n)``; one, one a robot, or ``(T, R)``) used when
     ``learn`` is False; ``prior`` (T, R, n, n): the robots' initial V (zeros when None); with
     ``credit_window`` = w, each behaviour's rewards while controlling are summed over the last w
     episodes. ``block``: trials a kernel block steps together (default: the task's); the numbers
-    depend neither on it nor on the number of threads."""
+    depend neither on it nor on the number of threads. With ``q`` (T, R, n, W, 2), each robot's
+    initial behaviour tables, the behaviours are learned in the lifetime (docs/method.md §10; at
+    rate ``beta``, exploring with ``behaviour_epsilon`` from ``draws.beh_u``) and ``masks`` is
+    not read; their final tables are ``.q``."""
     from coevo.kernel import module_for
 
     T, E, R = draws.tie_u.shape
@@ -212,11 +236,14 @@ def evaluate(
         values=values,
         credit_sum=np.zeros((T, n)),
         credit_steps=np.zeros((T, n), dtype=np.int64),
+        q=None if q is None else np.array(q, np.float64, order="C"),
     )
     inp = _inputs(task, params, masks, draws, alpha, learn=learn, fixed=fixed, epsilon=epsilon,
-                  exact=exact, window=E - (credit_window or 0),
-                  tally=credit_window is not None)  # fmt: skip
-    written = Outputs(out.episode_reward, out.structures, out.values, out.credit_sum,
+                  exact=exact, window=E - (credit_window or 0), tally=credit_window is not None,
+                  qlearn=q is not None, beta=beta,
+                  behaviour_epsilon=behaviour_epsilon)  # fmt: skip
+    tables = out.q if out.q is not None else np.zeros((0, R, n, 1, 2))
+    written = Outputs(out.episode_reward, out.structures, out.values, tables, out.credit_sum,
                       out.credit_steps, np.zeros((0, R, 0)), np.zeros((0, R), np.int64),
                       np.zeros((0, R)))  # fmt: skip
     limit = getattr(kernel_module(task), "BLOCK", 64)
@@ -225,10 +252,11 @@ def evaluate(
     return out
 
 
-def replay(task: Task, params, mask: np.ndarray, structures, world: tuple) -> dict:
+def replay(task: Task, params, mask: np.ndarray, structures, world: tuple, q=None) -> dict:
     """One episode of a finished agent with frozen structures (no learning), recorded step by step.
 
-    ``mask`` (P,), ``structures`` (R,) rows of ``permutations(n)``, ``world`` the task's draws of
+    ``mask`` (P,), or with learned behaviours ``q`` (R, n, W, 2) each robot's frozen tables
+    (greedy, eq 16), ``structures`` (R,) rows of ``permutations(n)``, ``world`` the task's draws of
     one trial and one episode (each array of leading shape (1, 1)). Returns arrays over steps
     0..S: ``trace`` (S+1, R, len(TRACE)), ``ctrl`` (S+1, R: at step k the layer that controlled,
     -1 for none; -1 at step 0) and ``reward`` (S+1, R; 0 at step 0); plus ``episode_reward``.
@@ -240,9 +268,11 @@ def replay(task: Task, params, mask: np.ndarray, structures, world: tuple) -> di
     draws = Draws(tuple(np.ascontiguousarray(a) for a in world), np.zeros((*shape, 1), np.int64),
                   np.zeros(shape), np.ones(shape), np.zeros(shape, np.int64))  # fmt: skip
     inp = _inputs(task, params, np.asarray(mask)[None], draws, np.zeros(1), learn=False,
-                  fixed=structures, epsilon=0.0, exact=False, window=1, tally=False)  # fmt: skip
+                  fixed=structures, epsilon=0.0, exact=False, window=1, tally=False,
+                  qlearn=q is not None)  # fmt: skip
+    tables = np.zeros((0, R, n, 1, 2)) if q is None else np.array(np.asarray(q)[None], np.float64)
     written = Outputs(np.zeros((1, 1)), np.zeros(shape, np.int64), np.zeros((1, R, n, n)),
-                      np.zeros((1, n)), np.zeros((1, n), np.int64),
+                      tables, np.zeros((1, n)), np.zeros((1, n), np.int64),
                       np.zeros((S + 1, R, len(trace_names(task)))),
                       np.zeros((S + 1, R), np.int64), np.zeros((S + 1, R)))  # fmt: skip
     module_for(task).evaluate(1, inp, draws.world, kernel_params(task, params), written)

@@ -46,13 +46,28 @@ def choose(V, structures, candidates, tie_u, eps_u, eps_pick, epsilon, exact) ->
     return best_p
 
 
+def acts(activity, q, u, epsilon, i, b, s) -> bool:
+    """Whether behaviour b acts in its state s: its activity table, or with learned behaviours
+    (docs/method.md §10) robot i's own table ``q[i][b][s]`` (eq 16), explored with probability
+    ``epsilon`` (``u`` its draw; acting or not at even odds)."""
+    if q is None:
+        return bool(activity[b][s])
+    act = q[i][b][s][0] >= q[i][b][s][1]
+    if u is not None and u < epsilon:
+        act = u < 0.5 * epsilon
+    return act
+
+
 def lifetime(ref, sim, activity, world, t, draws, *, learn, fixed, epsilon, exact, alpha, V,
-             window):  # fmt: skip
+             window, q=None, beta=0.0, behaviour_epsilon=0.0):  # fmt: skip
     """Trial ``t``. ``activity[b][s]`` is 1 where behaviour b acts in its state s; ``V`` the robots'
     initial Zero-Order tables (changed in place). Returns the per-episode mean team reward, the
     structure of each robot in each episode, and each behaviour's summed reward and robot-steps
-    while controlling from episode ``window`` on."""
-    n = len(activity)
+    while controlling from episode ``window`` on. With ``q`` (robot, behaviour, state, 2; changed
+    in place) the behaviours are learned instead (docs/method.md §10): a behaviour's value of
+    acting moves towards the reward where it controlled, its value of passing where it passed
+    and no layer above it acted."""
+    n = len(activity) if q is None else len(q[0])
     structures = list(permutations(range(n)))
     episodes, robots = draws.tie_u.shape[1], draws.tie_u.shape[2]
     credit_sum, credit_steps = [0.0] * n, [0] * n
@@ -71,14 +86,18 @@ def lifetime(ref, sim, activity, world, t, draws, *, learn, fixed, epsilon, exac
         state = ref.reset(world, t, e, sim)
         total = 0.0
         for k in range(1, sim.steps + 1):
-            controlling = []
+            controlling, seen = [], []
             for i in range(robots):  # the highest layer whose behaviour acts controls
-                ctrl = -1
+                ctrl, own = -1, []
                 for layer, b in enumerate(T[i]):
-                    if activity[b][ref.behaviour_state(state, i, b, sim)]:
+                    s = ref.behaviour_state(state, i, b, sim)
+                    own.append(s)
+                    u = draws.beh_u[t, e, k - 1, i, b] if draws.beh_u.shape[1] else None
+                    if acts(activity, q, u, behaviour_epsilon, i, b, s):
                         ctrl = layer
                         break
                 controlling.append(ctrl)
+                seen.append(own)
             for i in range(robots):  # every robot acted on what it saw after step k-1
                 if controlling[i] >= 0:
                     ref.act(state, i, T[i][controlling[i]], sim)
@@ -92,6 +111,11 @@ def lifetime(ref, sim, activity, world, t, draws, *, learn, fixed, epsilon, exac
                     for layer, b in enumerate(T[i]):
                         hit = 1.0 if layer == controlling[i] else 0.0
                         V[i][layer][b] = (1 - a) * V[i][layer][b] + a * r * hit
+                if q is not None and beta > 0.0:  # every layer down to the controller (§10)
+                    for layer, s in enumerate(seen[i]):
+                        choice = 0 if layer == controlling[i] else 1
+                        cell = q[i][T[i][layer]][s]
+                        cell[choice] += beta * (r - cell[choice])
                 if e >= window and controlling[i] >= 0:
                     b = T[i][controlling[i]]
                     credit_sum[b] += r
@@ -102,7 +126,8 @@ def lifetime(ref, sim, activity, world, t, draws, *, learn, fixed, epsilon, exac
 
 
 def evaluate(task, sim, activity, draws, alpha, *, learn, fixed=0, epsilon=0.0, exact=False,
-             prior=None, credit_window=None):  # fmt: skip
+             prior=None, credit_window=None, q=None, beta=0.0,
+             behaviour_epsilon=0.0):  # fmt: skip
     """Every trial of a batch, one after the other: the contract of [`coevo.lifetime.evaluate`][]
     but taking per-behaviour activity tables ``(T, n, states)`` instead of percept masks."""
     from coevo.lifetime import Lifetimes
@@ -115,16 +140,20 @@ def evaluate(task, sim, activity, draws, alpha, *, learn, fixed=0, epsilon=0.0, 
     values = np.zeros((T, R, n, n)) if prior is None else np.array(prior, dtype=np.float64)
     out = Lifetimes(
         np.zeros((T, E)), np.zeros((T, E, R), np.int64), values, np.zeros((T, n)),
-        np.zeros((T, n), np.int64),
+        np.zeros((T, n), np.int64), None if q is None else np.array(q, dtype=np.float64),
     )  # fmt: skip
     world = tuple(a.tolist() for a in draws.world)
     for t in range(T):
         V = out.values[t].tolist()
+        tables = None if out.q is None else out.q[t].tolist()
         rewards, structures, credit_sum, credit_steps = lifetime(
-            ref, sim, np.asarray(activity[t]).tolist(), world, t, draws, learn=learn,
-            fixed=fixed[t].tolist(), epsilon=epsilon, exact=exact, alpha=list(alpha), V=V,
-            window=E - (credit_window or 0) if credit_window else E,
+            ref, sim, None if activity is None else np.asarray(activity[t]).tolist(), world, t,
+            draws, learn=learn, fixed=fixed[t].tolist(), epsilon=epsilon, exact=exact,
+            alpha=list(alpha), V=V, window=E - (credit_window or 0) if credit_window else E,
+            q=tables, beta=beta, behaviour_epsilon=behaviour_epsilon,
         )  # fmt: skip
+        if tables is not None:
+            out.q[t] = tables
         out.episode_reward[t] = rewards
         out.structures[t] = structures
         out.values[t] = V

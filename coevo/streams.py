@@ -14,10 +14,11 @@ import numpy as np
 
 # A new stream goes at the end: a stream's seed holds its index, so the others keep theirs.
 # ``structures``: the evolved structure pool (docs/method.md §9); ``assess``: the re-evaluation
-# of each generation's best set (``ga.assess``).
+# of each generation's best set (``ga.assess``); ``behaviours``: the exploration of learned
+# behaviours (docs/method.md §10).
 STREAMS = (
     "init", "breed", "draws", "world", "search", "ties", "explore", "replay", "structures",
-    "assess",
+    "assess", "behaviours",
 )  # fmt: skip
 
 

@@ -15,6 +15,8 @@ CASE_LABELS = {  # as in the caption of the paper's Fig. 3
     "hand_fixed": "4) hand-designed beh. & str.",
     "evolve_evolve": "beh. evolution & str. evolution",  # docs/method.md §9
     "hand_evolve": "hand-designed beh. & str. evolution",
+    "learn_fixed": "beh. learning & hand-designed str.",  # docs/method.md §10
+    "learn_learn": "beh. learning & str. learning",
 }
 CASE_COLOURS = {  # fixed per case (matplotlib's first four), whatever else is in the results
     "evolve_learn": "#1f77b4",
@@ -23,6 +25,8 @@ CASE_COLOURS = {  # fixed per case (matplotlib's first four), whatever else is i
     "hand_fixed": "#d62728",
     "evolve_evolve": "#9467bd",
     "hand_evolve": "#8c564b",
+    "learn_fixed": "#e377c2",
+    "learn_learn": "#17becf",
 }
 _OTHER_COLOURS = ("#7f7f7f", "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#9467bd")
 

@@ -43,6 +43,8 @@ STRUCTURE_POOL_KEYS = (
     "ga.mutation_off_after", "ga.adapt.eta", "ga.adapt.theta", "ga.adapt.kappa",
     "ga.adapt.gamma", "ga.adapt.l1", "ga.adapt.l2",
 )  # fmt: skip
+# Keys of behaviour learning (docs/method.md §10): they only act when the behaviours are learned.
+BEHAVIOUR_LEARNING_KEYS = ("behaviours.alpha", "behaviours.epsilon")
 # Keys of structure learning: they only act when the structure is learned.
 LEARNING_KEYS = (
     "structure.search", "structure.candidates", "structure.epsilon", "structure.alpha0",
@@ -82,6 +84,11 @@ def ignored(config: dict) -> dict[str, str]:
             for key in MUTATION_KEYS:
                 if key in STRUCTURE_POOL_KEYS:
                     out[key] = "ga.mutation_off_after=0: no generation is bred with mutation"
+    elif config["behaviours"]["kind"] == "learned":
+        for key in EVOLUTION_KEYS:
+            out[key] = f"case {case} learns its behaviours: nothing evolves"
+        for key in ("structure.prior", "structure.prior_weight"):
+            out[key] = f"case {case}'s robots keep their own tables for the whole run"
     elif ga.get("method", "esp") == "random":
         for key in EVOLUTION_KEYS:
             if key not in RANDOM_KEYS:
@@ -108,6 +115,9 @@ def ignored(config: dict) -> dict[str, str]:
                 out[key] = "structure.epsilon=1 draws every episode's structure at random"
         elif st["search"] == "exact":
             out["structure.candidates"] = "structure.search=exact tries every structure"
+    if config["behaviours"]["kind"] != "learned":
+        for key in BEHAVIOUR_LEARNING_KEYS:
+            out[key] = f"case {case} does not learn its behaviours"
     # The options beyond the paper (docs/beyond.md): each weight acts only with its rule.
     if st.get("prior", "none") != "inherited":
         out.setdefault("structure.prior_weight", "structure.prior is not inherited")

@@ -21,6 +21,7 @@ class Kind(StrEnum):
 
     evolved = "evolved"  # co-evolved Q-tables, one genetic pool per kind (Section III)
     hand = "hand"  # the hand-designed behaviours (Table 2)
+    learned = "learned"  # each robot learns its behaviours' tables in its lifetime (§10)
 
 
 class Mode(StrEnum):
@@ -62,7 +63,9 @@ class Prior(StrEnum):
 
 @dataclass
 class BehavioursConf:
-    kind: Kind = Kind.evolved  # evolved Q-tables, or the hand-designed Table 2
+    kind: Kind = Kind.evolved  # evolved Q-tables, the hand-designed Table 2, or learned (§10)
+    alpha: float = 0.1  # learned: each behaviour's learning rate, Q += alpha * (r - Q)
+    epsilon: float = 0.1  # learned: a behaviour's chance to explore (acting or not at even odds)
 
 
 @dataclass
@@ -142,9 +145,13 @@ PAPER_CASES = {
     "hand_learn": Case("hand", "learned"),
     "hand_fixed": Case("hand", "fixed"),
 }
-# Every case: the paper's, then those with an evolved structure (docs/method.md §9).
+# Every case: the paper's, then those with an evolved structure (docs/method.md §9) and those
+# with learned behaviours (§10).
 CASES = {
     **PAPER_CASES,
     "evolve_evolve": Case("evolved", "evolved"),
     "hand_evolve": Case("hand", "evolved"),
+    # behaviours learned in the lifetime, no evolution (docs/method.md §10)
+    "learn_fixed": Case("learned", "fixed"),
+    "learn_learn": Case("learned", "learned"),
 }

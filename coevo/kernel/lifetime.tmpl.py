@@ -52,7 +52,8 @@ def lifetimes(lo, hi, inp, world, p, out, trace, trace_ctrl, trace_reward):
     learn, fixed, epsilon, exact, alpha = inp.learn, inp.fixed, inp.epsilon, inp.exact, inp.alpha
     perms, offsets, codes, steps = inp.perms, inp.offsets, inp.codes, inp.steps
     window, tally = inp.window, inp.tally
-    ep_reward, structures, V = out.ep_reward, out.structures, out.V
+    qlearn, sop, beh_u, beta, beh_eps = inp.qlearn, inp.sop, inp.beh_u, inp.beta, inp.beh_epsilon
+    ep_reward, structures, V, Q = out.ep_reward, out.structures, out.V, out.Q
     credit_sum, credit_steps = out.credit_sum, out.credit_steps
     B = hi - lo
     E = ep_reward.shape[1]
@@ -61,7 +62,8 @@ def lifetimes(lo, hi, inp, world, p, out, trace, trace_ctrl, trace_reward):
     masks_n = 1 << n
     P = masks.shape[1]
     K = cand.shape[3]
-    direct = P <= DIRECT
+    direct = P <= DIRECT and not qlearn  # learned behaviours: the activity changes every step
+    explore = beh_u.shape[1] > 0  # behaviours.epsilon > 0: the exploration draws
     state = task.new_state(B)
     layer_behaviour = np.empty((R, B, n), np.int64)  # T_i(l) of every robot in this episode
     # percept (direct) or activity mask -> layer * 16 + behaviour of the controller, or -1
@@ -158,7 +160,19 @@ def lifetimes(lo, hi, inp, world, p, out, trace, trace_ctrl, trace_reward):
             else:
                 for i in range(R):
                     for b in range(B):
-                        cd = np.int64(code[i, b, masks[lo + b, percept[i, b]]])
+                        x = percept[i, b]
+                        if qlearn:  # each behaviour's own choice, eq (16) or exploring (§10)
+                            m = 0
+                            for beh in range(n):
+                                q = Q[lo + b, i, beh, sop[beh, x]]
+                                act = q[0] >= q[1]
+                                if explore:
+                                    u = beh_u[lo + b, e, k - 1, i, beh]
+                                    act = (u < 0.5 * beh_eps) if u < beh_eps else act
+                                m |= np.int64(act) << beh
+                        else:
+                            m = np.int64(masks[lo + b, x])
+                        cd = np.int64(code[i, b, m])
                         ctrl[i, b] = cd >> 4
                         behaviour[i, b] = (cd & 15) | (cd >> 63)
             task.step(state, world, lo, e, k, p, behaviour, reward)
@@ -198,6 +212,15 @@ def lifetimes(lo, hi, inp, world, p, out, trace, trace_ctrl, trace_reward):
                     for j in range(R * B):
                         hit = a * reward_flat[j] if ctrl_flat[j] == layer else 0.0
                         w_l[j] = keep * w_l[j] + hit
+            if qlearn and beta > 0.0:  # each behaviour's table, where its choice mattered (§10)
+                for i in range(R):
+                    for b in range(B):
+                        c, x, r = ctrl[i, b], percept[i, b], reward[i, b]
+                        for layer in range(n if c < 0 else c + 1):
+                            beh = layer_behaviour[i, b, layer]
+                            q = Q[lo + b, i, beh, sop[beh, x]]
+                            a_ = 0 if layer == c else 1  # acted and controlled, or passed
+                            q[a_] += beta * (r - q[a_])
             if count:
                 for i in range(R):
                     for b in range(B):

@@ -73,8 +73,10 @@ def test_overrides_and_hash():
 def test_groups_are_listed():
     g = groups()
     paper = ["evolve_learn", "evolve_fixed", "hand_learn", "hand_fixed"]  # the paper's order
-    assert g["case"] == [*paper, "evolve_evolve", "hand_evolve"]  # then docs/method.md §9's
+    # then docs/method.md §9's, then §10's
+    assert g["case"] == [*paper, "evolve_evolve", "hand_evolve", "learn_fixed", "learn_learn"]
     assert sorted(g["structure"]) == ["evolved", "fixed", "learned"]
+    assert sorted(g["behaviours"]) == ["evolved", "hand", "learned"]
     assert {"lifting", "navigation"} <= set(g["simulator"])
     assert not any(o.endswith("_schema") for opts in g.values() for o in opts)
     assert set(g) == {"behaviours", "case", "ga", "simulator", "structure"}

@@ -43,6 +43,8 @@ ALTERNATIVE = {  # a value for every foldable key that differs from BASE's
     "ga.credit_weight": 0.25,
     "structure.prior": "inherited",
     "structure.prior_weight": 0.5,
+    "behaviours.alpha": 0.5,
+    "behaviours.epsilon": 0.0,
 }
 SETTINGS = [  # (case, extra overrides): every rule of coevo.config.effective.ignored is met once
     ("hand_fixed", []),
@@ -64,6 +66,9 @@ SETTINGS = [  # (case, extra overrides): every rule of coevo.config.effective.ig
     ("hand_evolve", []),
     ("hand_evolve", ["ga.mutation_off_after=0"]),
     ("evolve_evolve", ["ga.method=random"]),
+    # learned behaviours (docs/method.md §10): nothing evolves, the robots keep their own tables
+    ("learn_fixed", []),
+    ("learn_learn", []),
 ]
 TIMING = ["seconds", "robot_steps_per_s"]
 # Where a rate-adaptation key acts at all (eq 27 takes a branch only past its thresholds): gamma
@@ -128,7 +133,9 @@ def test_folded_keys_cannot_change_the_numbers(base_runs, case, extra):
 
 @pytest.mark.parametrize("key", sorted(ALTERNATIVE))
 def test_each_foldable_key_changes_the_numbers_where_it_counts(base_runs, key):
-    case = "evolve_fixed" if key == "structure.order" else "evolve_learn"
+    case = {"structure.order": "evolve_fixed"}.get(key, "evolve_learn")
+    if key.startswith("behaviours."):
+        case = "learn_learn"
     extra = WHERE_IT_COUNTS.get(key, [])
     base = base_runs.get((case, tuple(extra))) or run(to_config(compose(overrides(case, extra))))
     assert key not in ignored(to_dict(compose(overrides(case, extra))))

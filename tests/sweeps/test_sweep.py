@@ -411,3 +411,16 @@ def test_settle_names_the_tables_of_a_run_stopped_between_swap_and_naming(tmp_pa
         release.set()
         other.join()
     assert [job.status() for job in jobs] == ["complete", "complete"]
+
+
+def test_workers_give_identical_tables_for_learned_behaviours(tmp_path):
+    """behaviours=learned (docs/method.md §10), with its exploration draws, on both tasks."""
+    one, two = tmp_path / "one", tmp_path / "two"
+    args = ["case=learn_fixed,learn_learn", "seeds=0-1", "simulator=lifting,navigation", *TINY]
+    for out, jobs in ((one, "1"), (two, "2")):
+        r = sweep(*args, "--out", str(out), "-j", jobs, "-q")
+        assert r.exit_code == 0, r.output
+    assert len(tree(one)) == 8
+    assert_same_tree(one, two)
+    for champion in one.rglob("champion.json"):  # the robots' learned tables too
+        assert champion.read_text() == (two / champion.relative_to(one)).read_text()
