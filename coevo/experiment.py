@@ -170,6 +170,8 @@ def run(
         activity = stack_activity([greedy_activity(q) for q in tables], width)  # eq (16)
         masks = percept_masks(activity, state_of_percept)
         exact = st.search == Search.exact
+        beh = cfg.behaviours  # learned behaviours explore less from generation to generation (§10)
+        explore = beh.epsilon * beh.epsilon_decay ** (m - 1) if learned else 0.0
         draws = draw_lifetimes(
             rng,
             task,
@@ -180,7 +182,7 @@ def run(
             learn=learn,
             exact=exact,
             epsilon=st.epsilon,
-            behaviour_epsilon=cfg.behaviours.epsilon if learned else 0.0,
+            behaviour_epsilon=explore,
         )  # fmt: skip  (only the draws this lifetime uses: no number changes)
         prior = None
         start_table = prior_table  # the table this generation's newborns start from
@@ -191,8 +193,7 @@ def run(
                 inject_candidate(draws.candidates, prior_structure(prior_table, perms))
         living = {}  # learned behaviours: the team lives on from where it was (§10)
         if learned:
-            living = dict(q=q_tables, beta=cfg.behaviours.alpha,
-                          behaviour_epsilon=cfg.behaviours.epsilon)  # fmt: skip
+            living = dict(q=q_tables, beta=beh.alpha, behaviour_epsilon=explore)
             if learn and values is not None:
                 prior = values
         k0 = time.perf_counter()

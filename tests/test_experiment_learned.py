@@ -17,7 +17,7 @@ from coevo.streams import generation_streams
 
 @pytest.mark.parametrize("case", ["learn_fixed", "learn_learn"])
 def test_a_team_lives_on_from_one_generation_to_the_next(case):
-    cfg = small_config(case, "ga.assess=2")
+    cfg = small_config(case, "ga.assess=2", "behaviours.epsilon_decay=0.5")
     result = run(cfg)
     g, st, sim = cfg.ga, cfg.structure, cfg.simulator
     task = tasks.get(sim.name)
@@ -32,13 +32,13 @@ def test_a_team_lives_on_from_one_generation_to_the_next(case):
         draws = draw_lifetimes(
             generation_streams(cfg.seed, m), task, sim, g.trials, g.episodes, st.candidates,
             learn=learn, exact=False, epsilon=st.epsilon,
-            behaviour_epsilon=cfg.behaviours.epsilon,
+            behaviour_epsilon=0.1 * 0.5 ** (m - 1),
         )  # fmt: skip
         life = evaluate(
             task, sim, np.zeros((g.trials, P), np.int64), draws,
             alpha[(m - 1) * g.episodes : m * g.episodes], learn=learn, fixed=hand,
             epsilon=st.epsilon, prior=values if learn else None, q=q,
-            beta=cfg.behaviours.alpha, behaviour_epsilon=cfg.behaviours.epsilon,
+            beta=cfg.behaviours.alpha, behaviour_epsilon=0.1 * 0.5 ** (m - 1),
         )  # fmt: skip
         q, values = life.q, life.values
         fitness = trial_fitness(life.episode_reward, g.fitness_episodes)

@@ -66,6 +66,7 @@ class BehavioursConf:
     kind: Kind = Kind.evolved  # evolved Q-tables, the hand-designed Table 2, or learned (§10)
     alpha: float = 0.1  # learned: each behaviour's learning rate, Q += alpha * (r - Q)
     epsilon: float = 0.1  # learned: a behaviour's chance to explore (acting or not at even odds)
+    epsilon_decay: float = 1.0  # learned: generation m explores with epsilon * decay ** (m - 1)
 
 
 @dataclass

@@ -22,6 +22,7 @@ RANGES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "structure.candidates": AT_LEAST_1,
     "behaviours.alpha": PROBABILITY,
     "behaviours.epsilon": PROBABILITY,
+    "behaviours.epsilon_decay": UNIT,
     "structure.epsilon": (lambda v: 0 <= v <= 1, "must be in [0, 1]"),
     "structure.alpha0": UNIT,
     "structure.alpha_decay": UNIT,

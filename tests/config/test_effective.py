@@ -45,6 +45,7 @@ ALTERNATIVE = {  # a value for every foldable key that differs from BASE's
     "structure.prior_weight": 0.5,
     "behaviours.alpha": 0.5,
     "behaviours.epsilon": 0.0,
+    "behaviours.epsilon_decay": 0.5,
 }
 SETTINGS = [  # (case, extra overrides): every rule of coevo.config.effective.ignored is met once
     ("hand_fixed", []),
@@ -69,6 +70,7 @@ SETTINGS = [  # (case, extra overrides): every rule of coevo.config.effective.ig
     # learned behaviours (docs/method.md §10): nothing evolves, the robots keep their own tables
     ("learn_fixed", []),
     ("learn_learn", []),
+    ("learn_fixed", ["behaviours.epsilon=0.0"]),
 ]
 TIMING = ["seconds", "robot_steps_per_s"]
 # Where a rate-adaptation key acts at all (eq 27 takes a branch only past its thresholds): gamma
