@@ -28,6 +28,11 @@ start of an episode each robot's row of it is mapped, when the task has at most 
 percepts, straight from the percept to that code; int8 tables, so that a block's tables stay in
 the L1 cache. The stochastic search ([`coevo.reference.choose`][]: the first strict maximum) is
 written with selects instead of branches.
+
+With learned behaviours (``inp.qlearn``, docs/method.md §10) the activity changes at every step:
+each robot's behaviours decide from its own tables ``out.Q`` (and the exploration draws
+``inp.beh_u``), the mask goes through the structure's row of ``codes``, and after the step the
+tables of the layers down to the controller move towards the reward.
 """
 
 from __future__ import annotations
