@@ -17,7 +17,7 @@ from coevo.config.case_defaults import shared
 from coevo.config.convert import config_hash, to_config
 from coevo.config.effective import fold
 from coevo.errors import ResultsError
-from coevo.results import durable, layout, state, tables
+from coevo.results import durable, layout, state
 from coevo.results.lock import locked
 
 
@@ -101,6 +101,7 @@ def execute(
     failed, under the lock. ResultsError (one line) if the folder cannot be written.
     ``announce(line)``: told when the task's kernel is compiled (a first use)."""
     from coevo.experiment import run
+    from coevo.results import tables  # numpy: only a job that runs writes tables
 
     cfg = to_config(job.config)
     staging = job.staging

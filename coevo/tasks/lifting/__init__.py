@@ -21,10 +21,12 @@ ties broken by robot index: 72 percepts at v_max = 5.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from coevo.tasks.contract import Presentation, SimulatorConf, Task
+
+if TYPE_CHECKING:  # numpy is imported where the tables are built, not by a look-up of the task
+    import numpy as np
 
 ROBOTS = 3
 BEHAVIOURS = ("PushMore", "DontGoFast", "Stop", "HurryUp", "SlowDown")
@@ -98,6 +100,8 @@ def behaviour_state(b: int, percept: int) -> int:
 
 def state_of_percept(p: LiftingConf) -> np.ndarray:
     """``(5, percepts)``: behaviour b's state at every joint percept."""
+    import numpy as np
+
     return np.array(
         [[behaviour_state(b, q) for q in range(n_percepts(p))] for b in range(5)], dtype=np.int64
     )
@@ -110,6 +114,8 @@ def hand_activity(p: LiftingConf) -> np.ndarray:
     Stop only at z >= z_goal; HurryUp only when lowest and tilted; SlowDown only when highest and
     tilted.
     """
+    import numpy as np
+
     act = np.zeros((5, max(states(p))), dtype=np.uint8)
     act[PUSH_MORE, 0] = 1
     act[DONT_GO_FAST, int(p.v_max)] = 1

@@ -20,10 +20,12 @@ blocked, where the goal lies (ahead, left, right or behind), and whether it is a
 from __future__ import annotations
 
 from dataclasses import dataclass
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from coevo.tasks.contract import Presentation, SimulatorConf, Task
+
+if TYPE_CHECKING:  # numpy is imported where the tables are built, not by a look-up of the task
+    import numpy as np
 
 ROBOTS = 3
 BEHAVIOURS = ("GoForward", "AvoidObstacle", "SeekGoal", "Stop")
@@ -99,6 +101,8 @@ def behaviour_state(b: int, q: int) -> int:
 
 
 def state_of_percept(p: NavigationConf) -> np.ndarray:
+    import numpy as np
+
     return np.array(
         [[behaviour_state(b, q) for q in range(PERCEPTS)] for b in range(4)], dtype=np.int64
     )
@@ -108,6 +112,8 @@ def hand_activity(p: NavigationConf) -> np.ndarray:
     """GoForward acts when the way ahead is free; AvoidObstacle when it is blocked (turning right);
     SeekGoal when the goal is not ahead and the side toward it is free (turning toward it); Stop at
     the goal."""
+    import numpy as np
+
     act = np.zeros((4, 8), dtype=np.uint8)
     act[GO_FORWARD, 0] = 1
     act[AVOID_OBSTACLE, 2:4] = 1
