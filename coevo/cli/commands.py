@@ -15,7 +15,7 @@ import typer
 from rich.markup import escape
 
 from coevo.cli import bench, cache, optimum, plot, run, sweep, tasks, verify
-from coevo.cli.common import err, out
+from coevo.cli.common import WithGroups, err, out
 from coevo.errors import CoevoError
 from coevo.version import __version__
 
@@ -42,8 +42,8 @@ app = typer.Typer(
     rich_markup_mode=None,
     context_settings={"help_option_names": ["-h", "--help"]},
 )
-app.command("run", help=run.HELP, epilog=run.EPILOG)(run.command)
-app.command("sweep", help=sweep.HELP, epilog=sweep.EPILOG)(sweep.command)
+app.command("run", cls=WithGroups, help=run.HELP, epilog=run.EPILOG)(run.command)
+app.command("sweep", cls=WithGroups, help=sweep.HELP, epilog=sweep.EPILOG)(sweep.command)
 app.command("plot", help=plot.PLOT_HELP, epilog=plot.PLOT_EPILOG)(plot.plot)
 app.command("report", help=plot.REPORT_HELP)(plot.report)
 app.command("optimum", help=optimum.HELP, epilog=optimum.EPILOG)(optimum.command)

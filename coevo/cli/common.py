@@ -4,6 +4,7 @@ groups and of the result filters, and Ctrl-C that always stops a run."""
 from __future__ import annotations
 
 import contextlib
+import inspect
 import signal
 import sys
 import threading
@@ -41,6 +42,18 @@ def groups_help() -> str:
     except Exception:  # the help must render even when conf/ or a plug-in is broken
         return ""
     return "\n\n\b\nConfig groups (group=option):\n" + "\n".join(lines)
+
+
+class WithGroups(typer.core.TyperCommand):
+    """A command whose help ends with [`groups_help`][]: the groups are found (the task registry,
+    the files of ``conf/``) only when that help is shown, not on every start of coevo."""
+
+    def format_epilog(self, ctx, formatter) -> None:
+        epilog = inspect.cleandoc((self.epilog or "") + groups_help())
+        if epilog:
+            formatter.write_paragraph()
+            with formatter.indentation():
+                formatter.write_text(epilog)
 
 
 WHERE_HELP = (

@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 from rich.markup import escape
 
-from coevo.cli.common import err, fail, groups_help, interruptible, note, out
+from coevo.cli.common import err, fail, interruptible, note, out
 from coevo.cli.progress import Progress
 
 HELP = (
@@ -22,7 +22,6 @@ EPILOG = (
     "  coevo run case=evolve_learn\n"
     "  coevo run case=hand_learn seed=3 ga.generations=10 structure.search=exact\n"
     "  coevo run case=evolve_fixed --cfg     (print the config that runs, run nothing)"
-    + groups_help()
 )
 
 

@@ -11,7 +11,7 @@ from typing import Annotated, NoReturn
 import typer
 from rich.markup import escape
 
-from coevo.cli.common import err, fail, groups_help, note, out
+from coevo.cli.common import err, fail, note, out
 from coevo.cli.progress import Progress
 
 HELP = (
@@ -26,7 +26,7 @@ EPILOG = (
     "  coevo sweep seeds=0-29                  (the paper: 4 cases x 30 seeds)\n"
     "  coevo sweep case=evolve_learn seeds=0-9 structure.search=stochastic,exact\n"
     "  coevo sweep seeds=0-29 --dry-run        (list the runs and their state)\n"
-    "  coevo sweep seeds=0-29 --backend dask --scheduler tcp://10.0.0.5:8786" + groups_help()
+    "  coevo sweep seeds=0-29 --backend dask --scheduler tcp://10.0.0.5:8786"
 )
 
 
