@@ -7,6 +7,7 @@ interrupted); [`main`][] does the same for click's usage errors."""
 from __future__ import annotations
 
 import contextlib
+import gc
 import os
 import sys
 from typing import Annotated
@@ -101,8 +102,15 @@ def main(args: list[str] | None = None) -> int:
 
 
 def entry() -> None:
-    """The console script (and ``python -m coevo.cli``)."""
-    sys.exit(main())
+    """The console script (and ``python -m coevo.cli``): [`main`][], then the interpreter's own
+    exit (atexit handlers, threads joined, streams flushed, modules torn down). The objects left
+    are frozen first (``gc.freeze``), so the collections of that teardown do not walk them again:
+    once numba is loaded that walk is a fifth of a second of every run. Nothing coevo writes
+    waits for them (its files are closed and flushed by then), and Python never promises to
+    finalise the objects alive at exit."""
+    code = main()
+    gc.freeze()
+    sys.exit(code)
 
 
 __all__ = ["app", "entry", "main"]

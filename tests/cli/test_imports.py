@@ -81,6 +81,17 @@ def test_a_task_is_looked_up_without_numpy():
     assert done.returncode == 0 and done.stdout.strip() == "False", done.stderr
 
 
+def test_the_console_script_freezes_what_is_left_before_the_teardown(tmp_path: Path):
+    code = (
+        "import atexit, gc, sys\nfrom coevo.cli import entry\n"
+        "atexit.register(lambda: print(gc.get_freeze_count() > 0))\n"
+        "sys.argv = ['coevo', '--version']\nentry()\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0 and done.stdout.split() == ["coevo", done.stdout.split()[1],
+                                                            "True"], done  # fmt: skip
+
+
 def test_the_console_script_exits_with_the_commands_code(tmp_path: Path) -> None:
     sweep = [
         "sweep", "seeds=0-1", "ga.generations=1", "ga.trials=4", "ga.population=4",
