@@ -107,12 +107,14 @@ class _Memo:
         self.fresh = dict(self.known)
 
     def entry(self, path: Path, module: str) -> dict:
-        data = path.read_bytes()
+        return self.of_bytes(path.read_bytes(), module, functions=path.name != "__init__.py")
+
+    def of_bytes(self, data: bytes, module: str, functions: bool = True) -> dict:
+        """The entry of a source given as bytes (a generated kernel's text)."""
         key = hashlib.sha256(data + module.encode() + _RULES).hexdigest()
         if key not in self.fresh:
             text = data.decode("utf-8")
             tree = hashlib.sha256(normalised(text).encode()).hexdigest()
-            functions = path.name != "__init__.py"
             self.fresh[key] = {"tree": tree, "imports": sorted(imports(text, module, functions))}
         return self.fresh[key]
 
@@ -242,8 +244,10 @@ def installation_digest() -> str:
 def kernel_files(task, text: str) -> list[Path]:
     """The files a task's generated kernel (source ``text``) compiles: the coevo modules the text
     imports, the task's kernel module and what it imports, and the task's own package."""
-    roots = [m for m in imports(text, "coevo.kernel.lifetime") if m.split(".")[0] == "coevo"]
-    return sorted({*science_files((*roots, task.kernel)), *task_files(task)})
+    memo = _Memo()  # the text's imports are remembered too: parsing it is most of this
+    found = memo.of_bytes(text.encode(), "coevo.kernel.lifetime")["imports"]
+    roots = [m for m in found if m.split(".")[0] == "coevo"]
+    return sorted({*science_files((*roots, task.kernel), memo), *task_files(task)})
 
 
 def kernel_digest(task, text: str) -> str:
