@@ -7,6 +7,7 @@ interrupted); [`main`][] does the same for click's usage errors."""
 from __future__ import annotations
 
 import contextlib
+import gc
 import os
 import sys
 from typing import Annotated
@@ -15,7 +16,7 @@ import typer
 from rich.markup import escape
 
 from coevo.cli import bench, cache, optimum, plot, run, sweep, tasks, verify
-from coevo.cli.common import err, out
+from coevo.cli.common import WithGroups, err, out
 from coevo.errors import CoevoError
 from coevo.version import __version__
 
@@ -42,8 +43,8 @@ app = typer.Typer(
     rich_markup_mode=None,
     context_settings={"help_option_names": ["-h", "--help"]},
 )
-app.command("run", help=run.HELP, epilog=run.EPILOG)(run.command)
-app.command("sweep", help=sweep.HELP, epilog=sweep.EPILOG)(sweep.command)
+app.command("run", cls=WithGroups, help=run.HELP, epilog=run.EPILOG)(run.command)
+app.command("sweep", cls=WithGroups, help=sweep.HELP, epilog=sweep.EPILOG)(sweep.command)
 app.command("plot", help=plot.PLOT_HELP, epilog=plot.PLOT_EPILOG)(plot.plot)
 app.command("report", help=plot.REPORT_HELP)(plot.report)
 app.command("optimum", help=optimum.HELP, epilog=optimum.EPILOG)(optimum.command)
@@ -101,8 +102,15 @@ def main(args: list[str] | None = None) -> int:
 
 
 def entry() -> None:
-    """The console script (and ``python -m coevo.cli``)."""
-    sys.exit(main())
+    """The console script (and ``python -m coevo.cli``): [`main`][], then the interpreter's own
+    exit (atexit handlers, threads joined, streams flushed, modules torn down). The objects left
+    are frozen first (``gc.freeze``), so the collections of that teardown do not walk them again:
+    once numba is loaded that walk is a fifth of a second of every run. Nothing coevo writes
+    waits for them (its files are closed and flushed by then), and Python never promises to
+    finalise the objects alive at exit."""
+    code = main()
+    gc.freeze()
+    sys.exit(code)
 
 
 __all__ = ["app", "entry", "main"]
