@@ -195,8 +195,7 @@ def in_parallel(jobs: Sequence[Callable[[], T]], workers: int | None = None) -> 
     import multiprocessing
 
     n = min(len(jobs), cores() if workers is None else max(1, workers))
-    daemon = multiprocessing.current_process().daemon  # a pool's worker may not have its own
-    if n < 2 or daemon or "fork" not in multiprocessing.get_all_start_methods():
+    if not can_fork(n):  # a pool's worker (a daemon) may not have its own
         return [job() for job in jobs]
     warm_up()
     global _JOBS
@@ -212,9 +211,51 @@ def _run_job(i: int) -> Any:
     return _JOBS[i]()
 
 
+def can_fork(workers: int | None = None) -> bool:
+    """Whether [`in_parallel`][] would fork ``workers`` processes (default: one per core): more
+    than one, not in a daemon process (a pool's worker), and where there is fork."""
+    import multiprocessing
+
+    n = cores() if workers is None else workers
+    daemon = multiprocessing.current_process().daemon
+    return n >= 2 and not daemon and "fork" in multiprocessing.get_all_start_methods()
+
+
+def in_background(fn: Callable[..., T], *args: Any, fork: bool = True) -> Callable[[], T]:
+    """``fn(*args)`` started now in a forked process, so that this one can do other work (import
+    matplotlib, [`warm_up`][]) meanwhile; the returned function waits for it and returns the
+    result or raises what ``fn`` raised. ``fn`` (a module's function), ``args`` and the result
+    are pickled. Without ``fork``, or where [`can_fork`][] says no, ``fn(*args)`` runs here,
+    when the result is asked for."""
+    import multiprocessing
+
+    if not (fork and can_fork()):
+        return lambda: fn(*args)
+    pool = multiprocessing.get_context("fork").Pool(1)
+    pending = pool.apply_async(fn, args)
+
+    def result() -> T:
+        try:
+            value = pending.get()
+        except BaseException:
+            pool.terminate()
+            raise
+        pool.close()
+        pool.join()
+        return value
+
+    return result
+
+
+_WARM = False  # warm_up has run in this process
+
+
 def warm_up() -> None:
     """Load what matplotlib loads when it first draws text (the font list, the fonts, their
     caches) here, once, rather than in every forked worker."""
+    global _WARM
+    if _WARM:
+        return
     fig = figure(figsize=(1, 1))
     ax = fig.add_subplot()
     ax.set_title("warm", fontsize="small")
@@ -222,3 +263,4 @@ def warm_up() -> None:
     lay_out(fig, 72)
     io_ = io.BytesIO()
     fig.savefig(io_, format="png", dpi=10)
+    _WARM = True

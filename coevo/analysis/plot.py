@@ -91,6 +91,23 @@ def analyse(root: Path | str, where: Sequence[str] = (), by: str = "variant") ->
     return Analysis(root, results, groups, summary, comparisons, by, list(where), warnings)
 
 
+def analyse_warming(
+    root: Path | str, where: Sequence[str] = (), by: str = "variant", jobs: int | None = None
+) -> Analysis:
+    """[`analyse`][], computed in a forked process while this one imports matplotlib and loads
+    its fonts ([`coevo.analysis.draw.warm_up`][]), which the figures need next: the two take
+    about as long, and each would leave a core idle. With ``jobs=1``, or where
+    [`coevo.analysis.draw.in_background`][] does not fork, it is computed here (and matplotlib
+    is imported when the first figure is drawn). The same Analysis either way (pickled)."""
+    from coevo.analysis import draw
+
+    fork = jobs != 1 and draw.can_fork(jobs)
+    pending = draw.in_background(analyse, root, where, by, fork=fork)
+    if fork:
+        draw.warm_up()
+    return pending()
+
+
 def _attach_structures(groups: Sequence[Group], warnings: list[str]) -> None:
     """Each learning group's final structures, pooled over its seeds (a run whose trials cannot
     be read is left out of them, with a warning)."""
@@ -351,7 +368,7 @@ def make_figures(
     from coevo.analysis import draw
 
     root = Path(root)
-    analysis = analyse(root, where, by)
+    analysis = analyse_warming(root, where, by, jobs)
     champion = check_run(run) if run is not None else None
     plan = plan_figures(analysis, champion)  # the --run figure drawn before anything is written
     out = prepare_out(Path(out) if out is not None else root / "figures")

@@ -21,7 +21,14 @@ from coevo import results as R
 from coevo.analysis import AnalysisError
 from coevo.analysis.cases import CASE_ORDER, case_colour, case_label, case_short
 from coevo.analysis.groups import Group, common_changes
-from coevo.analysis.plot import Analysis, analyse, check_run, drawn_in_parallel, plan_figures, quiet
+from coevo.analysis.plot import (
+    Analysis,
+    analyse_warming,
+    check_run,
+    drawn_in_parallel,
+    plan_figures,
+    quiet,
+)
 from coevo.analysis.terminal import DIFFERENCES, family_lines, legend, matrix
 from coevo.config.convert import flatten, format_value, seed_list
 from coevo.config.overrides import key_of
@@ -377,7 +384,7 @@ def write_report(
     ``root/report.html``), atomically. AnalysisError (one line) for bad input or an unwritable
     ``out``; nothing is written then."""
     root = Path(root)
-    analysis = analyse(root, where, by)
+    analysis = analyse_warming(root, where, by, jobs)
     champion = check_run(run) if run is not None else None
     out = Path(out) if out is not None else root / "report.html"
     if out.is_dir():

@@ -270,6 +270,25 @@ def test_in_parallel_keeps_the_order_and_raises_what_a_job_raises() -> None:
         draw.in_parallel([*jobs[:2], boom], 2)
 
 
+def test_in_background_returns_the_value_and_raises_what_the_function_raises(
+    tmp_path: Path,
+) -> None:
+    import os
+
+    from coevo.analysis import draw
+    from coevo.analysis.plot import analyse_warming
+
+    forks = draw.can_fork()
+    pid = draw.in_background(os.getpid)()
+    assert (pid != os.getpid()) == forks
+    assert draw.in_background(os.getpid, fork=False)() == os.getpid()
+    wait = draw.in_background(int, "not a number")
+    with pytest.raises(ValueError, match="not a number"):
+        wait()
+    with pytest.raises(AnalysisError, match="does not exist"):  # a CoevoError comes back whole
+        analyse_warming(tmp_path / "missing", jobs=2)
+
+
 def test_the_stale_figure_names_include_the_optional_figures() -> None:
     from coevo.analysis.outdir import figure_names
 
