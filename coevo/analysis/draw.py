@@ -185,24 +185,35 @@ def cores() -> int:
         return os.cpu_count() or 1
 
 
-def in_parallel(jobs: Sequence[Callable[[], T]], workers: int | None = None) -> list[T]:
+def in_parallel(
+    jobs: Sequence[Callable[[], T]],
+    workers: int | None = None,
+    meanwhile: Callable[[], Any] | None = None,
+) -> list[T]:
     """``[job() for job in jobs]``, the jobs shared among ``workers`` forked processes (default:
     one per core; never more than there are jobs), handed out one at a time as each finishes.
     The workers are forks of this process: they inherit the jobs and the figures they close
     over (nothing is pickled but the results). With one worker, one job, in a daemon process
     (a pool's worker) or where there is no fork, the jobs run here, one after the other. An
-    exception of a job is raised here."""
+    exception of a job is raised here. ``meanwhile()`` runs here while the workers work (after
+    the jobs, without workers)."""
     import multiprocessing
 
     n = min(len(jobs), cores() if workers is None else max(1, workers))
     if not can_fork(n):  # a pool's worker (a daemon) may not have its own
-        return [job() for job in jobs]
+        done = [job() for job in jobs]
+        if meanwhile is not None:
+            meanwhile()
+        return done
     warm_up()
     global _JOBS
     _JOBS = jobs
     try:
         with multiprocessing.get_context("fork").Pool(n) as pool:
-            return pool.map(_run_job, range(len(jobs)), chunksize=1)
+            pending = pool.map_async(_run_job, range(len(jobs)), chunksize=1)
+            if meanwhile is not None:
+                meanwhile()
+            return pending.get()
     finally:
         _JOBS = ()
 

@@ -26,12 +26,15 @@ def drawn_in_parallel(
     plan: FigurePlan,
     finish: Callable[[str, Any], Any],
     jobs: int | None = None,
+    meanwhile: Callable[[], Any] | None = None,
 ) -> list[tuple[str, str, Any]]:
     """(stem, task, ``finish(stem, figure)``) for every figure of the plan, in its order (that
     of [`build_figures`][coevo.analysis.plot.build_figures]), each figure drawn and finished
     (saved, or made PNG bytes) in one of ``jobs`` forked processes
     ([`coevo.analysis.draw.in_parallel`][]; default: one per core); the jobs' warnings are
-    added to ``warnings``, in the order of the figures."""
+    added to ``warnings``, in the order of the figures. ``meanwhile``: work of this process
+    done while the workers draw (after them without workers), before their warnings are
+    added."""
 
     def work(i: int) -> tuple[Any, list[str]]:
         stem, _, job = plan.jobs[i]
@@ -40,7 +43,7 @@ def drawn_in_parallel(
             fig = plan.ready[i] if i in plan.ready else job(said)
             return (None if fig is None else finish(stem, fig)), said
 
-    done = draw.in_parallel([lambda i=i: work(i) for i in range(len(plan.jobs))], jobs)
+    done = draw.in_parallel([lambda i=i: work(i) for i in range(len(plan.jobs))], jobs, meanwhile)
     out = []
     for (stem, task, _), (result, said) in zip(plan.jobs, done, strict=True):
         warnings.extend(said)

@@ -13,7 +13,7 @@ import base64
 import datetime as _dt
 import math
 import shlex
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -280,6 +280,13 @@ def render(analysis: Analysis, figures: Sequence[tuple[str, str, Any]], dpi: int
 
 def render_pngs(analysis: Analysis, pngs: Sequence[tuple[str, str, bytes]]) -> str:
     """The HTML page of an analysis and its figures as PNG bytes ((stem, task, bytes))."""
+    return page(analysis)(pngs)
+
+
+def page(analysis: Analysis) -> Callable[[Sequence[tuple[str, str, bytes]]], str]:
+    """Everything of the page but its figures (Jinja2 imported, the template compiled, the
+    tables made; what [`write_report`][] does while the figures are drawn), and the function
+    that renders it with them ((stem, task, PNG bytes) each; the page's time is taken then)."""
     from importlib.resources import files
 
     from jinja2 import Environment, StrictUndefined
@@ -289,18 +296,6 @@ def render_pngs(analysis: Analysis, pngs: Sequence[tuple[str, str, bytes]]) -> s
     )
     template = env.from_string((files("coevo.analysis") / "templates" / TEMPLATE).read_text())
     by = _BY.get(analysis.by, f"one panel per value of {analysis.by}")
-    images = []
-    for stem, task, data in pngs:
-        kind = next((k for k in CAPTIONS if stem.startswith(k)), stem)
-        png = base64.b64encode(data).decode("ascii")
-        images.append(
-            {
-                "id": stem,
-                "task": task,
-                "caption": CAPTIONS.get(kind, "").format(by=by),
-                "src": f"data:image/png;base64,{png}",
-            }
-        )
     tasks = []
     for task in analysis.tasks:
         mine = analysis.of(task)
@@ -311,7 +306,7 @@ def render_pngs(analysis: Analysis, pngs: Sequence[tuple[str, str, bytes]]) -> s
                 "lines": family_lines(analysis.summary, analysis.comparisons, task),
                 "legend": legend(analysis.summary, analysis.comparisons, task),
                 "common": common_changes(mine),
-                "figures": [f for f in images if f["task"] == task],
+                "figures": [],
             }
         )
     runs = analysis.results.runs
@@ -336,7 +331,6 @@ def render_pngs(analysis: Analysis, pngs: Sequence[tuple[str, str, bytes]]) -> s
     context = {
         "title": f"coevo results: {analysis.root}",
         "root": str(analysis.root),
-        "generated": _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds"),
         "coevo": {"version": __version__, "digest": _digests(analysis.tasks)},
         "runs": analysis.runs,
         "skipped": analysis.skipped,
@@ -345,15 +339,33 @@ def render_pngs(analysis: Analysis, pngs: Sequence[tuple[str, str, bytes]]) -> s
         "by": by,
         "digests": _counts(runs["code_digest"]),
         "versions": _counts(runs["coevo_version"]),
-        "tasks": tasks,
         "differences": DIFFERENCES,
         "summary": table(analysis.summary, SUMMARY_SHOWN),
         "families": families,
         "groups": [group_info(g, analysis) for g in analysis.groups],
         "commands": commands(analysis),
-        "warnings": analysis.warnings,
     }
-    return template.render(**context)
+
+    def with_figures(pngs: Sequence[tuple[str, str, bytes]]) -> str:
+        images = []
+        for stem, task, data in pngs:
+            kind = next((k for k in CAPTIONS if stem.startswith(k)), stem)
+            png = base64.b64encode(data).decode("ascii")
+            images.append(
+                {
+                    "id": stem,
+                    "task": task,
+                    "caption": CAPTIONS.get(kind, "").format(by=by),
+                    "src": f"data:image/png;base64,{png}",
+                }
+            )
+        shown = [{**t, "figures": [f for f in images if f["task"] == t["name"]]} for t in tasks]
+        generated = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
+        return template.render(
+            **context, tasks=shown, generated=generated, warnings=analysis.warnings
+        )
+
+    return with_figures
 
 
 def _digests(tasks: list[str]) -> str:
@@ -396,8 +408,15 @@ def write_report(
     from coevo.analysis import draw
 
     plan = plan_figures(analysis, champion)  # the --run figure drawn before anything is written
-    pngs = drawn_in_parallel(analysis.warnings, plan, lambda _, fig: draw.png_bytes(fig, dpi), jobs)
-    html = render_pngs(analysis, pngs)
+    prepared = []  # the page but its figures, made here while the workers draw them
+    pngs = drawn_in_parallel(
+        analysis.warnings,
+        plan,
+        lambda _, fig: draw.png_bytes(fig, dpi),
+        jobs,
+        meanwhile=lambda: prepared.append(page(analysis)),
+    )
+    html = prepared[0](pngs)
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
         R.write_text(out, html)
