@@ -191,7 +191,7 @@ def test_bad_input_is_one_line_and_writes_nothing(mixed: Path, tmp_path: Path, a
 def test_report_end_to_end(mixed: Path, plotted, tmp_path: Path) -> None:
     from test_report import read_summary, shown_columns, summary_cells
 
-    from coevo.analysis.report import number
+    from coevo.analysis.report_tables import number
 
     path = tmp_path / "page.html"
     r = invoke("report", mixed, "--out", path, "--dpi", "40")

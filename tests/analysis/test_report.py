@@ -17,7 +17,8 @@ import pytest
 from synthetic_runs import make_run, make_tree
 
 from coevo.analysis.plot import analyse, build_figures, make_figures
-from coevo.analysis.report import SUMMARY_SHOWN, commands, number, render, write_report
+from coevo.analysis.report import commands, render, write_report
+from coevo.analysis.report_tables import SUMMARY_SHOWN, number
 
 
 class _Tables(HTMLParser):

@@ -354,7 +354,7 @@ def test_plot_without_an_optimum_has_no_ceiling(tmp_path, small_overrides):
     assert r.exit_code == 0
     analysis = analyse(tmp_path)
     assert analysis.summary["optimum"].isna().all()
-    from coevo.analysis.report import SUMMARY_SHOWN, table
+    from coevo.analysis.report_tables import SUMMARY_SHOWN, table
 
     assert "optimum" not in table(analysis.summary, SUMMARY_SHOWN)["keys"]  # no empty column
     assert analysis.summary["final_of_optimum"].isna().all()
