@@ -73,13 +73,15 @@ def analyse(root: Path | str, where: Sequence[str] = (), by: str = "variant") ->
         warnings = list(results.warnings)
         if where:
             results = results.where(*where)
-        digests = results.runs["code_digest"].fillna("unknown").value_counts()
-        if len(digests) > 1:  # runs of several code versions: say so once
-            parts = ", ".join(f"{n} by {d}" for d, n in digests.items())
-            warnings.append(
-                f"these runs were made by {len(digests)} versions of coevo's code ({parts}); "
-                "pick one with --digest DIGEST"
-            )
+        runs = results.runs.assign(code_digest=results.runs["code_digest"].fillna("unknown"))
+        for task, digests in runs.groupby("task", sort=True)["code_digest"]:
+            counts = digests.value_counts()  # a task's own sources are in its digest: per task
+            if len(counts) > 1:  # runs of several code versions: say so once a task
+                parts = ", ".join(f"{n} by {d}" for d, n in counts.items())
+                warnings.append(
+                    f"{task}: these runs were made by {len(counts)} versions of coevo's code "
+                    f"({parts}); pick one with --digest DIGEST"
+                )
         groups = make_groups(results, warnings)
         if not groups:
             raise AnalysisError(f"no usable runs under {root}: {warnings[-1] if warnings else ''}")

@@ -355,6 +355,17 @@ def test_two_sweeps_started_at_once_share_the_work(tmp_path):
 # --------------------------------------------------------------------------- 5. code versions
 
 
+def test_two_tasks_made_by_one_code_get_no_warning(tmp_path):
+    """Each task's own sources are in its runs' digest, so two tasks differ in digest whatever the
+    code: the plot warns only where one task's runs were made by several versions."""
+    out = tmp_path / "o"
+    args = ("sweep", "case=hand_fixed", "simulator=lifting,navigation", "seeds=0-1", *TINY)
+    assert invoke(*args, "--out", str(out), "-j", "1", "-q").exit_code == 0
+    r = invoke("plot", str(out), "--out", str(tmp_path / "f"))
+    assert r.exit_code == 0, r.output
+    assert "versions of coevo's code" not in r.stderr
+
+
 def test_plot_warns_about_mixed_code_and_picks_one_digest(tmp_path):
     out = tmp_path / "o"
     args = ("sweep", "case=hand_fixed", "seeds=0-2", *TINY, "--out", str(out), "-j", "1", "-q")
@@ -366,6 +377,7 @@ def test_plot_warns_about_mixed_code_and_picks_one_digest(tmp_path):
     warning = [line for line in r.stderr.splitlines() if "versions of coevo's code" in line]
     assert len(warning) == 1
     digest = code_digest("lifting")
+    assert "lifting: these runs were made by 2 versions" in warning[0]
     assert f"2 by {digest}, 1 by 000000000000" in warning[0]
     assert "3 runs used" in r.stdout
     for pick in (["--digest", digest], ["--where", f"code_digest={digest}"]):
