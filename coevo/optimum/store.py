@@ -138,15 +138,23 @@ def match_optimum(optima: list[dict], config: dict) -> dict | None:
 
 def previous(folder: Path | str, config: dict, proc: Procedure) -> str:
     """What ``folder`` holds for this config and procedure: ``absent``, ``complete`` (the same
-    config and options, made by this code), ``stale`` (made by other code) or ``other`` (another
-    config or other options)."""
+    optimum, [`identity`][] and seed, and options, made by this code), ``stale`` (made by other
+    code, whose config may lack keys added since) or ``other`` (another optimum or other
+    options)."""
     from coevo.identity import code_digest
     from coevo.results import read_json
 
     existing = read_json(Path(folder) / JSON_NAME)
     if existing is None:
         return "absent"
-    if existing.get("config") != config or existing.get("procedure") != asdict(proc):
+    held = existing.get("config")
+    try:
+        same = _canonical(identity(held)) == _canonical(identity(config))
+    except (KeyError, TypeError, AttributeError, tasks.TaskError):
+        same = False
+    if not same or held.get("seed") != config.get("seed"):
+        return "other"
+    if existing.get("procedure") != asdict(proc):
         return "other"
     task = config["simulator"]["name"]
     return "complete" if existing.get("code_digest") == code_digest(task) else "stale"

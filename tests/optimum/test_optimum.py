@@ -187,7 +187,10 @@ def test_optimum_from_the_command_line(tmp_path, overrides):
     assert again.exit_code == 0 and "already complete" in again.stdout
     other = invoke("case=hand_fixed", "seed=4", "--out", str(tmp_path), *QUICK_CLI, *extra)
     assert other.exit_code == 2 and "another config" in other.stderr
-    (tmp_path / "optimum.json").write_text(json.dumps({**s, "code_digest": "older"}))
+    older = {**s["config"], "behaviours": {"kind": s["config"]["behaviours"]["kind"]}}
+    (tmp_path / "optimum.json").write_text(  # older code, whose schema lacked some keys
+        json.dumps({**s, "code_digest": "older", "config": older})
+    )
     stale = invoke(*overrides, "--out", str(tmp_path), *QUICK_CLI, *extra)
     assert stale.exit_code == 0 and "made by other coevo code" in stale.stderr
     assert json.loads((tmp_path / "optimum.json").read_text())["best_fitness"] == s["best_fitness"]
