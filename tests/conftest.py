@@ -24,6 +24,17 @@ SMALL = [
 ]
 
 
+# still smaller, for end-to-end commands (sweeps of several runs, subprocesses)
+TINY = [
+    "ga.generations=2",
+    "ga.trials=6",
+    "ga.population=4",
+    "ga.episodes=3",
+    "ga.fitness_episodes=2",
+    "simulator.steps=15",
+]
+
+
 @pytest.fixture(scope="session")
 def small_overrides() -> list[str]:
     return list(SMALL)

@@ -9,20 +9,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import TINY
 from typer.testing import CliRunner
 
 import coevo
 from coevo.cli import app
 
 runner = CliRunner()
-TINY = [
-    "ga.generations=2",
-    "ga.trials=6",
-    "ga.population=4",
-    "ga.episodes=3",
-    "ga.fitness_episodes=2",
-    "simulator.steps=15",
-]
 
 
 def invoke(*args):

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from conftest import TINY
 from typer.testing import CliRunner
 
 from coevo import job as jobs
@@ -26,14 +27,6 @@ from coevo.identity import code_digest
 from coevo.results import durable, layout, state
 
 runner = CliRunner()
-TINY = [
-    "ga.generations=2",
-    "ga.trials=6",
-    "ga.population=4",
-    "ga.episodes=3",
-    "ga.fitness_episodes=2",
-    "simulator.steps=15",
-]
 COEVO = [sys.executable, "-m", "coevo.cli"]
 
 

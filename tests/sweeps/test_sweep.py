@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+from conftest import TINY
 from typer.testing import CliRunner
 
 from coevo.cli import app
@@ -20,14 +21,6 @@ from coevo.sweeps import desugar_seeds, expand, plan
 
 runner = CliRunner()
 TIMING = ["seconds", "robot_steps_per_s"]
-TINY = [
-    "ga.generations=2",
-    "ga.trials=6",
-    "ga.population=4",
-    "ga.episodes=3",
-    "ga.fitness_episodes=2",
-    "simulator.steps=15",
-]
 
 
 def tree(root: Path) -> dict[str, tuple[pd.DataFrame, ...]]:
