@@ -20,7 +20,7 @@ RANGES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "seed": (lambda v: 0 <= v <= SEED_MAX, f"must be in [0, {SEED_MAX}] (int64)"),
     "simulator.steps": AT_LEAST_1,
     "structure.candidates": AT_LEAST_1,
-    "behaviours.alpha": PROBABILITY,
+    "behaviours.alpha": (lambda v: 0 <= v <= 1, "must be in [0, 1]"),
     "behaviours.epsilon": PROBABILITY,
     "behaviours.epsilon_decay": UNIT,
     "structure.epsilon": (lambda v: 0 <= v <= 1, "must be in [0, 1]"),
