@@ -68,6 +68,26 @@ def test_a_sweep_over_the_methods_is_loaded_plotted_and_reported(tmp_path):
     assert "ga.method=joint" in html and "ga.method=random" in html
 
 
+def test_learned_behaviours_are_loaded_plotted_and_reported(tmp_path):
+    """behaviours=learned (docs/method.md §10) through the whole chain, with its best-so-far."""
+    out = tmp_path / "sweep"
+    args = ["case=learn_fixed,learn_learn,hand_fixed", "seeds=0-1", "ga.assess=2", *TINY]
+    r = invoke("sweep", *args, "--out", out, "-j", "1", "-q")
+    assert r.exit_code == 0, r.output
+    results = coevo.load(out)
+    assert sorted(set(results.runs.case)) == ["hand_fixed", "learn_fixed", "learn_learn"]
+    assert results.generations.best_so_far.notna().all()
+    r = invoke("plot", out)
+    assert r.exit_code == 0, r.output
+    summary = pd.read_csv(out / "figures" / "summary.csv")
+    assert {"learn_fixed", "learn_learn"} <= set(summary.case)
+    assert any(out.glob("figures/best_so_far*.png"))
+    r = invoke("report", out, "--out", tmp_path / "page.html", "--dpi", "40")
+    assert r.exit_code == 0, r.output
+    html = (tmp_path / "page.html").read_text()
+    assert "learn_fixed" in html and "learn_learn" in html
+
+
 def test_random_search_has_no_mutation_rate_line(tmp_path):
     from coevo.analysis.fig_mutation import mutation_figure
     from coevo.analysis.groups import make_groups
