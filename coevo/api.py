@@ -1,18 +1,11 @@
 """What the commands do, callable from Python: ``coevo.run``, ``coevo.sweep``, ``coevo.load``.
 
->>> import coevo
->>> r = coevo.run(["case=evolve_learn", "seed=3"], out="outputs")    # one run
->>> s = coevo.sweep(["seeds=0-29"], out="outputs", jobs=2)             # the paper's 120 runs
->>> s.generations.groupby(["task", "case", "variant"]).fitness_mean.last()
-
 They take the overrides and options of ``coevo run`` and ``coevo sweep``, make the same decisions
 about complete, stale and damaged runs, and return what [`load`][] gives for their runs (a
 [`Results`][coevo.analysis.load.Results]). Errors are raised as
-[`CoevoError`][coevo.errors.CoevoError]
-subclasses (the command line prints the same message in one line); runs of a sweep that fail
-raise [`RunsFailed`][coevo.errors.RunsFailed] once the others are done. The command line is a thin
-layer
-over the functions below."""
+[`CoevoError`][coevo.errors.CoevoError] subclasses; runs of a sweep that fail raise
+[`RunsFailed`][coevo.errors.RunsFailed] once the others are done. Examples: docs/reference/api.md.
+"""
 
 from __future__ import annotations
 

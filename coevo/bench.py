@@ -1,23 +1,7 @@
 """``coevo bench``: the figures behind coevo's speed claims, measured here and now, with targets.
 
-- the kernel's throughput (robot-steps/s) on a paper-size generation (100 trials, learned
-  structure), for every built-in task, on one thread and on all cores; the thread scaling of
-  lifting, from interleaved measurements;
-- a full paper-size evolve_learn run, compute only, and its robot-steps/s;
-- the kernel's speed-up over [`coevo.reference`][] on the same trials, one thread, same process;
-- whole processes, each a fresh ``python -m coevo.cli``: ``coevo run case=evolve_learn`` (paper
-  size, kernels cached), ``--help``, ``run --cfg`` and ``sweep seeds=0-29 --dry-run``;
-- with ``--plot``: ``coevo plot`` and ``coevo report`` of the paper's 120 runs (swept first in a
-  temporary folder, or ``--plot-tree DIR``), whole processes;
-- with ``--resume``: resuming a sweep whose runs are all complete, 100 to 10,000 runs in one
-  folder (copies of one real run, their tables hard links), whole processes: the cost per run
-  must not grow with the number of runs;
-- with ``--sweep``: the paper's sweep (4 cases x 30 seeds) with 2 workers x 1 thread (the
-  default), 1 worker x 1 thread and 1 worker x all cores, their parallel efficiency, and the part
-  of a run's time spent outside the kernel (draws, breeding, tables, Parquet, dispatch).
-
-Each figure is the median of several repeats (``--repeats``); ratios come from measurements taken
-in one process, interleaved. The machine is what it is: rerun the bench when it is busy.
+What each figure measures and how to read it: docs/performance.md. Each is the median of several
+repeats (``--repeats``); ratios come from measurements interleaved in one process.
 """
 
 from __future__ import annotations

@@ -49,12 +49,7 @@ from coevo.evolution.structures import (
     selection,
     structure_rows,
 )
-from coevo.lifetime import (
-    draw_lifetimes,
-    evaluate,
-    prepare,
-    set_threads,
-)
+from coevo.lifetime import draw_lifetimes, evaluate, prepare, set_threads
 from coevo.run_tables import Columns, champion_of, generation_stats, names_of, trials_table
 from coevo.streams import generation_streams, stream
 
@@ -137,11 +132,9 @@ def run(
     breeds_any = breeds or structure_pool
 
     pools = init_pools(stream(cfg.seed, "init"), g.population, states, g.init_sigma)
-    spool = (
-        random_structures(stream(cfg.seed, "structures"), g.population, task.n)
-        if structure_pool
-        else None
-    )
+    spool = None
+    if structure_pool:
+        spool = random_structures(stream(cfg.seed, "structures"), g.population, task.n)
     chosen_by = best_so_far = -math.inf  # the incumbent's assessed mean, and its own value
     best_set: dict | None = None
     hand = hand_q_tables(task.hand_activity(sim), states)
@@ -172,18 +165,9 @@ def run(
         exact = st.search == Search.exact
         beh = cfg.behaviours  # learned behaviours explore less from generation to generation (§10)
         explore = beh.epsilon * beh.epsilon_decay ** (m - 1) if learned else 0.0
-        draws = draw_lifetimes(
-            rng,
-            task,
-            sim,
-            g.trials,
-            g.episodes,
-            st.candidates,
-            learn=learn,
-            exact=exact,
-            epsilon=st.epsilon,
-            behaviour_epsilon=explore,
-        )  # fmt: skip  (only the draws this lifetime uses: no number changes)
+        draws = draw_lifetimes(rng, task, sim, g.trials, g.episodes, st.candidates, learn=learn,
+                               exact=exact, epsilon=st.epsilon,
+                               behaviour_epsilon=explore)  # fmt: skip
         prior = None
         start_table = prior_table  # the table this generation's newborns start from
         if prior_table is not None:  # newborns start from the previous generation's tables
