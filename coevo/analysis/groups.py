@@ -1,18 +1,6 @@
 """Runs grouped by task, case and variant (runs that differ only in their seed), the labels that
-tell groups apart, and the panels of a faceted figure.
-
-A group's **label** names only the config keys that vary among the groups of its task, and of
-those only the ones whose value differs from the case's defaults (``structure.search=exact``); a
-group at the defaults in all of them is ``defaults``. With one variant per task there is nothing to
-tell apart and the label is empty. Keys equal across all groups but not at their defaults (say
-``ga.generations=10`` everywhere) are named once, by [`common_changes`][], never in labels.
-
-Only the keys that can matter in a group's case count
-([`coevo.config.effective.ignored`][]): a sweep that sets ``ga.population=4`` gives its evolving
-cases that key and its hand-designed ones not (their runs fold it away), yet all four belong to
-one variant. So a **family of cases** ([`case_families`][]) is anchored on a group and holds,
-of every case, the one group that agrees with the anchor on every key both use: a fixed-structure
-case, which ignores the search keys, is the control in the family of every search variant."""
+tell groups apart, the families of cases and the panels of a faceted figure (docs/figures.md, "How
+runs are grouped")."""
 
 from __future__ import annotations
 
@@ -26,10 +14,11 @@ import numpy as np
 import pandas as pd
 
 from coevo.analysis import AnalysisError
-from coevo.analysis.cases import CASE_KEYS, case_colour, case_label, case_rank
+from coevo.analysis.cases import case_colour, case_label, case_rank
 from coevo.analysis.load import Results
 from coevo.analysis.parquet import run_columns
 from coevo.analysis.where import hashable, unknown_key
+from coevo.config import CASES
 from coevo.config.convert import flatten, format_value
 
 # assessed and best_so_far: NaN for a run without ga.assess (docs/method.md §9)
@@ -83,13 +72,10 @@ class Group:
         return len(self.runs)
 
     @property
-    def evolve(self) -> bool:
-        return (self.config.get("behaviours") or {}).get("kind") == "evolved"
-
-    @property
     def breeds(self) -> bool:
         """Evolving by a method that breeds (``ga.method`` esp or joint, not random search)."""
-        return self.evolve and (self.config.get("ga") or {}).get("method") != "random"
+        evolve = (self.config.get("behaviours") or {}).get("kind") == "evolved"
+        return evolve and (self.config.get("ga") or {}).get("method") != "random"
 
     @property
     def learn(self) -> bool:
@@ -122,11 +108,9 @@ class Group:
 
 
 def make_groups(results: Results, warnings: list[str]) -> list[Group]:
-    """The groups of a tree, in order: task, case (paper order), variant (defaults first, see
-    [`label_order`][]). A run
-    whose generations are not 1..G, or whose G differs from its group's first run, is left out
-    with a warning. Labels and ``same_as`` are set ([`label_groups`][],
-    [`mark_identical`][])."""
+    """The groups of a tree, in order: task, case (paper order), variant ([`label_order`][]), with
+    their labels and ``same_as`` set. A run whose generations are not 1..G, or whose G differs
+    from its group's first run, is left out with a warning."""
     groups = []
     for (task, case, variant), runs in results.runs.groupby(
         ["task", "case", "variant"], sort=False
@@ -187,7 +171,7 @@ def _variant_keys(config: dict, case: str) -> dict[str, Any]:
     """The flattened config without identity keys, and without the keys the case sets itself
     when they have the case's values."""
     flat = {k: v for k, v in flatten(config).items() if k not in _NOT_VARIANT}
-    kind, mode = CASE_KEYS.get(case, (None, None))
+    kind, mode = CASES.get(case, (None, None))
     for key, own in (("behaviours.kind", kind), ("structure.mode", mode)):
         if flat.get(key) == own:
             flat.pop(key)
@@ -208,9 +192,7 @@ def _relevant_keys(config: dict, case: str) -> dict[str, Any]:
 def varying_keys(groups: Sequence[Group], exclude: Sequence[str] = ()) -> list[str]:
     """The config keys that some ``groups`` use with different values, in config order (a key
     only counts where the group's case uses it)."""
-    keys: dict[str, None] = {}
-    for g in groups:
-        keys.update(dict.fromkeys(g.relevant))
+    keys = dict.fromkeys(k for g in groups for k in g.relevant)
     return [
         k
         for k in keys
@@ -298,13 +280,8 @@ def mark_identical(groups: Sequence[Group]) -> None:
     ``structure.search=exact``)."""
     seen: dict[tuple, str] = {}
     for g in groups:
-        print_ = (
-            g.task,
-            g.case,
-            tuple(g.seeds),
-            g.values["fitness_mean"].tobytes(),
-            g.values["fitness_best"].tobytes(),
-        )
+        numbers = (g.values["fitness_mean"].tobytes(), g.values["fitness_best"].tobytes())
+        print_ = (g.task, g.case, tuple(g.seeds), *numbers)
         if print_ in seen:
             g.same_as = seen[print_]
         else:
@@ -400,11 +377,5 @@ def _value_order(value: Any) -> tuple:
 
 def grid(n: int, most: int = 4) -> tuple[int, int]:
     """(rows, columns) for ``n`` panels: at most ``most`` a row, 2 x 2 for four."""
-    if n <= 3:
-        cols = n
-    elif n == 4:
-        cols = 2
-    else:
-        cols = min(most, math.ceil(math.sqrt(n)))
-    cols = max(1, min(cols, most))
+    cols = max(1, min(n if n <= 3 else 2 if n == 4 else math.ceil(math.sqrt(n)), most))
     return math.ceil(n / cols), cols

@@ -1,34 +1,15 @@
-"""``coevo.load(DIR)``: every complete run below a folder, as tidy pandas frames.
+"""``coevo.load(DIR)``: every complete run below a folder, as tidy pandas frames; docs/results.md,
+"Reading a tree in Python", says what each frame holds and which runs are skipped.
 
 >>> import coevo
 >>> r = coevo.load("outputs/")
->>> r.runs            # one row per complete run: identity, every config key, manifest, timings
->>> r.generations     # every run's generations.parquet, with task, variant and config_hash
 >>> r.where("structure.search=exact", "case=hand_learn").runs
-
-The runs are found by [`coevo.results.find_runs`][coevo.results.tree.find_runs] (a folder with a
-complete manifest). A
-complete run whose config has no case or seed, whose Parquet tables are missing or unreadable, or
-whose generations table holds another number of rows than ``ga.generations``, is skipped with one
-line in [`Results.warnings`][]; so is a second copy of a run (same config hash, e.g. in two
-sweeps). Only the files' footers are read for that, so loading the runs of a large tree is fast;
-the tables are read when first asked for (each once).
-
-**Identity** of a run, in every frame ([`coevo.results.IDENTITY`][coevo.results.tables.IDENTITY]):
-``task`` (=
-``simulator.name``), ``case``, ``variant``, ``seed``, ``group_hash`` and ``config_hash``.
-``variant`` names the keys whose values differ from the defaults of the run's case and task, as the
-run folder does (``structure.candidates=60,structure.search=exact``; empty for the defaults); it is
-the manifest's ``variant`` when the writer recorded one, else it is derived from ``config.yaml``
-the way the writer names the folder. ``group_hash`` is the same for the runs of one experiment
-(all but the seed), ``config_hash`` identifies one run and joins the tables to
-[`Results.runs`][]. The identity columns of every table come from [`Results.runs`][], whatever
-a file holds (runs written by a sweep of coevo before 0.2 carry an empty variant in their
-tables)."""
+"""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 from typing import Any
@@ -63,10 +44,8 @@ def load(root: Path | str) -> Results:
     complete, other = found.complete, found.other
     skipped = [(p, skip_reason(p)) for p in other]
     skipped += [(p, f"damaged ({why}); the next sweep redoes it") for p, why in found.damaged]
-    rows: list[dict] = []
-    configs: dict[str, dict] = {}
-    manifests: dict[str, dict] = {}
-    first: dict[str, Path] = {}
+    rows, configs, manifests = [], {}, {}  # configs and manifests by config hash
+    first: dict[str, Path] = {}  # config hash -> the folder of its first run
     for run in complete:
         try:
             row = _identify(run)
@@ -103,25 +82,17 @@ def load(root: Path | str) -> Results:
     return Results(root, _runs_frame(rows, configs), configs, manifests, skipped, defaults)
 
 
+@dataclass(eq=False)
 class Results:
     """The complete runs of a tree: [`runs`][], the lazily read tables [`generations`][],
     [`trials`][] and [`trajectory`][], and what was skipped ([`warnings`][])."""
 
-    def __init__(
-        self,
-        root: Path,
-        runs: pd.DataFrame,
-        configs: dict[str, dict],
-        manifests: dict[str, dict],
-        skipped: list[tuple[Path, str]],
-        defaults: dict[tuple[str, str], dict | None],
-    ) -> None:
-        self.root = Path(root)
-        self.runs = runs
-        self._configs = configs
-        self._manifests = manifests
-        self.skipped = skipped
-        self._defaults = defaults
+    root: Path
+    runs: pd.DataFrame
+    _configs: dict[str, dict]  # config hash -> config.yaml
+    _manifests: dict[str, dict]  # config hash -> manifest.json
+    skipped: list[tuple[Path, str]]
+    _defaults: dict[tuple[str, str], dict | None]  # (task, case) -> its default config
 
     def __len__(self) -> int:
         return len(self.runs)
@@ -176,13 +147,13 @@ class Results:
 
         if name not in R.TABLES:
             raise AnalysisError(f"no table {name!r}; tables: {', '.join(R.TABLES)}")
-        parts = []
-        for row in self.runs[["path", *IDENTITY]].itertuples(index=False):
-            parts.append(_read_run_table(Path(row.path) / f"{name}.parquet", row, columns))
+        parts = [
+            _read_run_table(Path(row.path) / f"{name}.parquet", row, columns)
+            for row in self.runs[["path", *IDENTITY]].itertuples(index=False)
+        ]
         if not parts:
             return pd.DataFrame(columns=list(IDENTITY))
-        table = pa.concat_tables(parts, promote_options="permissive")
-        return table.to_pandas()
+        return pa.concat_tables(parts, promote_options="permissive").to_pandas()
 
     def final_structures(self) -> pd.DataFrame:
         """For every run of a structure-learning case: how many robots (all robots of all trials
@@ -205,8 +176,7 @@ class Results:
 
     def only(self, config_hashes) -> Results:
         """The runs with these config hashes (e.g. the runs of one sweep), with their tables."""
-        keep = self.runs["config_hash"].isin(set(config_hashes)).to_numpy(bool)
-        return self._subset(keep)
+        return self._subset(self.runs["config_hash"].isin(set(config_hashes)).to_numpy(bool))
 
     def where(self, *conditions: str) -> Results:
         """The runs matching every ``KEY=VALUE`` (a flattened config key such as
@@ -258,9 +228,7 @@ def _identify(run: R.Run) -> dict:
         raise ValueError("config.yaml has no case or seed")
     simulator = config.get("simulator")
     task = str(simulator.get("name", "lifting")) if isinstance(simulator, dict) else "lifting"
-    rows = {}
-    for name in R.TABLES:
-        rows[name] = parquet_rows(run.path / R.table_file(name))
+    rows = {name: parquet_rows(run.path / R.table_file(name)) for name in R.TABLES}
     expected = (config.get("ga") or {}).get("generations")
     if expected is not None and rows["generations"] != int(expected):
         raise ValueError(f"generations.parquet has {rows['generations']} of {expected} generations")
@@ -275,25 +243,17 @@ def _identify(run: R.Run) -> dict:
         "group_hash": str(manifest.get("group_hash") or group_hash(config)),
         "config_hash": str(manifest.get("config_hash") or config_hash(config)),
     }
-    for key in _MANIFEST_COLUMNS + _RESULT_COLUMNS:
-        row[key] = manifest.get(key)
+    row.update({key: manifest.get(key) for key in _MANIFEST_COLUMNS + _RESULT_COLUMNS})
     timings = manifest.get("timings") if isinstance(manifest.get("timings"), dict) else {}
-    for key in _TIMINGS:
-        row[key] = timings.get(key)
-    row["path"] = str(run.path)
-    return row
+    return row | {key: timings.get(key) for key in _TIMINGS} | {"path": str(run.path)}
 
 
 def _runs_frame(rows: list[dict], configs: dict[str, dict]) -> pd.DataFrame:
     """Identity, then every config key flattened (in the config's own order), then the manifest's
     fields and the path; sorted by task, case (paper order), variant (defaults first, then by
     the number of keys changed), seed."""
-    keys: dict[str, None] = {}
-    flat = []
-    for row in rows:
-        f = {k: hashable(v) for k, v in flatten(configs[row["config_hash"]]).items()}
-        flat.append(f)
-        keys.update(dict.fromkeys(k for k in f if k not in _OWN))
+    flat = [{k: hashable(v) for k, v in flatten(configs[r["config_hash"]]).items()} for r in rows]
+    keys = list(dict.fromkeys(k for f in flat for k in f if k not in _OWN))
     info = [*_MANIFEST_COLUMNS, *_RESULT_COLUMNS, *_TIMINGS, "path"]
     records = [
         {
@@ -304,19 +264,12 @@ def _runs_frame(rows: list[dict], configs: dict[str, dict]) -> pd.DataFrame:
         for row, f in zip(rows, flat, strict=True)
     ]
     frame = pd.DataFrame.from_records(records, columns=[*IDENTITY, *keys, *info])
-    order = sorted(
-        range(len(frame)),
-        key=lambda i: (
-            records[i]["task"],
-            case_rank(records[i]["case"]),
-            records[i]["case"],
-            records[i]["variant"] != "",
-            records[i]["variant"].count("="),  # fewer changed keys first
-            records[i]["variant"],
-            records[i]["seed"],
-        ),
-    )
-    return frame.iloc[order].reset_index(drop=True)
+
+    def place(i: int) -> tuple:  # defaults first, then fewer changed keys first
+        r, v = records[i], records[i]["variant"]
+        return (r["task"], case_rank(r["case"]), r["case"], v != "", v.count("="), v, r["seed"])
+
+    return frame.iloc[sorted(range(len(frame)), key=place)].reset_index(drop=True)
 
 
 def _read_run_table(path: Path, run: Any, columns: Sequence[str] | None):

@@ -1,11 +1,11 @@
-"""Reading one run's Parquet tables with pyarrow: row counts from the footer, columns as arrays,
-the final structures of a generation; every failure is a ValueError or AnalysisError of one
-line naming the file."""
+"""Reading one run's Parquet tables with pyarrow (row counts, columns as arrays, final structures);
+every failure is a ValueError or AnalysisError of one line naming the file."""
 
 from __future__ import annotations
 
 import re
 from collections.abc import Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -22,31 +22,33 @@ def _reason(exc: BaseException) -> str:
     return text if len(text) <= 140 else text[:137] + "..."
 
 
+@contextmanager
+def _reading(path: Path):
+    """Any failure inside as a ValueError of one line naming the file, missing or unreadable."""
+    try:
+        yield
+    except FileNotFoundError:
+        raise ValueError(f"{path.name} is missing") from None
+    except Exception as exc:  # pyarrow raises several types for a corrupt file
+        raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
+
+
 def parquet_rows(path: Path) -> int:
     """The number of rows of a Parquet file, from its footer; ValueError (one line) if the file is
     missing or unreadable."""
     import pyarrow.parquet as pq
 
-    try:
+    with _reading(path):
         return pq.read_metadata(path).num_rows
-    except FileNotFoundError:
-        raise ValueError(f"{path.name} is missing") from None
-    except Exception as exc:  # pyarrow raises several types for a corrupt file
-        raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
 
 
 def open_parquet(path: Path):
-    """A ``pyarrow.parquet.ParquetFile`` (its footer read once, for the schema, the row count and
-    the data; close it, or use it in a ``with``); ValueError (one line) if the file is missing
-    or unreadable."""
+    """A ``pyarrow.parquet.ParquetFile`` (its footer read once; close it, or use it in a
+    ``with``); ValueError (one line) if the file is missing or unreadable."""
     import pyarrow.parquet as pq
 
-    try:
+    with _reading(path):
         return pq.ParquetFile(path)
-    except FileNotFoundError:
-        raise ValueError(f"{path.name} is missing") from None
-    except Exception as exc:  # pyarrow raises several types for a corrupt file
-        raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
 
 
 def read_columns(file, path: Path, columns: Sequence[str] | None):
@@ -62,12 +64,8 @@ def read_parquet(path: Path, columns: Sequence[str] | None = None, filters=None)
     if filters is not None:
         import pyarrow.parquet as pq
 
-        try:
+        with _reading(path):
             return pq.read_table(path, columns=list(columns) if columns else None, filters=filters)
-        except FileNotFoundError:
-            raise ValueError(f"{path.name} is missing") from None
-        except Exception as exc:
-            raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
     with open_parquet(path) as file:
         return read_columns(file, path, list(columns) if columns else None)
 
@@ -82,14 +80,10 @@ def run_columns(path: Path, columns: Sequence[str]) -> dict[str, np.ndarray]:
             n = file.metadata.num_rows
     except (OSError, ValueError) as exc:
         raise AnalysisError(f"{path}: {exc}") from None
-    out = {}
-    for c in columns:
-        if c in names:
-            column = table[c].to_numpy()  # nulls become NaN (integers become floats then)
-            out[c] = np.asarray(column, dtype=float) if column.dtype != float else column
-        else:
-            out[c] = np.full(n, np.nan)
-    return out
+    return {  # nulls become NaN (integers become floats then)
+        c: np.asarray(table[c].to_numpy(), dtype=float) if c in names else np.full(n, np.nan)
+        for c in columns
+    }
 
 
 def final_structure_values(path: Path, generation: int) -> list[Any]:

@@ -1,18 +1,6 @@
-"""The three tests of [`coevo.analysis.stats.compare`][] without importing ``scipy.stats``:
-the Mann-Whitney U test, Welch's t test and the Wilcoxon signed-rank test, two-sided, computed
-as ``scipy.stats.mannwhitneyu(x, y)``, ``scipy.stats.ttest_ind(x, y, equal_var=False)`` and
-``scipy.stats.wilcoxon(d)`` compute them (their defaults), step by step, so that every number is
-the same to the last bit (``tests/analysis/test_pvalues.py`` checks it against ``scipy.stats``).
-
-Why: importing ``scipy.stats`` takes about 1 s (it builds the docstrings of its ~100
-distributions), more than everything else ``coevo plot`` computes; these need only
-``scipy.special``'s ``ndtr`` and ``stdtr`` (0.2 s). The paths used here: Mann-Whitney by the
-normal approximation (with the tie and continuity corrections), Welch's t (always), Wilcoxon by
-its exact null distribution (at most 50 differences, no ties) or by the normal approximation
-(more than 50, or ties among more than 13). The rest, where ``scipy.stats`` computes an exact
-Mann-Whitney distribution (8 or fewer values on a side, no ties), enumerates the sign flips of a
-Wilcoxon test (ties among 13 or fewer) or meets a NaN, is left to ``scipy.stats`` itself,
-imported then."""
+"""The three tests of [`coevo.analysis.stats.compare`][] computed step by step as ``scipy.stats``
+computes them (its defaults), to the last bit, without importing it (docs/figures.md, "Statistical
+choices"); the cases not covered here are left to ``scipy.stats``, imported then."""
 
 from __future__ import annotations
 
@@ -22,8 +10,7 @@ import numpy as np
 
 
 def _ranks(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Average ranks (1-based; ties share the mean of their ranks) and the size of every group of
-    equal values. Ranks and sizes are small integers or halves: exact in floating point."""
+    """Average ranks (1-based, as ``scipy.stats.rankdata``) and the size of every group of ties."""
     order = np.argsort(x, kind="stable")
     y = x[order]
     first = np.concatenate([[True], y[:-1] != y[1:]])
@@ -53,18 +40,14 @@ def mannwhitneyu(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
         return _scipy_mwu(x, y)
     r1 = np.sum(ranks[:n1])
     u1 = r1 - n1 * (n1 + 1) / 2
-    u2 = n1 * n2 - u1
-    u = np.maximum(u1, u2)
+    u = np.maximum(u1, n1 * n2 - u1)
     mu = n1 * n2 / 2
     n = n1 + n2
     tie_term = np.sum(counts**3 - counts)
     s = np.sqrt(n1 * n2 / 12 * ((n + 1) - tie_term / (n * (n - 1))))
-    numerator = u - mu
-    numerator -= 0.5
     with np.errstate(divide="ignore", invalid="ignore"):
-        z = numerator / s
-    p = _ndtr(-z)
-    p *= 2
+        z = (u - mu - 0.5) / s
+    p = 2 * _ndtr(-z)
     return float(u1), float(np.clip(p, 0.0, 1.0))
 
 
@@ -88,8 +71,7 @@ def ttest_welch(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
     n1, n2 = len(a), len(b)
     with np.errstate(divide="ignore", invalid="ignore"):
         v1, v2 = _var_ddof1(a), _var_ddof1(b)
-        vn1 = v1 / n1
-        vn2 = v2 / n2
+        vn1, vn2 = v1 / n1, v2 / n2
         df = (vn1 + vn2) ** 2 / (vn1**2 / (n1 - 1) + vn2**2 / (n2 - 1))
         df = np.where(np.isnan(df), 1.0, df)
         denom = np.sqrt(vn1 + vn2)
@@ -99,13 +81,9 @@ def ttest_welch(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
 
 
 def _var_ddof1(a: np.ndarray) -> np.ndarray:
-    """The sample variance as scipy.stats computes it: the mean squared deviation, then times
-    n / (n - 1)."""
-    deviation = a - np.mean(a, axis=0, keepdims=True)
-    var = np.mean(deviation**2, axis=0)
+    """The sample variance as scipy.stats computes it: the mean squared deviation times n/(n-1)."""
     n = np.asarray(len(a), dtype=float)
-    var *= n / (n - 1)
-    return var
+    return np.mean((a - np.mean(a, axis=0, keepdims=True)) ** 2, axis=0) * (n / (n - 1))
 
 
 def wilcoxon(d: np.ndarray) -> float:
@@ -129,8 +107,7 @@ def wilcoxon(d: np.ndarray) -> float:
     count = np.float64(n)
     mn = count * (count + 1.0) * 0.25
     se = count * (count + 1.0) * (2.0 * count + 1.0)
-    tie_correct = np.sum(counts**3 - counts)
-    se = np.sqrt((se - tie_correct / 2) / 24)
+    se = np.sqrt((se - np.sum(counts**3 - counts) / 2) / 24)
     z = (r_plus - mn) / se
     return float(2 * _ndtr(-np.abs(z)))
 
@@ -139,11 +116,9 @@ def _signed_rank_pmf(n: int) -> np.ndarray:
     """P(W+ = r), r = 0 .. n(n+1)/2, for n differences without ties (scipy's recursion)."""
     c = np.ones(1, dtype=np.float64)
     for k in range(1, n + 1):
-        prev = c
-        c = np.zeros(k * (k + 1) // 2 + 1, dtype=np.float64)
-        m = len(prev)
-        c[:m] = prev * 0.5
-        c[-m:] += prev * 0.5
+        prev, c = c, np.zeros(k * (k + 1) // 2 + 1, dtype=np.float64)
+        c[: len(prev)] = prev * 0.5
+        c[-len(prev) :] += prev * 0.5
     return c
 
 
@@ -154,8 +129,7 @@ def _scipy_wilcoxon(d: np.ndarray) -> float:
 
 
 def rank_sums(d: np.ndarray) -> tuple[float, float]:
-    """(W+, W-): the sums of the average ranks of ``|d|`` of the positive and of the negative
-    differences (as ``scipy.stats.rankdata`` ranks)."""
+    """(W+, W-): the sums of the average ranks of ``|d|`` of the positive and the negative ``d``."""
     d = np.asarray(d, dtype=float)
     ranks, _ = _ranks(np.abs(d))
     return float(ranks[d > 0].sum()), float(ranks[d < 0].sum())

@@ -42,14 +42,15 @@ COMPARISONS_SHOWN = [
 ]
 _P_COLUMNS = {"p", "p_holm", "p_mwu", "p_welch", "p_wilcoxon", "p_floor"}
 _SHARES = {"final_of_optimum"}  # shown as percentages
-# shown only when some group has a value (coevo optimum)
-_WHEN_KNOWN = {"optimum", "final_of_optimum"}
+_WHEN_KNOWN = {"optimum", "final_of_optimum"}  # shown only when some group has one (coevo optimum)
 
 
 def number(value: Any, column: str = "") -> str:
     """A table cell: p-values in scientific notation below 0.001, other floats to 4 decimals,
     integers as they are, missing values as an en dash."""
-    if value is None or (isinstance(value, float) and math.isnan(value)):
+    import pandas as pd
+
+    if value is None or value is pd.NA or (isinstance(value, float) and math.isnan(value)):
         return "–"
     if isinstance(value, bool):
         return "yes" if value else "no"
@@ -61,13 +62,6 @@ def number(value: Any, column: str = "") -> str:
         if column in _P_COLUMNS and 0 < value < 1e-3:
             return f"{value:.2e}"
         return f"{value:.4f}"
-    try:
-        import pandas as pd
-
-        if value is pd.NA:
-            return "–"
-    except ImportError:  # pragma: no cover
-        pass
     return str(value)
 
 

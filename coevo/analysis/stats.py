@@ -1,14 +1,5 @@
 """Statistics over seeds: bootstrap intervals, the summary of every group, and the pairwise tests
-within families (docs/figures.md, "Statistical choices", says why each is done so).
-
-The unit is the seed: a run gives one number per generation. A **family** is a set of groups whose
-pairwise comparisons mean something together: the cases of one variant of a task, or the variants
-of one case of a task. Pairs that differ in both case and variant, or belong to different tasks,
-are never compared. Within a family every pair is tested once, and Holm's adjustment covers the
-family's tests. Two groups with the same seeds are paired by seed (common random numbers: the same
-seed gives both the same random streams) and compared by the Wilcoxon signed-rank test on the
-per-seed differences; other pairs by the Mann-Whitney U test. A group of one run gets no interval
-and no test."""
+within families (docs/figures.md, "Statistical choices", says what is done and why)."""
 
 from __future__ import annotations
 
@@ -38,13 +29,9 @@ def bootstrap_ci(
     resamples: int = RESAMPLES,
     seed: int = BOOTSTRAP_SEED,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Percentile bootstrap interval of the mean over axis 0 (the seeds).
-
-    ``values`` has shape (seeds,) or (seeds, generations). The seeds are resampled with
-    replacement ``resamples`` times (rows jointly, with ``numpy.random.default_rng(seed)``: the
-    indices are ``rng.integers(0, n, size=(resamples, n))``); the interval is the
-    ``(1-level)/2`` and ``(1+level)/2`` quantiles (numpy's default linear interpolation) of the
-    resampled means. With one seed there is no interval: NaN."""
+    """Percentile bootstrap interval of the mean over axis 0 (the seeds) of ``values``, (seeds,)
+    or (seeds, generations): rows resampled jointly with indices
+    ``default_rng(seed).integers(0, n, size=(resamples, n))``; NaN for one seed."""
     values = np.asarray(values, dtype=float)
     n = values.shape[0]
     if n < 2:
@@ -68,13 +55,8 @@ _BOOTSTRAP_BLOCK = 2**20  # values a block of resamples of bootstrap_ci holds (8
 def generation_to_reach(
     curve: np.ndarray, generations: np.ndarray, share: float = REACH, noise: float = 0.0
 ) -> int | None:
-    """The first generation at which ``curve`` has covered ``share`` of its way from its first
-    value to its last: the first g with curve(g) - curve(1) >= share * (curve(G) - curve(1)).
-
-    Fitness (eq 13) starts negative and may end near zero, so "90 % of the final level" is taken
-    relative to the starting level rather than as a ratio to the final value. A curve that does
-    not rise by more than ``noise`` (the seed-to-seed spread of its final value) is flat: there is
-    no generation to report (None), as for the hand-designed cases."""
+    """The first g with curve(g) - curve(1) >= share * (curve(G) - curve(1)) (docs/figures.md,
+    "90 % of the final level"); None for a curve that rises by no more than ``noise``."""
     curve = np.asarray(curve, dtype=float)
     rise = curve[-1] - curve[0]
     if not rise > max(noise, 0.0):
@@ -113,22 +95,10 @@ SUMMARY_COLUMNS = [
 
 
 def summarise(groups: Sequence[Group]) -> pd.DataFrame:
-    """One row per group, over its seeds (docs/figures.md, ``summary.csv``, says what each
-    column is):
-
-    - ``final_mean``: mean over seeds of the final generation's mean trial fitness (eq 13);
-      ``final_std`` the sample standard deviation over seeds; ``final_ci_low``/``_high`` its 95 %
-      percentile bootstrap interval ([`bootstrap_ci`][], the band of Fig. 3 at the last
-      generation); NaN for one run;
-    - ``final_best_mean``: mean over seeds of the final generation's best trial (the dotted line);
-    - ``last6_mean``: mean over seeds of each seed's mean over its last 6 generations;
-    - ``best_trial`` with ``best_seed``, ``best_generation``: the best single trial of the group;
-    - ``gen_to_90``: [`generation_to_reach`][] on the curve of Fig. 3 (mean over seeds); empty
-      when the curve rises by no more than ``final_std`` (flat, as the hand cases);
-    - ``optimum``, ``optimum_se``: the ``best_fitness`` and ``best_se`` of the group's optimum
-      (``coevo optimum``, [`coevo.optimum.find_optimum`][coevo.optimum.store.find_optimum] in the
-      tree) and ``final_of_optimum``
-      = ``final_mean / optimum``; empty without one."""
+    """One row per group, over its seeds (docs/figures.md, ``summary.csv``, says what each column
+    is): the interval of [`bootstrap_ci`][], ``gen_to_90`` of [`generation_to_reach`][] (empty
+    for a curve within ``final_std``), the optimum of
+    [`coevo.optimum.find_optimum`][coevo.optimum.store.find_optimum] in the tree."""
     rows = []
     for g in groups:
         gens, mean = g.matrix("fitness_mean")
@@ -189,29 +159,20 @@ def holm(pvalues: Sequence[float]) -> np.ndarray:
     ok = np.flatnonzero(~np.isnan(p))
     m = len(ok)
     order = ok[np.argsort(p[ok], kind="stable")]
-    running = 0.0
-    for rank, i in enumerate(order):
-        running = max(running, min(1.0, (m - rank) * p[i]))
-        out[i] = running
+    out[order] = np.maximum.accumulate(np.minimum(1.0, (m - np.arange(m)) * p[order]))
     return out
 
 
 def wilcoxon(d: np.ndarray) -> dict[str, float]:
-    """The Wilcoxon signed-rank test of paired differences ``d`` (two-sided). Zero differences
-    are dropped (``zero_method="wilcox"``); ``scipy.stats.wilcoxon`` gives the exact p when at
-    most 50 differences remain and none tie, all sign flips when ties or zeros leave at most 13,
-    else the normal approximation. Returns ``n_pairs`` (non-zero differences), ``W`` (the sum of
-    the ranks of the positive differences, W+), ``p_wilcoxon`` and ``rank_biserial_paired``
-    ((W+ - W-) / (W+ + W-), in [-1, 1]). Computed by [`coevo.analysis.pvalues`][], as
-    scipy.stats computes them, without importing it."""
+    """The two-sided Wilcoxon signed-rank test of paired differences ``d``, zeros dropped, by
+    [`coevo.analysis.pvalues`][]: ``n_pairs``, ``W`` (W+), ``p_wilcoxon`` and
+    ``rank_biserial_paired`` as in docs/figures.md, ``comparisons.csv``."""
     d = np.asarray(d, dtype=float)
     d = d[d != 0]
     if len(d) == 0:
         return {
             "n_pairs": 0,
-            "W": math.nan,
-            "p_wilcoxon": math.nan,
-            "rank_biserial_paired": math.nan,
+            **dict.fromkeys(("W", "p_wilcoxon", "rank_biserial_paired"), math.nan),
         }
     if np.isnan(d).any():  # scipy.stats's ranks of NaN, its NaN p
         from scipy import stats
@@ -282,18 +243,13 @@ def families(groups: Sequence[Group]) -> list[tuple[str, str, str, list[Group]]]
 
 def compare(groups: Sequence[Group]) -> pd.DataFrame:
     """Every pair (a, b) of every family ([`families`][]), compared on the per-seed final
-    generation mean fitness. docs/figures.md, ``comparisons.csv``, says what each column is.
-    In short:
-    ``p`` is the p-value of ``test`` (``wilcoxon`` when a and b have the same seeds, else
-    ``mannwhitney``), ``p_holm`` is ``p`` with Holm's adjustment within the family; the
-    Mann-Whitney U, Welch t and Hedges' g columns are computed for every tested pair; pairs with a
-    one-run group, or of groups with the same numbers seed by seed, get no test (``note``)."""
+    generation mean fitness; docs/figures.md, ``comparisons.csv``, says what each column is."""
     rows = []
     for task, family, within, members in families(groups):
         start = len(rows)
         for i, a in enumerate(members):
             for b in members[i + 1 :]:
-                rows.append({"task": task, "family": family, "within": within, **_pair(a, b)})
+                rows.append({**_pair(a, b), "task": task, "family": family, "within": within})
         p = [r["p"] for r in rows[start:]]
         for r, adjusted in zip(rows[start:], holm(p), strict=True):
             r["p_holm"] = float(adjusted)
@@ -303,12 +259,9 @@ def compare(groups: Sequence[Group]) -> pd.DataFrame:
 
 def smallest_p(test: str, n_pairs: int, n_a: int, n_b: int) -> float:
     """The smallest two-sided p ``test`` can give with these sample sizes, whatever the data:
-    ``2 / 2^n`` for the Wilcoxon signed-rank test of ``n_pairs`` differences (every difference of
-    one sign; 0.0625 at n = 5, so below 6 pairs no data reaches 0.05); for the Mann-Whitney U test
-    the smaller of the exact test's ``2 / C(n_a + n_b, n_a)`` (the two samples apart) and the
-    normal approximation's at the two samples apart with every sample's values tied (the tie
-    correction at its largest: the approximation scipy uses when there are ties); NaN for no
-    test."""
+    ``2 / 2^n_pairs`` (Wilcoxon); for Mann-Whitney the smaller of the exact ``2 / C(n_a + n_b,
+    n_a)`` and the normal approximation's with the samples apart and each one's values tied (its
+    largest tie correction); NaN for no test."""
     if test == "wilcoxon":
         return min(1.0, 2.0 / 2.0**n_pairs)
     if test != "mannwhitney":
@@ -322,11 +275,9 @@ def smallest_p(test: str, n_pairs: int, n_a: int, n_b: int) -> float:
 
 
 def _floors(rows: list[dict]) -> None:
-    """``p_floor`` of a family's rows: the smallest ``p_holm`` each pair could get with its
-    sample sizes, whatever the data. Holm's adjusted p of a pair is at least its own p and at
-    least m times the family's smallest p (m tests), so the floor is the larger of its
-    [`smallest_p`][] and m times the family's smallest. A pair whose floor is at or above
-    ``ALPHA`` cannot be called different with these seeds: its ``note`` says so."""
+    """``p_floor`` of a family's rows: the larger of a pair's [`smallest_p`][] and m times the
+    family's smallest (Holm over m tests); a pair whose floor is at or above ``ALPHA`` gets a
+    ``note``."""
     least = {id(r): smallest_p(r["test"], r["n_pairs"], r["n_a"], r["n_b"]) for r in rows}
     tested = [v for v in least.values() if not math.isnan(v)]
     family = len(tested) * min(tested) if tested else math.nan
@@ -340,15 +291,11 @@ def _floors(rows: list[dict]) -> None:
             )
 
 
-def _root(g: Group) -> str:
-    return g.same_as or g.key
-
-
 def _pair(a: Group, b: Group) -> dict:
     """The comparison of two groups (see [`compare`][])."""
     x, y = a.final(), b.final()
     na, nb = len(x), len(y)
-    row: dict = {
+    row = dict.fromkeys(COMPARISON_COLUMNS, math.nan) | {
         "a": a.key,
         "b": b.key,
         "n_a": na,
@@ -363,17 +310,13 @@ def _pair(a: Group, b: Group) -> dict:
         "paired": a.seeds == b.seeds,
         "test": "",
         "note": "",
-        "p": math.nan,
-        "p_floor": math.nan,
+        "n_pairs": 0,
     }
-    nan = ("U", "p_mwu", "a12", "rank_biserial", "t_welch", "p_welch", "hedges_g", "W")
-    row.update(dict.fromkeys((*nan, "p_wilcoxon", "rank_biserial_paired"), math.nan))
-    row["n_pairs"] = 0
     if na < 2 or nb < 2:
         which = "a and b" if na < 2 and nb < 2 else ("a" if na < 2 else "b")
         row["note"] = f"one run in {which}: no test"
         return row
-    if _root(a) == _root(b):
+    if (a.same_as or a.key) == (b.same_as or b.key):
         row["note"] = "same numbers seed by seed: no test"
         return row
     with warnings.catch_warnings(), np.errstate(all="ignore"):

@@ -37,9 +37,7 @@ def _p(x: float) -> str:
 
 
 def variants_of(summary: pd.DataFrame, task: str) -> list[str]:
-    """The variants (labels) of a task, defaults first (the order of [`label_order`][]). A
-    label names only keys its case uses, so the cases of one sweep share a row even when a key
-    of the sweep means nothing in some of them (the hand-designed cases ignore ``ga.*``)."""
+    """The variants (labels) of a task, in the order of [`label_order`][]."""
     s = summary[summary["task"] == task]
     return sorted(dict.fromkeys(s["variant_label"]), key=label_order)
 
@@ -70,23 +68,15 @@ def _members(comparisons: pd.DataFrame | None, task: str, summary: pd.DataFrame)
 
 
 def matrix(summary: pd.DataFrame, task: str, comparisons: pd.DataFrame | None = None) -> dict:
-    """The final-fitness table of a task: one row per variant (lettered when there are several),
-    one column per case, each cell the final mean fitness over seeds with its 95 % bootstrap
-    interval (``= (b)`` when the group has the same numbers seed by seed as the group of row (b);
-    ``(1 run)`` without an interval). When an ``optimum.json`` of some group's config is in the
-    tree, each row is followed by one ``of the optimum``: each cell's share of its optimum
-    (``96.0 %``; empty without one). Returns ``title``, ``caption``,
-    ``columns`` and ``rows`` (lists of strings, the variant first). A case whose group is the
-    control of a row's family without carrying its label (a fixed structure in a row of search
-    settings) shows ``= (x)``, the row that holds its numbers."""
+    """The final-fitness table of a task (docs/figures.md, "A variant study"): a row per variant
+    (lettered when there are several) and an ``of the optimum`` row below each when the tree
+    holds an optimum, a column per case; ``title``, ``caption``, ``columns`` and ``rows``."""
     s = summary[summary["task"] == task]
     keyed = {_key(r.case, r.variant): r for r in s.itertuples(index=False)}
     by_label: dict[str, object] = {}
     for r in s.itertuples(index=False):  # first group of a case under a label
         by_label.setdefault(_key(r.case, r.variant_label), r)
     cases = list(dict.fromkeys(s["case"]))
-    variants = variants_of(summary, task)
-    names = {v: v for v in variants}
     letter = letters(summary, task)
     family = _members(comparisons, task, summary)
     usual = int(s["seeds"].mode().max())  # the most common number of seeds
@@ -100,7 +90,7 @@ def matrix(summary: pd.DataFrame, task: str, comparisons: pd.DataFrame | None = 
         caption += "; 'of the optimum': the final mean as a share of the optimum of the config"
         caption += " (coevo optimum, found in the tree)"
     rows = []
-    for variant in variants:
+    for variant in variants_of(summary, task):
         cells, shares = [], []
         for case in cases:
             r = by_label.get(_key(case, variant))
@@ -120,7 +110,7 @@ def matrix(summary: pd.DataFrame, task: str, comparisons: pd.DataFrame | None = 
                     f"{r.final_mean:.3f} [{r.final_ci_low:.3f}, {r.final_ci_high:.3f}]{extra}"
                 )
             shares.append(_share(r) if r is not None and not cells[-1].startswith("=") else "")
-        name = names[variant] or "all runs"
+        name = variant or "all runs"
         rows.append([f"{letter[variant]} {name}" if letter else name, *cells])
         if ceiling:
             rows.append(["  of the optimum", *shares])
@@ -158,11 +148,8 @@ def fitness_table(summary: pd.DataFrame, task: str, comparisons: pd.DataFrame | 
 
 def family_lines(summary: pd.DataFrame, comparisons: pd.DataFrame, task: str) -> list[str]:
     """One line per family of the task: its groups (variants by their row letter in
-    [`matrix`][]) from the highest final mean to the lowest; between neighbours ``>`` when
-    their Holm-adjusted p is below 0.05, ``~`` when not, ``=`` for the same numbers seed by
-    seed, ``?`` when one of them has a single run (no test). A pair that cannot reach p < 0.05
-    with its seeds, whatever the data, shows its floor (``(p 0.375, floor 0.375)``, see
-    [`coevo.analysis.stats.smallest_p`][]); [`legend`][] says what the marks mean."""
+    [`matrix`][]) from the highest final mean to the lowest, with ``>``, ``~``, ``=`` or ``?``
+    between neighbours and the floor of a p that cannot reach ``ALPHA`` ([`legend`][])."""
     s = summary[summary["task"] == task]
     rows = {_key(r.case, r.variant): r for r in s.itertuples(index=False)}
     c = comparisons[comparisons["task"] == task]
@@ -211,9 +198,9 @@ def _head(summary: pd.DataFrame, task: str, family: str, within: str) -> str:
 
 
 def legend(summary: pd.DataFrame, comparisons: pd.DataFrame, task: str) -> list[str]:
-    """The lines under [`family_lines`][]: what ``?`` and ``=`` mean (when they are shown), and
-    for every family with pairs that cannot reach p < 0.05 with their seeds, why (the smallest
-    p of the test with so few seeds, times Holm's factor) and how many paired seeds would do."""
+    """The lines under [`family_lines`][]: what ``?``, ``=`` and ``floor`` mean when shown, and
+    why a family's pairs cannot reach ``ALPHA`` with their seeds
+    ([`coevo.analysis.stats.smallest_p`][])."""
     c = comparisons[comparisons["task"] == task]
     if c.empty:
         return []
@@ -222,9 +209,7 @@ def legend(summary: pd.DataFrame, comparisons: pd.DataFrame, task: str) -> list[
         lines.append("'?': a group of a single run: no spread, so no test (run two seeds or more)")
     if c["note"].str.startswith("same numbers").any():
         lines.append("'=': the same numbers seed by seed (one experiment twice): no test")
-    if "p_floor" not in c:
-        return lines
-    stuck = c[c["p_floor"] >= ALPHA]
+    stuck = c[c["p_floor"] >= ALPHA] if "p_floor" in c else c.iloc[:0]
     if stuck.empty:
         return lines
     lines.append(
@@ -288,17 +273,11 @@ def print_report(report: PlotReport, console: Console, warn: Console | None = No
         warn.print(f"[yellow]warning:[/] {escape(line)}", highlight=False, soft_wrap=True)
     if len(report.warnings) > MAX_WARNINGS:
         warn.print(f"[yellow]warning:[/] ... and {len(report.warnings) - MAX_WARNINGS} more")
-    removed = getattr(report, "removed", [])
-    gone = (
-        f"; removed {len(removed)} figure file{'s' * (len(removed) != 1)} of an earlier plot "
-        "that this one did not draw"
-        if removed
-        else ""
+    text = (
+        f"{report.runs} runs used, {report.skipped} skipped; {len(report.files)} files in "
+        f"{report.out} (full tables: summary.csv, comparisons.csv)"
     )
-    console.print(
-        escape(
-            f"{report.runs} runs used, {report.skipped} skipped; {len(report.files)} files in "
-            f"{report.out} (full tables: summary.csv, comparisons.csv){gone}"
-        ),
-        soft_wrap=True,
-    )
+    if removed := len(getattr(report, "removed", [])):
+        text += f"; removed {removed} figure file{'s' * (removed != 1)} of an earlier plot that "
+        text += "this one did not draw"
+    console.print(escape(text), soft_wrap=True)

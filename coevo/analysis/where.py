@@ -1,5 +1,5 @@
 """``--where KEY=VALUE``: parsing a condition, matching a config value against the text of an
-override, and the one-line error for an unknown key (with close matches)."""
+override, and the one-line error for an unknown key."""
 
 from __future__ import annotations
 
@@ -40,17 +40,14 @@ def parse_condition(condition: str) -> tuple[str, str]:
 
 
 def unknown_key(key: str, columns: Iterable[str], option: str) -> str:
-    known = [c for c in columns if c != "path"]
-    close = difflib.get_close_matches(key, known, n=3, cutoff=0.85)
-    hint = (
-        f"did you mean {' or '.join(close)}?"
-        if close
-        else (
-            "keys: task, case, variant, seed, code_digest, coevo_version and the flattened config "
-            "keys (e.g. structure.search, ga.p_hard)"
-        )
+    """The one-line error for an unknown ``key`` of ``option``, with the close matches."""
+    close = difflib.get_close_matches(key, [c for c in columns if c != "path"], n=3, cutoff=0.85)
+    if close:
+        return f"{option}: unknown key '{key}'; did you mean {' or '.join(close)}?"
+    return (
+        f"{option}: unknown key '{key}'; keys: task, case, variant, seed, code_digest, "
+        "coevo_version and the flattened config keys (e.g. structure.search, ga.p_hard)"
     )
-    return f"{option}: unknown key '{key}'; {hint}"
 
 
 def value_matches(actual: Any, text: str) -> bool:
@@ -62,11 +59,8 @@ def value_matches(actual: Any, text: str) -> bool:
         parsed = yaml.safe_load(text)
     except yaml.YAMLError:
         return False
-    return _same(actual, parsed) or (
-        isinstance(actual, int | float)
-        and not isinstance(actual, bool)
-        and _same_number(actual, text)
-    )
+    number = isinstance(actual, int | float) and not isinstance(actual, bool)
+    return _same(actual, parsed) or (number and _same_number(actual, text))
 
 
 def _same(a: Any, b: Any) -> bool:
