@@ -208,10 +208,9 @@ def consistent(a: Group, b: Group) -> bool:
 
 
 def case_families(groups: Sequence[Group]) -> list[tuple[Group, list[Group]]]:
-    """The families of cases of one task's groups: (anchor, members in case order). Each group,
-    the most specific first, anchors the groups consistent with it; a family needs two or more
-    cases and at most one group of each (else the anchor cannot tell them apart), and a family
-    met twice is kept once. Groups with the same numbers as another (``same_as``) take no part."""
+    """The families of cases of one task's groups: (anchor, members in case order). Each group
+    but a ``same_as`` copy, the most specific first, anchors the groups [`consistent`][] with it:
+    two or more cases, at most one group of each, a family met twice kept once."""
     groups = [g for g in groups if not g.same_as]  # a copy stands for nothing new
     out: list[tuple[Group, list[Group]]] = []
     seen: set[tuple[str, ...]] = set()
@@ -274,10 +273,8 @@ def common_changes(groups: Sequence[Group]) -> list[str]:
 
 
 def mark_identical(groups: Sequence[Group]) -> None:
-    """A group of a case whose runs have the same seeds and the same mean and best fitness in
-    every generation as an earlier group's of that case is ``same_as`` that group: the keys that
-    tell them apart had no effect (e.g. ``structure.candidates`` under
-    ``structure.search=exact``)."""
+    """Set ``same_as`` of a group with the same seeds and mean and best fitness in every
+    generation as an earlier group of its case (the keys telling them apart had no effect)."""
     seen: dict[tuple, str] = {}
     for g in groups:
         numbers = (g.values["fitness_mean"].tobytes(), g.values["fitness_best"].tobytes())
@@ -320,10 +317,8 @@ def check_by(by: str, groups: Sequence[Group]) -> None:
 
 
 def facets(groups: Sequence[Group], by: str = "variant") -> list[Panel]:
-    """The panels of one task's groups: ``by="variant"`` one panel per variant with the cases in
-    it; ``"case"`` one per case with its variants; ``"none"`` all in one; a config key, one per
-    value of that key. Inside a panel colour tells cases apart and line style whatever else
-    varies; a style means the same in every panel."""
+    """The panels of one task's groups by ``--by`` (docs/figures.md, ``fig3_fitness``): colour
+    tells cases apart, line style whatever else varies, the same style in every panel."""
     check_by(by, groups)
     if by == "variant":  # a panel per family of cases, and one per group in none
         first = {}  # label -> where its first group comes in ``groups`` (case order)

@@ -41,27 +41,23 @@ def load(root: Path | str) -> Results:
     if not root.is_dir():
         raise AnalysisError(f"{root} is not a folder")
     found = R.find_runs(root)
-    complete, other = found.complete, found.other
-    skipped = [(p, skip_reason(p)) for p in other]
+    skipped = [(p, skip_reason(p)) for p in found.other]
     skipped += [(p, f"damaged ({why}); the next sweep redoes it") for p, why in found.damaged]
-    rows, configs, manifests = [], {}, {}  # configs and manifests by config hash
-    first: dict[str, Path] = {}  # config hash -> the folder of its first run
-    for run in complete:
+    by_hash, configs, manifests = {}, {}, {}  # config hash -> its first run's row, ...
+    for run in found.complete:
         try:
             row = _identify(run)
         except ValueError as exc:
             skipped.append((run.path, str(exc)))
             continue
-        twin = first.get(row["config_hash"])
-        if twin is not None:
-            skipped.append((run.path, f"duplicate of {twin} (same config)"))
+        h = row["config_hash"]
+        if h in by_hash:
+            skipped.append((run.path, f"duplicate of {by_hash[h]['path']} (same config)"))
             continue
-        first[row["config_hash"]] = run.path
-        rows.append(row)
-        configs[row["config_hash"]] = run.config
-        manifests[row["config_hash"]] = run.manifest
+        by_hash[h], configs[h], manifests[h] = row, run.config, run.manifest
+    rows = list(by_hash.values())
     if not rows:
-        if not complete and not other and not found.damaged:
+        if not found.complete and not found.other and not found.damaged:
             raise AnalysisError(
                 f"no run folders under {root} (looked for <case>/seed=<k>/ folders)"
             )
@@ -156,9 +152,8 @@ class Results:
         return pa.concat_tables(parts, promote_options="permissive").to_pandas()
 
     def final_structures(self) -> pd.DataFrame:
-        """For every run of a structure-learning case: how many robots (all robots of all trials
-        of the final generation) ended with each structure. Columns: ``config_hash``,
-        ``structure`` (``"A>B>..."``, highest layer first), ``robots``."""
+        """How many robots of the final generation of every structure-learning run ended with
+        each structure: ``config_hash``, ``structure`` (``"A>B>..."``), ``robots``."""
         columns = ["config_hash", "structure", "robots"]
         if "structure.mode" not in self.runs.columns:
             return pd.DataFrame(columns=columns)
@@ -179,10 +174,8 @@ class Results:
         return self._subset(self.runs["config_hash"].isin(set(config_hashes)).to_numpy(bool))
 
     def where(self, *conditions: str) -> Results:
-        """The runs matching every ``KEY=VALUE`` (a flattened config key such as
-        ``structure.search``, or ``task``, ``case``, ``variant``, ``seed``, ``code_digest``,
-        ``coevo_version``). A value matches as a config value would be written in an override
-        (``60``, ``exact``, ``[2.0,3.0]``, ``true``). AnalysisError (one line) for a malformed
+        """The runs matching every ``KEY=VALUE`` (a column of [`runs`][], the value as written in
+        an override: ``60``, ``exact``, ``[2.0,3.0]``); AnalysisError (one line) for a malformed
         condition, an unknown key or a condition no run meets."""
         keep = np.ones(len(self.runs), dtype=bool)
         for condition in conditions:

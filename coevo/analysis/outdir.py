@@ -35,8 +35,7 @@ def write_csv(frame: Any, path: Path) -> Path:
 def figure_names(tasks: Sequence[str]) -> set[str]:
     """Every file name a figure of coevo plot can have, for a tree of these tasks or of one of
     them: ``fig3_fitness.png``, ``fig3_fitness_<task>.svg`` ..."""
-    suffixes = ["", *(f"_{t}" for t in tasks)]
-    stems = (*FIGURES, *OPTIONAL_FIGURES)
+    stems, suffixes = (*FIGURES, *OPTIONAL_FIGURES), ["", *(f"_{t}" for t in tasks)]
     return {f"{stem}{s}.{ext}" for stem in stems for s in suffixes for ext in ("png", "svg")}
 
 

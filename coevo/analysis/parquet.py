@@ -53,21 +53,14 @@ def open_parquet(path: Path):
 
 def read_columns(file, path: Path, columns: Sequence[str] | None):
     """``columns`` (all for None) of an open ParquetFile; ValueError (one line) if unreadable."""
-    try:
+    with _reading(path):
         return file.read(columns=list(columns) if columns is not None else None)
-    except Exception as exc:
-        raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
 
 
-def read_parquet(path: Path, columns: Sequence[str] | None = None, filters=None):
+def read_parquet(path: Path):
     """A pyarrow Table; ValueError (one line) if the file is missing or unreadable."""
-    if filters is not None:
-        import pyarrow.parquet as pq
-
-        with _reading(path):
-            return pq.read_table(path, columns=list(columns) if columns else None, filters=filters)
     with open_parquet(path) as file:
-        return read_columns(file, path, list(columns) if columns else None)
+        return read_columns(file, path, None)
 
 
 def run_columns(path: Path, columns: Sequence[str]) -> dict[str, np.ndarray]:
@@ -87,9 +80,8 @@ def run_columns(path: Path, columns: Sequence[str]) -> dict[str, np.ndarray]:
 
 
 def final_structure_values(path: Path, generation: int) -> list[Any]:
-    """The final structures (``"A>B>..."``) of the robots of every trial of ``generation`` of
-    one run: a pyarrow array per robot column. ValueError (one line) if the file is unreadable or
-    has no such rows."""
+    """The final structures (``"A>B>..."``) of ``generation`` of one run, a pyarrow array per
+    robot; ValueError (one line) if the file is unreadable or has no such rows."""
     import pyarrow.compute as pc
 
     with open_parquet(path) as file:

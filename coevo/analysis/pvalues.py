@@ -131,5 +131,10 @@ def _scipy_wilcoxon(d: np.ndarray) -> float:
 def rank_sums(d: np.ndarray) -> tuple[float, float]:
     """(W+, W-): the sums of the average ranks of ``|d|`` of the positive and the negative ``d``."""
     d = np.asarray(d, dtype=float)
-    ranks, _ = _ranks(np.abs(d))
+    if np.isnan(d).any():  # scipy.stats's ranks of NaN
+        from scipy import stats
+
+        ranks = stats.rankdata(np.abs(d))
+    else:
+        ranks, _ = _ranks(np.abs(d))
     return float(ranks[d > 0].sum()), float(ranks[d < 0].sum())

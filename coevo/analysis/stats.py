@@ -24,10 +24,7 @@ ONE_RUN = "one run: no CI, no band, no test"
 
 
 def bootstrap_ci(
-    values: np.ndarray,
-    level: float = LEVEL,
-    resamples: int = RESAMPLES,
-    seed: int = BOOTSTRAP_SEED,
+    values: np.ndarray, level: float = LEVEL, resamples: int = RESAMPLES, seed: int = BOOTSTRAP_SEED
 ) -> tuple[np.ndarray, np.ndarray]:
     """Percentile bootstrap interval of the mean over axis 0 (the seeds) of ``values``, (seeds,)
     or (seeds, generations): rows resampled jointly with indices
@@ -65,40 +62,19 @@ def generation_to_reach(
     return int(generations[reached[0]])
 
 
-SUMMARY_COLUMNS = [
-    "case",
-    "variant",
-    "label",
-    "seeds",
-    "generations",
-    "final_mean",
-    "final_std",
-    "final_ci_low",
-    "final_ci_high",
-    "final_best_mean",
-    "last6_mean",
-    "best_trial",
-    "best_seed",
-    "best_generation",
-    "gen_to_90",
-    "optimum",
-    "optimum_se",
-    "final_of_optimum",
-    "task",
-    "variant_label",
-    "seed_list",
-    "same_as",
-    "note",
-    "code_digest",
-    "coevo_version",
+SUMMARY_COLUMNS = [  # docs/figures.md, summary.csv
+    *("case", "variant", "label", "seeds", "generations"),
+    *("final_mean", "final_std", "final_ci_low", "final_ci_high", "final_best_mean", "last6_mean"),
+    *("best_trial", "best_seed", "best_generation", "gen_to_90"),
+    *("optimum", "optimum_se", "final_of_optimum"),
+    *("task", "variant_label", "seed_list", "same_as", "note", "code_digest", "coevo_version"),
 ]
 
 
 def summarise(groups: Sequence[Group]) -> pd.DataFrame:
-    """One row per group, over its seeds (docs/figures.md, ``summary.csv``, says what each column
-    is): the interval of [`bootstrap_ci`][], ``gen_to_90`` of [`generation_to_reach`][] (empty
-    for a curve within ``final_std``), the optimum of
-    [`coevo.optimum.find_optimum`][coevo.optimum.store.find_optimum] in the tree."""
+    """One row per group, over its seeds (docs/figures.md, ``summary.csv``): [`bootstrap_ci`][],
+    [`generation_to_reach`][] beyond ``final_std``, the optimum in the tree
+    ([`coevo.optimum.find_optimum`][coevo.optimum.store.find_optimum])."""
     rows = []
     for g in groups:
         gens, mean = g.matrix("fitness_mean")
@@ -174,13 +150,7 @@ def wilcoxon(d: np.ndarray) -> dict[str, float]:
             "n_pairs": 0,
             **dict.fromkeys(("W", "p_wilcoxon", "rank_biserial_paired"), math.nan),
         }
-    if np.isnan(d).any():  # scipy.stats's ranks of NaN, its NaN p
-        from scipy import stats
-
-        ranks = stats.rankdata(np.abs(d))
-        plus, minus = float(ranks[d > 0].sum()), float(ranks[d < 0].sum())
-    else:
-        plus, minus = pvalues.rank_sums(d)
+    plus, minus = pvalues.rank_sums(d)
     p = pvalues.wilcoxon(d)
     return {
         "n_pairs": len(d),
@@ -190,37 +160,11 @@ def wilcoxon(d: np.ndarray) -> dict[str, float]:
     }
 
 
-COMPARISON_COLUMNS = [
-    "a",
-    "b",
-    "n_a",
-    "n_b",
-    "mean_a",
-    "mean_b",
-    "diff",
-    "U",
-    "p_mwu",
-    "p_holm",
-    "a12",
-    "rank_biserial",
-    "t_welch",
-    "p_welch",
-    "hedges_g",
-    "task",
-    "family",
-    "within",
-    "case_a",
-    "variant_a",
-    "case_b",
-    "variant_b",
-    "test",
-    "paired",
-    "n_pairs",
-    "W",
-    "p_wilcoxon",
-    "rank_biserial_paired",
-    "p",
-    "note",
+COMPARISON_COLUMNS = [  # docs/figures.md, comparisons.csv
+    *("a", "b", "n_a", "n_b", "mean_a", "mean_b", "diff"),
+    *("U", "p_mwu", "p_holm", "a12", "rank_biserial", "t_welch", "p_welch", "hedges_g"),
+    *("task", "family", "within", "case_a", "variant_a", "case_b", "variant_b"),
+    *("test", "paired", "n_pairs", "W", "p_wilcoxon", "rank_biserial_paired", "p", "note"),
     "p_floor",
 ]
 
@@ -258,10 +202,9 @@ def compare(groups: Sequence[Group]) -> pd.DataFrame:
 
 
 def smallest_p(test: str, n_pairs: int, n_a: int, n_b: int) -> float:
-    """The smallest two-sided p ``test`` can give with these sample sizes, whatever the data:
-    ``2 / 2^n_pairs`` (Wilcoxon); for Mann-Whitney the smaller of the exact ``2 / C(n_a + n_b,
-    n_a)`` and the normal approximation's with the samples apart and each one's values tied (its
-    largest tie correction); NaN for no test."""
+    """The smallest two-sided p ``test`` can give with these sample sizes, whatever the data
+    (docs/figures.md, ``p_floor``; Mann-Whitney's normal approximation at its largest tie
+    correction); NaN for no test."""
     if test == "wilcoxon":
         return min(1.0, 2.0 / 2.0**n_pairs)
     if test != "mannwhitney":
@@ -276,8 +219,7 @@ def smallest_p(test: str, n_pairs: int, n_a: int, n_b: int) -> float:
 
 def _floors(rows: list[dict]) -> None:
     """``p_floor`` of a family's rows: the larger of a pair's [`smallest_p`][] and m times the
-    family's smallest (Holm over m tests); a pair whose floor is at or above ``ALPHA`` gets a
-    ``note``."""
+    family's smallest (Holm over m tests), with a ``note`` at or above ``ALPHA``."""
     least = {id(r): smallest_p(r["test"], r["n_pairs"], r["n_a"], r["n_b"]) for r in rows}
     tested = [v for v in least.values() if not math.isnan(v)]
     family = len(tested) * min(tested) if tested else math.nan

@@ -199,8 +199,7 @@ def _head(summary: pd.DataFrame, task: str, family: str, within: str) -> str:
 
 def legend(summary: pd.DataFrame, comparisons: pd.DataFrame, task: str) -> list[str]:
     """The lines under [`family_lines`][]: what ``?``, ``=`` and ``floor`` mean when shown, and
-    why a family's pairs cannot reach ``ALPHA`` with their seeds
-    ([`coevo.analysis.stats.smallest_p`][])."""
+    why pairs cannot reach ``ALPHA`` with their seeds ([`coevo.analysis.stats.smallest_p`][])."""
     c = comparisons[comparisons["task"] == task]
     if c.empty:
         return []

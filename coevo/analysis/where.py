@@ -16,16 +16,12 @@ from coevo.errors import AnalysisError
 
 def hashable(value: Any) -> Any:
     """Lists become tuples, so that config values can be grouped and compared."""
-    if isinstance(value, list):
-        return tuple(hashable(v) for v in value)
-    return value
+    return tuple(hashable(v) for v in value) if isinstance(value, list) else value
 
 
 def plain(value: Any) -> Any:
     """Tuples back to lists (the inverse of [`hashable`][])."""
-    if isinstance(value, tuple):
-        return [plain(v) for v in value]
-    return value
+    return [plain(v) for v in value] if isinstance(value, tuple) else value
 
 
 def parse_condition(condition: str) -> tuple[str, str]:
