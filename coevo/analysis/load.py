@@ -33,8 +33,8 @@ _OWN = {"seed", "case"}  # config keys that are identity columns already
 
 
 def load(root: Path | str) -> Results:
-    """Every complete run below ``root`` (a run folder, a sweep, or a tree of sweeps); see the
-    module docstring. AnalysisError (one line) if ``root`` is missing or holds no usable run."""
+    """Every complete run below ``root`` (a run folder, a sweep, or a tree of sweeps);
+    AnalysisError (one line) if ``root`` is missing or holds no usable run."""
     root = Path(root)
     if not root.exists():
         raise AnalysisError(f"{root} does not exist")
@@ -127,8 +127,7 @@ class Results:
 
     @cached_property
     def trials(self) -> pd.DataFrame:
-        """Every run's ``trials.parquet`` (a row per run and trial: large for a big tree; read
-        only the columns you need with ``table("trials", columns=[...])``)."""
+        """Every run's ``trials.parquet`` (large for a big tree: see [`table`][])."""
         return self.table("trials")
 
     @cached_property
@@ -210,8 +209,7 @@ class Results:
 
 
 def _identify(run: R.Run) -> dict:
-    """The runs-frame row of one complete run (config keys added later); ValueError (one line)
-    if it cannot be used."""
+    """The runs-frame row of a complete run (no config keys); ValueError (one line) if unusable."""
     config, manifest = run.config, run.manifest
     if not isinstance(config, dict):
         raise ValueError("config.yaml is not a mapping")

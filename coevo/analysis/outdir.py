@@ -40,8 +40,7 @@ def figure_names(tasks: Sequence[str]) -> set[str]:
 
 
 def earlier_tasks(out: Path) -> set[str]:
-    """The tasks of the ``summary.csv`` an earlier ``coevo plot`` wrote into ``out`` (none
-    without a readable one)."""
+    """The tasks of the ``summary.csv`` an earlier ``coevo plot`` wrote into ``out``, if any."""
     import csv
 
     try:

@@ -96,8 +96,7 @@ def final_structure_values(path: Path, generation: int) -> list[Any]:
 
 
 def structure_counts(columns: Sequence[Any]) -> pd.Series:
-    """Structure string -> number of robots, sorted by structure, of the arrays of
-    [`final_structure_values`][] (of one run, or of several runs pooled)."""
+    """Structure -> robots, sorted, of arrays of [`final_structure_values`][] (runs pooled)."""
     import pyarrow as pa
 
     if len({c.type for c in columns}) == 1:  # one conversion for all
@@ -109,6 +108,5 @@ def structure_counts(columns: Sequence[Any]) -> pd.Series:
 
 
 def final_structures(path: Path, generation: int) -> pd.Series:
-    """How many robots (all robots of all trials of ``generation``) of one run ended in each
-    structure: structure string -> count, sorted. ValueError (one line) if unreadable."""
+    """[`structure_counts`][] of one run's ``generation``; ValueError (one line) if unreadable."""
     return structure_counts(final_structure_values(path, generation))

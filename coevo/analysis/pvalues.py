@@ -43,8 +43,7 @@ def mannwhitneyu(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
     u = np.maximum(u1, n1 * n2 - u1)
     mu = n1 * n2 / 2
     n = n1 + n2
-    tie_term = np.sum(counts**3 - counts)
-    s = np.sqrt(n1 * n2 / 12 * ((n + 1) - tie_term / (n * (n - 1))))
+    s = np.sqrt(n1 * n2 / 12 * ((n + 1) - np.sum(counts**3 - counts) / (n * (n - 1))))
     with np.errstate(divide="ignore", invalid="ignore"):
         z = (u - mu - 0.5) / s
     p = 2 * _ndtr(-z)

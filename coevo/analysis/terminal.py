@@ -1,6 +1,5 @@
 """The summary ``coevo plot`` prints: per task, a table of the final fitness (variants x cases)
-and one line per family ordering its groups, with the differences that hold. The full tables are
-in ``summary.csv`` and ``comparisons.csv``."""
+and one line per family ordering its groups, with the differences that hold."""
 
 from __future__ import annotations
 
@@ -43,8 +42,7 @@ def variants_of(summary: pd.DataFrame, task: str) -> list[str]:
 
 
 def letters(summary: pd.DataFrame, task: str) -> dict[str, str]:
-    """Variant label -> its row letter ``(a)``, ``(b)`` ... in the table of a task with several
-    variants; empty with one."""
+    """Variant label -> its row letter ``(a)``, ``(b)`` ...; empty with one variant."""
     variants = variants_of(summary, task)
     if len(variants) < 2:
         return {}
