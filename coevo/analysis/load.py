@@ -43,7 +43,7 @@ def load(root: Path | str) -> Results:
     found = R.find_runs(root)
     skipped = [(p, skip_reason(p)) for p in found.other]
     skipped += [(p, f"damaged ({why}); the next sweep redoes it") for p, why in found.damaged]
-    by_hash, configs, manifests = {}, {}, {}  # config hash -> its first run's row, ...
+    by_hash, configs, manifests = {}, {}, {}  # by config hash: its first run's row, config, ...
     for run in found.complete:
         try:
             row = _identify(run)

@@ -3,6 +3,7 @@ within families (docs/figures.md, "Statistical choices", says what is done and w
 
 from __future__ import annotations
 
+import itertools
 import math
 import warnings
 from collections.abc import Sequence
@@ -190,14 +191,14 @@ def compare(groups: Sequence[Group]) -> pd.DataFrame:
     generation mean fitness; docs/figures.md, ``comparisons.csv``, says what each column is."""
     rows = []
     for task, family, within, members in families(groups):
-        start = len(rows)
-        for i, a in enumerate(members):
-            for b in members[i + 1 :]:
-                rows.append({**_pair(a, b), "task": task, "family": family, "within": within})
-        p = [r["p"] for r in rows[start:]]
-        for r, adjusted in zip(rows[start:], holm(p), strict=True):
+        pairs = [
+            {**_pair(a, b), "task": task, "family": family, "within": within}
+            for a, b in itertools.combinations(members, 2)
+        ]
+        for r, adjusted in zip(pairs, holm([r["p"] for r in pairs]), strict=True):
             r["p_holm"] = float(adjusted)
-        _floors(rows[start:])
+        _floors(pairs)
+        rows += pairs
     return pd.DataFrame(rows, columns=COMPARISON_COLUMNS)
 
 
