@@ -1,11 +1,11 @@
-"""Reading one run's Parquet tables with pyarrow: row counts from the footer, columns as arrays,
-the final structures of a generation; every failure is a ValueError or AnalysisError of one
-line naming the file."""
+"""Reading one run's Parquet tables with pyarrow (row counts, columns as arrays, final structures);
+every failure is a ValueError or AnalysisError of one line naming the file."""
 
 from __future__ import annotations
 
 import re
 from collections.abc import Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -22,54 +22,45 @@ def _reason(exc: BaseException) -> str:
     return text if len(text) <= 140 else text[:137] + "..."
 
 
+@contextmanager
+def _reading(path: Path):
+    """Any failure inside as a ValueError of one line naming the file, missing or unreadable."""
+    try:
+        yield
+    except FileNotFoundError:
+        raise ValueError(f"{path.name} is missing") from None
+    except Exception as exc:  # pyarrow raises several types for a corrupt file
+        raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
+
+
 def parquet_rows(path: Path) -> int:
     """The number of rows of a Parquet file, from its footer; ValueError (one line) if the file is
     missing or unreadable."""
     import pyarrow.parquet as pq
 
-    try:
+    with _reading(path):
         return pq.read_metadata(path).num_rows
-    except FileNotFoundError:
-        raise ValueError(f"{path.name} is missing") from None
-    except Exception as exc:  # pyarrow raises several types for a corrupt file
-        raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
 
 
 def open_parquet(path: Path):
-    """A ``pyarrow.parquet.ParquetFile`` (its footer read once, for the schema, the row count and
-    the data; close it, or use it in a ``with``); ValueError (one line) if the file is missing
-    or unreadable."""
+    """A ``pyarrow.parquet.ParquetFile`` (its footer read once; close it, or use it in a
+    ``with``); ValueError (one line) if the file is missing or unreadable."""
     import pyarrow.parquet as pq
 
-    try:
+    with _reading(path):
         return pq.ParquetFile(path)
-    except FileNotFoundError:
-        raise ValueError(f"{path.name} is missing") from None
-    except Exception as exc:  # pyarrow raises several types for a corrupt file
-        raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
 
 
 def read_columns(file, path: Path, columns: Sequence[str] | None):
     """``columns`` (all for None) of an open ParquetFile; ValueError (one line) if unreadable."""
-    try:
+    with _reading(path):
         return file.read(columns=list(columns) if columns is not None else None)
-    except Exception as exc:
-        raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
 
 
-def read_parquet(path: Path, columns: Sequence[str] | None = None, filters=None):
+def read_parquet(path: Path):
     """A pyarrow Table; ValueError (one line) if the file is missing or unreadable."""
-    if filters is not None:
-        import pyarrow.parquet as pq
-
-        try:
-            return pq.read_table(path, columns=list(columns) if columns else None, filters=filters)
-        except FileNotFoundError:
-            raise ValueError(f"{path.name} is missing") from None
-        except Exception as exc:
-            raise ValueError(f"{path.name} is unreadable ({_reason(exc)})") from None
     with open_parquet(path) as file:
-        return read_columns(file, path, list(columns) if columns else None)
+        return read_columns(file, path, None)
 
 
 def run_columns(path: Path, columns: Sequence[str]) -> dict[str, np.ndarray]:
@@ -82,20 +73,15 @@ def run_columns(path: Path, columns: Sequence[str]) -> dict[str, np.ndarray]:
             n = file.metadata.num_rows
     except (OSError, ValueError) as exc:
         raise AnalysisError(f"{path}: {exc}") from None
-    out = {}
-    for c in columns:
-        if c in names:
-            column = table[c].to_numpy()  # nulls become NaN (integers become floats then)
-            out[c] = np.asarray(column, dtype=float) if column.dtype != float else column
-        else:
-            out[c] = np.full(n, np.nan)
-    return out
+    return {  # nulls become NaN (integers become floats then)
+        c: np.asarray(table[c].to_numpy(), dtype=float) if c in names else np.full(n, np.nan)
+        for c in columns
+    }
 
 
 def final_structure_values(path: Path, generation: int) -> list[Any]:
-    """The final structures (``"A>B>..."``) of the robots of every trial of ``generation`` of
-    one run: a pyarrow array per robot column. ValueError (one line) if the file is unreadable or
-    has no such rows."""
+    """The final structures (``"A>B>..."``) of ``generation`` of one run, a pyarrow array per
+    robot; ValueError (one line) if the file is unreadable or has no such rows."""
     import pyarrow.compute as pc
 
     with open_parquet(path) as file:
@@ -110,8 +96,7 @@ def final_structure_values(path: Path, generation: int) -> list[Any]:
 
 
 def structure_counts(columns: Sequence[Any]) -> pd.Series:
-    """Structure string -> number of robots, sorted by structure, of the arrays of
-    [`final_structure_values`][] (of one run, or of several runs pooled)."""
+    """Structure -> robots, sorted, of arrays of [`final_structure_values`][] (runs pooled)."""
     import pyarrow as pa
 
     if len({c.type for c in columns}) == 1:  # one conversion for all
@@ -123,6 +108,5 @@ def structure_counts(columns: Sequence[Any]) -> pd.Series:
 
 
 def final_structures(path: Path, generation: int) -> pd.Series:
-    """How many robots (all robots of all trials of ``generation``) of one run ended in each
-    structure: structure string -> count, sorted. ValueError (one line) if unreadable."""
+    """[`structure_counts`][] of one run's ``generation``; ValueError (one line) if unreadable."""
     return structure_counts(final_structure_values(path, generation))
