@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-from coevo.results.layout import table_file, variant
+from coevo.results.layout import DEFAULT_TASK, table_file, variant
 from coevo.results.tree import Run
 
 
@@ -21,7 +21,9 @@ def mislabelled(runs: Sequence[Run]) -> list[Path]:
     for run in runs:
         if "group_hash" in run.manifest:
             continue
-        reference = defaults_or_none(run.config.get("case", ""), _task(run.config))
+        sim = run.config.get("simulator")
+        task = str(sim.get("name", DEFAULT_TASK)) if isinstance(sim, dict) else DEFAULT_TASK
+        reference = defaults_or_none(run.config.get("case", ""), task)
         if reference is None:
             continue
         want = variant(run.config, reference) or ""
@@ -32,8 +34,3 @@ def mislabelled(runs: Sequence[Run]) -> list[Path]:
         if set(table["variant"].to_pylist()) != {want}:
             out.append(run.path)
     return out
-
-
-def _task(config: dict) -> str:
-    simulator = config.get("simulator")
-    return str(simulator.get("name", "lifting")) if isinstance(simulator, dict) else "lifting"

@@ -1,6 +1,5 @@
-"""Writes that survive a crash: every file goes to a temporary name, is flushed to disk (fsync) and
-moved into place; a folder is swapped in for another in one atomic step where the file system can
-(Linux ``renameat2(RENAME_EXCHANGE)``), else in two renames whose interruption loses nothing."""
+"""Writes that survive a crash: flushed (fsync) temporary files moved into place, and the folder
+swap (docs/reliability.md)."""
 
 from __future__ import annotations
 
@@ -20,16 +19,14 @@ from coevo.errors import ResultsError
 
 
 def write_atomic(path: Path, write) -> None:
-    """``write(tmp)`` to a temporary name in the same folder, flush it to disk (fsync), then move
-    it into place."""
+    """``write(tmp)`` to a temporary name beside ``path``, flush it (fsync), move it into place."""
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     try:
         write(tmp)
         fsync(tmp)
         os.replace(tmp, path)
     finally:
-        if tmp.exists():
-            tmp.unlink()
+        tmp.unlink(missing_ok=True)
 
 
 def fsync(path: Path) -> None:
@@ -54,8 +51,7 @@ def write_json(path: Path, data: Any) -> None:
 
 def dump_yaml(data: Any) -> str:
     """YAML text of plain data, keys in their order, with libyaml's C emitter when there is one
-    (in a quarter of the time; for printable ASCII, as configs are, the same text as PyYAML's
-    own)."""
+    (4x faster; for printable ASCII, as configs are, the same text as PyYAML's own)."""
     return yaml.dump(data, Dumper=getattr(yaml, "CSafeDumper", yaml.SafeDumper), sort_keys=False)
 
 
@@ -75,11 +71,9 @@ def read_json(path: Path) -> dict | None:
 
 def file_record(path: Path) -> dict:
     """What a manifest records of a file: its size and SHA-256."""
-    digest = hashlib.sha256()
     with path.open("rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            digest.update(block)
-    return {"size": path.stat().st_size, "sha256": digest.hexdigest()}
+        digest = hashlib.file_digest(f, "sha256").hexdigest()
+    return {"size": path.stat().st_size, "sha256": digest}
 
 
 def disk_full(exc: BaseException) -> bool:
@@ -100,9 +94,8 @@ _AT_FDCWD = -100
 
 
 def _exchange(a: Path, b: Path) -> bool:
-    """Swap two paths in one atomic step (Linux ``renameat2(RENAME_EXCHANGE)``, called through
-    ctypes, the standard library's foreign-function interface); False where the OS or the file
-    system cannot."""
+    """Swap two paths in one atomic step (Linux ``renameat2(RENAME_EXCHANGE)``, through ctypes);
+    False where the OS or the file system cannot."""
     try:
         renameat2 = ctypes.CDLL(None, use_errno=True).renameat2
     except (AttributeError, OSError):
@@ -116,12 +109,9 @@ def _exchange(a: Path, b: Path) -> bool:
 
 
 def swap(new: Path, path: Path) -> Path | None:
-    """Put the complete folder ``new`` at ``path``; return where the folder that was there went
-    (for the caller to remove), or None. With ``RENAME_EXCHANGE`` one of the two complete folders
-    is at ``path`` at every instant and the old one goes to ``new``; without it (e.g. NFS) the old
-    one is first renamed to ``new``'s sibling ``<new>.old``, and a crash between the two renames
-    leaves the new run complete in ``new``, where the next attempt finds it
-    ([`coevo.results.state.recover`][])."""
+    """Put the complete folder ``new`` at ``path``; return where the old one went (to ``new``, or
+    without ``RENAME_EXCHANGE`` to ``<new>.old``) for the caller to remove, or None. A crash between
+    the two renames leaves the new run in ``new`` ([`coevo.results.state.recover`][])."""
     if path.exists() and _exchange(new, path):
         old: Path | None = new
     else:

@@ -1,11 +1,5 @@
 """Where everything of a results tree lives: the run folders, their files, their locks and the
-staging area in which runs are built.
-
-A run folder is ``<out>/<case>/[<variant>/]seed=<k>/`` and holds ``config.yaml``,
-``overrides.yaml``, ``generations.parquet``, ``trials.parquet``, ``trajectory.parquet``,
-``champion.json`` and, written last, ``manifest.json``. Beside it, ``.seed=<k>.lock`` is held by
-the process deciding or writing it. Runs are built in ``<out>/.coevo/staging/`` (one folder a run
-folder, named after its path) and moved into place when complete."""
+staging area in which runs are built (docs/results.md, "The tree")."""
 
 from __future__ import annotations
 
@@ -80,18 +74,15 @@ def staging_dir(out: Path | str, path: Path) -> Path:
 
 def legacy_leftovers(path: Path, siblings: list[str] | None = None) -> list[Path]:
     """Build folders that coevo before 0.2 left beside a run folder (``.seed=<k>.new-<pid>``,
-    ``.seed=<k>.old-<pid>``) when it was killed; ``siblings``: the names in its parent folder,
-    listed once for many runs."""
-    names = siblings if siblings is not None else _names(path.parent)
-    head = f".{path.name}."
-    return sorted(
-        path.parent / n
-        for n in names
-        if n.startswith(head) and n[len(head) :].startswith(("new-", "old-"))
-    )
+    ``.seed=<k>.old-<pid>``) when it was killed; ``siblings``: the [`listing`][] of its parent
+    (listed once for many runs)."""
+    heads = (f".{path.name}.new-", f".{path.name}.old-")
+    names = siblings if siblings is not None else listing(path.parent)
+    return sorted(path.parent / n for n in names if n.startswith(heads))
 
 
-def _names(folder: Path) -> list[str]:
+def listing(folder: Path) -> list[str]:
+    """The names in a folder ([] if it cannot be listed)."""
     try:
         return [entry.name for entry in os.scandir(folder)]
     except OSError:

@@ -1,6 +1,5 @@
-"""Run folder locks: a process holds a run folder's lock (``flock`` on ``.seed=<k>.lock`` beside
-it) while it decides what to do with the folder and while it writes it, so that two processes never
-write one run; the operating system drops the lock when its holder dies."""
+"""Run folder locks (``flock`` on ``.seed=<k>.lock`` beside the folder), held while a process
+decides on and writes the folder: two processes never write one run; a dead holder's lock drops."""
 
 from __future__ import annotations
 

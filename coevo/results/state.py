@@ -1,16 +1,5 @@
-"""The state of a run folder, and what ``run`` and ``sweep`` do with each (the resume policy):
-
-- ``absent``, ``incomplete``, ``failed``: no run in it (yet): computed;
-- ``complete``: the same config, made by the same code, every file the size its manifest says:
-  skipped;
-- ``stale``: made by other coevo code (another code digest or version), whatever its config:
-  redone;
-- ``damaged``: a file is missing or has another size than its manifest says: redone;
-- ``unreadable``: its ``manifest.json`` or ``config.yaml`` cannot be read: refused;
-- ``mismatch``: it holds another config, made by this code: refused.
-
-A refused folder is redone only with ``--force``. Every redo is built in the staging area and
-swapped in, so that the folder holds its old run until the new one is complete."""
+"""The state of a run folder and what ``run`` and ``sweep`` do with each, the resume policy
+(docs/commands.md); every redo is built in the staging area and swapped in once complete."""
 
 from __future__ import annotations
 
@@ -35,7 +24,6 @@ from coevo.results.layout import (
 )
 from coevo.version import __version__
 
-REDO = frozenset({"absent", "incomplete", "failed", "stale", "damaged"})  # (re)computed
 REFUSE = frozenset({"mismatch", "unreadable"})  # stop, unless --force
 
 
@@ -71,18 +59,15 @@ def folder_hash(path: Path) -> str | None:
     """The config hash of a folder's ``config.yaml``, or None when it cannot be read."""
     from coevo.config.convert import config_hash
 
+    data = load_config(path)
     try:
-        data = load_yaml(path / CONFIG)
-    except (OSError, yaml.YAMLError, ValueError):
-        return None
-    try:
-        return config_hash(data) if isinstance(data, dict) else None
+        return None if data is None else config_hash(data)
     except (TypeError, ValueError):  # not JSON-able: not a config of ours
         return None
 
 
 def status(path: Path, config_hash: str, code_digest: str) -> str:
-    """The state of a run folder for a config made by code ``code_digest`` (module docstring)."""
+    """The state of a run folder for a config made by code ``code_digest`` (docs/commands.md)."""
     if not path.exists():
         return "absent"
     if (path / MANIFEST).exists():
@@ -145,11 +130,9 @@ def hide(folder: Path) -> None:
 
 def publish(staging: Path, path: Path) -> None:
     """Swap a built run (its manifest written, its tables still ``X.parquet.part``) into ``path``
-    and name its tables only there, so that a glob over the tree (``**/*.parquet``, which also
-    enters hidden folders) meets no run outside its folder: neither the new one in the staging
-    area nor the old one on its way out, whose tables are renamed to ``.part`` in place first. A
-    run being redone is thus missing from a glob for some microseconds; a crash in between is
-    mended by [`recover`][]."""
+    and name its tables only there (the old run's are hidden first), so that a glob over the tree
+    meets no run outside its folder (docs/results.md); a crash in between is mended by
+    [`recover`][]."""
     if (path / MANIFEST).exists():
         hide(path)
     old = swap(staging, path)
@@ -177,8 +160,7 @@ def recover(path: Path, staging: Path, legacy: bool = True) -> None:
                 publish(candidate, path)
                 break
     for folder in found:
-        if folder.exists():
-            shutil.rmtree(folder, ignore_errors=True)
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 def mark_failed(path: Path, error: str, overrides: Sequence[str], detail: str = "") -> None:

@@ -1,11 +1,5 @@
-"""A run's tables as Parquet, and its manifest.
-
-Every table starts with the run's identity ([`IDENTITY`][]), one type a column in every file of
-every tree: ``task``, ``case``, ``variant`` (the folder segment, ``""`` for a case's defaults),
-``seed`` (int64), ``group_hash`` (the config without its seed: the runs of one experiment share
-it) and ``config_hash`` (the whole config: one run). So any set of tables of any trees,
-concatenated by any Parquet reader, is one tidy frame. A value that does not apply (the mutation
-rates of a run whose behaviours do not evolve) is null, never NaN."""
+"""A run's tables as Parquet, each starting with the run's identity ([`IDENTITY`][]; one type a
+column in every file, docs/results.md), and its manifest."""
 
 from __future__ import annotations
 
@@ -53,17 +47,13 @@ def identity(config: dict, variant: str | None) -> Identity:
 def identify(table: dict[str, np.ndarray], who: Identity) -> dict[str, np.ndarray]:
     """A table (ordered columns of equal length) with the identity columns first."""
     n = len(next(iter(table.values())))
-    columns: dict[str, np.ndarray] = {}
-    for name, value in who._asdict().items():
-        columns[name] = np.full(n, value, np.int64) if name == "seed" else np.full(n, value, object)
-    columns.update((k, v) for k, v in table.items() if k not in IDENTITY)
-    return columns
+    ids = {k: np.full(n, v, np.int64 if k == "seed" else object) for k, v in who._asdict().items()}
+    return ids | {k: v for k, v in table.items() if k not in IDENTITY}
 
 
 def arrow_table(columns: dict):
     """A table (ordered NumPy columns; a 2-D one is a list column) as a pyarrow Table, built
-    from the arrays' buffers (``pa.array`` would import pandas, 0.3 s, to check its input: a run
-    needs no pandas). NaN in a float column is written as null."""
+    from the arrays' buffers (``pa.array`` would import pandas, 0.3 s). NaN is written as null."""
     import pyarrow as pa
 
     return pa.Table.from_arrays([_arrow_array(v) for v in columns.values()], names=list(columns))

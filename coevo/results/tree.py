@@ -1,7 +1,5 @@
-"""Finding the run folders of a results tree: complete, damaged and other (incomplete or failed)
-ones. A folder counts as a run folder when it holds a ``manifest.json``, a ``failed.json`` or a
-``config.yaml``; hidden folders (coevo's staging area among them) and ``figures/`` are not
-searched."""
+"""Finding the run folders of a results tree (a folder holding one of [`MARKERS`][]): complete,
+damaged and other (incomplete or failed) ones. Hidden folders and ``figures/`` are not searched."""
 
 from __future__ import annotations
 
@@ -10,10 +8,11 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from coevo.errors import ResultsError
 from coevo.results.durable import read_json
-from coevo.results.layout import CHAMPION, CONFIG, FAILED, MANIFEST
+from coevo.results.layout import CONFIG, FAILED, MANIFEST
 from coevo.results.state import damage, load_config
+
+MARKERS = frozenset({MANIFEST, FAILED, CONFIG})  # the files that make a folder a run folder
 
 
 @dataclass
@@ -38,7 +37,7 @@ def find_runs(root: Path | str, hashes: bool = False) -> Found:
     """Every run folder below ``root``. A complete run's files have the sizes its manifest
     records; ``hashes``: their SHA-256 too (what ``coevo verify`` checks)."""
     found = Found()
-    for folder in sorted(run_folders(Path(root))):
+    for folder in sorted(Path(d) for d, files in walk(root) if MARKERS.intersection(files)):
         if not (folder / MANIFEST).exists():
             found.other.append(folder)
             continue
@@ -56,14 +55,6 @@ def find_runs(root: Path | str, hashes: bool = False) -> Found:
             continue
         found.complete.append(Run(folder, manifest, config))
     return found
-
-
-def run_folders(root: Path) -> Iterator[Path]:
-    """The run folders below ``root``."""
-    markers = {MANIFEST, FAILED, CONFIG}
-    for dirpath, filenames in walk(root):
-        if markers.intersection(filenames):
-            yield Path(dirpath)
 
 
 def walk_followed(root: Path | str) -> Iterator[tuple[str, list[str], list[str]]]:
@@ -86,14 +77,6 @@ def walk(root: Path | str) -> Iterator[tuple[str, list[str]]]:
     below none that holds a run; symbolic links to folders are followed, each real folder once."""
     for dirpath, dirnames, filenames in walk_followed(root):
         dirnames[:] = [d for d in dirnames if d != "figures"]
-        if {MANIFEST, FAILED, CONFIG}.intersection(filenames):
+        if MARKERS.intersection(filenames):
             dirnames[:] = []
         yield dirpath, filenames
-
-
-def load_champion(path: Path | str) -> dict:
-    """The champion of a run: Q-tables, activity tables, V tables and learned structures."""
-    data = read_json(Path(path) / CHAMPION)
-    if data is None:
-        raise ResultsError(f"{path} has no readable {CHAMPION}")
-    return data
