@@ -1,10 +1,5 @@
-"""A sweep's runs: the cartesian product of its axes, with Hydra's own override parser.
-
-``seeds=A-B`` (inclusive) and ``seeds=A,B,C`` are sugar for a ``seed`` axis, and a sweep that
-names no ``case`` runs all of them. Axes are ``a,b,c``, ``choice(...)``, ``range(a,b[,step])``
-and ``glob(...)`` over a config group's options; ``interval()`` is continuous and refused. A key
-given twice counts once, the last time. [`expand`][] is pure: the same overrides give the same
-runs, in the same order (the product in the order the axes were given)."""
+"""A sweep's runs: the cartesian product of its axes, with Hydra's own override parser (the
+grammar: docs/commands.md, ``coevo sweep``)."""
 
 from __future__ import annotations
 
@@ -53,10 +48,10 @@ def desugar_seeds(overrides: Sequence[str]) -> list[str]:
 
 
 def expand(overrides: Sequence[str]) -> list[list[str]]:
-    """The runs of a sweep: one list of single-value overrides per run, in cartesian order.
-    SweepError for an empty sweep or one of more than MAX_RUNS runs (counted before any is
-    listed). An expansion made before on this installation is read from the cache (Hydra's
-    parser costs a tenth of a second to load)."""
+    """The runs of a sweep: one list of single-value overrides per run, the product in the order
+    the axes were given (the same overrides, the same runs); a key given twice counts the last
+    time. SweepError for an empty sweep or one of more than MAX_RUNS runs (counted before any is
+    listed). Cached: Hydra's parser costs a tenth of a second to load."""
     check_keys(overrides)
     word = ["#expand", str(MAX_RUNS), *overrides]
     runs = cache_get(word)
@@ -93,9 +88,9 @@ def _expand(overrides: Sequence[str]) -> list[list[str]]:
             else [f"{key}={o.get_value_element_as_str()}"]
             for key, o in last.items()
         ]
+    except SweepError:
+        raise
     except (HydraException, ValueError, TypeError) as exc:  # e.g. range(0,3,0)
-        if isinstance(exc, SweepError):
-            raise
         raise SweepError(" ".join(str(exc).split()) or type(exc).__name__) from None
     return [list(run) for run in itertools.product(*axes)]
 

@@ -1,14 +1,10 @@
 """A sweep's plan: every run composed and validated before any work starts, each with its folder
-(two runs never share one), and the resume decision: which runs go to the workers.
-
-The decision costs the same for every run, however many share a folder: each run's state is read
-from its own files ([`coevo.results.state.status`][]), and each parent folder is listed once
-for the build folders older coevo may have left there."""
+(two runs never share one), and the resume decision: which runs go to the workers."""
 
 from __future__ import annotations
 
 import copy
-import os
+import functools
 import re
 from collections.abc import Sequence
 from pathlib import Path
@@ -68,22 +64,11 @@ def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
             )
         seen[job.path] = job
         jobs.append(job)
-    _mark_legacy(jobs)
-    return jobs
-
-
-def _mark_legacy(jobs: Sequence[Job]) -> None:
-    """Tell each job whether older coevo left build folders beside its folder: every parent
-    folder listed once."""
-    listed: dict[Path, list[str]] = {}
+    # the build folders older coevo left beside a job's folder: each parent folder listed once
+    hidden = functools.cache(lambda parent: [n for n in layout.listing(parent) if n[:1] == "."])
     for job in jobs:
-        parent = job.path.parent
-        if parent not in listed:
-            try:
-                listed[parent] = [e.name for e in os.scandir(parent) if e.name.startswith(".")]
-            except OSError:
-                listed[parent] = []
-        job.legacy = bool(layout.legacy_leftovers(job.path, listed[parent]))
+        job.legacy = bool(layout.legacy_leftovers(job.path, hidden(job.path.parent)))
+    return jobs
 
 
 def states_of(jobs: Sequence[Job]) -> list[str]:

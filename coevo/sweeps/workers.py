@@ -1,9 +1,5 @@
-"""Running a sweep's jobs over joblib workers: loky processes here, or a Dask cluster.
-
-A worker gets a [`Job`][coevo.job.Job] (a plain config dict and its folder), runs it through
-[`coevo.job.execute`][] (the code path of ``coevo run``), writes its own folder and returns a
-small [`Outcome`][]. A run's numbers depend only on its config and seed, so the backend and
-the number of workers change nothing but the time taken."""
+"""Running a sweep's jobs over joblib workers (loky processes here, or a Dask cluster), each
+through [`coevo.job.execute`][], the code path of ``coevo run``: the backend changes no number."""
 
 from __future__ import annotations
 
@@ -62,13 +58,6 @@ def worker(job: Job, threads: int, quiet: bool = True, force: bool = False) -> O
     return outcome
 
 
-def threads_per_worker(jobs: int, threads: int | None = None) -> int:
-    """Numba threads for each worker, so that workers x threads <= cores."""
-    if threads:
-        return threads
-    return max(1, (os.cpu_count() or 1) // max(1, jobs))
-
-
 @contextlib.contextmanager
 def _backend(backend: str, scheduler: str | None, jobs: int) -> Iterator[int]:
     """Configure joblib's backend; yields the n_jobs to pass to Parallel."""
@@ -78,20 +67,18 @@ def _backend(backend: str, scheduler: str | None, jobs: int) -> Iterator[int]:
         with joblib.parallel_config(backend="loky", n_jobs=jobs):
             yield jobs
         return
-    distributed = _distributed()
     cluster = None
-    try:
-        if scheduler:
-            client = _connect(scheduler)
-        else:
+    if scheduler:
+        client = _connect(scheduler)
+    else:
+        distributed = _distributed()
+        try:
             cluster = distributed.LocalCluster(
                 n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None
             )
             client = distributed.Client(cluster)
-    except SweepError:
-        raise
-    except Exception as exc:
-        raise SweepError(f"cannot start a local dask cluster: {exc}") from None
+        except Exception as exc:
+            raise SweepError(f"cannot start a local dask cluster: {exc}") from None
     try:
         with joblib.parallel_config(backend="dask", n_jobs=-1):
             yield -1
@@ -122,12 +109,6 @@ def _connect(scheduler: str):
 
 def check_scheduler(scheduler: str) -> None:
     """Raise SweepError unless the dask scheduler answers (before any work or output)."""
-    try:
-        import dask.distributed  # noqa: F401
-    except ImportError:
-        raise SweepError(
-            "--backend dask needs dask.distributed: pip install 'coevo[dask]'"
-        ) from None
     _connect(scheduler).close()
 
 
@@ -158,59 +139,42 @@ def execute(
         for task in (tasks.get(name) for name in sorted({job.task for job in jobs})):
             if not kernel.is_compiled(task):
                 prepare(task, announce)
-    per_worker = threads_per_worker(n_jobs, threads) if not scheduler else (threads or 1)
+    # numba threads a worker (unless given): workers x threads <= cores; 1 on a dask cluster
+    per_worker = threads or (1 if scheduler else max(1, (os.cpu_count() or 1) // max(1, n_jobs)))
+    pending, by_path = list(jobs), {str(j.path): j for j in jobs}
+    outcomes: list[Outcome] = []
     try:
-        return _run(list(jobs), backend, scheduler, n_jobs, per_worker, force, on_outcome, on_wait)
+        with _backend(backend, scheduler, n_jobs) as n:
+            while pending:
+                busy = []
+                with contextlib.closing(_stream(pending, n, backend, per_worker, force)) as stream:
+                    for outcome in stream:
+                        if outcome.busy and holder(Path(outcome.path)) != os.getpid():
+                            busy.append(outcome)
+                            continue
+                        outcomes.append(outcome)
+                        if on_outcome is not None:
+                            on_outcome(outcome)
+                        if outcome.disk_full:
+                            raise Stopped(
+                                f"the disk is full ({outcome.error}); the sweep stopped, complete "
+                                "runs are kept: free some space and run the same command to resume"
+                            )
+                if busy and on_wait is not None:
+                    on_wait(len(busy))
+                for outcome in busy:
+                    wait_free(Path(outcome.path))
+                pending, force = [by_path[o.path] for o in busy], False
     except KeyboardInterrupt:
         settle(jobs)
         raise
-
-
-def _run(
-    pending: list[Job],
-    backend: str,
-    scheduler: str | None,
-    n_jobs: int,
-    per_worker: int,
-    force: bool,
-    on_outcome: Callable[[Outcome], None] | None,
-    on_wait: Callable[[int], None] | None,
-) -> list[Outcome]:
-    by_path = {str(j.path): j for j in pending}
-    outcomes: list[Outcome] = []
-    with _backend(backend, scheduler, n_jobs) as n:
-        while pending:
-            busy = []
-            stream = _stream(pending, n, backend, per_worker, force)
-            try:
-                for outcome in stream:
-                    if outcome.busy and holder(Path(outcome.path)) != os.getpid():
-                        busy.append(outcome)
-                        continue
-                    outcomes.append(outcome)
-                    if on_outcome is not None:
-                        on_outcome(outcome)
-                    if outcome.disk_full:
-                        raise Stopped(
-                            f"the disk is full ({outcome.error}); the sweep stopped, complete "
-                            "runs are kept: free some space and run the same command to resume"
-                        )
-            finally:
-                stream.close()
-            if busy and on_wait is not None:
-                on_wait(len(busy))
-            for outcome in busy:
-                wait_free(Path(outcome.path))
-            pending, force = [by_path[o.path] for o in busy], False
     return outcomes
 
 
 def settle(jobs: Sequence[Job], timeout: float = 10.0) -> None:
     """After an interruption: wait (up to ``timeout`` seconds in all) for the runs in flight to
-    stop, which drops their locks, and name the tables of a run that was swapped in but whose
-    tables were not yet named (a worker stopped between the two steps of
-    [`coevo.results.state.publish`][]), so that every run folder holding a manifest is complete
-    and the count of finished runs is final."""
+    stop and drop their locks, and name the tables of a run swapped in by a worker stopped inside
+    [`coevo.results.state.publish`][], so that every folder holding a manifest is complete."""
     deadline = time.monotonic() + timeout
     for job in jobs:
         if not lock_path(job.path).exists():
