@@ -1,10 +1,10 @@
-"""How the optimum is searched: the procedure's options, its stages and their random streams
-(the package's docstring, [`coevo.optimum`][], gives the procedure)."""
+"""How the optimum is searched (docs/optimum.md): the procedure's options, its stages and their
+random streams."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
@@ -36,25 +36,14 @@ class Procedure:
 
     def resolved(self, learned: bool) -> Procedure:
         defaults = {"screen_trials": (8, 1), "refine_trials": (64, 16), "select_trials": (512, 128)}
-        out = Procedure(**asdict(self))
-        for key, pair in defaults.items():
-            if getattr(out, key) is None:
-                setattr(out, key, pair[learned])
-        return out
+        return replace(
+            self, **{k: v[learned] for k, v in defaults.items() if getattr(self, k) is None}
+        )
 
     def check(self) -> None:
-        rules = [
-            ("screen_trials", self.screen_trials, 1),
-            ("refine", self.refine, 1),
-            ("refine_trials", self.refine_trials, 1),
-            ("top", self.top, 1),
-            ("select_trials", self.select_trials, 2),
-            ("max_trials", self.max_trials, 2),
-            ("exhaustive_limit", self.exhaustive_limit, 1),
-            ("sample", self.sample, 1),
-        ]
-        for name, value, low in rules:
-            if value is not None and value < low:
+        for name, value in asdict(self).items():
+            low = 2 if name in ("select_trials", "max_trials") else 1  # a spread needs two trials
+            if name != "target_se" and value is not None and value < low:
                 raise OptimumError(f"--{name.replace('_', '-')} {value} is out of range: >= {low}")
         if self.top > self.refine:
             raise OptimumError(f"--top {self.top} must be at most --refine {self.refine}")

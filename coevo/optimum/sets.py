@@ -4,7 +4,7 @@ a learned one) are simulated once."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit, prange
@@ -30,18 +30,12 @@ class Context:
     sop: np.ndarray
     learned: bool
     episodes: int
-    window: int
     candidates: int
     alpha: np.ndarray
     fixed: int
     order: np.ndarray  # the fixed structure's behaviours, highest first
     robot_steps: int = 0
     kernel_seconds: float = 0.0
-    calls: dict = field(default_factory=dict)
-
-    @property
-    def steps_per_trial(self) -> int:
-        return self.episodes * self.task.robots * int(self.cfg.simulator.steps)
 
 
 def context(cfg: Config) -> Context:
@@ -57,7 +51,6 @@ def context(cfg: Config) -> Context:
     states = tuple(int(s) for s in task.states(sim))
     bits = sum(states)
     learned = st.mode == Mode.learned
-    perms = permutations(task.n)
     order = np.array(task.index(st.order), dtype=np.int64)
     return Context(
         cfg=cfg,
@@ -69,10 +62,9 @@ def context(cfg: Config) -> Context:
         sop=np.asarray(task.state_of_percept(sim), dtype=np.int64),
         learned=learned,
         episodes=g.episodes if learned else g.fitness_episodes,
-        window=g.fitness_episodes,
         candidates=st.candidates if learned and st.search == Search.stochastic else 1,
         alpha=alpha_schedule(st.alpha0, st.alpha_decay, g.episodes if learned else 1),
-        fixed=structure_index(order, perms),
+        fixed=structure_index(order, permutations(task.n)),
         order=order,
     )
 
@@ -91,10 +83,6 @@ def pack(ctx: Context, activity: np.ndarray) -> np.ndarray:
     activity = np.asarray(activity, dtype=np.uint8)
     flat = np.concatenate([activity[:, b, :s] for b, s in enumerate(ctx.states)], axis=1)
     return np.packbits(flat, axis=1, bitorder="little")
-
-
-def codes_to_packed(codes: np.ndarray, nbytes: int) -> np.ndarray:
-    return codes.astype("<u8").view(np.uint8).reshape(-1, 8)[:, :nbytes].copy()
 
 
 def set_tables(ctx: Context, packed: np.ndarray) -> dict[str, list[int]]:
@@ -179,7 +167,7 @@ def enumerate_sets(ctx: Context, proc: Procedure, seed: int, progress: ProgressF
     for lo in range(0, n_sets, chunk):
         hi = min(n_sets, lo + chunk)
         if exhaustive:
-            packed = codes_to_packed(np.arange(lo, hi, dtype=np.int64), ctx.nbytes)
+            packed = np.arange(lo, hi, dtype="<u8").view(np.uint8).reshape(-1, 8)[:, : ctx.nbytes]
         else:
             flat = sampler.integers(0, 2, size=(hi - lo, ctx.bits), dtype=np.uint8)
             packed = np.packbits(flat, axis=1, bitorder="little")
@@ -195,8 +183,3 @@ def enumerate_sets(ctx: Context, proc: Procedure, seed: int, progress: ProgressF
         if not np.array_equal(phenotypes(ctx, packed_all[lo:hi]), rep_rows[inverse[lo:hi]]):
             raise RuntimeError("two phenotypes share a 128-bit hash; change HASH_SEED")
     return reps, counts, n_sets, exhaustive
-
-
-def hand_packed(ctx: Context) -> np.ndarray:
-    hand = np.asarray(ctx.task.hand_activity(ctx.cfg.simulator), dtype=np.uint8)
-    return pack(ctx, hand[None])

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
+from collections.abc import Iterator
 from dataclasses import asdict
 
 import numpy as np
@@ -13,14 +15,7 @@ from coevo.config.schema import Config, Search
 from coevo.evolution.fitness import trial_fitness
 from coevo.lifetime import Draws, draw_lifetimes, evaluate
 from coevo.optimum.procedure import STAGES, STREAM_ROOT, Procedure, ProgressFn, stage_streams
-from coevo.optimum.sets import (
-    Context,
-    context,
-    enumerate_sets,
-    hand_packed,
-    set_masks,
-    set_tables,
-)
+from coevo.optimum.sets import Context, context, enumerate_sets, pack, set_masks, set_tables
 from coevo.optimum.store import Optimum, identity
 from coevo.version import __version__
 
@@ -60,8 +55,9 @@ def _run(ctx: Context, masks: np.ndarray, draws: Draws) -> np.ndarray:
         exact=ctx.cfg.structure.search == Search.exact,
     )
     ctx.kernel_seconds += time.perf_counter() - t0
-    ctx.robot_steps += masks.shape[0] * ctx.steps_per_trial
-    return trial_fitness(life.episode_reward, ctx.window)
+    steps = ctx.episodes * ctx.task.robots * int(ctx.cfg.simulator.steps)  # a trial's robot-steps
+    ctx.robot_steps += masks.shape[0] * steps
+    return trial_fitness(life.episode_reward, ctx.cfg.ga.fitness_episodes)
 
 
 def _common(ctx, packed, draws: Draws, stage: str, progress, keep_trials: bool = False):
@@ -114,8 +110,15 @@ def _confirm(ctx, packed: np.ndarray, proc: Procedure, seed: int, progress, pilo
             )
 
 
+@contextlib.contextmanager
+def _timed(timings: dict[str, float], stage: str) -> Iterator[None]:
+    t0 = time.perf_counter()
+    yield
+    timings[stage] = time.perf_counter() - t0
+
+
 def search(cfg: Config | dict, proc: Procedure | None = None, progress: ProgressFn | None = None):
-    """The optimum of ``cfg`` (the module docstring gives the procedure)."""
+    """The optimum of ``cfg`` (the procedure: docs/optimum.md)."""
     from coevo.config import to_dict
     from coevo.identity import code_digest
 
@@ -125,41 +128,29 @@ def search(cfg: Config | dict, proc: Procedure | None = None, progress: Progress
     proc.check()
     started = time.perf_counter()
     timings: dict[str, float] = {}
-
-    def stage_done(name: str, t0: float) -> None:
-        timings[name] = time.perf_counter() - t0
-
-    t0 = time.perf_counter()
     seed = cfg.seed
-    reps, counts, n_sets, exhaustive = enumerate_sets(ctx, proc, seed, progress)
-    stage_done("classes", t0)
-
-    t0 = time.perf_counter()
-    screen_draws = _draws(ctx, stage_streams(seed, "screen"), proc.screen_trials)
-    screen, _ = _common(ctx, reps, screen_draws, "screen", progress)
-    stage_done("screen", t0)
-
-    t0 = time.perf_counter()
-    refine_n = min(proc.refine, reps.shape[0])
-    best = np.argsort(-screen, kind="stable")[:refine_n]
-    refine_draws = _draws(ctx, stage_streams(seed, "refine"), proc.refine_trials)
-    refined, _ = _common(ctx, reps[best], refine_draws, "refine", progress)
-    stage_done("refine", t0)
-
-    t0 = time.perf_counter()
-    top_n = min(proc.top, refine_n)
-    top = best[np.argsort(-refined, kind="stable")[:top_n]]
-    select_draws = _draws(ctx, stage_streams(seed, "select"), proc.select_trials)
-    selected, select_trials = _common(ctx, reps[top], select_draws, "select", progress, True)
-    stage_done("select", t0)
+    with _timed(timings, "classes"):
+        reps, counts, n_sets, exhaustive = enumerate_sets(ctx, proc, seed, progress)
+    with _timed(timings, "screen"):
+        screen_draws = _draws(ctx, stage_streams(seed, "screen"), proc.screen_trials)
+        screen, _ = _common(ctx, reps, screen_draws, "screen", progress)
+    with _timed(timings, "refine"):
+        refine_n = min(proc.refine, reps.shape[0])
+        best = np.argsort(-screen, kind="stable")[:refine_n]
+        refine_draws = _draws(ctx, stage_streams(seed, "refine"), proc.refine_trials)
+        refined, _ = _common(ctx, reps[best], refine_draws, "refine", progress)
+    with _timed(timings, "select"):
+        top_n = min(proc.top, refine_n)
+        top = best[np.argsort(-refined, kind="stable")[:top_n]]
+        select_draws = _draws(ctx, stage_streams(seed, "select"), proc.select_trials)
+        selected, select_trials = _common(ctx, reps[top], select_draws, "select", progress, True)
     order = np.argsort(-selected, kind="stable")
     winner = top[order[0]]
-
-    t0 = time.perf_counter()
-    pilot_sd = float(select_trials[order[0]].std(ddof=1))
-    both = np.concatenate([reps[winner][None], hand_packed(ctx)])
-    confirmed = _confirm(ctx, both, proc, seed, progress, pilot_sd)
-    stage_done("confirm", t0)
+    with _timed(timings, "confirm"):
+        pilot_sd = float(select_trials[order[0]].std(ddof=1))
+        hand = pack(ctx, np.asarray(ctx.task.hand_activity(cfg.simulator))[None])
+        both = np.concatenate([reps[winner][None], hand])
+        confirmed = _confirm(ctx, both, proc, seed, progress, pilot_sd)
 
     n = confirmed.shape[1]
     best_fitness = float(confirmed[0].mean())

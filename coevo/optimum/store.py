@@ -3,6 +3,7 @@ fitness of a behaviour set depends on."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 from dataclasses import asdict, dataclass
@@ -55,20 +56,9 @@ def decode_set(config: dict, packed: bytes) -> dict[str, list[int]]:
 
 
 def identity(config: dict) -> dict:
-    """What an optimum depends on, from a resolved config dict: the task and all its
-    ``simulator.*`` keys, ``structure.mode``, and
-
-    - fixed: ``structure.order`` only (the episodes of a trial are independent and nothing is
-      learned, so the expected trial fitness depends neither on ``ga.episodes`` nor on
-      ``ga.fitness_episodes``);
-    - learned: ``structure.search``, ``structure.candidates`` (stochastic search only),
-      ``structure.epsilon``, ``structure.alpha0``, ``structure.alpha_decay``, ``ga.episodes`` and
-      ``ga.fitness_episodes``.
-
-    Not part of it: the seed, the case's behaviours (the optimum is over all behaviour sets, the
-    hand set included), every other ``ga.*`` key (they drive evolution, not a trial), and
-    ``structure.prior`` (the yardstick is the lifetime from V = 0; an inherited prior can beat it).
-    """
+    """What an optimum depends on, from a resolved config dict: the task, its ``simulator.*``
+    keys, ``structure.mode``, and ``structure.order`` (fixed) or the learning's keys (learned);
+    docs/optimum.md, "Which optimum belongs to a run", says why."""
     sim = dict(config.get("simulator") or {"name": "lifting"})
     st, g = config.get("structure", {}), config.get("ga", {})
     out: dict = {"simulator": sim, "structure.mode": st.get("mode", "learned")}
@@ -90,8 +80,12 @@ def identity(config: dict) -> dict:
     return out
 
 
-def _canonical(value) -> str:
-    return json.dumps(value, sort_keys=True, default=str)
+def _key(config) -> str:
+    """The canonical JSON of a config's [`identity`][]."""
+    return json.dumps(identity(config), sort_keys=True, default=str)
+
+
+_NOT_A_CONFIG = (KeyError, TypeError, AttributeError, tasks.TaskError)
 
 
 def find_optimum(root: Path | str, config: dict) -> dict | None:
@@ -122,14 +116,12 @@ def scan_optima(root: Path | str) -> list[dict]:
 def match_optimum(optima: list[dict], config: dict) -> dict | None:
     """The optimum of [`scan_optima`][]'s list with the same [`identity`][] as ``config``:
     an exhaustive search first, then the smallest ``best_se``, then the path; None if none."""
-    want = _canonical(identity(config))
+    want = _key(config)
     same = []
     for data in optima:
-        try:
-            if _canonical(identity(data["config"])) == want:
+        with contextlib.suppress(*_NOT_A_CONFIG):
+            if _key(data["config"]) == want:
                 same.append(data)
-        except (KeyError, TypeError, AttributeError, tasks.TaskError):
-            continue
     if not same:
         return None
     same.sort(key=lambda d: (not d.get("exhaustive", False), d.get("best_se", math.inf), d["path"]))
@@ -149,12 +141,10 @@ def previous(folder: Path | str, config: dict, proc: Procedure) -> str:
         return "absent"
     held = existing.get("config")
     try:
-        same = _canonical(identity(held)) == _canonical(identity(config))
-    except (KeyError, TypeError, AttributeError, tasks.TaskError):
+        same = _key(held) == _key(config) and held.get("seed") == config.get("seed")
+    except _NOT_A_CONFIG:
         same = False
-    if not same or held.get("seed") != config.get("seed"):
-        return "other"
-    if existing.get("procedure") != asdict(proc):
+    if not same or existing.get("procedure") != asdict(proc):
         return "other"
     task = config["simulator"]["name"]
     return "complete" if existing.get("code_digest") == code_digest(task) else "stale"
