@@ -36,10 +36,6 @@ def _tile(draws: Draws, copies: int) -> Draws:
     return draws.subset(np.tile(np.arange(draws.tie_u.shape[0]), copies))
 
 
-def _head(draws: Draws, trials: int) -> Draws:
-    return draws.subset(slice(0, trials))
-
-
 def _run(ctx: Context, masks: np.ndarray, draws: Draws) -> np.ndarray:
     """Trial fitness of every trial (one mask row a trial)."""
     t0 = time.perf_counter()
@@ -72,7 +68,7 @@ def _common(ctx, packed, draws: Draws, stage: str, progress, keep_trials: bool =
     for lo in range(0, C, per_call):
         hi = min(C, lo + per_call)
         masks = np.repeat(set_masks(ctx, packed[lo:hi]).astype(np.int64), S, axis=0)
-        fit = _run(ctx, masks, _head(tiled, (hi - lo) * S)).reshape(hi - lo, S)
+        fit = _run(ctx, masks, tiled.subset(slice(0, (hi - lo) * S))).reshape(hi - lo, S)
         means[lo:hi] = fit.mean(axis=1)
         if trials is not None:
             trials[lo:hi] = fit
@@ -153,7 +149,6 @@ def search(cfg: Config | dict, proc: Procedure | None = None, progress: Progress
         confirmed = _confirm(ctx, both, proc, seed, progress, pilot_sd)
 
     n = confirmed.shape[1]
-    best_fitness = float(confirmed[0].mean())
     best_se = float(confirmed[0].std(ddof=1) / math.sqrt(n))
     diff = confirmed[0] - confirmed[1]
     runner_ups = []
@@ -173,7 +168,7 @@ def search(cfg: Config | dict, proc: Procedure | None = None, progress: Progress
             }
         )
     summary = {
-        "best_fitness": best_fitness,
+        "best_fitness": float(confirmed[0].mean()),
         "best_se": best_se,
         "best_trials": n,
         "best_sd": float(confirmed[0].std(ddof=1)),

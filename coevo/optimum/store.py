@@ -36,9 +36,8 @@ def write(folder: Path | str, result: Optimum) -> Path:
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     c = result.classes
-    nbytes = c["set"].shape[1]
     sets = pa.FixedSizeBinaryArray.from_buffers(
-        pa.binary(nbytes), len(c["fitness"]), [None, pa.py_buffer(c["set"].tobytes())]
+        pa.binary(c["set"].shape[1]), len(c["fitness"]), [None, pa.py_buffer(c["set"].tobytes())]
     )
     table = pa.table(
         {"fitness": c["fitness"], "sets": c["sets"], "phenotypes": c["phenotypes"], "set": sets}

@@ -19,32 +19,29 @@ MAX_RUNS = 100_000  # the largest sweep that is planned (every run composed and 
 
 def desugar_seeds(overrides: Sequence[str]) -> list[str]:
     """Rewrite ``seeds=A-B`` (inclusive), ``seeds=A,B,C`` or ``seeds=N`` as a ``seed=`` axis."""
-    out = []
     given = [o for o in overrides if key_of(o) == "seeds"]
     if len(given) > 1:
         raise SweepError("seeds= given more than once")
-    if given and any(key_of(o) == "seed" for o in overrides):
+    if not given:
+        return list(overrides)
+    if any(key_of(o) == "seed" for o in overrides):
         raise SweepError("give either seed= or seeds=, not both")
-    for o in overrides:
-        if key_of(o) != "seeds":
-            out.append(o)
-            continue
-        text = value_of(o).strip()
-        if m := re.fullmatch(r"(\d+)\s*-\s*(\d+)", text):
-            lo, hi = int(m[1]), int(m[2])
-            if lo > hi:
-                raise SweepError(f"seeds={text}: the range A-B needs A <= B")
-            out.append(f"seed=range({lo},{hi + 1})")
-        elif re.fullmatch(r"\d+(\s*,\s*\d+)*", text):
-            out.append(f"seed={text.replace(' ', '')}")
-        elif re.fullmatch(r"range\(.*\)", text):
-            out.append(f"seed={text}")
-        else:
-            raise SweepError(
-                f"seeds={text} is not understood; use seeds=A-B (inclusive), seeds=A,B,C or "
-                "seeds=range(A,B)"
-            )
-    return out
+    text = value_of(given[0]).strip()
+    if m := re.fullmatch(r"(\d+)\s*-\s*(\d+)", text):
+        lo, hi = int(m[1]), int(m[2])
+        if lo > hi:
+            raise SweepError(f"seeds={text}: the range A-B needs A <= B")
+        axis = f"seed=range({lo},{hi + 1})"
+    elif re.fullmatch(r"\d+(\s*,\s*\d+)*", text):
+        axis = f"seed={text.replace(' ', '')}"
+    elif re.fullmatch(r"range\(.*\)", text):
+        axis = f"seed={text}"
+    else:
+        raise SweepError(
+            f"seeds={text} is not understood; use seeds=A-B (inclusive), seeds=A,B,C or "
+            "seeds=range(A,B)"
+        )
+    return [axis if key_of(o) == "seeds" else o for o in overrides]
 
 
 def expand(overrides: Sequence[str]) -> list[list[str]]:
