@@ -69,15 +69,6 @@ def context(cfg: Config) -> Context:
     )
 
 
-def unpack(ctx: Context, packed: np.ndarray) -> np.ndarray:
-    """Packed sets ``(C, nbytes)`` -> activity tables ``(C, n, max states)`` (0/1)."""
-    flat = np.unpackbits(packed, axis=1, count=ctx.bits, bitorder="little")
-    out = np.zeros((packed.shape[0], ctx.task.n, max(ctx.states)), dtype=np.uint8)
-    for b, (o, s) in enumerate(zip(ctx.offsets, ctx.states, strict=True)):
-        out[:, b, :s] = flat[:, o : o + s]
-    return out
-
-
 def pack(ctx: Context, activity: np.ndarray) -> np.ndarray:
     """Activity tables ``(C, n, max states)`` -> packed sets ``(C, nbytes)``."""
     activity = np.asarray(activity, dtype=np.uint8)
@@ -87,11 +78,9 @@ def pack(ctx: Context, activity: np.ndarray) -> np.ndarray:
 
 def set_tables(ctx: Context, packed: np.ndarray) -> dict[str, list[int]]:
     """One packed set as activity tables per behaviour name (the JSON form)."""
-    act = unpack(ctx, packed[None])[0]
-    return {
-        name: act[b, :s].tolist()
-        for b, (name, s) in enumerate(zip(ctx.task.behaviours, ctx.states, strict=True))
-    }
+    flat = np.unpackbits(packed, count=ctx.bits, bitorder="little")
+    behaviours = zip(ctx.task.behaviours, ctx.offsets, ctx.states, strict=True)
+    return {name: flat[o : o + s].tolist() for name, o, s in behaviours}
 
 
 def set_masks(ctx: Context, packed: np.ndarray) -> np.ndarray:

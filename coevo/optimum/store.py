@@ -100,16 +100,9 @@ def scan_optima(root: Path | str) -> list[dict]:
     [`match_optimum`][] chooses from (read once for many runs)."""
     from coevo.results import read_json, walk_followed
 
-    found = []
-    for dirpath, _, filenames in walk_followed(root):
-        if JSON_NAME not in filenames:
-            continue
-        path = Path(dirpath) / JSON_NAME
-        data = read_json(path)
-        if not isinstance(data, dict) or "best_fitness" not in data or "config" not in data:
-            continue
-        found.append({**data, "path": str(path)})
-    return found
+    paths = [Path(d) / JSON_NAME for d, _, names in walk_followed(root) if JSON_NAME in names]
+    found = [(path, read_json(path)) for path in paths]
+    return [{**d, "path": str(p)} for p, d in found if d and "best_fitness" in d and "config" in d]
 
 
 def match_optimum(optima: list[dict], config: dict) -> dict | None:
@@ -121,10 +114,8 @@ def match_optimum(optima: list[dict], config: dict) -> dict | None:
         with contextlib.suppress(*_NOT_A_CONFIG):
             if _key(data["config"]) == want:
                 same.append(data)
-    if not same:
-        return None
     same.sort(key=lambda d: (not d.get("exhaustive", False), d.get("best_se", math.inf), d["path"]))
-    return same[0]
+    return same[0] if same else None
 
 
 def previous(folder: Path | str, config: dict, proc: Procedure) -> str:
