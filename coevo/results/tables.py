@@ -89,16 +89,14 @@ def _strings(values: list, n: int):
 
     if n and values.count(values[0]) == n:  # a constant column (the identity): at once
         one = str(values[0]).encode()
-        offsets = np.arange(n + 1, dtype=np.int64) * len(one)
-        return pa.Array.from_buffers(
-            pa.large_string(), n, [None, pa.py_buffer(offsets), pa.py_buffer(one * n)]
-        )
-    index: dict = {}
-    inverse = np.fromiter((index.setdefault(v, len(index)) for v in values), np.int64, n)
-    encoded = [str(v).encode() for v in index]
-    offsets = np.zeros(n + 1, np.int64)
-    np.cumsum(np.array([len(e) for e in encoded], np.int64)[inverse], out=offsets[1:])
-    data = b"".join([encoded[i] for i in inverse.tolist()])
+        offsets, data = np.arange(n + 1, dtype=np.int64) * len(one), one * n
+    else:
+        index: dict = {}
+        inverse = np.fromiter((index.setdefault(v, len(index)) for v in values), np.int64, n)
+        encoded = [str(v).encode() for v in index]
+        offsets = np.zeros(n + 1, np.int64)
+        np.cumsum(np.array([len(e) for e in encoded], np.int64)[inverse], out=offsets[1:])
+        data = b"".join([encoded[i] for i in inverse.tolist()])
     return pa.Array.from_buffers(
         pa.large_string(), n, [None, pa.py_buffer(offsets), pa.py_buffer(data)]
     )

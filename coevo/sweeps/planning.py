@@ -37,20 +37,15 @@ def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
     Runs that differ only by seed share one composition (the seed is a plain value); runs whose
     effective configs are the same (keys their case ignores) are one job."""
     runs = expand(overrides)
-    bases: dict[tuple[str, ...], int] = {}
-    for run in runs:
-        bases.setdefault(_base(run), len(bases))
+    bases = {base: i for i, base in enumerate(dict.fromkeys(_base(run) for run in runs))}
     configs = compose_many(list(bases))  # one Hydra initialisation at most
-    jobs: list[Job] = []
     seen: dict[Path, Job] = {}
     for run in runs:
         config = copy.deepcopy(configs[bases[_base(run)]])
         seed = _seed_of(run)
+        if seed is not None and seed > SEED_MAX:
+            raise ConfigError(f"seed={seed} is out of range: must be in [0, {SEED_MAX}] (int64)")
         if seed is not None:
-            if seed > SEED_MAX:
-                raise ConfigError(
-                    f"seed={seed} is out of range: must be in [0, {SEED_MAX}] (int64)"
-                )
             config["seed"] = seed
         job = make_job(config, run, out)
         if job.path in seen:
@@ -63,7 +58,7 @@ def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
                 f"runs '{first.label}' and '{job.label}' would write the same folder {job.path}"
             )
         seen[job.path] = job
-        jobs.append(job)
+    jobs = list(seen.values())
     # the build folders older coevo left beside a job's folder: each parent folder listed once
     hidden = functools.cache(lambda parent: [n for n in layout.listing(parent) if n[:1] == "."])
     for job in jobs:
@@ -78,11 +73,9 @@ def states_of(jobs: Sequence[Job]) -> list[str]:
 
 def decide(jobs: Sequence[Job], states: Sequence[str], force: bool = False) -> list[Job]:
     """The resume policy, before any work: the jobs to send to the workers (all with ``force``,
-    else those not complete). ResultsError (one line) for a folder holding another config or an
-    unreadable one, unless ``force``. A complete run with leftovers of a killed process (its
-    staging folder, or older coevo's build folders) goes to a worker too, which clears them under
-    the folder's lock and skips it; each worker decides again under the lock, so a run another
-    process finished meanwhile is skipped there."""
+    else those not complete, or complete beside a killed process's leftovers, which the worker
+    clears). ResultsError (one line) for a folder holding another config or an unreadable one,
+    unless ``force``. Each worker decides again under the folder's lock."""
     if not force:
         for job, now in zip(jobs, states, strict=True):
             if now in state.REFUSE:
