@@ -12,6 +12,7 @@ from numba import njit, prange
 from coevo import tasks
 from coevo.agent.structure import alpha_schedule, permutations, structure_index
 from coevo.config.schema import Config, Mode, Search
+from coevo.errors import ConfigError
 from coevo.optimum.procedure import Procedure, ProgressFn, stage_streams
 
 HASH_SEED = 20240601  # the multipliers of the phenotype hash (any fixed value)
@@ -40,8 +41,6 @@ class Context:
 
 def context(cfg: Config) -> Context:
     if cfg.structure.mode == Mode.evolved:  # docs/method.md §9: no optimum over a structure pool
-        from coevo.errors import ConfigError
-
         raise ConfigError(
             f"coevo optimum takes a fixed or a learned structure, not case={cfg.case} "
             "(structure.mode=evolved); for one structure use case=evolve_fixed structure.order=..."

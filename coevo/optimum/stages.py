@@ -59,8 +59,7 @@ def _run(ctx: Context, masks: np.ndarray, draws: Draws) -> np.ndarray:
 def _common(ctx, packed, draws: Draws, stage: str, progress, keep_trials: bool = False):
     """Every set on the same lifetimes ``draws`` (S trials): the mean fitness of each set
     ``(C,)`` and, with ``keep_trials``, every trial's ``(C, S)``."""
-    S = draws.tie_u.shape[0]
-    C = packed.shape[0]
+    S, C = draws.tie_u.shape[0], packed.shape[0]
     per_call = max(1, DRAW_BYTES // (_bytes_per_trial(draws) * S))  # sets a kernel call
     tiled = _tile(draws, min(per_call, C))
     means = np.empty(C)

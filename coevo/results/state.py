@@ -48,13 +48,6 @@ def damage(path: Path, manifest: dict, hashes: bool = False) -> str | None:
     return None
 
 
-def other_code(manifest: dict, code_digest: str) -> bool:
-    """Whether a manifest was written by other coevo code (another code digest or version)."""
-    return manifest.get("code_digest") != code_digest or (
-        manifest.get("coevo_version", __version__) != __version__
-    )
-
-
 def folder_hash(path: Path) -> str | None:
     """The config hash of a folder's ``config.yaml``, or None when it cannot be read."""
     from coevo.config.convert import config_hash
@@ -74,8 +67,9 @@ def status(path: Path, config_hash: str, code_digest: str) -> str:
         manifest = read_json(path / MANIFEST)
         if manifest is None or manifest.get("status") != "complete":
             return "unreadable"
-        if other_code(manifest, code_digest):
-            return "stale"
+        version = manifest.get("coevo_version", __version__)
+        if manifest.get("code_digest") != code_digest or version != __version__:
+            return "stale"  # made by other coevo code
         if manifest.get("config_hash") != config_hash:
             return "mismatch"
         return "damaged" if damage(path, manifest) else "complete"

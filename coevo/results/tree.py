@@ -41,19 +41,17 @@ def find_runs(root: Path | str, hashes: bool = False) -> Found:
         if not (folder / MANIFEST).exists():
             found.other.append(folder)
             continue
-        manifest = read_json(folder / MANIFEST)
+        manifest, config = read_json(folder / MANIFEST), load_config(folder)
         if manifest is None or manifest.get("status") != "complete":
-            found.damaged.append((folder, f"{MANIFEST} is unreadable"))
-            continue
-        config = load_config(folder)
-        if config is None:
-            found.damaged.append((folder, f"{CONFIG} is unreadable"))
-            continue
-        reason = damage(folder, manifest, hashes=hashes)
+            reason = f"{MANIFEST} is unreadable"
+        elif config is None:
+            reason = f"{CONFIG} is unreadable"
+        else:
+            reason = damage(folder, manifest, hashes=hashes)
         if reason:
             found.damaged.append((folder, reason))
-            continue
-        found.complete.append(Run(folder, manifest, config))
+        else:
+            found.complete.append(Run(folder, manifest, config))
     return found
 
 

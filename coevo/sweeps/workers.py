@@ -39,8 +39,7 @@ def worker(job: Job, threads: int, quiet: bool = True, force: bool = False) -> O
     """Run one job; never raises for a failing run (the job marks it failed, under its lock).
     ``quiet``: swallow anything printed (in a worker process, where it would garble the parent's
     progress bar)."""
-    config = job.config
-    outcome = Outcome(str(job.path), config["case"], config["seed"], job.label, ok=False)
+    outcome = Outcome(str(job.path), job.config["case"], job.config["seed"], job.label, ok=False)
     mute = contextlib.ExitStack()
     if quiet:
         sink = io.StringIO()
