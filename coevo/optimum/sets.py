@@ -4,7 +4,7 @@ a learned one) are simulated once."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit, prange
@@ -12,6 +12,7 @@ from numba import njit, prange
 from coevo import tasks
 from coevo.agent.structure import alpha_schedule, permutations, structure_index
 from coevo.config.schema import Config, Mode, Search
+from coevo.errors import ConfigError
 from coevo.optimum.procedure import Procedure, ProgressFn, stage_streams
 
 HASH_SEED = 20240601  # the multipliers of the phenotype hash (any fixed value)
@@ -30,24 +31,16 @@ class Context:
     sop: np.ndarray
     learned: bool
     episodes: int
-    window: int
     candidates: int
     alpha: np.ndarray
     fixed: int
     order: np.ndarray  # the fixed structure's behaviours, highest first
     robot_steps: int = 0
     kernel_seconds: float = 0.0
-    calls: dict = field(default_factory=dict)
-
-    @property
-    def steps_per_trial(self) -> int:
-        return self.episodes * self.task.robots * int(self.cfg.simulator.steps)
 
 
 def context(cfg: Config) -> Context:
     if cfg.structure.mode == Mode.evolved:  # docs/method.md §9: no optimum over a structure pool
-        from coevo.errors import ConfigError
-
         raise ConfigError(
             f"coevo optimum takes a fixed or a learned structure, not case={cfg.case} "
             "(structure.mode=evolved); for one structure use case=evolve_fixed structure.order=..."
@@ -57,7 +50,6 @@ def context(cfg: Config) -> Context:
     states = tuple(int(s) for s in task.states(sim))
     bits = sum(states)
     learned = st.mode == Mode.learned
-    perms = permutations(task.n)
     order = np.array(task.index(st.order), dtype=np.int64)
     return Context(
         cfg=cfg,
@@ -69,21 +61,11 @@ def context(cfg: Config) -> Context:
         sop=np.asarray(task.state_of_percept(sim), dtype=np.int64),
         learned=learned,
         episodes=g.episodes if learned else g.fitness_episodes,
-        window=g.fitness_episodes,
         candidates=st.candidates if learned and st.search == Search.stochastic else 1,
         alpha=alpha_schedule(st.alpha0, st.alpha_decay, g.episodes if learned else 1),
-        fixed=structure_index(order, perms),
+        fixed=structure_index(order, permutations(task.n)),
         order=order,
     )
-
-
-def unpack(ctx: Context, packed: np.ndarray) -> np.ndarray:
-    """Packed sets ``(C, nbytes)`` -> activity tables ``(C, n, max states)`` (0/1)."""
-    flat = np.unpackbits(packed, axis=1, count=ctx.bits, bitorder="little")
-    out = np.zeros((packed.shape[0], ctx.task.n, max(ctx.states)), dtype=np.uint8)
-    for b, (o, s) in enumerate(zip(ctx.offsets, ctx.states, strict=True)):
-        out[:, b, :s] = flat[:, o : o + s]
-    return out
 
 
 def pack(ctx: Context, activity: np.ndarray) -> np.ndarray:
@@ -93,17 +75,11 @@ def pack(ctx: Context, activity: np.ndarray) -> np.ndarray:
     return np.packbits(flat, axis=1, bitorder="little")
 
 
-def codes_to_packed(codes: np.ndarray, nbytes: int) -> np.ndarray:
-    return codes.astype("<u8").view(np.uint8).reshape(-1, 8)[:, :nbytes].copy()
-
-
 def set_tables(ctx: Context, packed: np.ndarray) -> dict[str, list[int]]:
     """One packed set as activity tables per behaviour name (the JSON form)."""
-    act = unpack(ctx, packed[None])[0]
-    return {
-        name: act[b, :s].tolist()
-        for b, (name, s) in enumerate(zip(ctx.task.behaviours, ctx.states, strict=True))
-    }
+    flat = np.unpackbits(packed, count=ctx.bits, bitorder="little")
+    behaviours = zip(ctx.task.behaviours, ctx.offsets, ctx.states, strict=True)
+    return {name: flat[o : o + s].tolist() for name, o, s in behaviours}
 
 
 def set_masks(ctx: Context, packed: np.ndarray) -> np.ndarray:
@@ -179,7 +155,7 @@ def enumerate_sets(ctx: Context, proc: Procedure, seed: int, progress: ProgressF
     for lo in range(0, n_sets, chunk):
         hi = min(n_sets, lo + chunk)
         if exhaustive:
-            packed = codes_to_packed(np.arange(lo, hi, dtype=np.int64), ctx.nbytes)
+            packed = np.arange(lo, hi, dtype="<u8").view(np.uint8).reshape(-1, 8)[:, : ctx.nbytes]
         else:
             flat = sampler.integers(0, 2, size=(hi - lo, ctx.bits), dtype=np.uint8)
             packed = np.packbits(flat, axis=1, bitorder="little")
@@ -195,8 +171,3 @@ def enumerate_sets(ctx: Context, proc: Procedure, seed: int, progress: ProgressF
         if not np.array_equal(phenotypes(ctx, packed_all[lo:hi]), rep_rows[inverse[lo:hi]]):
             raise RuntimeError("two phenotypes share a 128-bit hash; change HASH_SEED")
     return reps, counts, n_sets, exhaustive
-
-
-def hand_packed(ctx: Context) -> np.ndarray:
-    hand = np.asarray(ctx.task.hand_activity(ctx.cfg.simulator), dtype=np.uint8)
-    return pack(ctx, hand[None])

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
+from collections.abc import Iterator
 from dataclasses import asdict
 
 import numpy as np
@@ -13,14 +15,7 @@ from coevo.config.schema import Config, Search
 from coevo.evolution.fitness import trial_fitness
 from coevo.lifetime import Draws, draw_lifetimes, evaluate
 from coevo.optimum.procedure import STAGES, STREAM_ROOT, Procedure, ProgressFn, stage_streams
-from coevo.optimum.sets import (
-    Context,
-    context,
-    enumerate_sets,
-    hand_packed,
-    set_masks,
-    set_tables,
-)
+from coevo.optimum.sets import Context, context, enumerate_sets, pack, set_masks, set_tables
 from coevo.optimum.store import Optimum, identity
 from coevo.version import __version__
 
@@ -41,10 +36,6 @@ def _tile(draws: Draws, copies: int) -> Draws:
     return draws.subset(np.tile(np.arange(draws.tie_u.shape[0]), copies))
 
 
-def _head(draws: Draws, trials: int) -> Draws:
-    return draws.subset(slice(0, trials))
-
-
 def _run(ctx: Context, masks: np.ndarray, draws: Draws) -> np.ndarray:
     """Trial fitness of every trial (one mask row a trial)."""
     t0 = time.perf_counter()
@@ -60,15 +51,15 @@ def _run(ctx: Context, masks: np.ndarray, draws: Draws) -> np.ndarray:
         exact=ctx.cfg.structure.search == Search.exact,
     )
     ctx.kernel_seconds += time.perf_counter() - t0
-    ctx.robot_steps += masks.shape[0] * ctx.steps_per_trial
-    return trial_fitness(life.episode_reward, ctx.window)
+    steps = ctx.episodes * ctx.task.robots * int(ctx.cfg.simulator.steps)  # a trial's robot-steps
+    ctx.robot_steps += masks.shape[0] * steps
+    return trial_fitness(life.episode_reward, ctx.cfg.ga.fitness_episodes)
 
 
 def _common(ctx, packed, draws: Draws, stage: str, progress, keep_trials: bool = False):
     """Every set on the same lifetimes ``draws`` (S trials): the mean fitness of each set
     ``(C,)`` and, with ``keep_trials``, every trial's ``(C, S)``."""
-    S = draws.tie_u.shape[0]
-    C = packed.shape[0]
+    S, C = draws.tie_u.shape[0], packed.shape[0]
     per_call = max(1, DRAW_BYTES // (_bytes_per_trial(draws) * S))  # sets a kernel call
     tiled = _tile(draws, min(per_call, C))
     means = np.empty(C)
@@ -76,7 +67,7 @@ def _common(ctx, packed, draws: Draws, stage: str, progress, keep_trials: bool =
     for lo in range(0, C, per_call):
         hi = min(C, lo + per_call)
         masks = np.repeat(set_masks(ctx, packed[lo:hi]).astype(np.int64), S, axis=0)
-        fit = _run(ctx, masks, _head(tiled, (hi - lo) * S)).reshape(hi - lo, S)
+        fit = _run(ctx, masks, tiled.subset(slice(0, (hi - lo) * S))).reshape(hi - lo, S)
         means[lo:hi] = fit.mean(axis=1)
         if trials is not None:
             trials[lo:hi] = fit
@@ -114,8 +105,15 @@ def _confirm(ctx, packed: np.ndarray, proc: Procedure, seed: int, progress, pilo
             )
 
 
+@contextlib.contextmanager
+def _timed(timings: dict[str, float], stage: str) -> Iterator[None]:
+    t0 = time.perf_counter()
+    yield
+    timings[stage] = time.perf_counter() - t0
+
+
 def search(cfg: Config | dict, proc: Procedure | None = None, progress: ProgressFn | None = None):
-    """The optimum of ``cfg`` (the module docstring gives the procedure)."""
+    """The optimum of ``cfg`` (the procedure: docs/optimum.md)."""
     from coevo.config import to_dict
     from coevo.identity import code_digest
 
@@ -125,44 +123,31 @@ def search(cfg: Config | dict, proc: Procedure | None = None, progress: Progress
     proc.check()
     started = time.perf_counter()
     timings: dict[str, float] = {}
-
-    def stage_done(name: str, t0: float) -> None:
-        timings[name] = time.perf_counter() - t0
-
-    t0 = time.perf_counter()
     seed = cfg.seed
-    reps, counts, n_sets, exhaustive = enumerate_sets(ctx, proc, seed, progress)
-    stage_done("classes", t0)
-
-    t0 = time.perf_counter()
-    screen_draws = _draws(ctx, stage_streams(seed, "screen"), proc.screen_trials)
-    screen, _ = _common(ctx, reps, screen_draws, "screen", progress)
-    stage_done("screen", t0)
-
-    t0 = time.perf_counter()
-    refine_n = min(proc.refine, reps.shape[0])
-    best = np.argsort(-screen, kind="stable")[:refine_n]
-    refine_draws = _draws(ctx, stage_streams(seed, "refine"), proc.refine_trials)
-    refined, _ = _common(ctx, reps[best], refine_draws, "refine", progress)
-    stage_done("refine", t0)
-
-    t0 = time.perf_counter()
-    top_n = min(proc.top, refine_n)
-    top = best[np.argsort(-refined, kind="stable")[:top_n]]
-    select_draws = _draws(ctx, stage_streams(seed, "select"), proc.select_trials)
-    selected, select_trials = _common(ctx, reps[top], select_draws, "select", progress, True)
-    stage_done("select", t0)
+    with _timed(timings, "classes"):
+        reps, counts, n_sets, exhaustive = enumerate_sets(ctx, proc, seed, progress)
+    with _timed(timings, "screen"):
+        screen_draws = _draws(ctx, stage_streams(seed, "screen"), proc.screen_trials)
+        screen, _ = _common(ctx, reps, screen_draws, "screen", progress)
+    with _timed(timings, "refine"):
+        refine_n = min(proc.refine, reps.shape[0])
+        best = np.argsort(-screen, kind="stable")[:refine_n]
+        refine_draws = _draws(ctx, stage_streams(seed, "refine"), proc.refine_trials)
+        refined, _ = _common(ctx, reps[best], refine_draws, "refine", progress)
+    with _timed(timings, "select"):
+        top_n = min(proc.top, refine_n)
+        top = best[np.argsort(-refined, kind="stable")[:top_n]]
+        select_draws = _draws(ctx, stage_streams(seed, "select"), proc.select_trials)
+        selected, select_trials = _common(ctx, reps[top], select_draws, "select", progress, True)
     order = np.argsort(-selected, kind="stable")
     winner = top[order[0]]
-
-    t0 = time.perf_counter()
-    pilot_sd = float(select_trials[order[0]].std(ddof=1))
-    both = np.concatenate([reps[winner][None], hand_packed(ctx)])
-    confirmed = _confirm(ctx, both, proc, seed, progress, pilot_sd)
-    stage_done("confirm", t0)
+    with _timed(timings, "confirm"):
+        pilot_sd = float(select_trials[order[0]].std(ddof=1))
+        hand = pack(ctx, np.asarray(ctx.task.hand_activity(cfg.simulator))[None])
+        both = np.concatenate([reps[winner][None], hand])
+        confirmed = _confirm(ctx, both, proc, seed, progress, pilot_sd)
 
     n = confirmed.shape[1]
-    best_fitness = float(confirmed[0].mean())
     best_se = float(confirmed[0].std(ddof=1) / math.sqrt(n))
     diff = confirmed[0] - confirmed[1]
     runner_ups = []
@@ -182,7 +167,7 @@ def search(cfg: Config | dict, proc: Procedure | None = None, progress: Progress
             }
         )
     summary = {
-        "best_fitness": best_fitness,
+        "best_fitness": float(confirmed[0].mean()),
         "best_se": best_se,
         "best_trials": n,
         "best_sd": float(confirmed[0].std(ddof=1)),

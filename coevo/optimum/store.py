@@ -3,6 +3,7 @@ fitness of a behaviour set depends on."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 from dataclasses import asdict, dataclass
@@ -35,9 +36,8 @@ def write(folder: Path | str, result: Optimum) -> Path:
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     c = result.classes
-    nbytes = c["set"].shape[1]
     sets = pa.FixedSizeBinaryArray.from_buffers(
-        pa.binary(nbytes), len(c["fitness"]), [None, pa.py_buffer(c["set"].tobytes())]
+        pa.binary(c["set"].shape[1]), len(c["fitness"]), [None, pa.py_buffer(c["set"].tobytes())]
     )
     table = pa.table(
         {"fitness": c["fitness"], "sets": c["sets"], "phenotypes": c["phenotypes"], "set": sets}
@@ -55,20 +55,9 @@ def decode_set(config: dict, packed: bytes) -> dict[str, list[int]]:
 
 
 def identity(config: dict) -> dict:
-    """What an optimum depends on, from a resolved config dict: the task and all its
-    ``simulator.*`` keys, ``structure.mode``, and
-
-    - fixed: ``structure.order`` only (the episodes of a trial are independent and nothing is
-      learned, so the expected trial fitness depends neither on ``ga.episodes`` nor on
-      ``ga.fitness_episodes``);
-    - learned: ``structure.search``, ``structure.candidates`` (stochastic search only),
-      ``structure.epsilon``, ``structure.alpha0``, ``structure.alpha_decay``, ``ga.episodes`` and
-      ``ga.fitness_episodes``.
-
-    Not part of it: the seed, the case's behaviours (the optimum is over all behaviour sets, the
-    hand set included), every other ``ga.*`` key (they drive evolution, not a trial), and
-    ``structure.prior`` (the yardstick is the lifetime from V = 0; an inherited prior can beat it).
-    """
+    """What an optimum depends on, from a resolved config dict: the task, its ``simulator.*``
+    keys, ``structure.mode``, and ``structure.order`` (fixed) or the learning's keys (learned);
+    docs/optimum.md, "Which optimum belongs to a run", says why."""
     sim = dict(config.get("simulator") or {"name": "lifting"})
     st, g = config.get("structure", {}), config.get("ga", {})
     out: dict = {"simulator": sim, "structure.mode": st.get("mode", "learned")}
@@ -90,8 +79,12 @@ def identity(config: dict) -> dict:
     return out
 
 
-def _canonical(value) -> str:
-    return json.dumps(value, sort_keys=True, default=str)
+def _key(config) -> str:
+    """The canonical JSON of a config's [`identity`][]."""
+    return json.dumps(identity(config), sort_keys=True, default=str)
+
+
+_NOT_A_CONFIG = (KeyError, TypeError, AttributeError, tasks.TaskError)
 
 
 def find_optimum(root: Path | str, config: dict) -> dict | None:
@@ -107,33 +100,22 @@ def scan_optima(root: Path | str) -> list[dict]:
     [`match_optimum`][] chooses from (read once for many runs)."""
     from coevo.results import read_json, walk_followed
 
-    found = []
-    for dirpath, _, filenames in walk_followed(root):
-        if JSON_NAME not in filenames:
-            continue
-        path = Path(dirpath) / JSON_NAME
-        data = read_json(path)
-        if not isinstance(data, dict) or "best_fitness" not in data or "config" not in data:
-            continue
-        found.append({**data, "path": str(path)})
-    return found
+    paths = [Path(d) / JSON_NAME for d, _, names in walk_followed(root) if JSON_NAME in names]
+    found = [(path, read_json(path)) for path in paths]
+    return [{**d, "path": str(p)} for p, d in found if d and "best_fitness" in d and "config" in d]
 
 
 def match_optimum(optima: list[dict], config: dict) -> dict | None:
     """The optimum of [`scan_optima`][]'s list with the same [`identity`][] as ``config``:
     an exhaustive search first, then the smallest ``best_se``, then the path; None if none."""
-    want = _canonical(identity(config))
+    want = _key(config)
     same = []
     for data in optima:
-        try:
-            if _canonical(identity(data["config"])) == want:
+        with contextlib.suppress(*_NOT_A_CONFIG):
+            if _key(data["config"]) == want:
                 same.append(data)
-        except (KeyError, TypeError, AttributeError, tasks.TaskError):
-            continue
-    if not same:
-        return None
     same.sort(key=lambda d: (not d.get("exhaustive", False), d.get("best_se", math.inf), d["path"]))
-    return same[0]
+    return same[0] if same else None
 
 
 def previous(folder: Path | str, config: dict, proc: Procedure) -> str:
@@ -149,12 +131,10 @@ def previous(folder: Path | str, config: dict, proc: Procedure) -> str:
         return "absent"
     held = existing.get("config")
     try:
-        same = _canonical(identity(held)) == _canonical(identity(config))
-    except (KeyError, TypeError, AttributeError, tasks.TaskError):
+        same = _key(held) == _key(config) and held.get("seed") == config.get("seed")
+    except _NOT_A_CONFIG:
         same = False
-    if not same or held.get("seed") != config.get("seed"):
-        return "other"
-    if existing.get("procedure") != asdict(proc):
+    if not same or existing.get("procedure") != asdict(proc):
         return "other"
     task = config["simulator"]["name"]
     return "complete" if existing.get("code_digest") == code_digest(task) else "stale"

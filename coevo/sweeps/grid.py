@@ -1,10 +1,5 @@
-"""A sweep's runs: the cartesian product of its axes, with Hydra's own override parser.
-
-``seeds=A-B`` (inclusive) and ``seeds=A,B,C`` are sugar for a ``seed`` axis, and a sweep that
-names no ``case`` runs all of them. Axes are ``a,b,c``, ``choice(...)``, ``range(a,b[,step])``
-and ``glob(...)`` over a config group's options; ``interval()`` is continuous and refused. A key
-given twice counts once, the last time. [`expand`][] is pure: the same overrides give the same
-runs, in the same order (the product in the order the axes were given)."""
+"""A sweep's runs: the cartesian product of its axes, with Hydra's own override parser (the
+grammar: docs/commands.md, ``coevo sweep``)."""
 
 from __future__ import annotations
 
@@ -24,39 +19,36 @@ MAX_RUNS = 100_000  # the largest sweep that is planned (every run composed and 
 
 def desugar_seeds(overrides: Sequence[str]) -> list[str]:
     """Rewrite ``seeds=A-B`` (inclusive), ``seeds=A,B,C`` or ``seeds=N`` as a ``seed=`` axis."""
-    out = []
     given = [o for o in overrides if key_of(o) == "seeds"]
     if len(given) > 1:
         raise SweepError("seeds= given more than once")
-    if given and any(key_of(o) == "seed" for o in overrides):
+    if not given:
+        return list(overrides)
+    if any(key_of(o) == "seed" for o in overrides):
         raise SweepError("give either seed= or seeds=, not both")
-    for o in overrides:
-        if key_of(o) != "seeds":
-            out.append(o)
-            continue
-        text = value_of(o).strip()
-        if m := re.fullmatch(r"(\d+)\s*-\s*(\d+)", text):
-            lo, hi = int(m[1]), int(m[2])
-            if lo > hi:
-                raise SweepError(f"seeds={text}: the range A-B needs A <= B")
-            out.append(f"seed=range({lo},{hi + 1})")
-        elif re.fullmatch(r"\d+(\s*,\s*\d+)*", text):
-            out.append(f"seed={text.replace(' ', '')}")
-        elif re.fullmatch(r"range\(.*\)", text):
-            out.append(f"seed={text}")
-        else:
-            raise SweepError(
-                f"seeds={text} is not understood; use seeds=A-B (inclusive), seeds=A,B,C or "
-                "seeds=range(A,B)"
-            )
-    return out
+    text = value_of(given[0]).strip()
+    if m := re.fullmatch(r"(\d+)\s*-\s*(\d+)", text):
+        lo, hi = int(m[1]), int(m[2])
+        if lo > hi:
+            raise SweepError(f"seeds={text}: the range A-B needs A <= B")
+        axis = f"seed=range({lo},{hi + 1})"
+    elif re.fullmatch(r"\d+(\s*,\s*\d+)*", text):
+        axis = f"seed={text.replace(' ', '')}"
+    elif re.fullmatch(r"range\(.*\)", text):
+        axis = f"seed={text}"
+    else:
+        raise SweepError(
+            f"seeds={text} is not understood; use seeds=A-B (inclusive), seeds=A,B,C or "
+            "seeds=range(A,B)"
+        )
+    return [axis if key_of(o) == "seeds" else o for o in overrides]
 
 
 def expand(overrides: Sequence[str]) -> list[list[str]]:
-    """The runs of a sweep: one list of single-value overrides per run, in cartesian order.
-    SweepError for an empty sweep or one of more than MAX_RUNS runs (counted before any is
-    listed). An expansion made before on this installation is read from the cache (Hydra's
-    parser costs a tenth of a second to load)."""
+    """The runs of a sweep: one list of single-value overrides per run, the product in the order
+    the axes were given (the same overrides, the same runs); a key given twice counts the last
+    time. SweepError for an empty sweep or one of more than MAX_RUNS runs (counted before any is
+    listed). Cached: Hydra's parser costs a tenth of a second to load."""
     check_keys(overrides)
     word = ["#expand", str(MAX_RUNS), *overrides]
     runs = cache_get(word)
@@ -93,9 +85,9 @@ def _expand(overrides: Sequence[str]) -> list[list[str]]:
             else [f"{key}={o.get_value_element_as_str()}"]
             for key, o in last.items()
         ]
+    except SweepError:
+        raise
     except (HydraException, ValueError, TypeError) as exc:  # e.g. range(0,3,0)
-        if isinstance(exc, SweepError):
-            raise
         raise SweepError(" ".join(str(exc).split()) or type(exc).__name__) from None
     return [list(run) for run in itertools.product(*axes)]
 
