@@ -1,10 +1,9 @@
-"""The default config of a case of a task: what ``coevo run case=CASE simulator=TASK`` composes.
-Built from the schema alone (its defaults are the only ones; the files of ``conf/`` only pick
-groups), so it needs no Hydra: the reference against which a run's variant and folded keys are
-named."""
+"""The default config of a case of a task: what ``coevo run case=CASE simulator=TASK`` composes,
+built from the schema alone (the files of ``conf/`` only pick groups), so without Hydra."""
 
 from __future__ import annotations
 
+import copy
 from functools import cache
 
 from coevo.config.convert import to_dict
@@ -13,7 +12,9 @@ from coevo.errors import ConfigError, TaskError
 
 
 @cache
-def _defaults(case: str, task_name: str) -> dict:
+def shared(case: str, task_name: str) -> dict:
+    """[`defaults`][] without the copy, for readers that change nothing (one a run of a sweep:
+    the copy would be most of a resume's cost)."""
     from coevo import tasks
 
     if case not in CASES:
@@ -32,15 +33,7 @@ def _defaults(case: str, task_name: str) -> dict:
 def defaults(case: str, task: str) -> dict:
     """The default config of ``case`` on ``task``, a plain dict (a copy: change it freely).
     ConfigError or TaskError for a case or task coevo does not know."""
-    import copy
-
-    return copy.deepcopy(_defaults(case, task))
-
-
-def shared(case: str, task: str) -> dict:
-    """[`defaults`][] without the copy, for readers that change nothing (one a run of a sweep:
-    the copy would be most of a resume's cost)."""
-    return _defaults(case, task)
+    return copy.deepcopy(shared(case, task))
 
 
 def defaults_or_none(case: str, task: str) -> dict | None:
@@ -50,8 +43,3 @@ def defaults_or_none(case: str, task: str) -> dict | None:
         return defaults(case, task)
     except (ConfigError, TaskError):
         return None
-
-
-def key(config: dict) -> tuple[str, str]:
-    """What a config's defaults depend on: its case and its task."""
-    return config["case"], config["simulator"]["name"]

@@ -1,19 +1,6 @@
-"""Composing configs: Hydra's Compose API over ``conf/`` and the structured schema, then the checks
-of [`coevo.config.validate`][]. A composed config is a plain, resolved dict.
-
-The schema ([`Config`][coevo.config.schema.Config]), the cases
-([`CASES`][coevo.config.schema.CASES])
-and every task's parameters (group ``simulator``) are registered in Hydra's ConfigStore, so an
-unknown key, an unknown option or a wrong type is caught while composing. Every failure becomes a
-[`ConfigError`][coevo.errors.ConfigError] of one line, with the nearest key or option when there is
-one.
-
-A composition costs a tenth of a second and Hydra's import and initialisation a quarter more:
-most of a ``--cfg``, a ``--dry-run`` or a short run. A composition without interpolations is a
-pure function of its overrides and of the installation, so it is kept in coevo's cache folder
-(``compose/``) under [`coevo.identity.installation_digest`][] and the overrides, and read back
-without Hydra. ``COEVO_COMPOSE_CACHE=0`` turns that off.
-"""
+"""Composing configs: Hydra's Compose API over ``conf/`` and the schema (registered in Hydra's
+ConfigStore), then the checks of [`coevo.config.validate`][]; a failure is a one-line
+[`ConfigError`][coevo.errors.ConfigError]. Compositions are cached (docs/performance.md)."""
 
 from __future__ import annotations
 
@@ -73,11 +60,11 @@ def compose_many(override_lists: Iterable[Sequence[str]]) -> list[dict]:
     lists = [list(o) for o in override_lists]
     for overrides in lists:
         check_keys(overrides)
-    found = [_cache_get(o) for o in lists]
-    missing = [o for o, f in zip(lists, found, strict=True) if f is None]
+    found = [cache_get(["#compose", *o]) for o in lists]
+    missing = [o for o, f in zip(lists, found, strict=True) if not isinstance(f, dict)]
     if missing:
         made = iter(_compose_with_hydra(missing))
-        found = [f if f is not None else next(made) for f in found]
+        found = [f if isinstance(f, dict) else next(made) for f in found]
     return found
 
 
@@ -104,7 +91,7 @@ def _compose_with_hydra(lists: list[list[str]]) -> list[dict]:
                     # the cause in one line (OmegaConf asserts when a key indexes into null)
                     raise ConfigError(explain(exc, overrides)) from None
                 if pure:
-                    _cache_put(overrides, data)
+                    cache_put(["#compose", *overrides], data)
                 out.append(data)
     finally:
         GlobalHydra.instance().clear()
@@ -149,15 +136,6 @@ def cache_put(words: Sequence[str], value: Any) -> None:
     path = _cache_path(words)
     if path is not None:
         cache.write(path, value)
-
-
-def _cache_get(overrides: Sequence[str]) -> dict | None:
-    data = cache_get(["#compose", *overrides])
-    return data if isinstance(data, dict) else None
-
-
-def _cache_put(overrides: Sequence[str], data: dict) -> None:
-    cache_put(["#compose", *overrides], data)
 
 
 # --------------------------------------------------------------------------- errors

@@ -1,9 +1,5 @@
-"""Configs as plain dicts and as typed [`Config`][coevo.config.schema.Config] objects, their hashes,
-and the flat ``key.path = value`` form of them.
-
-A composed config travels as a plain, resolved dict (enums as strings): that is what is hashed,
-written to ``config.yaml`` and sent to workers. [`to_config`][] makes the typed object a run
-uses, checking every key and type; [`to_dict`][] goes back."""
+"""Configs as plain dicts (enums as strings: what is hashed, written to ``config.yaml`` and sent to
+workers) and as typed [`Config`][coevo.config.schema.Config] objects; their hashes; flat keys."""
 
 from __future__ import annotations
 
@@ -61,9 +57,7 @@ def config_hash(cfg: Config | dict) -> str:
 def group_hash(cfg: Config | dict) -> str:
     """[`config_hash`][] of the config without its seed: the runs of one experiment, whatever
     their seeds, share it."""
-    data = dict(to_dict(cfg))
-    data.pop("seed", None)
-    return config_hash(data)
+    return config_hash({k: v for k, v in to_dict(cfg).items() if k != "seed"})
 
 
 def flatten(node: Any, prefix: str = "") -> dict[str, Any]:
@@ -72,9 +66,7 @@ def flatten(node: Any, prefix: str = "") -> dict[str, Any]:
         return {prefix: node}
     out: dict[str, Any] = {}
     for key, value in node.items():
-        out.update(
-            flatten(value, f"{prefix}{key}." if isinstance(value, dict) else f"{prefix}{key}")
-        )
+        out.update(flatten(value, f"{prefix}{key}" + ("." if isinstance(value, dict) else "")))
     return out
 
 
@@ -89,14 +81,13 @@ def format_value(value: Any) -> str:
 
 def seed_list(seeds) -> str:
     """Seeds as runs of consecutive ones: ``[0, 1, 2, 5]`` -> ``"0-2,5"``."""
-    seeds = sorted(set(seeds))
-    parts, start = [], 0
-    for i in range(1, len(seeds) + 1):
-        if i == len(seeds) or seeds[i] != seeds[i - 1] + 1:
-            a, b = seeds[start], seeds[i - 1]
-            parts.append(str(a) if a == b else f"{a}-{b}")
-            start = i
-    return ",".join(parts)
+    runs: list[list[int]] = []
+    for seed in sorted(set(seeds)):
+        if runs and seed == runs[-1][-1] + 1:
+            runs[-1].append(seed)
+        else:
+            runs.append([seed])
+    return ",".join(str(r[0]) if len(r) == 1 else f"{r[0]}-{r[-1]}" for r in runs)
 
 
 def _build(cls: type, data: Any, path: str) -> Any:

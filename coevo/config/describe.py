@@ -1,7 +1,5 @@
-"""Every key of a config schema with its type, default and meaning, read from the dataclasses
-themselves: the meaning is the comment written after the field (``side: float = 1.0  # ...``), so
-the schema documents itself, a plug-in task's parameters included. ``coevo tasks NAME`` and the
-configuration reference of the docs are made from here."""
+"""Every key of a config schema with its type, default and meaning (the comment after the field,
+``side: float = 1.0  # ...``), read from the dataclasses: for ``coevo tasks NAME`` and the docs."""
 
 from __future__ import annotations
 
@@ -31,21 +29,17 @@ def comments(cls: type) -> dict[str, str]:
     too); empty where the source cannot be read."""
     out: dict[str, str] = {}
     for klass in reversed(cls.__mro__):
-        if not is_dataclass(klass) or klass is object:
+        if not is_dataclass(klass):
             continue
         try:
             source = inspect.getsource(klass)
         except (OSError, TypeError):
             continue
-        names = {f.name for f in fields(klass)}
-        lines: dict[int, str] = {}
+        names, lines = {f.name for f in fields(klass)}, source.splitlines()
         for token in tokenize.generate_tokens(io.StringIO(source).readline):
-            if token.type == tokenize.COMMENT:
-                lines[token.start[0]] = token.string.lstrip("#").strip()
-        for number, line in enumerate(source.splitlines(), start=1):
-            name = line.strip().split(":", 1)[0].strip()
-            if name in names and number in lines and ":" in line:
-                out[name] = lines[number]
+            line = lines[token.start[0] - 1] if token.type == tokenize.COMMENT else ""
+            if ":" in line and (name := line.strip().split(":", 1)[0].strip()) in names:
+                out[name] = token.string.lstrip("#").strip()
     return out
 
 

@@ -1,17 +1,6 @@
-"""The effective config: a run's identity comes only from the keys that can change its numbers.
-
-Some keys cannot matter in some cases: nothing evolves in the hand-designed cases, nothing is
-learned with a fixed structure, the exact search tries every structure whatever
-``structure.candidates`` says, and so on ([`ignored`][]). Such keys are *folded* to the defaults
-of the run's case and task ([`fold`][]) before the run's config hash, folder and variant are
-made, with a one-line note naming each, so that ``coevo run case=hand_fixed ga.p_hard=0.5`` is the
-default hand_fixed run and a sweep over such a key runs each distinct run once. The folded config
-is what runs and what ``config.yaml`` records; ``overrides.yaml`` keeps what was typed.
-
-That a folded key cannot change the numbers is proven, not assumed: ``tests/test_effective.py``
-changes every folded key in every case it is folded for, runs it *without* folding, and finds the
-tables identical to the default run's.
-"""
+"""The effective config: keys that cannot change a run's numbers in its case ([`ignored`][]) are
+folded to the defaults of its case and task ([`fold`][]) before its identity is made
+(docs/configuration.md, the effective config; ``tests/config/test_effective.py`` proves it)."""
 
 from __future__ import annotations
 
@@ -138,9 +127,5 @@ def fold(config: dict, reference: dict) -> tuple[dict, list[str]]:
         if value != default and default is not None:
             folded = deepcopy(config) if folded is config else folded  # copied once, if at all
             _set(folded, key, default)
-            notes.append(f"{key}={_format(value)} is ignored: {reason}")
+            notes.append(f"{key}={format_value(value)} is ignored: {reason}")
     return folded, notes
-
-
-def _format(value: Any) -> str:
-    return format_value(value)

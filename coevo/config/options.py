@@ -1,7 +1,5 @@
-"""Where coevo's config files are, and the config groups with their options: what ``--help``
-needs, without importing OmegaConf, numpy or any task ([`coevo.config.composition`][] does the
-rest). The groups ``behaviours``, ``structure`` and ``ga`` are files of ``conf/``; ``case`` comes
-from [`coevo.config.schema.CASES`][] and ``simulator`` from the task registry."""
+"""Where ``conf/`` is, and the config groups with their options, for ``--help`` without OmegaConf,
+numpy or any task: ``case`` from [`coevo.config.schema.CASES`][], ``simulator`` from the tasks."""
 
 from __future__ import annotations
 

@@ -1,9 +1,6 @@
-"""The config schema: every key, its type and its default, in one place.
-
-These dataclasses are registered in Hydra's ConfigStore ([`coevo.config.composition`][]); the files
-of ``conf/`` only pick group options and set what differs from here. The defaults are the paper's
-(Table 5), with every choice it leaves open settled as ``docs/method.md`` says. [`CASES`][] is
-the one definition of the cases: which behaviours and which structure each one takes."""
+"""The config schema: every key, its type and its default (the paper's Table 5, the choices it
+leaves open settled as ``docs/method.md`` says), in one place; ``conf/`` only picks group options.
+[`CASES`][] is the one definition of the cases."""
 
 from __future__ import annotations
 

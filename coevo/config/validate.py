@@ -1,7 +1,6 @@
-"""The ranges and rules between keys that the schema's types cannot express, checked before any
-work starts. Every failure is a [`ConfigError`][coevo.errors.ConfigError] of one line naming the
-key,
-its value and what is allowed; a rule between two keys names the key the user set."""
+"""The ranges and rules between keys the schema's types cannot express, checked before any work:
+a one-line [`ConfigError`][coevo.errors.ConfigError] naming the key (the one the user set), its
+value and what is allowed."""
 
 from __future__ import annotations
 
