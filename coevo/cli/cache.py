@@ -24,10 +24,8 @@ def command(
     if action not in ("", "clear"):
         raise CoevoError(f"coevo cache {action}: unknown action; use 'coevo cache' or 'coevo cache "
                          "clear'")  # fmt: skip
-    if action == "clear":
-        files, size = cache.size()
-        folder = cache.clear()
-        out.print(f"cleared {folder}: {files} files, {size / 2**20:.1f} MiB")
-        return
     files, size = cache.size()
-    out.print(f"{cache.root()}: {files} files, {size / 2**20:.1f} MiB")
+    if action == "clear":
+        out.print(f"cleared {cache.clear()}: {files} files, {size / 2**20:.1f} MiB")
+    else:
+        out.print(f"{cache.root()}: {files} files, {size / 2**20:.1f} MiB")

@@ -1,5 +1,4 @@
-"""The ``coevo`` command line: one module a command, each a thin layer over the library (what a
-command does, a notebook can do: [`coevo.api`][]). It parses, reports and exits: every
+"""The ``coevo`` command line: it parses, reports and exits; every
 [`CoevoError`][coevo.errors.CoevoError] is caught once, by [`Commands`][], and becomes one line on
 stderr and its exit code (2: bad input, nothing written; 1: work failed or could not go on; 130:
 interrupted); [`main`][] does the same for click's usage errors."""
@@ -70,10 +69,8 @@ def _main(
 
 
 def main(args: list[str] | None = None) -> int:
-    """Run the command line on ``args`` (default: ``sys.argv``); returns the exit code. The
-    command line keeps numba's compiled code in coevo's cache folder (``NUMBA_CACHE_DIR``, unless
-    it is set), so that ``coevo cache clear`` clears all of it and an installed package is never
-    written into."""
+    """Run the command line on ``args`` (default: ``sys.argv``); returns the exit code. numba's
+    compiled code goes to coevo's cache folder (``NUMBA_CACHE_DIR``, unless set)."""
     from coevo import cache
 
     os.environ.setdefault("NUMBA_CACHE_DIR", str(cache.root() / "numba"))
@@ -103,11 +100,7 @@ def main(args: list[str] | None = None) -> int:
 
 def entry() -> None:
     """The console script (and ``python -m coevo.cli``): [`main`][], then the interpreter's own
-    exit (atexit handlers, threads joined, streams flushed, modules torn down). The objects left
-    are frozen first (``gc.freeze``), so the collections of that teardown do not walk them again:
-    once numba is loaded that walk is a fifth of a second of every run. Nothing coevo writes
-    waits for them (its files are closed and flushed by then), and Python never promises to
-    finalise the objects alive at exit."""
+    exit, the objects left frozen first (``gc.freeze``: docs/performance.md)."""
     code = main()
     gc.freeze()
     sys.exit(code)

@@ -1,5 +1,5 @@
 """What every command shares: the consoles, the one-line error, the help text of the config
-groups and of the result filters, and Ctrl-C that always stops a run."""
+groups and of the result filters, Ctrl-C that always stops a run, and the progress display."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import signal
 import sys
 import threading
 from collections.abc import Iterator
-from typing import NoReturn
+from typing import Any, NoReturn
 
 import typer
 from rich.console import Console
@@ -92,3 +92,43 @@ def interruptible() -> Iterator[list[int]]:
     finally:
         signal.signal(signal.SIGINT, previous)
         sys.unraisablehook = hook
+
+
+class Progress:
+    """``with Progress(quiet, fields) as p: task = p.add(name, total, **values); p.update(task,
+    advance=1, **values)``; ``fields`` is a format string of the task's values, as rich writes
+    them (``"mean {task.fields[mean]:+.3f}"``). Nothing at all when quiet."""
+
+    def __init__(self, quiet: bool = False, fields: str = "") -> None:
+        self.quiet = quiet
+        self.fields = fields
+        self._progress: Any = None
+
+    def __enter__(self) -> Progress:
+        if not self.quiet:
+            from rich import progress as rich
+
+            columns = [rich.TextColumn("[bold]{task.description}"), rich.BarColumn()]
+            columns.append(rich.MofNCompleteColumn())
+            if self.fields:
+                columns.append(rich.TextColumn(self.fields))
+            columns.append(rich.TextColumn("eta"))
+            columns += [rich.TimeRemainingColumn(), rich.TimeElapsedColumn()]
+            self._progress = rich.Progress(*columns, console=err)
+            self._progress.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop()
+
+    def stop(self) -> None:
+        if self._progress is not None:
+            self._progress.stop()
+            self._progress = None
+
+    def add(self, name: str, total: int, **values: Any) -> int:
+        return self._progress.add_task(name, total=total, **values) if self._progress else 0
+
+    def update(self, task: int, **values: Any) -> None:
+        if self._progress is not None:
+            self._progress.update(task, **values)

@@ -7,8 +7,7 @@ from typing import Annotated
 
 import typer
 
-from coevo.cli.common import fail, note, out
-from coevo.cli.progress import Progress
+from coevo.cli.common import Progress, fail, note, out
 
 HELP = (
     "The yardstick: the best trial fitness (eq 13) any behaviour set reaches under a config, by "

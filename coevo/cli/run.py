@@ -9,8 +9,7 @@ from typing import Annotated
 import typer
 from rich.markup import escape
 
-from coevo.cli.common import err, fail, interruptible, note, out
-from coevo.cli.progress import Progress
+from coevo.cli.common import Progress, err, fail, interruptible, note, out
 
 HELP = (
     "Run one experiment and write its folder under --out.\n\n"

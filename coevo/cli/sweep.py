@@ -6,13 +6,12 @@ import os
 import time
 from collections import Counter
 from pathlib import Path
-from typing import Annotated, NoReturn
+from typing import Annotated
 
 import typer
 from rich.markup import escape
 
-from coevo.cli.common import err, fail, note, out
-from coevo.cli.progress import Progress
+from coevo.cli.common import Progress, err, fail, note, out
 
 HELP = (
     "Run a grid of experiments over joblib workers; re-running resumes.\n\n"
@@ -60,7 +59,6 @@ def command(
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
 ) -> None:
     from coevo import api
-    from coevo.errors import Stopped
     from coevo.results.durable import check_writable
     from coevo.sweeps import check_scheduler, execute
 
@@ -110,10 +108,13 @@ def command(
             )  # fmt: skip
         except KeyboardInterrupt:
             bar.stop()
-            interrupted(todo)
-        except Stopped:
-            bar.stop()
-            raise
+            done = sum(job.status() == "complete" for job in todo)
+            err.print(
+                f"[bold red]interrupted[/]: {done} of {len(todo)} runs finished and kept; run the "
+                "same command again to resume",
+                soft_wrap=True,
+            )
+            raise typer.Exit(130) from None
     wall = time.perf_counter() - t0
     failed = [o for o in outcomes if not o.ok]
     print_summary(planned.jobs, outcomes, wall)
@@ -129,16 +130,6 @@ def command(
         )
     if failed:
         fail(f"{len(failed)} run(s) failed; run the same command again to retry them", code=1)
-
-
-def interrupted(todo) -> NoReturn:
-    done = sum(job.status() == "complete" for job in todo)
-    err.print(
-        f"[bold red]interrupted[/]: {done} of {len(todo)} runs finished and kept; run the same "
-        "command again to resume",
-        soft_wrap=True,
-    )
-    raise typer.Exit(130)
 
 
 def print_folding(planned) -> None:
@@ -185,7 +176,7 @@ def print_summary(planned, outcomes, wall: float) -> None:
 
     from coevo.results import MANIFEST, read_json
 
-    by_path = {o.path: o for o in outcomes}
+    failed = {o.path for o in outcomes if not o.ok}
     groups: dict[tuple[str, str], list] = {}
     for job in planned:
         groups.setdefault((job.config["case"], job.variant or ""), []).append(job)
@@ -193,21 +184,13 @@ def print_summary(planned, outcomes, wall: float) -> None:
     for col in ("case", "variant", "runs", "failed", "final fitness (mean +- std)", "run time"):
         table.add_column(col, justify="right" if col in ("runs", "failed", "run time") else "left")
     for (case, variant), members in groups.items():
-        finals, seconds, failed = [], 0.0, 0
-        for job in members:
-            o = by_path.get(str(job.path))
-            if o is not None and not o.ok:
-                failed += 1
-                continue
-            manifest = read_json(job.path / MANIFEST)  # complete: planned so, or run now
-            if manifest is None or manifest.get("status") != "complete":
-                continue
-            finals.append(manifest["final_fitness_mean"])
-            seconds += manifest.get("timings", {}).get("seconds", 0.0)
-        fitness = "-"
-        if finals:
-            fitness = f"{statistics.mean(finals):+.4f}"
-            if len(finals) > 1:
-                fitness += f" +- {statistics.stdev(finals):.4f}"
-        table.add_row(case, variant, str(len(finals)), str(failed), fitness, f"{seconds:.1f} s")
+        kept = [read_json(j.path / MANIFEST) for j in members if str(j.path) not in failed]
+        done = [m for m in kept if m is not None and m.get("status") == "complete"]
+        finals = [m["final_fitness_mean"] for m in done]
+        seconds = sum(m.get("timings", {}).get("seconds", 0.0) for m in done)
+        fitness = f"{statistics.mean(finals):+.4f}" if finals else "-"
+        if len(finals) > 1:
+            fitness += f" +- {statistics.stdev(finals):.4f}"
+        n_failed = len(members) - len(kept)
+        table.add_row(case, variant, str(len(finals)), str(n_failed), fitness, f"{seconds:.1f} s")
     out.print(table)
