@@ -117,16 +117,15 @@ def command(
             fail(f"{what} ({why}) while writing {job.path}; it is as it was before: fix that and "
                  "run the same command again", code=1)  # fmt: skip
     if not done.computed:
-        for n in job.notes:
-            note(f"note: {n}; the run is the one without it")
+        announce(job, "complete")
         out.print(f"already complete: {job.path} (use --force to redo it)")
         return
     summary(job, done.manifest)
 
 
 def announce(job, state: str) -> None:
-    """The folded keys, and why a folder is (re)done, before the work starts (a refused folder
-    gets only its error)."""
+    """The folded keys, and why a folder is (re)done, before the work starts or once it is found
+    complete (a refused folder gets only its error)."""
     from coevo.results.state import explain
 
     for n in job.notes:

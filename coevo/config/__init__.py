@@ -14,10 +14,9 @@ __getattr__, __dir__ = lazy(
             "convert",
         ),
         **dict.fromkeys(("conf_dir", "groups"), "options"),
-        **dict.fromkeys(
-            "CASES PAPER_CASES SEED_MAX AdaptConf BehavioursConf Case Config Credit GAConf Kind "
-            "Method Mode Prior Sampling Search StructureConf".split(),
-            "schema",
-        ),
+        **dict.fromkeys(("CASES", "PAPER_CASES", "SEED_MAX", "Case", "Config"), "schema"),
+        **dict.fromkeys(("AdaptConf", "BehavioursConf", "GAConf", "StructureConf"), "schema"),
+        **dict.fromkeys(("Credit", "Kind", "Method", "Mode", "Prior"), "schema"),  # the enums
+        **dict.fromkeys(("Sampling", "Search"), "schema"),
     },
 )

@@ -25,11 +25,8 @@ def groups() -> dict[str, list[str]]:
     from coevo import tasks
     from coevo.config.schema import CASES
 
-    root = conf_dir()
-    out = {"case": list(CASES), "simulator": tasks.names()}
-    for group in FILE_GROUPS:
-        out[group] = sorted(p.stem for p in (root / group).glob("*.yaml"))
-    return out
+    files = {g: sorted(p.stem for p in (conf_dir() / g).glob("*.yaml")) for g in FILE_GROUPS}
+    return {"case": list(CASES), "simulator": tasks.names(), **files}
 
 
 def task_of(name: str):
