@@ -53,11 +53,10 @@ def command(
     out.print(table)
     if name is not None and name not in problems:
         show_keys(tasks.get(name))
-    failed = {k: v for k, v in problems.items() if v}
-    for task_name, lines in failed.items():
+    for task_name, lines in problems.items():
         for line in lines:
             err.print(f"[bold red]{escape(task_name)}:[/] {escape(line)}", soft_wrap=True)
-    if failed:
+    if any(problems.values()):
         raise typer.Exit(1)
 
 
