@@ -94,41 +94,18 @@ def interruptible() -> Iterator[list[int]]:
         sys.unraisablehook = hook
 
 
-class Progress:
-    """``with Progress(quiet, fields) as p: task = p.add(name, total, **values); p.update(task,
-    advance=1, **values)``; ``fields`` is a format string of the task's values, as rich writes
-    them (``"mean {task.fields[mean]:+.3f}"``). Nothing at all when quiet."""
+@contextlib.contextmanager
+def progress(quiet: bool, fields: str = "") -> Iterator[Any]:
+    """The commands' one progress display (rich's ``Progress``, on stderr; nothing when quiet): a
+    bar per task with its count, ``fields`` (a format string of the task's values, as rich writes
+    them: ``"mean {task.fields[mean]:+.3f}"``), the time left and the time spent."""
+    from rich import progress as rich
 
-    def __init__(self, quiet: bool = False, fields: str = "") -> None:
-        self.quiet = quiet
-        self.fields = fields
-        self._progress: Any = None
-
-    def __enter__(self) -> Progress:
-        if not self.quiet:
-            from rich import progress as rich
-
-            columns = [rich.TextColumn("[bold]{task.description}"), rich.BarColumn()]
-            columns.append(rich.MofNCompleteColumn())
-            if self.fields:
-                columns.append(rich.TextColumn(self.fields))
-            columns.append(rich.TextColumn("eta"))
-            columns += [rich.TimeRemainingColumn(), rich.TimeElapsedColumn()]
-            self._progress = rich.Progress(*columns, console=err)
-            self._progress.start()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.stop()
-
-    def stop(self) -> None:
-        if self._progress is not None:
-            self._progress.stop()
-            self._progress = None
-
-    def add(self, name: str, total: int, **values: Any) -> int:
-        return self._progress.add_task(name, total=total, **values) if self._progress else 0
-
-    def update(self, task: int, **values: Any) -> None:
-        if self._progress is not None:
-            self._progress.update(task, **values)
+    columns = [rich.TextColumn("[bold]{task.description}"), rich.BarColumn()]
+    columns.append(rich.MofNCompleteColumn())
+    if fields:
+        columns.append(rich.TextColumn(fields))
+    columns.append(rich.TextColumn("eta"))
+    columns += [rich.TimeRemainingColumn(), rich.TimeElapsedColumn()]
+    with rich.Progress(*columns, console=err, disable=quiet) as bar:
+        yield bar

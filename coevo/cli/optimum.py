@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from coevo.cli.common import Progress, fail, note, out
+from coevo.cli.common import fail, note, out, progress
 
 HELP = (
     "The yardstick: the best trial fitness (eq 13) any behaviour set reaches under a config, by "
@@ -88,12 +88,12 @@ def command(
         from coevo.lifetime import set_threads
 
         set_threads(threads)
-    with Progress(quiet) as bar:
+    with progress(quiet) as bar:
         stages: dict[str, int] = {}
 
         def on_progress(stage: str, done: int, total: int) -> None:
             if stage not in stages:
-                stages[stage] = bar.add(f"{stage:<8}", total)
+                stages[stage] = bar.add_task(f"{stage:<8}", total=total)
             bar.update(stages[stage], completed=done, total=total)
 
         result = optimum.search(cfg, proc, on_progress)

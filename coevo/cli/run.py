@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 from rich.markup import escape
 
-from coevo.cli.common import Progress, err, fail, interruptible, note, out
+from coevo.cli.common import err, fail, interruptible, note, out, progress
 
 HELP = (
     "Run one experiment and write its folder under --out.\n\n"
@@ -67,7 +67,6 @@ def command(
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
 ) -> None:
     from coevo import api
-    from coevo.job import execute
     from coevo.results import MANIFEST
     from coevo.results.durable import check_writable, disk_full
 
@@ -79,7 +78,32 @@ def command(
         print_config(job)
         return
     check_writable(out_dir)
-    with interruptible() as hit, Progress(quiet, "mean {task.fields[mean]:+.3f}  best "
+    try:
+        done = work(job, force, threads, quiet)
+    except KeyboardInterrupt:
+        kept = "the run it held before" if (job.path / MANIFEST).exists() else "no run"
+        err.print(
+            f"[bold red]interrupted[/]: {escape(str(job.path))} is as it was: {kept}",
+            soft_wrap=True,
+        )
+        raise typer.Exit(130) from None
+    except OSError as exc:  # e.g. a full disk while writing the tables
+        what = "the disk is full" if disk_full(exc) else "cannot write"
+        why = exc.strerror or exc
+        fail(f"{what} ({why}) while writing {job.path}; it is as it was before: fix that and "
+             "run the same command again", code=1)  # fmt: skip
+    if not done.computed:
+        announce(job, "complete")
+        out.print(f"already complete: {job.path} (use --force to redo it)")
+        return
+    summary(job, done.manifest)
+
+
+def work(job, force: bool, threads: int, quiet: bool):
+    """[`coevo.job.execute`][] under the progress bar; Ctrl-C stops it, even in numba's compiler."""
+    from coevo.job import execute
+
+    with interruptible() as hit, progress(quiet, "mean {task.fields[mean]:+.3f}  best "
                                           "{task.fields[best]:+.3f}  {task.fields[sps]:.1f} M "
                                           "robot-steps/s") as bar:  # fmt: skip
         task, started, steps = None, 0.0, 0.0
@@ -88,7 +112,7 @@ def command(
             nonlocal task, started
             announce(job, state)
             name = f"{job.config['case']} seed={job.config['seed']}"
-            task = bar.add(name, job.config["ga"]["generations"], mean=0, best=0, sps=0)
+            task = bar.add_task(name, total=job.config["ga"]["generations"], mean=0, best=0, sps=0)
             started = time.perf_counter()
 
         def on_generation(row: dict) -> None:
@@ -99,28 +123,8 @@ def command(
             sps = steps / max(time.perf_counter() - started, 1e-9) / 1e6
             bar.update(task, advance=1, mean=row["fitness_mean"], best=row["fitness_best"], sps=sps)
 
-        try:
-            done = execute(job, force=force, threads=threads or None, on_generation=on_generation,
-                           on_state=on_state, announce=note)  # fmt: skip
-        except KeyboardInterrupt:
-            bar.stop()
-            kept = "the run it held before" if (job.path / MANIFEST).exists() else "no run"
-            err.print(
-                f"[bold red]interrupted[/]: {escape(str(job.path))} is as it was: {kept}",
-                soft_wrap=True,
-            )
-            raise typer.Exit(130) from None
-        except OSError as exc:  # e.g. a full disk while writing the tables
-            bar.stop()
-            what = "the disk is full" if disk_full(exc) else "cannot write"
-            why = exc.strerror or exc
-            fail(f"{what} ({why}) while writing {job.path}; it is as it was before: fix that and "
-                 "run the same command again", code=1)  # fmt: skip
-    if not done.computed:
-        announce(job, "complete")
-        out.print(f"already complete: {job.path} (use --force to redo it)")
-        return
-    summary(job, done.manifest)
+        return execute(job, force=force, threads=threads or None, on_generation=on_generation,
+                       on_state=on_state, announce=note)  # fmt: skip
 
 
 def announce(job, state: str) -> None:

@@ -11,7 +11,7 @@ from typing import Annotated
 import typer
 from rich.markup import escape
 
-from coevo.cli.common import Progress, err, fail, note, out
+from coevo.cli.common import err, fail, note, out, progress
 
 HELP = (
     "Run a grid of experiments over joblib workers; re-running resumes.\n\n"
@@ -91,30 +91,29 @@ def command(
         note(f"waiting for {n} run(s) that another coevo process is writing")
 
     t0 = time.perf_counter()
-    with Progress(quiet or not todo, "failed {task.fields[failed]}") as bar:
-        task = bar.add("sweep", len(todo), failed=0)
-        failures = 0
+    try:
+        with progress(quiet or not todo, "failed {task.fields[failed]}") as bar:
+            task = bar.add_task("sweep", total=len(todo), failed=0)
+            failures = 0
 
-        def on_outcome(outcome) -> None:
-            nonlocal failures
-            failures += not outcome.ok
-            bar.update(task, advance=1, failed=failures)
+            def on_outcome(outcome) -> None:
+                nonlocal failures
+                failures += not outcome.ok
+                bar.update(task, advance=1, failed=failures)
 
-        try:
             outcomes = execute(
                 todo, n_jobs=n_jobs, backend=backend, scheduler=scheduler,
                 threads=threads or None, force=force, on_outcome=on_outcome, on_wait=on_wait,
                 announce=note,
             )  # fmt: skip
-        except KeyboardInterrupt:
-            bar.stop()
-            done = sum(job.status() == "complete" for job in todo)
-            err.print(
-                f"[bold red]interrupted[/]: {done} of {len(todo)} runs finished and kept; run the "
-                "same command again to resume",
-                soft_wrap=True,
-            )
-            raise typer.Exit(130) from None
+    except KeyboardInterrupt:
+        done = sum(job.status() == "complete" for job in todo)
+        err.print(
+            f"[bold red]interrupted[/]: {done} of {len(todo)} runs finished and kept; run the same "
+            "command again to resume",
+            soft_wrap=True,
+        )
+        raise typer.Exit(130) from None
     wall = time.perf_counter() - t0
     failed = [o for o in outcomes if not o.ok]
     print_summary(planned.jobs, outcomes, wall)
