@@ -15,7 +15,7 @@ import typer
 from rich.markup import escape
 
 from coevo.cli import bench, cache, optimum, plot, run, sweep, tasks, verify
-from coevo.cli.common import WithGroups, err, out
+from coevo.cli.common import WithGroups, err, fail, out
 from coevo.errors import CoevoError
 from coevo.version import __version__
 
@@ -28,8 +28,7 @@ class Commands(typer.core.TyperGroup):
         try:
             return super().invoke(ctx)
         except CoevoError as exc:
-            err.print(f"[bold red]error:[/] {escape(str(exc))}", soft_wrap=True)
-            raise typer.Exit(exc.code) from None
+            fail(str(exc), exc.code)
 
 
 app = typer.Typer(
