@@ -1,5 +1,5 @@
 """What every command shares: the consoles, the one-line error, the help text of the config
-groups and of the result filters, and Ctrl-C that always stops a run."""
+groups and of the result filters, Ctrl-C that always stops a run, and the progress display."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import signal
 import sys
 import threading
 from collections.abc import Iterator
-from typing import NoReturn
+from typing import Any, NoReturn
 
 import typer
 from rich.console import Console
@@ -92,3 +92,20 @@ def interruptible() -> Iterator[list[int]]:
     finally:
         signal.signal(signal.SIGINT, previous)
         sys.unraisablehook = hook
+
+
+@contextlib.contextmanager
+def progress(quiet: bool, fields: str = "") -> Iterator[Any]:
+    """The commands' one progress display (rich's ``Progress``, on stderr; nothing when quiet): a
+    bar per task with its count, ``fields`` (a format string of the task's values, as rich writes
+    them: ``"mean {task.fields[mean]:+.3f}"``), the time left and the time spent."""
+    from rich import progress as rich
+
+    columns = [rich.TextColumn("[bold]{task.description}"), rich.BarColumn()]
+    columns.append(rich.MofNCompleteColumn())
+    if fields:
+        columns.append(rich.TextColumn(fields))
+    columns.append(rich.TextColumn("eta"))
+    columns += [rich.TimeRemainingColumn(), rich.TimeElapsedColumn()]
+    with rich.Progress(*columns, console=err, disable=quiet) as bar:
+        yield bar

@@ -1,7 +1,5 @@
-"""Where coevo's config files are, and the config groups with their options: what ``--help``
-needs, without importing OmegaConf, numpy or any task ([`coevo.config.composition`][] does the
-rest). The groups ``behaviours``, ``structure`` and ``ga`` are files of ``conf/``; ``case`` comes
-from [`coevo.config.schema.CASES`][] and ``simulator`` from the task registry."""
+"""Where ``conf/`` is, and the config groups with their options, for ``--help`` without OmegaConf,
+numpy or any task: ``case`` from [`coevo.config.schema.CASES`][], ``simulator`` from the tasks."""
 
 from __future__ import annotations
 
@@ -27,11 +25,8 @@ def groups() -> dict[str, list[str]]:
     from coevo import tasks
     from coevo.config.schema import CASES
 
-    root = conf_dir()
-    out = {"case": list(CASES), "simulator": tasks.names()}
-    for group in FILE_GROUPS:
-        out[group] = sorted(p.stem for p in (root / group).glob("*.yaml"))
-    return out
+    files = {g: sorted(p.stem for p in (conf_dir() / g).glob("*.yaml")) for g in FILE_GROUPS}
+    return {"case": list(CASES), "simulator": tasks.names(), **files}
 
 
 def task_of(name: str):
