@@ -5,6 +5,7 @@ marker, the fitness axis label, legends that sit outside the axes, saving, warni
 from __future__ import annotations
 
 import contextlib
+import gc
 import io
 import os
 import textwrap
@@ -117,6 +118,10 @@ def legend_below(fig: Figure, handles: Sequence[Any], title: str | None = None) 
     )
 
 
+PNG = {"metadata": {"Software": None}, "pil_kwargs": {"compress_level": 3}}  # savefig's PNG
+# options: no date, zlib level 3 (files 8 % larger than at the default 6, in 60 % of the time)
+
+
 def save(fig: Figure, out: Path, name: str, dpi: int = 150) -> list[Path]:
     """``name.png`` and ``name.svg`` in ``out``, each written atomically; reproducible bytes (no
     dates, fixed SVG ids). The layout is solved once ([`lay_out`][], at the PNG's ``dpi``) for
@@ -128,12 +133,12 @@ def save(fig: Figure, out: Path, name: str, dpi: int = 150) -> list[Path]:
     written = []
     with matplotlib.rc_context({"svg.hashsalt": "coevo", "svg.fonttype": "none"}):
         bbox = lay_out(fig, dpi)
-        for ext, meta in (("png", {"Software": None}), ("svg", {"Date": None})):
+        for ext, options in (("png", PNG), ("svg", {"metadata": {"Date": None}})):
             path = out / f"{name}.{ext}"
             write_atomic(
                 path,
-                lambda tmp, ext=ext, meta=meta: fig.savefig(
-                    tmp, format=ext, dpi=dpi, metadata=meta, bbox_inches=bbox
+                lambda tmp, ext=ext, options=options: fig.savefig(
+                    tmp, format=ext, dpi=dpi, bbox_inches=bbox, **options
                 ),
             )
             written.append(path)
@@ -169,7 +174,7 @@ def png_bytes(fig: Figure, dpi: int = 100) -> bytes:
     the layout solved by [`lay_out`][] (one pass fewer)."""
     buffer = io.BytesIO()
     bbox = lay_out(fig, dpi)
-    fig.savefig(buffer, format="png", dpi=dpi, metadata={"Software": None}, bbox_inches=bbox)
+    fig.savefig(buffer, format="png", dpi=dpi, bbox_inches=bbox, **PNG)
     return buffer.getvalue()
 
 
@@ -208,6 +213,7 @@ def in_parallel(
     warm_up()
     global _JOBS
     _JOBS = jobs
+    gc.freeze()  # see in_background
     try:
         with multiprocessing.get_context("fork").Pool(n) as pool:
             pending = pool.map_async(_run_job, range(len(jobs)), chunksize=1)
@@ -215,6 +221,7 @@ def in_parallel(
                 meanwhile()
             return pending.get()
     finally:
+        gc.unfreeze()
         _JOBS = ()
 
 
@@ -237,11 +244,15 @@ def in_background(fn: Callable[..., T], *args: Any, fork: bool = True) -> Callab
     matplotlib, [`warm_up`][]) meanwhile; the returned function waits for it and returns the
     result or raises what ``fn`` raised. ``fn`` (a module's function), ``args`` and the result
     are pickled. Without ``fork``, or where [`can_fork`][] says no, ``fn(*args)`` runs here,
-    when the result is asked for."""
+    when the result is asked for. Until then the objects of this process are frozen
+    (``gc.freeze``): neither its garbage collections nor the fork's walk them (a full collection
+    of an imported pandas and matplotlib was a tenth of a second, and in a fork it copies every
+    page it touches)."""
     import multiprocessing
 
     if not (fork and can_fork()):
         return lambda: fn(*args)
+    gc.freeze()
     pool = multiprocessing.get_context("fork").Pool(1)
     pending = pool.apply_async(fn, args)
 
@@ -251,6 +262,8 @@ def in_background(fn: Callable[..., T], *args: Any, fork: bool = True) -> Callab
         except BaseException:
             pool.terminate()
             raise
+        finally:
+            gc.unfreeze()
         pool.close()
         pool.join()
         return value
@@ -267,11 +280,16 @@ def warm_up() -> None:
     global _WARM
     if _WARM:
         return
-    fig = figure(figsize=(1, 1))
-    ax = fig.add_subplot()
-    ax.set_title("warm", fontsize="small")
-    ax.set_xlabel("warm $x$")
-    lay_out(fig, 72)
-    io_ = io.BytesIO()
-    fig.savefig(io_, format="png", dpi=10)
+    enabled = gc.isenabled()
+    gc.disable()  # importing matplotlib makes many objects and no garbage: no collections
+    try:
+        fig = figure(figsize=(1, 1))
+        ax = fig.add_subplot()
+        ax.set_title("warm", fontsize="small")
+        ax.set_xlabel("warm $x$")
+        lay_out(fig, 72)
+        fig.savefig(io.BytesIO(), format="png", dpi=10)
+    finally:
+        if enabled:
+            gc.enable()
     _WARM = True

@@ -81,6 +81,7 @@ def structures_figure(groups: Sequence[Group], task: Task) -> Figure:
                 va="center",
                 fontsize=7,
                 color="white" if value > 0.6 else "black",
+                in_layout=False,  # inside its cell: the layout need not measure it
             )
         ax.set_xticks(range(n), order, rotation=45, ha="right", fontsize="small")
         ax.set_yticks(range(n), [f"layer {k + 1}" for k in range(n)], fontsize="small")

@@ -291,9 +291,7 @@ def test_saving_lays_out_once_as_savefig_tight_does(which: str, request, tmp_pat
         draw.save(fig, tmp_path, name, dpi=40)
         assert fig.get_layout_engine() is None
         reference = io.BytesIO()
-        same.savefig(
-            reference, format="png", dpi=40, metadata={"Software": None}, bbox_inches="tight"
-        )
+        same.savefig(reference, format="png", dpi=40, bbox_inches="tight", **draw.PNG)
         assert (tmp_path / f"{name}.png").read_bytes() == reference.getvalue(), name
         svg = io.BytesIO()
         with matplotlib.rc_context({"svg.hashsalt": "coevo", "svg.fonttype": "none"}):
