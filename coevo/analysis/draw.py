@@ -118,8 +118,9 @@ def legend_below(fig: Figure, handles: Sequence[Any], title: str | None = None) 
     )
 
 
-PNG = {"metadata": {"Software": None}, "pil_kwargs": {"compress_level": 3}}  # savefig's PNG
-# options: no date, zlib level 3 (files 8 % larger than at the default 6, in 60 % of the time)
+# savefig's PNG options: no "Software" entry (reproducible bytes), zlib level 3 (60 % of the
+# encoding time of the default 6, for files 8 % larger)
+PNG = {"metadata": {"Software": None}, "pil_kwargs": {"compress_level": 3}}
 
 
 def save(fig: Figure, out: Path, name: str, dpi: int = 150) -> list[Path]:
@@ -280,16 +281,25 @@ def warm_up() -> None:
     global _WARM
     if _WARM:
         return
-    enabled = gc.isenabled()
-    gc.disable()  # importing matplotlib makes many objects and no garbage: no collections
-    try:
+    with no_collections():
         fig = figure(figsize=(1, 1))
         ax = fig.add_subplot()
         ax.set_title("warm", fontsize="small")
         ax.set_xlabel("warm $x$")
         lay_out(fig, 72)
         fig.savefig(io.BytesIO(), format="png", dpi=10)
+    _WARM = True
+
+
+@contextlib.contextmanager
+def no_collections() -> Iterator[None]:
+    """No garbage collection in the block (``gc.disable``): for imports (pandas, matplotlib),
+    which make hundreds of thousands of objects and no garbage; the collections that they
+    triggered were a sixth of their time."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
     finally:
         if enabled:
             gc.enable()
-    _WARM = True

@@ -1,13 +1,7 @@
-"""What ``coevo plot`` does: a results folder in, figures and tables out.
-
-[`analyse`][] loads a tree ([`coevo.analysis.load.load`][]), keeps the runs ``--where``
-selects, groups them (task, case, variant), reads the learned structures, and computes the summary
-and the comparisons. [`build_figures`][] draws every figure of an analysis; [`make_figures`][]
-writes them (PNG and SVG) with ``summary.csv`` and ``comparisons.csv``, and removes the figures
-an earlier plot left in the folder that this one did not draw ([`stale_figures`][]). Every
-figure function takes loaded data and returns a ``matplotlib.figure.Figure``, so tests can
-inspect what is drawn. numpy, scipy and matplotlib warnings are silenced: what the user needs to
-know is in the ``warnings`` lines (one per skipped run)."""
+"""What ``coevo plot`` does: [`analyse`][] a results folder, [`build_figures`][] (each a
+``matplotlib.figure.Figure`` from loaded data, so tests can inspect what is drawn) and
+[`make_figures`][] (PNG, SVG and the tables written, stale figures removed). Library warnings
+are silenced: what the user needs to know is in the ``warnings`` lines."""
 
 from __future__ import annotations
 
@@ -200,9 +194,7 @@ def _champions(analysis: Analysis, task: str) -> list[Champion]:
     first = analysis.of(task)[0]
     final, seeds = first.final(), first.seeds
     order = sorted(range(first.n), key=lambda i: (-final[i], seeds[i]))
-    rows = first.runs[["path", "config_hash", "seed"]].to_dict(
-        "records"
-    )  # one pass, not a row each
+    rows = first.runs[["path", "config_hash", "seed"]].to_dict("records")
     out = []
     for i in order:
         row = {**rows[i], "final_fitness_mean": float(final[i])}

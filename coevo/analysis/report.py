@@ -1,11 +1,5 @@
-"""``coevo report``: one self-contained HTML page of a results tree, to send to a colleague.
-
-The page holds the figures (inline PNG, as ``data:`` URIs), the final-fitness table and the
-differences of every family, the summary and comparison tables, each group's config and its
-difference from the paper's defaults, its runs, code digests and coevo versions, and the commands
-that recreate the runs. It links to nothing: no scripts, style sheets, fonts or images outside
-the file. It is rendered by Jinja2 with autoescaping on, so text from a results folder (config
-values, paths, warnings) is always shown as text, never read as markup."""
+"""``coevo report``: one self-contained HTML page of a results tree, to send to a colleague
+(what it holds, and why it links to nothing and escapes everything: docs/report.md)."""
 
 from __future__ import annotations
 
@@ -196,11 +190,6 @@ def render(analysis: Analysis, figures: Sequence[tuple[str, str, Any]], dpi: int
 
     with quiet():
         pngs = [(stem, task, draw.png_bytes(fig, dpi)) for stem, task, fig in figures]
-    return render_pngs(analysis, pngs)
-
-
-def render_pngs(analysis: Analysis, pngs: Sequence[tuple[str, str, bytes]]) -> str:
-    """The HTML page of an analysis and its figures as PNG bytes ((stem, task, bytes))."""
     return page(analysis)(pngs)
 
 

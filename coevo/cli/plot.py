@@ -69,8 +69,11 @@ def plot(
     ] = None,
     dpi: Annotated[int, typer.Option("--dpi", min=30, max=600, help="PNG resolution.")] = 150,
 ) -> None:
-    from coevo.analysis.plot import make_figures
-    from coevo.analysis.terminal import print_report
+    from coevo.analysis.draw import no_collections
+
+    with no_collections():
+        from coevo.analysis.plot import make_figures
+        from coevo.analysis.terminal import print_report
     from coevo.results import CONFIG, MANIFEST
 
     where = [*(where or []), *([f"code_digest={digest}"] * bool(digest))]
@@ -90,7 +93,10 @@ def report(
     run: Run = None,
     dpi: Annotated[int, typer.Option("--dpi", min=30, max=300, help="Figure resolution.")] = 90,
 ) -> None:
-    from coevo.analysis.report import write_report
+    from coevo.analysis.draw import no_collections
+
+    with no_collections():
+        from coevo.analysis.report import write_report
 
     path = write_report(root, out=out_file, where=where or (), by=by, run=run, dpi=dpi)
     out.print(f"report: {path}")
