@@ -26,6 +26,7 @@ from coevo.analysis.report_tables import COMPARISONS_SHOWN, SUMMARY_SHOWN, table
 from coevo.analysis.terminal import DIFFERENCES, family_lines, legend, matrix
 from coevo.config.convert import flatten, format_value, seed_list
 from coevo.config.overrides import key_of
+from coevo.errors import ResultsError
 from coevo.version import __version__
 
 TEMPLATE = "report.html.j2"
@@ -313,7 +314,7 @@ def write_report(
         raise AnalysisError(f"--out {out} is a folder; give the HTML file to write")
     try:
         R.check_writable(out.parent)
-    except R.ResultsError as exc:
+    except ResultsError as exc:
         raise AnalysisError(str(exc)) from None
     from coevo.analysis import draw
 

@@ -139,6 +139,16 @@ def test_report_to_a_folder_is_an_error(tree: Path, tmp_path: Path) -> None:
         write_report(tree, out=tmp_path)
 
 
+def test_report_into_an_unwritable_place_is_one_analysis_error(tree: Path, tmp_path: Path) -> None:
+    from coevo.analysis import AnalysisError
+
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    with pytest.raises(AnalysisError, match="a_file is not a folder"):
+        write_report(tree, out=blocker / "sub" / "report.html")
+    assert blocker.read_text() == ""
+
+
 def test_page_says_when_the_seeds_are_too_few_to_differ(page: str) -> None:
     """The synthetic tree has 3 seeds a group: no pair can reach p < 0.05; the page says so
     under the family lines, and the comparison tables show each pair's floor."""
