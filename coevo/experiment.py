@@ -38,7 +38,7 @@ from coevo.evolution.fitness import (
     trial_fitness,
 )
 from coevo.evolution.joint import breed_sets, draw_sets, set_fitness
-from coevo.evolution.pools import breed, draw_trials, init_pools
+from coevo.evolution.pools import Operators, breed, draw_trials, init_pools
 from coevo.evolution.prior import inherited_prior, inject_candidate, prior_structure
 from coevo.evolution.random_search import random_sets
 from coevo.evolution.schedule import fitness_derivative, mutation_on, mutation_rate_step
@@ -226,7 +226,7 @@ def run(
                 d = fitness_derivative(fbar, m, a.l1, a.l2)
                 rates = [mutation_rate_step(p, d, a.eta, a.theta, a.kappa, a.gamma) for p in rates]
             mutate = mutation_on(m + 1, g.mutation_off_after)
-            operators = dict(
+            operators = Operators(
                 elites=g.elites,
                 p_crossover=g.p_crossover,
                 p_hard=rates[0] if mutate else 0.0,
@@ -239,19 +239,15 @@ def run(
                 own = set_fitness(members[:, 0], fitness, g.population)
                 if structure_pool:  # the structure is part of the set: the same parents
                     chosen = selection(own, rng["breed"], g.population - g.elites, g.p_crossover)
-                pools = breed_sets(pools, own, rng["breed"], chosen=chosen, **operators)
+                pools = breed_sets(pools, own, rng["breed"], operators, chosen=chosen)
             elif breeds:
                 credit = _credit(g, members, fitness, life)
                 pools = [
-                    breed(pool, credit[b], rng["breed"], **operators)
-                    for b, pool in enumerate(pools)
+                    breed(pool, credit[b], rng["breed"], operators) for b, pool in enumerate(pools)
                 ]
             if structure_pool:  # eq (14) for the structures, then OX and swap mutation (§9)
                 own = share_fitness(trial_structures, fitness, g.population)
-                spool = breed_structures(
-                    spool, own, rng["structures"], elites=g.elites, p_crossover=g.p_crossover,
-                    p_hard=operators["p_hard"], chosen=chosen,
-                )  # fmt: skip
+                spool = breed_structures(spool, own, rng["structures"], operators, chosen=chosen)
         a0 = time.perf_counter()
         if g.assess > 0:  # bookkeeping, not search: its own stream, its own count of steps
             best = int(np.argmax(fitness))

@@ -345,7 +345,7 @@ def _warm(task: Task) -> None:
     """One tiny call of every compiled function a run uses, with the argument types of a run, so
     that numba compiles them (or loads them) here."""
     from coevo.agent.behaviours import percept_masks
-    from coevo.evolution.pools import breed
+    from coevo.evolution.pools import Operators, breed
     from coevo.streams import generation_streams
 
     sim = task.params()
@@ -356,5 +356,4 @@ def _warm(task: Task) -> None:
     draws = draw_lifetimes(rng, task, sim, 1, 1, 2)
     evaluate(task, sim, masks, draws, np.ones(1), learn=True, credit_window=1)
     pool = rng["init"].normal(size=(3, states[0], 2))
-    breed(pool, np.zeros(3), rng["breed"], elites=1, p_crossover=0.5, p_hard=0.1, p_soft=0.1,
-          soft_scale=0.1, init_sigma=1.0)  # fmt: skip
+    breed(pool, np.zeros(3), rng["breed"], Operators(1, 0.5, 0.1, 0.1, 0.1, 1.0))

@@ -104,9 +104,9 @@ def test_mutation_rates_adapt_then_switch_off(monkeypatch):
     bred: list[tuple[float, float]] = []
     real = ex.breed
 
-    def spy(pool, fitness, rng, **kw):
-        bred.append((kw["p_hard"], kw["p_soft"]))
-        return real(pool, fitness, rng, **kw)
+    def spy(pool, fitness, rng, ops):
+        bred.append((ops.p_hard, ops.p_soft))
+        return real(pool, fitness, rng, ops)
 
     monkeypatch.setattr(ex, "breed", spy)
     cfg = small_config(

@@ -37,9 +37,9 @@ def test_joint_trials_take_whole_sets_credited_by_eq_14(monkeypatch):
     seen = []
     real = experiment.breed_sets
 
-    def spy(pools, fitness, rng, **kw):
+    def spy(pools, fitness, rng, *args, **kw):
         seen.append(np.array(fitness))
-        return real(pools, fitness, rng, **kw)
+        return real(pools, fitness, rng, *args, **kw)
 
     monkeypatch.setattr(experiment, "breed_sets", spy)
     r = run(small_config("evolve_learn", "ga.method=joint"))

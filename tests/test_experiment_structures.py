@@ -37,8 +37,8 @@ def spied(monkeypatch, *extra, case="evolve_evolve"):
         lives.append((np.array(kwargs["fixed"]), out.structures.copy()))
         return out
 
-    def breed(pool, fitness, rng, **kwargs):
-        out = real_breed(pool, fitness, rng, **kwargs)
+    def breed(pool, fitness, rng, *args, **kwargs):
+        out = real_breed(pool, fitness, rng, *args, **kwargs)
         bred.append((pool.copy(), np.array(fitness), out.copy()))
         return out
 
@@ -91,8 +91,8 @@ def test_joint_breeds_a_sets_structure_from_the_sets_parents(monkeypatch):
     sets = []
     real = experiment.breed_sets
 
-    def spy(pools, fitness, rng, **kwargs):
-        out = real(pools, fitness, rng, **kwargs)
+    def spy(pools, fitness, rng, *args, **kwargs):
+        out = real(pools, fitness, rng, *args, **kwargs)
         sets.append(([p.copy() for p in pools], [p.copy() for p in out]))
         return out
 

@@ -65,9 +65,10 @@ def test_installed_wheel_composes_and_caches_outside_the_package(wheel, tmp_path
     assert case == "hand_fixed"
     compiled = (  # as a command would: the command line points numba at coevo's cache folder
         "from coevo.cli import main\nassert main(['cache']) == 0\n"
-        "import numpy as np\nfrom coevo.evolution.pools import breed\n"
-        "breed(np.zeros((3, 2, 2)), np.zeros(3), np.random.default_rng(0), elites=1,\n"
-        "      p_crossover=0.5, p_hard=0.1, p_soft=0.1, soft_scale=0.1, init_sigma=1.0)\n"
+        "import numpy as np\nfrom coevo.evolution.pools import Operators, breed\n"
+        "breed(np.zeros((3, 2, 2)), np.zeros(3), np.random.default_rng(0),\n"
+        "      Operators(1, p_crossover=0.5, p_hard=0.1, p_soft=0.1, soft_scale=0.1,\n"
+        "                init_sigma=1.0))\n"
     )
     done = subprocess.run([sys.executable, "-c", compiled], cwd=tmp_path, env=env,
                           capture_output=True, text=True)  # fmt: skip

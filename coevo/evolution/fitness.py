@@ -6,19 +6,13 @@ import numpy as np
 
 
 def trial_fitness(episode_reward: np.ndarray, window: int) -> np.ndarray:
-    """Eq (13): mean team reward per step over the last ``window`` episodes, ``(T, E) -> (T,)``.
-
-    Episodes have equal lengths, so this is the mean of the per-episode means.
-    """
+    """Eq (13): mean team reward per step over the last ``window`` episodes, ``(T, E) -> (T,)``."""
     return np.asarray(episode_reward)[:, -window:].mean(axis=1)
 
 
 def share_fitness(members: np.ndarray, trial_fit: np.ndarray, population: int) -> np.ndarray:
-    """Eq (14): each individual's fitness is the mean fitness of the trials it joined.
-
-    ``members`` (T,) is the individual each trial drew from this pool. One that joined no trial
-    gets the pool's lowest fitness of the generation.
-    """
+    """Eq (14): the mean fitness of the trials each individual joined (``members`` (T,)); one that
+    joined none gets the pool's lowest fitness of the generation."""
     counts = np.bincount(members, minlength=population)
     sums = np.bincount(members, weights=trial_fit, minlength=population)
     joined = counts > 0
@@ -31,17 +25,9 @@ def share_fitness(members: np.ndarray, trial_fit: np.ndarray, population: int) -
 def lifetime_credit(
     trial_fit: np.ndarray, credit_sum: np.ndarray, credit_steps: np.ndarray, weight: float
 ) -> np.ndarray:
-    """Each behaviour's credit in each trial (``ga.credit=lifetime``), ``(T,), (T, n) -> (T, n)``.
-
-    ``own = credit_sum / credit_steps``: the mean reward per robot-step the behaviour received while
-    it was the controlling behaviour (over the fitness window), and
-
-        credit = (1 - weight) * trial_fit + weight * own     where it controlled at least once,
-        credit = trial_fit                                     where it never controlled
-
-    (a behaviour with no lifetime evidence is credited as in eq 14). Both terms are rewards per
-    robot-step, so the blend mixes like with like; ``weight = 0`` is eq (14) exactly.
-    """
+    """Each behaviour's credit in each trial (``ga.credit=lifetime``, docs/beyond.md),
+    ``(T,), (T, n) -> (T, n)``: ``(1 - weight) * trial_fit + weight * credit_sum / credit_steps``
+    where it controlled, else ``trial_fit``."""
     fit = np.asarray(trial_fit, dtype=np.float64)[:, None]
     steps = np.asarray(credit_steps)
     controlled = steps > 0
@@ -50,9 +36,8 @@ def lifetime_credit(
 
 
 def optimistic_fitness(members: np.ndarray, trial_fit: np.ndarray, population: int) -> np.ndarray:
-    """``ga.credit=optimistic`` (lenient cooperative co-evolution): each individual's fitness is the
-    best fitness of the trials it joined, not the mean; one that joined none gets the pool's lowest
-    fitness of the generation (as in eq 14)."""
+    """``ga.credit=optimistic``: the best fitness of the trials each individual joined, not the
+    mean (else as eq 14)."""
     fitness = np.full(population, -np.inf)
     np.maximum.at(fitness, members, np.asarray(trial_fit, dtype=np.float64))
     joined = np.isfinite(fitness)

@@ -1,12 +1,25 @@
-"""Behaviour pools (Section III.A): one pool of Q-tables per behaviour kind, ESP-style trial draws,
-and the breeding of the next generation with the genetic operators (Section III.B): roulette
-selection, crossover (eq 19), hard mutation (eq 17) and soft mutation (eq 18), compiled, in one
-file (numba caches a function with the code it calls from its own file only)."""
+"""Behaviour pools (Section III.A), ESP-style trial draws and breeding (eqs 17-19), compiled, in
+one file (numba caches a function with the code it calls from its own file only)."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from numba import njit
+
+
+@dataclass(frozen=True)
+class Operators:
+    """What breeding takes (docs/method.md §5): the ``ga.*`` keys of these names, with the
+    generation's mutation rates as ``p_hard`` and ``p_soft``."""
+
+    elites: int
+    p_crossover: float
+    p_hard: float
+    p_soft: float
+    soft_scale: float
+    init_sigma: float
 
 
 def init_pools(
@@ -19,12 +32,8 @@ def init_pools(
 def draw_trials(
     rng: np.random.Generator, trials: int, population: int, kinds: int, sampling: str
 ) -> np.ndarray:
-    """The individual each trial takes from each pool, ``(trials, kinds)``.
-
-    ``random``: uniform with replacement (the paper). ``balanced``: every individual joins
-    ``trials // population`` trials, and the remaining ``trials % population`` places go to
-    distinct individuals chosen at random; each pool is shuffled independently.
-    """
+    """The individual each trial takes from each pool, ``(trials, kinds)``: ``random`` (the paper)
+    or ``balanced`` (docs/method.md §5)."""
     if sampling == "random":
         return rng.integers(0, population, size=(trials, kinds))
     out = np.empty((trials, kinds), dtype=np.int64)
@@ -38,42 +47,27 @@ def draw_trials(
 
 
 def breed(
-    pool: np.ndarray,
-    fitness: np.ndarray,
-    rng: np.random.Generator,
-    *,
-    elites: int,
-    p_crossover: float,
-    p_hard: float,
-    p_soft: float,
-    soft_scale: float,
-    init_sigma: float,
+    pool: np.ndarray, fitness: np.ndarray, rng: np.random.Generator, ops: Operators
 ) -> np.ndarray:
-    """The next generation of one pool (docs/method.md §5, co-evolution).
-
-    The ``elites`` best are copied unchanged. Every other child: parent 1 by roulette; with
-    ``p_crossover`` a second parent by roulette and eq (19), else a copy of parent 1; then with
-    ``p_hard`` a fresh table (eq 17), or else with ``p_soft`` soft mutation (eq 18). All draws are
-    taken whatever the rates, so the random streams do not shift when a rate changes or is zero.
-    Compiled: the tests hold it to a plain NumPy version of the same draws and arithmetic (soft
-    mutation's norm adds up as NumPy's pairwise sum does), number for number."""
+    """The next generation of one pool (docs/method.md §5): elites, roulette, eq (19), then eq (17)
+    or else eq (18). All draws are taken whatever the rates, so the streams do not shift when a
+    rate changes; the tests hold it to a plain NumPy version (tests/oracles.py), to the bit."""
     return _breed(
         np.ascontiguousarray(pool, dtype=np.float64),
         np.ascontiguousarray(fitness, dtype=np.float64),
         rng,
-        int(elites),
-        float(p_crossover),
-        float(p_hard),
-        float(p_soft),
-        float(soft_scale),
-        float(init_sigma),
+        int(ops.elites),
+        float(ops.p_crossover),
+        float(ops.p_hard),
+        float(ops.p_soft),
+        float(ops.soft_scale),
+        float(ops.init_sigma),
     )
 
 
 @njit(cache=True)
 def _numpy_sum(a: np.ndarray) -> float:
-    """The sum of a contiguous run, added up in NumPy's order (pairwise summation: eight running
-    sums for up to 128 values, halves above), so that it equals ``np.sum`` to the bit."""
+    """``np.sum`` of a contiguous run, to the bit: NumPy's pairwise summation order."""
     n = a.shape[0]
     if n < 8:
         res = -0.0
@@ -99,8 +93,8 @@ def _numpy_sum(a: np.ndarray) -> float:
 
 @njit(cache=True)
 def roulette(fitness: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """Roulette-wheel selection: for each uniform ``u`` in [0, 1), the index drawn with
-    probability proportional to ``f - min(f) + 1e-6``."""
+    """Roulette-wheel selection: for each ``u`` in [0, 1), an index with probability proportional
+    to ``f - min(f) + 1e-6``."""
     weights = fitness - fitness.min() + 1e-6
     cumulative = np.cumsum(weights)
     picks = np.searchsorted(cumulative, u * cumulative[-1], side="right")
@@ -115,15 +109,13 @@ def crossover(q1: np.ndarray, q2: np.ndarray, alpha: float) -> np.ndarray:
 
 @njit(cache=True)
 def hard_mutation(rng: np.random.Generator, shape: tuple, sigma: float) -> np.ndarray:
-    """Eq (17): completely new tables ``N(0, sigma^2)`` (sigma = ``ga.init_sigma``, 1 in
-    Table 5)."""
+    """Eq (17): completely new tables ``N(0, sigma^2)`` (``ga.init_sigma``)."""
     return rng.normal(0.0, sigma, shape)
 
 
 @njit(cache=True, inline="always")
 def soft_mutation(q: np.ndarray, noise: np.ndarray, scale: float) -> np.ndarray:
-    """Eq (18): ``Q + N(0, sigma^2)`` on every entry, ``sigma = scale * ||Q||_F``; ``noise`` is
-    standard normal of Q's shape."""
+    """Eq (18): ``Q + noise * sigma``, ``sigma = scale * ||Q||_F``, ``noise`` standard normal."""
     flat = q.reshape(q.size)
     sigma = scale * np.sqrt(_numpy_sum(flat * flat))
     return q + noise * sigma

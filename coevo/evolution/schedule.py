@@ -7,14 +7,8 @@ from collections.abc import Sequence
 
 
 def fitness_derivative(fbar: Sequence[float], m: int, l1: int, l2: int) -> float:
-    """Eq (26) at generation m (1-based; ``fbar[k - 1]`` is the mean trial fitness of generation k):
-
-        D = (sum_{k=m-L1}^{m} fbar(k) - sum_{k=m-L2}^{m-L1+1} fbar(k)) / |fbar(m)|
-
-    The absolute value keeps the sign of D meaningful when fitness is negative
-    (docs/method.md §5). Defined from m = L2 + 1 on. If fbar(m) is 0, D is 0 when the sums agree
-    and +-inf otherwise.
-    """
+    """Eq (26) at generation m >= L2 + 1 (docs/method.md §5; ``fbar[k - 1]``: the mean trial
+    fitness of generation k)."""
     if m < l2 + 1:
         raise ValueError(f"eq (26) needs m >= L2 + 1 = {l2 + 1}, got m = {m}")
     recent = sum(fbar[k - 1] for k in range(m - l1, m + 1))

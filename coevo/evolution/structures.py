@@ -1,23 +1,15 @@
-"""Evolved structures (``structure.mode=evolved``, docs/method.md §9): a genetic pool whose
-individuals are structures, permutations of the task's behaviours (highest layer first). A trial
-draws one structure as it draws one individual from each behaviour pool, and every robot of the
-trial runs it; nothing is learned. A structure's fitness is eq (14): the mean fitness of the
-trials it joined. Breeding: the elites and roulette selection of the behaviour pools, order
-crossover (OX1) with ``ga.p_crossover`` and swap mutation at the hard-mutation rate.
-
-Every draw comes from the ``structures`` stream (generation 0: the initial pool; generation m: the
-trial draws, then the breeding), which no other part of a run reads, so no other number moves."""
+"""Evolved structures (``structure.mode=evolved``, docs/method.md §9): a genetic pool of
+permutations of the task's behaviours, drawn and bred from the ``structures`` stream only."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from coevo.evolution.pools import draw_trials, roulette
+from coevo.evolution.pools import Operators, draw_trials, roulette
 
 
 def random_structures(rng: np.random.Generator, count: int, n: int) -> np.ndarray:
-    """``count`` uniformly random permutations of ``range(n)``, ``(count, n)`` int64 (the order of
-    n i.i.d. uniforms is uniform over the n! permutations)."""
+    """``count`` uniformly random permutations of ``range(n)``, ``(count, n)`` int64."""
     return np.argsort(rng.random((count, n)), axis=1, kind="stable").astype(np.int64)
 
 
@@ -32,10 +24,9 @@ def draw_structures(
     rng: np.random.Generator, pool: np.ndarray | None, members: np.ndarray, trials: int,
     sampling: str, method: str | None,
 ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
-    """Each trial's structure individual ``(trials,)`` and structure ``(trials, n)``. ``esp`` and
-    the hand behaviours (``method`` None): one draw from the pool, as from a behaviour pool
-    (``ga.sampling``); ``joint``: the structure of the trial's whole set (``members[:, 0]``);
-    ``random``: a fresh random structure a trial (individual t is trial t's)."""
+    """Each trial's structure individual ``(trials,)`` and structure ``(trials, n)``: drawn from the
+    pool (``esp``; the hand behaviours: ``method`` None), the set's own (``joint``), or fresh
+    (``random``)."""
     if method == "random":
         return np.arange(trials), random_structures(rng, trials, members.shape[1])
     if method == "joint":
@@ -46,10 +37,8 @@ def draw_structures(
 
 
 def order_crossover(p1: np.ndarray, p2: np.ndarray, lo: int, hi: int) -> np.ndarray:
-    """Order crossover (OX1, Davis 1985): the child keeps ``p1[lo:hi + 1]`` in place; the other
-    positions, from ``hi + 1`` on and wrapping around, take the genes of ``p2`` not yet in the
-    child, in ``p2``'s order read from ``hi + 1`` on, wrapping around. The child is a permutation
-    that keeps a block of p1 and the relative order of the rest as in p2."""
+    """Order crossover (OX1, Davis 1985; docs/method.md §9): ``p1[lo:hi + 1]`` in place, the rest
+    in ``p2``'s order, both read from ``hi + 1`` on, wrapping around."""
     n = len(p1)
     child = np.full(n, -1, dtype=np.int64)
     child[lo : hi + 1] = p1[lo : hi + 1]
@@ -84,27 +73,20 @@ def breed_structures(
     pool: np.ndarray,
     fitness: np.ndarray,
     rng: np.random.Generator,
-    *,
-    elites: int,
-    p_crossover: float,
-    p_hard: float,
+    ops: Operators,
     chosen: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
-    """The next generation of the structure pool ``(population, n)``.
-
-    The ``elites`` best are copied unchanged. Every other child: parent 1 by roulette on
-    f - min(f) + 1e-6; with ``p_crossover`` a second parent by roulette and order crossover at two
-    cut points drawn uniformly (``lo <= hi``), else a copy of parent 1; then with ``p_hard`` two
-    distinct layers swap their behaviours. ``chosen``: the selection of [`selection`][] made
-    elsewhere (``ga.method=joint``: the parents of the whole sets), else drawn here. All draws
-    are taken whatever the rates, so a rate change does not shift the stream."""
+    """The next generation of the structure pool ``(population, n)`` (docs/method.md §9): elites,
+    roulette, OX1, swap mutation at ``ops.p_hard``. ``chosen``: the [`selection`][] made elsewhere
+    (``ga.method=joint``: the parents of the whole sets), else drawn here."""
     population, n = pool.shape
+    elites = ops.elites
     k = population - elites
     order, parent1, parent2, cross = (
-        chosen if chosen is not None else selection(fitness, rng, k, p_crossover)
+        chosen if chosen is not None else selection(fitness, rng, k, ops.p_crossover)
     )
     cuts = np.sort(rng.integers(0, n, size=(k, 2)), axis=1)
-    mutate = rng.random(k) < p_hard
+    mutate = rng.random(k) < ops.p_hard
     first = rng.integers(0, n, size=k)
     second = rng.integers(0, n - 1, size=k) if n > 1 else np.zeros(k, np.int64)
     second = second + (second >= first)  # distinct from the first layer

@@ -112,9 +112,9 @@ def spies(monkeypatch):
         seen["evaluate"].append({"kw": kw, "draws": draws, "life": life})
         return life
 
-    def breed(pool, fitness, rng, **kw):
+    def breed(pool, fitness, rng, ops):
         seen["breed"].append(np.array(fitness))
-        return real_breed(pool, fitness, rng, **kw)
+        return real_breed(pool, fitness, rng, ops)
 
     monkeypatch.setattr(ex, "evaluate", evaluate)
     monkeypatch.setattr(ex, "breed", breed)

@@ -9,6 +9,7 @@ import pytest
 
 from coevo.evolution.fitness import share_fitness, trial_fitness
 from coevo.evolution.pools import (
+    Operators,
     breed,
     crossover,
     draw_trials,
@@ -87,7 +88,10 @@ def test_breed_copies_elites_and_respects_zero_rates():
     fitness = np.array([0.1, 0.9, 0.5, 0.2, 0.8, 0.0])
     kw = dict(elites=2, soft_scale=0.1, init_sigma=1.0)
     child = breed(
-        pool, fitness, np.random.default_rng(0), p_crossover=0.0, p_hard=0.0, p_soft=0.0, **kw
+        pool,
+        fitness,
+        np.random.default_rng(0),
+        Operators(p_crossover=0.0, p_hard=0.0, p_soft=0.0, **kw),
     )
     assert np.array_equal(child[0], pool[1]) and np.array_equal(child[1], pool[4])
     # no crossover, no mutation: every child is a copy of some parent
@@ -95,12 +99,18 @@ def test_breed_copies_elites_and_respects_zero_rates():
         assert any(np.array_equal(c, p) for p in pool)
     # crossover only: children lie on segments between parents (convex, entry-wise bounded)
     child = breed(
-        pool, fitness, np.random.default_rng(0), p_crossover=1.0, p_hard=0.0, p_soft=0.0, **kw
+        pool,
+        fitness,
+        np.random.default_rng(0),
+        Operators(p_crossover=1.0, p_hard=0.0, p_soft=0.0, **kw),
     )
     assert (child >= pool.min(axis=0) - 1e-12).all() and (child <= pool.max(axis=0) + 1e-12).all()
     # hard mutation always: the non-elites are fresh tables, unlike any parent
     child = breed(
-        pool, fitness, np.random.default_rng(0), p_crossover=0.0, p_hard=1.0, p_soft=0.0, **kw
+        pool,
+        fitness,
+        np.random.default_rng(0),
+        Operators(p_crossover=0.0, p_hard=1.0, p_soft=0.0, **kw),
     )
     assert not any(np.array_equal(c, p) for c in child[2:] for p in pool)
     assert child.shape == pool.shape
@@ -114,7 +124,7 @@ def test_breed_draws_do_not_depend_on_rates():
     after = []
     for p_hard, p_soft in ((0.0, 0.0), (0.5, 0.5), (1.0, 0.0)):
         rng = np.random.default_rng(9)
-        breed(pool, fitness, rng, p_hard=p_hard, p_soft=p_soft, **kw)
+        breed(pool, fitness, rng, Operators(p_hard=p_hard, p_soft=p_soft, **kw))
         after.append(rng.random())
     assert after[0] == after[1] == after[2]
 
@@ -165,6 +175,6 @@ def test_breed_is_the_reference_breeding_to_the_bit():
         seed = int(rng.integers(1 << 30))
         fast, slow = np.random.default_rng(seed), np.random.default_rng(seed)
         assert np.array_equal(
-            breed(pool, fitness, fast, **kw), breed_reference(pool, fitness, slow, **kw)
+            breed(pool, fitness, fast, Operators(**kw)), breed_reference(pool, fitness, slow, **kw)
         )
         assert fast.random() == slow.random()  # and the stream is left at the same place

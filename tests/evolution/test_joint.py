@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from coevo.evolution.joint import breed_sets, draw_sets, set_fitness
+from coevo.evolution.pools import Operators
 
 NO_OPS = dict(p_crossover=0.0, p_hard=0.0, p_soft=0.0, soft_scale=0.1, init_sigma=1.0)
 
@@ -38,7 +39,7 @@ def test_elites_are_the_best_whole_sets_copied_unchanged():
     pools = [np.random.default_rng(100 + b).normal(size=(5, s, 2)) for b, s in enumerate((1, 6, 2))]
     fitness = np.array([0.1, 0.9, -0.3, 0.9, 0.5])  # best: 1 and 3 (a tie: the first first)
     out = breed_sets(
-        pools, fitness, np.random.default_rng(1), elites=2, **{**NO_OPS, "p_hard": 1.0}
+        pools, fitness, np.random.default_rng(1), Operators(elites=2, **{**NO_OPS, "p_hard": 1.0})
     )
     assert [o.shape for o in out] == [p.shape for p in pools]
     for o, p in zip(out, pools, strict=True):
@@ -51,7 +52,7 @@ def test_selection_takes_whole_sets():
     kinds come from the same individual."""
     pools = constant_pools(30)
     fitness = np.random.default_rng(2).random(30)
-    out = breed_sets(pools, fitness, np.random.default_rng(3), elites=0, **NO_OPS)
+    out = breed_sets(pools, fitness, np.random.default_rng(3), Operators(elites=0, **NO_OPS))
     parent = out[0][:, 0, 0]
     assert np.array_equal(out[1], 10.0 * np.broadcast_to(parent[:, None, None], (30, 3, 2)))
     assert len(set(parent)) > 1  # several parents were chosen
@@ -64,7 +65,10 @@ def test_crossover_eq_19_per_behaviour_with_its_own_alpha():
     pools = constant_pools(3)  # values 1, 2, 3 and 10, 20, 30
     fitness = np.array([0.0, 1.0, 1.0])  # roulette weights 1e-6, 1, 1: parents 1 and 2 (2, 3)
     out = breed_sets(
-        pools, fitness, np.random.default_rng(4), elites=0, **{**NO_OPS, "p_crossover": 1.0}
+        pools,
+        fitness,
+        np.random.default_rng(4),
+        Operators(elites=0, **{**NO_OPS, "p_crossover": 1.0}),
     )
     for o in out:
         assert (o == o[:, :1, :1]).all()  # every table constant: one alpha each
@@ -79,8 +83,8 @@ def test_crossover_rate_and_mutation_per_behaviour():
     pools = constant_pools(2000)
     fitness = np.zeros(2000)
     out = breed_sets(
-        pools, fitness, np.random.default_rng(5), elites=0,
-        **{**NO_OPS, "p_crossover": 0.3, "p_hard": 0.4},
+        pools, fitness, np.random.default_rng(5),
+        Operators(elites=0, **{**NO_OPS, "p_crossover": 0.3, "p_hard": 0.4}),
     )  # fmt: skip
     values = [o[:, 0, 0] / 10.0**b for b, o in enumerate(out)]
     integral = [(v % 1.0 == 0) & (v >= 1) & (v <= 2000) for v in values]  # a parent's table
@@ -98,8 +102,8 @@ def test_soft_mutation_eq_18_per_table():
     N(0, sigma^2), sigma = 0.1 ||Q||_F = 0.1 value sqrt(1000), the table's own norm."""
     pools = constant_pools(1, states=(500, 500))
     out = breed_sets(
-        pools, np.zeros(1), np.random.default_rng(6), elites=0,
-        **{**NO_OPS, "p_soft": 1.0, "soft_scale": 0.1},
+        pools, np.zeros(1), np.random.default_rng(6),
+        Operators(elites=0, **{**NO_OPS, "p_soft": 1.0, "soft_scale": 0.1}),
     )  # fmt: skip
     for b, o in enumerate(out):
         moved = (o - pools[b]).ravel()

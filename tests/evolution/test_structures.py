@@ -8,6 +8,7 @@ import pytest
 
 from coevo.agent.structure import permutations
 from coevo.evolution.fitness import share_fitness
+from coevo.evolution.pools import Operators
 from coevo.evolution.structures import (
     breed_structures,
     order_crossover,
@@ -16,6 +17,11 @@ from coevo.evolution.structures import (
     structure_rows,
     swap_mutation,
 )
+
+
+def ops(elites: int, p_crossover: float, p_hard: float) -> Operators:
+    """The structure pool's operators (it takes no soft mutation)."""
+    return Operators(elites, p_crossover, p_hard, p_soft=0.0, soft_scale=0.1, init_sigma=1.0)
 
 
 def is_permutation(p, n) -> bool:
@@ -81,7 +87,7 @@ def test_breeding_keeps_the_elites_and_makes_permutations():
     rng = np.random.default_rng(7)
     pool = random_structures(rng, 10, 5)
     fitness = np.array([0.1, 0.9, -0.3, 0.9, 0.5, 0.0, 0.2, -1.0, 0.4, 0.3])
-    out = breed_structures(pool, fitness, rng, elites=3, p_crossover=0.8, p_hard=0.5)
+    out = breed_structures(pool, fitness, rng, ops(3, 0.8, 0.5))
     assert out.shape == pool.shape and all(is_permutation(p, 5) for p in out)
     assert (out[:3] == pool[[1, 3, 4]]).all()  # the best three, ties by index
 
@@ -90,7 +96,7 @@ def test_without_crossover_or_mutation_children_are_roulette_parents():
     pool = permutations(4)[[0, 5, 10, 15, 20]]  # distinct structures tell their parents
     fitness = np.array([0.0, 1.0, 2.0, 3.0, 4.0])
     a, b = np.random.default_rng(11), np.random.default_rng(11)
-    out = breed_structures(pool, fitness, a, elites=1, p_crossover=0.0, p_hard=0.0)
+    out = breed_structures(pool, fitness, a, ops(1, 0.0, 0.0))
     _, parent1, _, _ = selection(fitness, b, 4, 0.0)
     assert (out[1:] == pool[parent1]).all() and (out[0] == pool[4]).all()
 
@@ -101,7 +107,7 @@ def test_the_rates_shift_no_draw():
     after = []
     for p_c, p_h in [(0.0, 0.0), (1.0, 1.0), (0.3, 0.7)]:
         rng = np.random.default_rng(5)
-        breed_structures(pool, fitness, rng, elites=2, p_crossover=p_c, p_hard=p_h)
+        breed_structures(pool, fitness, rng, ops(2, p_c, p_h))
         after.append(rng.random())
     assert after[0] == after[1] == after[2]
 
@@ -109,12 +115,9 @@ def test_the_rates_shift_no_draw():
 def test_crossover_and_mutation_act_at_their_rates():
     pool = random_structures(np.random.default_rng(2), 6, 5)
     fitness = np.zeros(6)  # every parent equally likely
-    cross = breed_structures(pool, fitness, np.random.default_rng(9), elites=0, p_crossover=1.0,
-                             p_hard=0.0)  # fmt: skip
-    copies = breed_structures(pool, fitness, np.random.default_rng(9), elites=0, p_crossover=0.0,
-                              p_hard=0.0)  # fmt: skip
-    swapped = breed_structures(pool, fitness, np.random.default_rng(9), elites=0,
-                               p_crossover=0.0, p_hard=1.0)  # fmt: skip
+    cross = breed_structures(pool, fitness, np.random.default_rng(9), ops(0, 1.0, 0.0))
+    copies = breed_structures(pool, fitness, np.random.default_rng(9), ops(0, 0.0, 0.0))
+    swapped = breed_structures(pool, fitness, np.random.default_rng(9), ops(0, 0.0, 1.0))
     assert not (cross == copies).all()
     # every swapped child differs from its copy in exactly two layers
     assert ((swapped != copies).sum(axis=1) == 2).all()
