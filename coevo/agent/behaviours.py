@@ -1,9 +1,5 @@
-"""Behaviours as Q-tables (eq 15) with greedy action selection (eq 16), and their activity.
-
-A behaviour's genome is a real table ``Q`` of shape ``(states, 2)``: column 0 is its action, column
-1 No-Action. Greedy choice acts where ``Q[s, 0] >= Q[s, 1]``, so the phenotype is a 0/1 *activity
-table* over the behaviour's states; the lifetime kernel only ever sees activity, folded into one bit
-mask per joint percept (bit ``b`` set when behaviour ``b`` is active there)."""
+"""Behaviours as Q-tables (eq 15) with greedy action selection (eq 16), and their activity: the
+0/1 phenotype the kernel sees, folded into one bit mask per joint percept (docs/method.md §2)."""
 
 from __future__ import annotations
 
@@ -40,11 +36,8 @@ def stack_activity(tables: list[np.ndarray], width: int | None = None) -> np.nda
 
 
 def percept_masks(activity: np.ndarray, state_of_percept: np.ndarray) -> np.ndarray:
-    """Bit masks of active behaviours per joint percept, ``(T, n, width)`` -> ``(T, percepts)``.
-
-    Bit ``b`` of ``mask[t, p]`` is behaviour b's activity in its own state M_b(p)
-    (``state_of_percept[b, p]``). (NumPy, as fast here as a compiled loop, and one compiled
-    function fewer for every process to load.)
+    """Bit masks of active behaviours per joint percept, ``(T, n, width)`` -> ``(T, percepts)``:
+    bit ``b`` of ``mask[t, p]`` is behaviour b's activity in its state ``state_of_percept[b, p]``.
     """
     activity = np.asarray(activity, dtype=np.uint8)
     state_of_percept = np.asarray(state_of_percept, dtype=np.intp)

@@ -1,17 +1,5 @@
-"""Zero-Order structure learning (Section II), for n behaviours in n layers.
-
-Each robot keeps ``V[layer, behaviour]`` (eq 11: the Zero-Order value folded with the probabilities
-of controlling), updated every step for the pairs of its current structure T (eq 12), also when no
-layer is active (then every pair decays toward 0):
-
-    V[l, T(l)] <- (1 - a) V[l, T(l)] + a * r * [layer l controls]
-
-and picks, at the start of each episode, a structure maximising eq (8), ``sum_l V[l, T(l)]``, by
-stochastic search over K random structures (the paper) or exactly. Structures are the n!
-permutations of the behaviours; ``permutations(n)`` lists them in lexicographic order (120 rows for
-the paper's five behaviours) and a structure is passed around as its row index (highest layer
-first).
-"""
+"""Zero-Order structure learning (Section II, docs/method.md §4): structures are the n! permutations
+of the behaviours (highest layer first), passed around as their row in [`permutations`][]."""
 
 from __future__ import annotations
 
@@ -52,8 +40,7 @@ def value_offsets(n: int) -> np.ndarray:
 
 @njit(cache=True, inline="always")
 def flat_value(V_flat: np.ndarray, offsets: np.ndarray, p: int) -> float:
-    """Eq (8) with the folded values of eq (11), sum_l V[l, T_p(l)], from the flattened V (layer
-    0 first; 0 + x is x, so it starts there)."""
+    """Eq (8) with the folded values of eq (11), sum_l V[l, T_p(l)], from the flattened V."""
     total = V_flat[offsets[p, 0]]
     for layer in range(1, offsets.shape[1]):
         total += V_flat[offsets[p, layer]]
@@ -62,12 +49,8 @@ def flat_value(V_flat: np.ndarray, offsets: np.ndarray, p: int) -> float:
 
 @njit(cache=True, inline="always")
 def exact_search(V_flat: np.ndarray, offsets: np.ndarray, tie_u: float, values) -> int:
-    """The optimum of eq (8) over all structures; ties broken uniformly by ``tie_u`` in [0, 1).
-
-    Exhaustive over the n! structures (``values`` is scratch space of that length), which solves
-    the same linear assignment problem (layers x behaviours) as
-    ``scipy.optimize.linear_sum_assignment`` (the tests hold it to that).
-    """
+    """The optimum of eq (8) over all n! structures (``values``: scratch of that length); ties
+    broken uniformly by ``tie_u`` in [0, 1)."""
     n_structures = offsets.shape[0]
     best_value = -np.inf
     for p in range(n_structures):

@@ -1,9 +1,5 @@
-"""Purely parallel subsumption (Section I, Fig. 1): all behaviours run in parallel and the highest
-layer whose behaviour is active becomes the controlling one.
-
-A structure is an array of behaviour indices, **highest priority first** (layer 0 is the top). If no
-layer is active the robot's velocity is left unchanged and no layer is credited (-1).
-"""
+"""Purely parallel subsumption (Section I, Fig. 1; docs/method.md §3): the highest active layer
+controls (structures highest layer first; none active: -1)."""
 
 from __future__ import annotations
 
@@ -22,9 +18,8 @@ def subsumption_controller(mask: int, structure) -> int:
 
 @cache
 def controller_codes(n: int) -> np.ndarray:
-    """``codes[p, mask]`` = ``layer * 16 + behaviour`` of the layer controlling structure p
-    (a row of [`coevo.agent.structure.permutations`][]) under the activity bit mask, or -1 when
-    no layer is active: every structure's subsumption table, ``(n!, 2**n)`` int8; read-only."""
+    """Every structure's subsumption table, ``(n!, 2**n)`` int8, read-only: ``codes[p, mask]`` is
+    ``layer * 16 + behaviour`` of the controlling layer, or -1 when none is active."""
     from coevo.agent.structure import permutations
 
     perms = permutations(n)

@@ -1,19 +1,6 @@
-"""The generator of the tasks' compiled kernels.
-
-The lifetime kernel is written once, as a template (``lifetime.tmpl.py`` beside this file, not an
-importable module). Numba compiles a function into a cached file only when the functions it calls
-are referred to directly, in real files (a kernel taking a task's functions as arguments would
-recompile in every process), so each task gets its own copy of the template, naming the task's
-kernel module, written into coevo's cache folder (``kernels/``) under a name that hashes the
-template and every file the copy compiles: an edited source never loads a stale compiled kernel.
-When a task's copy is written, the task's copies that no process has used for
-[`PRUNE_AFTER`][] seconds are removed with their compiled code; two checkouts of coevo that
-share the cache folder keep each other's kernels (a copy's use is the time stamp of its
-``.used`` file, touched by every process that imports it).
-
-[`module_for`][] gives the module of a task; numba compiles it on first use and caches the
-result beside it, keyed by numba on the file.
-"""
+"""The generator of the tasks' compiled kernels: [`module_for`][] writes a task's copy of the
+template ``lifetime.tmpl.py`` into coevo's cache folder under a name hashing every source it
+compiles, and prunes the task's copies unused for [`PRUNE_AFTER`][] (docs/performance.md)."""
 
 from __future__ import annotations
 
@@ -22,6 +9,7 @@ import importlib.util
 import json
 import os
 import sys
+import time
 from pathlib import Path
 from types import ModuleType
 
@@ -40,8 +28,8 @@ def text(task) -> str:
 
 
 def name_of(task) -> str:
-    """The generated module's name: ``coevo_kernel_<task>_<digest>``, the digest of its text and
-    of every file it compiles ([`coevo.identity.kernel_digest`][])."""
+    """``coevo_kernel_<task>_<digest>``: the digest of its text and of every file it compiles
+    ([`coevo.identity.kernel_digest`][])."""
     from coevo.identity import kernel_digest
 
     return f"coevo_kernel_{task.name}_{kernel_digest(task, text(task))}"
@@ -62,18 +50,14 @@ def module_for(task) -> ModuleType:
     if not path.exists():
         _write_once(path, text(task))
         prune(task, keep=name)
-    _touch(folder() / f"{name}.used")
+    with contextlib.suppress(OSError):  # a read-only cache still runs; no use is recorded
+        (folder() / f"{name}.used").touch()
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     sys.modules[name] = module
     spec.loader.exec_module(module)
     _modules[task.kernel] = module
     return module
-
-
-def _touch(path: Path) -> None:
-    with contextlib.suppress(OSError):  # a read-only cache still runs; no use is recorded
-        path.touch()
 
 
 def _last_use(stem: str) -> float:
@@ -86,12 +70,9 @@ def _last_use(stem: str) -> float:
 
 
 def prune(task, keep: str, after: float | None = None) -> list[Path]:
-    """Remove the task's generated modules other than ``keep`` that no process has used for
-    ``after`` seconds (default [`PRUNE_AFTER`][]), with their lock, ready and use files and their
-    compiled code (numba's files named after the module, in ``__pycache__`` or below
-    ``NUMBA_CACHE_DIR``); returns what was removed."""
-    import time
-
+    """Remove, and return, the files of the task's generated modules other than ``keep`` unused for
+    ``after`` seconds (default [`PRUNE_AFTER`][]), their compiled code included (in
+    ``__pycache__`` or below ``NUMBA_CACHE_DIR``)."""
     after = PRUNE_AFTER if after is None else after
     head = f"coevo_kernel_{task.name}_"
     old = {
@@ -115,8 +96,7 @@ def prune(task, keep: str, after: float | None = None) -> list[Path]:
 
 
 def _stamp() -> str:
-    """What, besides the sources, decides whether numba can load a compiled kernel: its version,
-    Python's, the machine and the CPU target and cache folder asked for."""
+    """What, besides the sources, decides whether numba can load a compiled kernel."""
     import platform
     from importlib.metadata import version
 
@@ -127,8 +107,8 @@ def _stamp() -> str:
 
 
 def is_compiled(task) -> bool:
-    """Whether ``task``'s kernel was compiled here before, for these sources and this numba, so
-    that a run only loads it (a hint for what to announce: numba decides what it loads)."""
+    """Whether ``task``'s kernel was compiled here for these sources and this numba (a hint for
+    what to announce: numba decides what it loads)."""
     try:
         return (folder() / f"{name_of(task)}.ready").read_text() == _stamp()
     except OSError:
@@ -144,8 +124,8 @@ def mark_compiled(task) -> None:
 
 
 def _write_once(path: Path, source: str) -> None:
-    """Create ``path`` with ``source`` unless it exists; never rewrite it (numba keys its cache
-    on the file's time stamp), and never leave a half-written file under that name."""
+    """Create ``path`` with ``source`` unless it exists, never half-written; never rewrite it
+    (numba keys its cache on the file's time stamp)."""
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     tmp.write_text(source)
     try:

@@ -1,39 +1,8 @@
-"""The lifetime kernel (Table 1's inner loop), written once for every task: a template.
-
-A trial is a team of robots sharing one behaviour set, living E episodes of S steps; each robot
-keeps its own Zero-Order table V and picks its own structure at the start of every episode. The
-trials of a generation are independent, so they run in blocks (in parallel over numba threads), and
-within a block every step is taken for all of its trials at once, batch-last, so that the task's
-functions and the Zero-Order update vectorise across trials. All randomness is drawn beforehand
-([`coevo.lifetime.draw_lifetimes`][]): the kernel is a pure function of its inputs, and the
-numbers do not depend on the number of threads or on how trials are cut into blocks.
-
-This file is a template, not a module (its name cannot be imported). It names its task in one
-line (marked ``coevo:task``); [`coevo.kernel`][] writes a copy of it per task, with that line
-naming the task's kernel module, into coevo's cache folder, so that numba compiles the task's
-functions into the loop by direct reference and caches the result on disk (a kernel taking the
-task's functions as arguments would recompile in every process).
-
-Inputs and outputs are two named tuples of arrays and numbers ([`coevo.lifetime.Inputs`][],
-[`coevo.lifetime.Outputs`][]), their fields documented there; the task's draws (``world``) and
-constants (``p``) come beside them, because numba's parallel loops take only flat named tuples.
-
-Array shapes: T trials, E episodes, R robots, K stochastic-search candidates, n behaviours (and
-layers), n! structures, P joint percepts, S steps, B trials in a block.
-
-Who controls is decided by table look-up: every structure's subsumption table, from the activity
-mask (one bit a behaviour) to ``layer * 16 + behaviour`` of the controlling layer (-1: none), is
-tabulated once ([`coevo.agent.subsumption.controller_codes`][], ``codes`` (n!, 2**n)); at the
-start of an episode each robot's row of it is mapped, when the task has at most ``DIRECT`` joint
-percepts, straight from the percept to that code; int8 tables, so that a block's tables stay in
-the L1 cache. The stochastic search ([`coevo.reference.choose`][]: the first strict maximum) is
-written with selects instead of branches.
-
-With learned behaviours (``inp.qlearn``, docs/method.md §10) the activity changes at every step:
-each robot's behaviours decide from its own tables ``out.Q`` (and the exploration draws
-``inp.beh_u``), the mask goes through the structure's row of ``codes``, and after the step the
-tables of the layers down to the controller move towards the reward.
-"""
+"""The lifetime kernel (Table 1's inner loop), written once for every task: a template, not a
+module; [`coevo.kernel`][] writes a copy per task naming its kernel module in the ``coevo:task``
+line. Inputs and outputs: [`coevo.lifetime.Inputs`][], [`coevo.lifetime.Outputs`][]; how and why
+it is written so: docs/performance.md. Shapes: T trials, E episodes, R robots, K candidates, n
+behaviours, P joint percepts, S steps, B trials in a block."""
 
 from __future__ import annotations
 
@@ -48,11 +17,9 @@ DIRECT = 1024  # joint percepts up to which each robot's episode table maps perc
 
 @njit(cache=True, error_model="numpy")
 def lifetimes(lo, hi, inp, world, p, out, trace, trace_ctrl, trace_reward):
-    """The lifetimes of trials ``lo .. hi-1`` (``inp``, ``out``: [`coevo.lifetime.Inputs`][],
-    [`coevo.lifetime.Outputs`][]; ``world``, ``p``: the task's draws and constants). With a
-    non-empty ``trace`` (S+1, R, .) trial ``lo``'s first episode is recorded step by step
-    (``task.record``), with the controlling layer and reward of every robot (``trace_ctrl``,
-    ``trace_reward``, (S+1, R))."""
+    """The lifetimes of trials ``lo .. hi-1`` (``world``, ``p``: the task's draws and constants).
+    A non-empty ``trace`` (S+1, R, .) records trial ``lo``'s first episode step by step, with
+    every robot's controlling layer and reward (``trace_ctrl``, ``trace_reward``, (S+1, R))."""
     masks, cand, tie_u, eps_u, eps_pick = inp.masks, inp.cand, inp.tie_u, inp.eps_u, inp.eps_pick
     learn, fixed, epsilon, exact, alpha = inp.learn, inp.fixed, inp.epsilon, inp.exact, inp.alpha
     perms, offsets, codes, steps = inp.perms, inp.offsets, inp.codes, inp.steps
@@ -248,8 +215,8 @@ def lifetimes(lo, hi, inp, world, p, out, trace, trace_ctrl, trace_reward):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _value5(V_flat, packed, p):
-    """[`coevo.agent.structure.flat_value`][] for five layers, unrolled: the same additions in
-    the same order; ``packed[p]`` holds structure p's five offsets, layer l in byte l."""
+    """[`coevo.agent.structure.flat_value`][] for five layers, unrolled (the same additions in the
+    same order); ``packed[p]``: structure p's five offsets, layer l in byte l."""
     o = packed[np.uint64(p)]  # unsigned indices: no wrap-around of negative ones to compute
     m = np.uint64(255)
     return (
@@ -263,9 +230,8 @@ def _value5(V_flat, packed, p):
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def evaluate(block, inp, world, p, out):
-    """Every trial's lifetime, in blocks of ``block`` trials spread over numba's threads. A
-    non-empty ``out.trace`` records the first episode of trial 0 (see [`lifetimes`][]): the one
-    compiled entry point serves runs and replays alike."""
+    """Every trial's lifetime, in blocks of ``block`` trials over numba's threads; a non-empty
+    ``out.trace`` records trial 0's first episode (runs and replays share this entry point)."""
     T = inp.masks.shape[0]
     trace, trace_ctrl, trace_reward = out.trace, out.trace_ctrl, out.trace_reward
     no_trace, no_int, no_float = trace[:0], trace_ctrl[:0], trace_reward[:0]

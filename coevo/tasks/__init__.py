@@ -1,13 +1,6 @@
-"""The task registry: ``simulator.name`` -> a [`Task`][coevo.tasks.contract.Task].
-
-coevo's own tasks are listed in ``BUILTIN``; a task in another installed package registers through
-the entry-point group ``coevo.tasks``, whose entries load to a ``Task``::
-
-    [project.entry-points."coevo.tasks"]
-    corridor = "coevo_corridor:TASK"
-
-Looking a task up imports only its description, never numba (see [`coevo.tasks.contract`][]).
-"""
+"""The task registry: ``simulator.name`` -> a [`Task`][coevo.tasks.contract.Task], built in
+(``BUILTIN``) or from an installed package's entry point in group ``coevo.tasks``
+(docs/adding-a-task.md). A look-up imports only the description, never numba."""
 
 from __future__ import annotations
 
@@ -66,8 +59,7 @@ def get(name: str) -> Task:
 
 
 def register(task: Task) -> Task:
-    """Register a task by hand (tests, notebooks) and return it; it must pass the conformance
-    checks."""
+    """Register a task by hand (tests, notebooks) and return it, if it passes the checks."""
     problems = conformance(task)
     if problems:
         raise TaskError(f"task '{task.name}': {'; '.join(problems)}")
@@ -76,8 +68,8 @@ def register(task: Task) -> Task:
 
 
 def source_folders() -> list[Path]:
-    """The folder of every task coevo can load from outside its own package (the installed
-    plug-ins and those registered by hand), found without importing them."""
+    """The folder of every task from outside coevo (plug-ins, registered by hand), found without
+    importing them."""
     modules = [ep.value.partition(":")[0] for ep in _entry_points().values()]
     modules += [t.params.__module__ for t in _registered.values()]
     folders = set()

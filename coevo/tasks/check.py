@@ -1,10 +1,6 @@
-"""The conformance check every task passes: its description ([`contract.conformance`][]), its
-modules against the [`KernelModule`][coevo.tasks.contract.KernelModule] and
-[`ReferenceModule`][coevo.tasks.contract.ReferenceModule] protocols (every function there, with its
-number
-of arguments), then its kernel on a small batch, in the four cases of the method, against its
-plain reference when it has one. ``coevo tasks --check`` runs it; so does the test suite, for
-every task. Each problem is one line saying where, and by how much."""
+"""``coevo tasks --check``: a task's description, its modules against the contract's protocols,
+then its kernel on a small batch in the four cases against its plain reference; each problem is
+one line saying where, and by how much."""
 
 from __future__ import annotations
 
@@ -19,7 +15,7 @@ COMPARED = ("episode_reward", "structures", "values", "credit_sum")
 
 
 def protocol_problems(module, protocol: type, role: str) -> list[str]:
-    """Every function of ``protocol`` that ``module`` lacks, or takes other arguments."""
+    """Every function of ``protocol`` that ``module`` lacks, or whose arguments differ."""
     problems = []
     for name, spec in inspect.getmembers(protocol, inspect.isfunction):
         if name.startswith("_"):

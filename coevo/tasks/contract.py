@@ -1,31 +1,6 @@
-"""The task contract: what a simulator gives coevo so that the method runs on it unchanged.
-
-The method (behaviours as greedy tables, purely parallel subsumption, Zero-Order structure
-learning, fitness sharing and breeding) is written once, for any task. A task supplies three
-things; ``docs/adding-a-task.md`` walks through one.
-
-**The description**, a [`Task`][] (cheap to import: composing a config or printing help never
-imports numba): its parameters (a [`SimulatorConf`][] subclass: the ``simulator.*`` keys), the
-robots of a team, its behaviours and the number of percept states of each, the map from a robot's
-joint percept to each behaviour's state (M_i of eq 1), the hand-designed activity tables and
-structure, and, apart, how it is shown ([`Presentation`][]).
-
-**The kernel module** (``Task.kernel``, a [`KernelModule`][]): numba functions
-(``@njit(cache=True)``) that the generic lifetime kernel calls by direct reference, each acting on
-a *block* of trials at once (arrays batch-last: ``(robots, block)``), and ``draw_world``. Its
-optional attributes: ``Params``, the named tuple of constants the numba functions take, filled
-from the parameters by field name (or ``params(P)``, a function that makes it, for derived
-constants); ``TRACE``, the names of what ``record`` writes; ``trajectory(columns, P)``, the
-replayed episode's table (units, derived columns); ``BLOCK``, the most trials a block steps
-together (default 64).
-
-**The reference module** (``Task.reference``, optional, a [`ReferenceModule`][]): the task
-written plainly, one trial at a time, against which ``coevo tasks --check`` and the tests hold the
-kernel.
-
-All randomness is drawn beforehand (``draw_world``, from the run's stream): a lifetime is a pure
-function of its inputs, the same on any machine and with any number of threads.
-"""
+"""The task contract (docs/adding-a-task.md): a [`Task`][] description (cheap to import: no
+numba), a [`KernelModule`][] of numba functions acting on blocks of trials, and optionally a plain
+[`ReferenceModule`][] the kernel is held against. All randomness is drawn beforehand."""
 
 from __future__ import annotations
 
@@ -50,10 +25,9 @@ class SimulatorConf:
 
 @runtime_checkable
 class KernelModule(Protocol):
-    """The functions of a task's kernel module. ``state`` is the tuple of arrays ``new_state``
-    returned; ``world`` the tuple ``draw_world`` returned, each array of leading shape (trials,
-    episodes, ...); ``p`` the named tuple of constants; ``t0`` the block's first trial; ``e`` the
-    episode; ``k`` the step, 1-based."""
+    """A task's kernel module (docs/adding-a-task.md §1): ``state`` is what ``new_state``
+    returned, ``world`` what ``draw_world`` returned, ``p`` the named tuple of constants, ``t0`` the
+    block's first trial, ``e`` the episode, ``k`` the step, 1-based."""
 
     def new_state(self, block: int) -> tuple:
         """The task's state of ``block`` trials, allocated once per block."""
@@ -80,8 +54,8 @@ class KernelModule(Protocol):
 
 @runtime_checkable
 class ReferenceModule(Protocol):
-    """The task written plainly, one trial at a time (the oracle of [`coevo.reference`][]).
-    ``state`` is any Python object the module keeps; ``i`` a robot, ``b`` a behaviour."""
+    """The task written plainly, one trial at a time (the oracle of [`coevo.reference`][]);
+    ``state`` is any Python object, ``i`` a robot, ``b`` a behaviour."""
 
     def reset(self, world, t: int, e: int, sim) -> Any:
         """The state at the start of episode ``e`` of trial ``t`` (``world`` as lists)."""
@@ -147,9 +121,17 @@ class Task:
         return colours[b] if colours else PALETTE[b % len(PALETTE)]
 
 
+def check_ranges(*rules: tuple[bool, str, Any, str]) -> None:
+    """A task's ``check``: ValueError for the first failing ``(ok, key, value, allowed)`` rule, one
+    line naming the key and what is allowed."""
+    for ok, key, value, allowed in rules:
+        if not ok:
+            raise ValueError(f"simulator.{key}={value} is out of range: {allowed}")
+
+
 def conformance(task: Task, params: Any | None = None) -> list[str]:
-    """What is wrong with a task's description (an empty list when nothing): the checks every
-    task passes before coevo runs it (``coevo tasks --check`` checks its modules too)."""
+    """What is wrong with a task's description (empty when nothing), checked before coevo runs
+    it."""
     problems = []
     p = params if params is not None else task.params()
     n = task.n

@@ -1,21 +1,11 @@
-"""The paper's task: three robots lift a bulky object to a goal height, keeping it level
-(Section IV, Tables 2-5), with no communication. This module is the task's description (the
-contract of [`coevo.tasks.contract`][]); its numba functions, its draws and its trajectory are in
-[`coevo.tasks.lifting.kernel`][].
-
-Robots hold the object at the corners of an equilateral triangle of side ``s`` in the horizontal
-plane: robot 0 at (0, 0), robot 1 at (s, 0), robot 2 at (s/2, s*sqrt(3)/2). Robot i has height
-``z_i`` and integer velocity ``v_i``. At step k = 1..S every robot perceives the state after step
-k-1, its controlling behaviour sets ``v_i(k)``, then ``z_i(k) = z_i(k-1) + v_i(k) * dt``.
-
-Perception is one joint *percept* index per robot, from which each behaviour's own state (its map
-M_i of eq 1, Table 4) is read:
+"""The paper's task (Section IV, Tables 2-5; settled in docs/method.md §1-2): three robots lift a
+bulky object to a goal height, keeping it level. This is its description;
+[`coevo.tasks.lifting.kernel`][] has its numba functions. A robot's joint percept is
 
     percept = ((bucket(v) * 2 + [z >= z_goal]) * 3 + rank) * 2 + [tau > tau0]
 
-with ``bucket(v)`` = 0 for v <= 0, v for 1 .. v_max-1 and v_max for v >= v_max (Table 4's six
-buckets <= 0, 1, 2, 3, 4, >= 5 at the paper's v_max = 5) and ``rank`` 0 (lowest) .. 2 (highest),
-ties broken by robot index: 72 percepts at v_max = 5.
+with Table 4's velocity ``bucket`` (0 for v <= 0 .. v_max for v >= v_max) and ``rank`` 0 (lowest)
+.. 2 (highest), ties by robot index: 72 percepts at v_max = 5.
 """
 
 from __future__ import annotations
@@ -23,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from coevo.tasks.contract import Presentation, SimulatorConf, Task
+from coevo.tasks.contract import Presentation, SimulatorConf, Task, check_ranges
 
 if TYPE_CHECKING:  # numpy is imported where the tables are built, not by a look-up of the task
     import numpy as np
@@ -49,24 +39,17 @@ class LiftingConf(SimulatorConf):
 
 
 def check(p: LiftingConf) -> None:
-    """Ranges the schema's types cannot express; one line naming the key and what is allowed."""
-    rules = [
+    """Ranges the schema's types cannot express."""
+    ordered = len(p.z_init) == 2 and p.z_init[0] <= p.z_init[1]
+    check_ranges(
         (p.side > 0, "side", p.side, "must be > 0"),
         (p.dt > 0, "dt", p.dt, "must be > 0"),
-        (
-            len(p.z_init) == 2 and p.z_init[0] <= p.z_init[1],
-            "z_init",
-            list(p.z_init),
-            "must be [low, high] with low <= high",
-        ),
+        (ordered, "z_init", list(p.z_init), "must be [low, high] with low <= high"),
         (p.v_max >= 1, "v_max", p.v_max, "must be >= 1"),
         (p.dv >= 1, "dv", p.dv, "must be >= 1"),
         (0 < p.tau0 < 90, "tau0", p.tau0, "must be in (0, 90) degrees"),
         (p.steps >= 1, "steps", p.steps, "must be >= 1"),
-    ]
-    for ok, key, value, allowed in rules:
-        if not ok:
-            raise ValueError(f"simulator.{key}={value} is out of range: {allowed}")
+    )
 
 
 def states(p: LiftingConf) -> tuple[int, ...]:
@@ -108,12 +91,8 @@ def state_of_percept(p: LiftingConf) -> np.ndarray:
 
 
 def hand_activity(p: LiftingConf) -> np.ndarray:
-    """The hand-designed behaviours of Table 2 as activity tables, ``(5, max states)``, 0/1.
-
-    PushMore acts always; DontGoFast only in the top bucket v >= v_max (so v never exceeds v_max);
-    Stop only at z >= z_goal; HurryUp only when lowest and tilted; SlowDown only when highest and
-    tilted.
-    """
+    """The hand-designed behaviours of Table 2 as activity tables, ``(5, max states)``, 0/1
+    (docs/method.md §2)."""
     import numpy as np
 
     act = np.zeros((5, max(states(p))), dtype=np.uint8)

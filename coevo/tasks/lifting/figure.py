@@ -3,8 +3,6 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
@@ -41,18 +39,13 @@ def _label(name: str) -> str:
 
 
 def trajectory_figure(
-    frame: pd.DataFrame,
-    config: dict,
-    structures: list[list[str]] | None,
-    title: str,
+    frame: pd.DataFrame, config: dict, structures: list[list[str]] | None, title: str
 ) -> Figure:
-    """Fig. 4: one episode of a champion (``frame``: its ``trajectory.parquet``). Top: each
-    robot's height z (gid ``z:<robot>``) with the goal height ``simulator.z_goal`` (gid
-    ``z_goal``); middle: the tilt in degrees (gid ``tilt``) with ``simulator.tau0`` (gid ``tau0``);
-    bottom: one strip per robot coloured by its controlling behaviour at each step (an image of
-    behaviour codes: the index in the hand order, ``n`` for none; gid ``controlling``).
-    ``structures``: each robot's structure (highest layer first, from ``champion.json``), written
-    at the right of its strip (gid ``structures``)."""
+    """Fig. 4: one episode of a champion (``frame``: its ``trajectory.parquet``): each robot's
+    height with ``simulator.z_goal`` (gids ``z:<robot>``, ``z_goal``), the tilt with
+    ``simulator.tau0`` (``tilt``, ``tau0``), and a strip a robot coloured by its controlling
+    behaviour (``controlling``: codes in hand order, ``n`` for none) with each robot's
+    ``structures`` at its right (``structures``)."""
     from matplotlib.colors import BoundaryNorm, ListedColormap
     from matplotlib.patches import Patch
 
@@ -71,23 +64,9 @@ def trajectory_figure(
     ax_z, ax_t, ax_c = fig.subplots(3, 1, sharex=True, height_ratios=[3, 2, 1])
     for r in range(z.shape[0]):
         colour, style = ROBOT_STYLES[r % len(ROBOT_STYLES)]
-        ax_z.plot(
-            steps,
-            z[r],
-            color=colour,
-            linestyle=style,
-            linewidth=1.8,
-            gid=f"z:{r}",
-            label=f"robot {r}",
-        )
-    ax_z.axhline(
-        z_goal,
-        color="tab:red",
-        linestyle=":",
-        linewidth=1.5,
-        gid="z_goal",
-        label=f"goal height z = {z_goal:g}",
-    )
+        ax_z.plot(steps, z[r], color=colour, ls=style, lw=1.8, gid=f"z:{r}", label=f"robot {r}")
+    goal = f"goal height z = {z_goal:g}"
+    ax_z.axhline(z_goal, color="tab:red", linestyle=":", linewidth=1.5, gid="z_goal", label=goal)
     ax_z.set_ylabel("height z")
     ax_z.legend(loc="lower right", fontsize="small")
     ax_z.grid(alpha=0.3)
@@ -110,26 +89,19 @@ def trajectory_figure(
     ax_c.set_yticks(range(z.shape[0]), [f"robot {r}" for r in range(z.shape[0])])
     ax_c.set_xlabel("step")
     used = [n for n in names if (codes == code[n]).any()]
+    handles = [Patch(color=colours[code[n]], label=_label(n)) for n in used]
     fig.legend(
-        handles=[Patch(color=colours[code[n]], label=_label(n)) for n in used],
-        loc="outside lower center",
-        ncol=len(used),
-        fontsize="small",
-        frameon=False,
+        handles=handles, loc="outside lower center", ncol=len(used), fontsize="small", frameon=False
     )
     heading = "controlling behaviour"
     if structures:
         ax_s = ax_c.twinx()
         ax_s.set_gid("structures")
         ax_s.set_ylim(ax_c.get_ylim())
-        short = [">".join(TASK.abbreviation(n) for n in s) for s in _lists(structures)]
+        names_of = [s.split(">") if isinstance(s, str) else s for s in structures]  # "A>B" too
+        short = [">".join(TASK.abbreviation(n) for n in s) for s in names_of]
         ax_s.set_yticks(range(len(short)), short, fontsize=8)
         heading += " (right: each robot's structure, highest layer first)"
     ax_c.set_title(heading, fontsize="small", loc="left")
     fig.suptitle(title or "Fig. 4: a sample trajectory", fontsize="medium")
     return fig
-
-
-def _lists(structures: Sequence) -> list[list[str]]:
-    """Structures as lists of names (``"A>B"`` strings are accepted too)."""
-    return [s.split(">") if isinstance(s, str) else list(s) for s in structures]

@@ -1,19 +1,9 @@
-"""The lifting task's numba functions (the kernel half of [`coevo.tasks.lifting`][]), each acting
-on a block of trials at once; arrays are batch-last, ``(robots, block)``, so the loops over trials
-vectorise.
-
-The state of a block is ``(z, v, g)``: heights ``z`` (3, B), integer velocities ``v`` (3, B) and
-the slope ``g = tan(tau) = |grad z|`` (B,) of the contact plane after the last step. The loops
-over trials index 1-D rows taken at the top of each function (``z0 = z[0]`` ...): LLVM vectorises
-those, not ``z[i, b]`` on the 2-D arrays (measured: half the time). Tilts are
-compared through their tangent: tau > tau0 iff g > tan(tau0), and tau(k) - tau(k-1) < -d iff
-g(k-1) > tan(d) and g(k) < tan(atan(g(k-1)) - d) = (g(k-1) - tan d) / (1 + g(k-1) tan d). That is
-exact in real arithmetic and spares an ``atan`` per step; [`coevo.tasks.lifting.reference`][]
-works in degrees, literally, and the tests check both give the same rewards.
-
-``error_model="numpy"``: a division by zero gives inf or nan instead of raising, so that the loops
-have no early exit and vectorise; no division here can be by zero.
-"""
+"""The lifting task's numba functions (the kernel half of [`coevo.tasks.lifting`][]) on a block of
+trials, batch-last: the state is heights ``z`` (3, B), integer velocities ``v`` (3, B) and the
+slope ``g = tan(tau) = |grad z|`` (B,). Loops over trials index 1-D rows (``z0 = z[0]``), which
+LLVM vectorises (``z[i, b]``: half the speed); tilts are compared through their tangents, exactly
+(docs/performance.md); ``error_model="numpy"`` keeps the loops free of exits (no division here
+can be by zero)."""
 
 from __future__ import annotations
 
@@ -76,8 +66,8 @@ def draw_world(rng: np.random.Generator, trials: int, episodes: int, p: LiftingC
 
 
 def trajectory(columns: dict[str, np.ndarray], p: LiftingConf) -> dict[str, np.ndarray]:
-    """The replayed episode's table: heights, integer velocities and the tilt in degrees (in
-    the slope's place), correctly rounded ([`coevo.crmath`][]): the same bits on any machine."""
+    """The replayed episode's table: heights, integer velocities and the tilt in degrees (in the
+    slope's place), correctly rounded ([`coevo.crmath`][])."""
     out = {}
     for name, values in columns.items():
         if name == "slope":
@@ -97,9 +87,8 @@ def tilt_slope(z0: float, z1: float, z2: float, side: float) -> float:
 
 @njit(cache=True, inline="always", error_model="numpy")
 def slope_fast(z0: float, z1: float, z2: float, p, pow2: bool) -> float:
-    """[`tilt_slope`][] with the division by ``side`` made a multiplication by ``1 / side``
-    when ``pow2`` (side a power of two, where both give the same bits: the reciprocal is exact).
-    ``pow2`` is a constant where it is called, so each loop keeps only one of the two."""
+    """[`tilt_slope`][], multiplying by the exact ``1 / side`` when ``pow2`` (side a power of two;
+    a constant where it is called, so each loop keeps one of the two)."""
     gx = (z1 - z0) * p.inv_side if pow2 else (z1 - z0) / p.side
     gy = (2.0 * z2 - z0 - z1) / (p.side * _SQRT3)
     return math.sqrt(gx * gx + gy * gy)
@@ -107,8 +96,8 @@ def slope_fast(z0: float, z1: float, z2: float, p, pow2: bool) -> float:
 
 @njit(cache=True, inline="always", error_model="numpy")
 def apply_action(b: int, v: int, dv: int, v_max: int) -> int:
-    """The velocity after behaviour ``b`` acts (Table 4); ``b = -1`` (no layer acts): unchanged.
-    Written as selects, not branches, so that it vectorises."""
+    """The velocity after behaviour ``b`` acts (Table 4; -1, none: unchanged), as selects so that
+    it vectorises."""
     up = v + dv
     down = v - dv
     out = v
@@ -131,7 +120,7 @@ def ranks(z0: float, z1: float, z2: float):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def percept(v: int, z: float, rank: int, tilted: int, z_goal: float, v_max: int) -> int:
-    """A robot's joint percept ((bucket * 2 + at_goal) * 3 + rank) * 2 + tilted."""
+    """A robot's joint percept (the formula of [`coevo.tasks.lifting`][])."""
     bucket = 0 if v <= 0 else (v_max if v >= v_max else v)
     at_goal = 1 if z >= z_goal else 0
     return ((bucket * 2 + at_goal) * 3 + rank) * 2 + tilted
@@ -162,8 +151,7 @@ def new_state(block: int):
 
 @njit(cache=True, error_model="numpy")
 def reset(state, world, t0, e, p) -> None:
-    """Episode ``e`` starts at the drawn heights ``world[0][t, e]``, at rest (docs/method.md
-    §1.3)."""
+    """Episode ``e`` starts at the drawn heights, at rest (docs/method.md §1.3)."""
     z, v, g = state
     z_init = world[0]
     for b in range(g.shape[0]):
@@ -175,9 +163,7 @@ def reset(state, world, t0, e, p) -> None:
 
 @njit(cache=True, inline="always", error_model="numpy")
 def perceive(state, world, t0, e, p, out) -> None:
-    """Each robot's joint percept ((bucket * 2 + at_goal) * 3 + rank) * 2 + tilted, from the
-    state after the previous step (docs/method.md §1.4); ranks 0 lowest .. 2 highest, ties by
-    index."""
+    """Each robot's joint percept, from the state after the previous step (docs/method.md §1.4)."""
     z, v, g = state
     z0, z1, z2, v0, v1, v2 = z[0], z[1], z[2], v[0], v[1], v[2]  # rows: the loop vectorises
     out0, out1, out2 = out[0], out[1], out[2]

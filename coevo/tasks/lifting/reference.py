@@ -1,10 +1,7 @@
-"""The lifting task written the way one first writes it from the paper: one trial, Python floats,
-``math``, the tilt in degrees, every behaviour's perception computed literally from Table 4, every
-reward term as printed. It shares nothing with [`coevo.tasks.lifting.kernel`][] and serves as the
-tests' oracle and the benchmark's baseline, through [`coevo.reference`][].
-
-A state is a dict: heights ``z``, velocities ``v``, tilt ``tau`` (degrees) and the steps ``k``.
-"""
+"""The lifting task written literally from the paper (one trial, Python floats, the tilt in
+degrees, Tables 4 and eqs 20-25 as printed), sharing nothing with [`coevo.tasks.lifting.kernel`][]:
+the tests' oracle and the benchmark's baseline, through [`coevo.reference`][]. A state is a dict
+of heights ``z``, velocities ``v`` and tilt ``tau``."""
 
 from __future__ import annotations
 

@@ -1,28 +1,14 @@
-"""The paper's introductory example as a test bed: mobile robots navigate a grid arena with walls
-and obstacles to a goal, with an obstacle-avoidance behaviour and a go-forward behaviour each in
-its own pool (plus seeking the goal and stopping there). Settled in ``docs/tasks/navigation.md``;
-this module is the task's description, [`coevo.tasks.navigation.kernel`][] its numba functions
-and [`coevo.tasks.navigation.reference`][] its plain version.
-
-The arena is ``size`` x ``size`` free cells inside a border wall; obstacle segments of 1 to
-``max_length`` cells are placed with a free cell between any two and between any one and the wall,
-so the free cells stay connected: every layout is solvable. Coordinates: x east, y north; headings
-0 north, 1 east, 2 south, 3 west. A team of three robots shares the arena and the goal, each with
-its own start; the robots do not block each other (each is its own navigation problem, which
-averages the noise of a trial over three starts).
-
-Each robot perceives, in its own frame: whether the cells ahead, to the left and to the right are
-blocked, where the goal lies (ahead, left, right or behind), and whether it is at the goal:
-
-    percept = (((at_goal * 4 + goal_direction) * 2 + ahead) * 2 + left) * 2 + right   (64 values)
-"""
+"""The paper's introductory example as a test bed (settled in docs/tasks/navigation.md): robots
+navigate a grid arena with walls and obstacles to a goal. This is its description;
+[`coevo.tasks.navigation.kernel`][] has its numba functions, [`coevo.tasks.navigation.reference`][]
+its plain version."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from coevo.tasks.contract import Presentation, SimulatorConf, Task
+from coevo.tasks.contract import Presentation, SimulatorConf, Task, check_ranges
 
 if TYPE_CHECKING:  # numpy is imported where the tables are built, not by a look-up of the task
     import numpy as np
@@ -52,24 +38,17 @@ class NavigationConf(SimulatorConf):
 
 
 def check(p: NavigationConf) -> None:
-    """One line naming the key and what is allowed."""
-    rules = [
+    """Ranges the schema's types cannot express."""
+    top, distance = p.size - 1, p.min_distance
+    check_ranges(
         (p.steps >= 1, "steps", p.steps, "must be >= 1"),
         (3 <= p.size <= 60, "size", p.size, "must be in [3, 60]"),
         (p.obstacles >= 0, "obstacles", p.obstacles, "must be >= 0"),
         (1 <= p.max_length <= p.size, "max_length", p.max_length, f"must be in [1, size={p.size}]"),
-        (
-            1 <= p.min_distance <= p.size - 1,
-            "min_distance",
-            p.min_distance,
-            f"must be in [1, size - 1 = {p.size - 1}]",
-        ),
+        (1 <= distance <= top, "min_distance", distance, f"must be in [1, size - 1 = {top}]"),
         (p.time >= 0, "time", p.time, "must be >= 0 (a cost)"),
         (p.bump >= 0, "bump", p.bump, "must be >= 0 (a cost)"),
-    ]
-    for ok, key, value, allowed in rules:
-        if not ok:
-            raise ValueError(f"simulator.{key}={value} is out of range: {allowed}")
+    )
 
 
 def states(p: NavigationConf) -> tuple[int, ...]:

@@ -1,10 +1,5 @@
-"""The navigation task's trajectory figure: one replayed episode of a champion. One panel per robot
-shows the arena (walls and obstacles), the goal, the robot's start and its path, each move and turn
-coloured by the behaviour in control; below, each robot's distance to the goal over the steps, in
-the robot's own colour and line style (never a behaviour's colour).
-
-The layout is drawn again from the run's ``replay`` stream, exactly as the run drew it (the figure
-checks that the robots' first cells agree with the table)."""
+"""The navigation task's trajectory figure (docs/tasks/navigation.md §6): one replayed episode of
+a champion, its layout drawn again from the run's ``replay`` stream."""
 
 from __future__ import annotations
 
@@ -87,15 +82,8 @@ def trajectory_figure(
     for i in robots:
         path = frame[frame["robot"] == i].sort_values("step")
         colour, style = robot_style(i)
-        ax.plot(
-            path["step"],
-            path["distance"],
-            label=f"robot {i}",
-            lw=1.5,
-            color=colour,
-            linestyle=style,
-            gid=f"distance:{i}",
-        )
+        distance, gid = path["distance"], f"distance:{i}"
+        ax.plot(path["step"], distance, label=f"robot {i}", lw=1.5, color=colour, ls=style, gid=gid)
     ax.set_xlabel("step")
     ax.set_ylabel("distance to goal")
     ax.set_ylim(bottom=0)

@@ -1,10 +1,7 @@
-"""The navigation task's numba functions (the kernel half of [`coevo.tasks.navigation`][]), each
-acting on a block of trials at once, batch-last; and the layout builder behind its ``draw_world``.
-
-The state of a block is ``(x, y, heading, distance)``, each (3, B) int64: every robot's cell,
-heading (0 north, 1 east, 2 south, 3 west) and Manhattan distance to the goal. ``world`` is
-``(grid, goal, start)``; ``grid[t, e, y, x]`` is 1 for a wall or an obstacle.
-"""
+"""The navigation task's numba functions (the kernel half of [`coevo.tasks.navigation`][]) on a
+block of trials, batch-last, and the layouts of its ``draw_world``. The state is ``(x, y, heading,
+distance)``, each (3, B) int64; ``world`` is ``(grid, goal, start)``, ``grid[t, e, y, x]`` 1 for a
+wall or an obstacle."""
 
 from __future__ import annotations
 
@@ -76,16 +73,14 @@ def trajectory(columns: dict[str, np.ndarray], p: NavigationConf) -> dict[str, n
 @njit(cache=True, inline="always")
 def unit(heading: int):
     """The (x, y) step of a heading (0 north, 1 east, 2 south, 3 west), as arithmetic."""
-    return (1 if heading == 1 else 0) - (1 if heading == 3 else 0), (1 if heading == 0 else 0) - (
-        1 if heading == 2 else 0
-    )
+    dx = (1 if heading == 1 else 0) - (1 if heading == 3 else 0)
+    return dx, (1 if heading == 0 else 0) - (1 if heading == 2 else 0)
 
 
 @njit(cache=True, inline="always")
 def goal_direction(ox: int, oy: int, heading: int) -> int:
-    """Where the goal, at offset (ox, oy), lies in the robot's frame: AHEAD when it is within 45
-    degrees of the heading (ties to ahead, and at the goal itself), BEHIND within 45 degrees of the
-    back (ties to behind), else LEFT or RIGHT. (The left of heading (dx, dy) is (-dy, dx).)"""
+    """Where the goal, at offset (ox, oy), lies in the robot's frame (docs/tasks/navigation.md §2;
+    the left of heading (dx, dy) is (-dy, dx))."""
     dx, dy = unit(heading)
     forward = ox * dx + oy * dy
     left = oy * dx - ox * dy
@@ -121,8 +116,8 @@ def reset(state, world, t0, e, p) -> None:
 
 @njit(cache=True)
 def perceive(state, world, t0, e, p, out) -> None:
-    """Each robot's joint percept (((at_goal * 4 + direction) * 2 + ahead) * 2 + left) * 2 + right
-    from the state after the previous step."""
+    """Each robot's joint percept (docs/tasks/navigation.md §2), from the state after the previous
+    step."""
     x, y, heading, distance = state
     grid, goal, _ = world
     for b in range(x.shape[1]):
@@ -140,9 +135,8 @@ def perceive(state, world, t0, e, p, out) -> None:
 
 @njit(cache=True)
 def step(state, world, t0, e, k, p, behaviour, reward) -> None:
-    """Every robot executes its controlling behaviour's action; its reward is the distance gained
-    (``progress`` a cell), ``goal`` if it ends at the goal else ``-time``, ``-bump`` for a bump.
-    Written with selects rather than branches: the behaviours in control are unpredictable."""
+    """Every robot executes its controlling behaviour's action and gets its reward
+    (docs/tasks/navigation.md §3-4); selects, not branches: who controls is unpredictable."""
     x, y, heading, distance = state
     grid, goal, _ = world
     for b in range(x.shape[1]):
@@ -180,12 +174,10 @@ def record(state, b, out) -> None:
 
 @njit(cache=True)
 def build_layouts(segments, goal_u, start_u, size, max_length, min_distance):
-    """Layouts from uniform draws: ``segments`` (n, S, 4) place up to S obstacle segments (x, y,
-    length, orientation), each kept only if no other obstacle and no wall lies within one cell of
-    it (so the free cells stay connected); ``goal_u`` (n,) picks the goal among the free cells;
-    ``start_u`` (n, R, 2) each robot's start among the free cells at least ``min_distance`` from the
-    goal (the farthest ones if none is), and its heading. Returns grid (n, size+2, size+2) uint8,
-    goal (n, 2) and start (n, R, 3) int64."""
+    """Layouts from uniform draws (docs/tasks/navigation.md §1): ``segments`` (n, S, 4) obstacle
+    segments (x, y, length, orientation), ``goal_u`` (n,) the goal, ``start_u`` (n, R, 2) each
+    robot's start and heading. Returns grid (n, size+2, size+2) uint8, goal (n, 2) and start
+    (n, R, 3) int64."""
     n = segments.shape[0]
     g = size + 2
     grid = np.zeros((n, g, g), np.uint8)
@@ -193,10 +185,8 @@ def build_layouts(segments, goal_u, start_u, size, max_length, min_distance):
     start = np.empty((n, R, 3), np.int64)
     cells = np.empty((size * size, 2), np.int64)
     for j in range(n):
-        grid[j, 0, :] = 1
-        grid[j, g - 1, :] = 1
-        grid[j, :, 0] = 1
-        grid[j, :, g - 1] = 1
+        grid[j] = 1  # the border wall around free cells
+        grid[j, 1:-1, 1:-1] = 0
         for s in range(segments.shape[1]):
             u = segments[j, s]
             length = min(1 + int(u[2] * max_length), max_length)

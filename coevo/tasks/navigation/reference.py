@@ -1,12 +1,7 @@
-"""The navigation task written plainly, one trial, one robot at a time, every behaviour's perception
-read literally from docs/tasks/navigation.md: the tests' oracle for
-[`coevo.tasks.navigation.kernel`][], through [`coevo.reference`][].
-
-A state is a dict: the layout (``grid`` rows indexed ``[y][x]``, ``goal``), each robot's ``x``,
-``y``,
-``heading``, Manhattan ``distance`` to the goal before the step, and whether its move was a
-``bump``.
-"""
+"""The navigation task written plainly from docs/tasks/navigation.md, one robot at a time: the
+tests' oracle for [`coevo.tasks.navigation.kernel`][], through [`coevo.reference`][]. A state is a
+dict: ``grid`` (rows ``[y][x]``), ``goal``, and each robot's ``x``, ``y``, ``heading``,
+``distance`` before the step and ``bump``."""
 
 from __future__ import annotations
 
@@ -37,9 +32,7 @@ def blocked(state: dict, i: int, turn: int) -> int:
 
 
 def direction_of_goal(state: dict, i: int) -> int:
-    """AHEAD, LEFT, RIGHT or BEHIND: the goal's offset projected on the robot's forward and left
-    axes; ahead within 45 degrees of the heading (and at the goal), behind within 45 degrees of the
-    back, ties to those."""
+    """AHEAD, LEFT, RIGHT or BEHIND (docs/tasks/navigation.md §2)."""
     ox, oy = state["goal"][0] - state["x"][i], state["goal"][1] - state["y"][i]
     fx, fy = STEP[state["heading"][i]]
     lx, ly = STEP[(state["heading"][i] + 3) % 4]
