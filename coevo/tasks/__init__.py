@@ -38,18 +38,11 @@ def get(name: str) -> Task:
     """The task called ``name``."""
     if name in _registered:
         return _registered[name]
+    found = {} if name in BUILTIN else _entry_points()
+    if name not in BUILTIN and name not in found:
+        raise TaskError(f"simulator.name={name} is unknown; choose one of: {', '.join(names())}")
     try:
-        if name in BUILTIN:
-            task = _load(BUILTIN[name])
-        else:
-            found = _entry_points()
-            if name not in found:
-                raise TaskError(
-                    f"simulator.name={name} is unknown; choose one of: {', '.join(names())}"
-                )
-            task = found[name].load()
-    except TaskError:
-        raise
+        task = _load(BUILTIN[name]) if name in BUILTIN else found[name].load()
     except Exception as exc:  # a broken plug-in: say which, in one line
         raise TaskError(f"task '{name}' cannot be loaded: {type(exc).__name__}: {exc}") from None
     if not isinstance(task, Task) or task.name != name:

@@ -78,7 +78,6 @@ def _run_checks(task: Task, has_reference: bool, trials: int, episodes: int, see
     from coevo.lifetime import draw_lifetimes, evaluate, replay
     from coevo.streams import generation_streams
 
-    problems: list[str] = []
     sim = task.params()
     rng = generation_streams(seed, 1)
     states = task.states(sim)
@@ -90,13 +89,10 @@ def _run_checks(task: Task, has_reference: bool, trials: int, episodes: int, see
         draws = draw_lifetimes(rng, task, sim, trials, episodes, 5)
     except Exception as exc:
         return [f"draw_world fails: {type(exc).__name__}: {exc}"]
-    for a in draws.world:
-        if a.shape[:2] != (trials, episodes):
-            problems.append(
-                f"draw_world arrays need leading shape (trials, episodes), got {a.shape}"
-            )
-    if problems:
-        return problems
+    wrong = [a.shape for a in draws.world if a.shape[:2] != (trials, episodes)]
+    if wrong:
+        return [f"draw_world arrays need leading shape (trials, episodes), got {s}" for s in wrong]
+    problems: list[str] = []
     fixed = structure_index(task.index(task.hand_order), permutations(task.n))
     alpha = alpha_schedule(0.1, 0.99, episodes)
     for label, activity in (("evolved", evolved), ("hand", hand)):

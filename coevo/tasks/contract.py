@@ -25,31 +25,21 @@ class SimulatorConf:
 
 @runtime_checkable
 class KernelModule(Protocol):
-    """A task's kernel module (docs/adding-a-task.md §1): ``state`` is what ``new_state``
-    returned, ``world`` what ``draw_world`` returned, ``p`` the named tuple of constants, ``t0`` the
-    block's first trial, ``e`` the episode, ``k`` the step, 1-based."""
+    """A task's kernel module, the functions of the table in docs/adding-a-task.md §1: ``state`` is
+    what ``new_state`` returned, ``world`` what ``draw_world`` returned, ``p`` the named tuple of
+    constants, ``t0`` the block's first trial, ``e`` the episode, ``k`` the step, 1-based."""
 
-    def new_state(self, block: int) -> tuple:
-        """The task's state of ``block`` trials, allocated once per block."""
+    def new_state(self, block: int) -> tuple: ...
 
-    def reset(self, state, world, t0: int, e: int, p) -> None:
-        """The initial state of episode ``e`` of trials ``t0 .. t0+block-1``, from ``world``."""
+    def reset(self, state, world, t0: int, e: int, p) -> None: ...
 
-    def perceive(self, state, world, t0: int, e: int, p, percept) -> None:
-        """Every robot's joint percept index into ``percept`` ``(robots, block)`` int64, read
-        from the state after the previous step."""
+    def perceive(self, state, world, t0: int, e: int, p, percept) -> None: ...
 
-    def step(self, state, world, t0: int, e: int, k: int, p, behaviour, reward) -> None:
-        """Step ``k``: every robot executes its controlling behaviour's action (``behaviour``
-        ``(robots, block)``; -1 where no layer acts: No-Action), the world moves, and each
-        robot's reward goes to ``reward`` ``(robots, block)``."""
+    def step(self, state, world, t0: int, e: int, k: int, p, behaviour, reward) -> None: ...
 
-    def record(self, state, b: int, out) -> None:
-        """Trial ``b``'s values for the trajectory into ``out`` ``(robots, len(TRACE))``."""
+    def record(self, state, b: int, out) -> None: ...
 
-    def draw_world(self, rng: np.random.Generator, trials: int, episodes: int, params) -> tuple:
-        """Every episode's random start (plain Python and NumPy, not compiled): a tuple of
-        arrays of leading shape ``(trials, episodes)``."""
+    def draw_world(self, rng: np.random.Generator, trials: int, episodes: int, params) -> tuple: ...
 
 
 @runtime_checkable

@@ -43,18 +43,9 @@ def behaviour_state(state: dict, i: int, b: int, sim) -> int:
 
 def act(state: dict, i: int, b: int, sim) -> None:
     """Behaviour b's action on robot i's velocity (Table 4)."""
-    v = state["v"][i]
-    if b == PUSH_MORE:
-        v = v + sim.dv
-    elif b == DONT_GO_FAST:
-        v = min(v, sim.v_max)
-    elif b == STOP:
-        v = 0
-    elif b == HURRY_UP:
-        v = min(v + sim.dv, sim.v_max)
-    else:
-        v = max(v - sim.dv, 0)
-    state["v"][i] = v
+    v, dv = state["v"][i], sim.dv
+    # PushMore, DontGoFast, Stop, HurryUp, SlowDown
+    state["v"][i] = (v + dv, min(v, sim.v_max), 0, min(v + dv, sim.v_max), max(v - dv, 0))[b]
 
 
 def advance(state: dict, k: int, sim) -> list[float]:

@@ -88,9 +88,7 @@ def state_of_percept(p: NavigationConf) -> np.ndarray:
 
 
 def hand_activity(p: NavigationConf) -> np.ndarray:
-    """GoForward acts when the way ahead is free; AvoidObstacle when it is blocked (turning right);
-    SeekGoal when the goal is not ahead and the side toward it is free (turning toward it); Stop at
-    the goal."""
+    """The hand-designed behaviours (docs/tasks/navigation.md §3) as activity tables, 0/1."""
     import numpy as np
 
     act = np.zeros((4, 8), dtype=np.uint8)
