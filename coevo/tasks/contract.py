@@ -13,6 +13,9 @@ if TYPE_CHECKING:  # numpy is imported where it is used: a task's description ne
 
 MAX_BEHAVIOURS = 8  # structures are the n! orders of the behaviours; 8! = 40320
 PALETTE = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02", "#a6761d", "#666666")
+# Robots in figures: their own colours and line styles, none a behaviour's, none grey ("none", the
+# walls) or gold (a goal), so that a robot's line is not read as a behaviour.
+ROBOT_STYLES = (("black", "-"), ("#8c564b", "--"), ("#17becf", "-."), ("#e377c2", ":"))
 
 
 @dataclass
@@ -105,10 +108,19 @@ class Task:
         short = self.presentation.abbreviations
         return short[self.behaviours.index(name)] if short else name
 
+    def label(self, name: str) -> str:
+        """``"Name (abbreviation)"``, for a figure's legend."""
+        return f"{name} ({self.abbreviation(name)})"
+
     def colour(self, name: str) -> str:
         colours = self.presentation.colours
         b = self.behaviours.index(name)
         return colours[b] if colours else PALETTE[b % len(PALETTE)]
+
+
+def robot_style(robot: int) -> tuple[str, str]:
+    """(colour, line style) of a robot in a task's figures."""
+    return ROBOT_STYLES[robot % len(ROBOT_STYLES)]
 
 
 def check_ranges(*rules: tuple[bool, str, Any, str]) -> None:

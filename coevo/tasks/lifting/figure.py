@@ -7,12 +7,11 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
+from coevo.tasks.contract import robot_style
 from coevo.tasks.lifting import TASK, LiftingConf
 
 NONE = "none"  # no layer acts: the velocity stays as it was
 NONE_COLOUR = "#dddddd"
-# Robot lines: kept apart from the behaviour colours of the strip.
-ROBOT_STYLES = (("black", "-"), ("#8c564b", "--"), ("#17becf", "-."))
 COLUMNS = ("step", "robot", "z", "tilt", "controlling")
 
 
@@ -32,10 +31,6 @@ def trajectory_arrays(frame: pd.DataFrame) -> dict[str, np.ndarray]:
         "tilt": tilt.to_numpy(dtype=float),
         "controlling": ctrl.to_numpy(dtype=object),
     }
-
-
-def _label(name: str) -> str:
-    return f"{name} ({TASK.abbreviation(name)})" if name in TASK.behaviours else name
 
 
 def trajectory_figure(
@@ -63,7 +58,7 @@ def trajectory_figure(
     fig = Figure(figsize=(8, 7.5), layout="constrained")
     ax_z, ax_t, ax_c = fig.subplots(3, 1, sharex=True, height_ratios=[3, 2, 1])
     for r in range(z.shape[0]):
-        colour, style = ROBOT_STYLES[r % len(ROBOT_STYLES)]
+        colour, style = robot_style(r)
         ax_z.plot(steps, z[r], color=colour, ls=style, lw=1.8, gid=f"z:{r}", label=f"robot {r}")
     goal = f"goal height z = {z_goal:g}"
     ax_z.axhline(z_goal, color="tab:red", linestyle=":", linewidth=1.5, gid="z_goal", label=goal)
@@ -89,7 +84,7 @@ def trajectory_figure(
     ax_c.set_yticks(range(z.shape[0]), [f"robot {r}" for r in range(z.shape[0])])
     ax_c.set_xlabel("step")
     used = [n for n in names if (codes == code[n]).any()]
-    handles = [Patch(color=colours[code[n]], label=_label(n)) for n in used]
+    handles = [Patch(color=colours[code[n]], label=TASK.label(n) if n != NONE else n) for n in used]
     fig.legend(
         handles=handles, loc="outside lower center", ncol=len(used), fontsize="small", frameon=False
     )

@@ -9,18 +9,11 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
+from coevo.tasks.contract import robot_style
 from coevo.tasks.navigation import TASK, NavigationConf
 
 HEADING_MARKERS = ("^", ">", "v", "<")  # north, east, south, west
 NONE_COLOUR = "#bbbbbb"
-# Robots: their own colours and line styles, none a behaviour's (TASK.colour), none grey (the
-# walls, "none") or gold (the goal): a robot's distance line is not read as a behaviour.
-ROBOT_STYLES = (("black", "-"), ("#8c564b", "--"), ("#17becf", "-."), ("#e377c2", ":"))
-
-
-def robot_style(robot: int) -> tuple[str, str]:
-    """(colour, line style) of a robot."""
-    return ROBOT_STYLES[robot % len(ROBOT_STYLES)]
 
 
 def layout(config: dict):
@@ -87,9 +80,7 @@ def trajectory_figure(
     ax.set_xlabel("step")
     ax.set_ylabel("distance to goal")
     ax.set_ylim(bottom=0)
-    handles = [
-        Patch(color=TASK.colour(n), label=f"{n} ({TASK.abbreviation(n)})") for n in TASK.hand_order
-    ]
+    handles = [Patch(color=TASK.colour(n), label=TASK.label(n)) for n in TASK.hand_order]
     handles.append(Patch(color=NONE_COLOUR, label="none"))
     handles.append(Line2D([], [], marker="^", ls="", color="black", label="start"))
     fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=8)
