@@ -3,6 +3,8 @@ to: the same draws from the Generator in the same order, the same arithmetic in 
 
 from __future__ import annotations
 
+from dataclasses import astuple
+
 import numpy as np
 
 
@@ -23,9 +25,9 @@ def soft_mutation(q: np.ndarray, noise: np.ndarray, scale: float) -> np.ndarray:
     return q + noise * sigma[:, None, None]
 
 
-def breed_reference(pool, fitness, rng, *, elites, p_crossover, p_hard, p_soft, soft_scale,
-                    init_sigma):  # fmt: skip
+def breed_reference(pool, fitness, rng, ops):
     """coevo.evolution.pools.breed, in NumPy."""
+    elites, p_crossover, p_hard, p_soft, soft_scale, init_sigma = astuple(ops)
     population = pool.shape[0]
     n = population - elites
     order = np.argsort(-np.asarray(fitness), kind="stable")

@@ -12,6 +12,7 @@ from __future__ import annotations
 import copy
 import functools
 import math
+from dataclasses import asdict
 
 import numpy as np
 import pytest
@@ -23,7 +24,7 @@ import coevo.experiment as ex
 from coevo import reference, tasks
 from coevo.agent.structure import permutations, structure_index
 from coevo.config import compose, to_config
-from coevo.evolution.pools import breed, roulette
+from coevo.evolution.pools import Operators, breed, roulette
 from coevo.lifetime import Draws, draw_lifetimes, evaluate
 from coevo.streams import generation_streams, stream
 from coevo.tasks.lifting import LiftingConf
@@ -63,9 +64,11 @@ def spied(case: str, *overrides: str):
     calls: dict[str, list[dict]] = {"breed": [], "evaluate": []}
     real_breed, real_evaluate = ex.breed, ex.evaluate
 
-    def spy_breed(pool, fitness, rng, **kw):
-        out = real_breed(pool, fitness, rng, **kw)
-        record = dict(pool=np.array(pool), fitness=np.array(fitness), out=np.array(out), **kw)
+    def spy_breed(pool, fitness, rng, ops):
+        out = real_breed(pool, fitness, rng, ops)
+        record = dict(
+            pool=np.array(pool), fitness=np.array(fitness), out=np.array(out), **asdict(ops)
+        )
         calls["breed"].append(record)
         return out
 
@@ -196,11 +199,11 @@ def test_a_hard_mutated_child_is_not_also_soft_mutated(fn):
     # p_hard = p_soft = 1 and a huge soft scale: the children must still be plain N(0, 1) tables
     pool = np.random.default_rng(0).normal(size=(400, 6, 2))
     kw = dict(elites=0, p_crossover=0.5, p_hard=1.0, p_soft=1.0, soft_scale=10.0, init_sigma=1.0)
-    children = fn(pool, np.zeros(400), np.random.default_rng(1), **kw)
+    children = fn(pool, np.zeros(400), np.random.default_rng(1), Operators(**kw))
     assert children.std() == pytest.approx(1.0, rel=0.05)
     # half hard: the other half is soft-mutated, with spread 10 * ||Q|| (about 35 here)
     kw["p_hard"] = 0.5
-    children = fn(pool, np.zeros(400), np.random.default_rng(1), **kw)
+    children = fn(pool, np.zeros(400), np.random.default_rng(1), Operators(**kw))
     spread = children.reshape(400, -1).std(axis=1)
     small = spread < 3.0
     assert 0.4 < small.mean() < 0.6  # only the fresh ones, about half, stay at scale 1
@@ -221,13 +224,13 @@ def one_hot_pool(n: int) -> np.ndarray:
 def test_crossover_takes_two_different_parents(fn):
     n = 40
     kw = dict(elites=0, p_crossover=1.0, p_hard=0.0, p_soft=0.0, soft_scale=0.1, init_sigma=1.0)
-    children = fn(one_hot_pool(n), np.zeros(n), np.random.default_rng(2), **kw)[..., 0]
+    children = fn(one_hot_pool(n), np.zeros(n), np.random.default_rng(2), Operators(**kw))[..., 0]
     parents = (children > 0).sum(axis=1)
     assert np.allclose(children.sum(axis=1), 1.0)  # alpha * p1 + (1 - alpha) * p2
     assert (parents <= 2).all()
     assert (parents == 2).mean() > 0.9  # equal weights: the same parent twice 1 time in 40
     kw["p_crossover"] = 0.0
-    children = fn(one_hot_pool(n), np.zeros(n), np.random.default_rng(2), **kw)[..., 0]
+    children = fn(one_hot_pool(n), np.zeros(n), np.random.default_rng(2), Operators(**kw))[..., 0]
     assert ((children > 0).sum(axis=1) == 1).all() and (children.max(axis=1) == 1.0).all()
 
 
@@ -238,7 +241,9 @@ def test_roulette_in_breeding_favours_high_fitness(fn):
     kw = dict(elites=0, p_crossover=0.0, p_hard=0.0, p_soft=0.0, soft_scale=0.1, init_sigma=1.0)
     picks = np.concatenate(
         [
-            fn(one_hot_pool(n), fitness, np.random.default_rng(seed), **kw)[..., 0].argmax(axis=1)
+            fn(one_hot_pool(n), fitness, np.random.default_rng(seed), Operators(**kw))[
+                ..., 0
+            ].argmax(axis=1)
             for seed in range(25)
         ]
     )
@@ -507,8 +512,8 @@ def test_breeding_an_integer_pool_gives_real_children(fn):
     kw = dict(elites=0, p_crossover=1.0, p_hard=0.0, p_soft=0.0, soft_scale=0.1, init_sigma=1.0)
     pool = one_hot_pool(40).astype(np.int64)
     fitness = np.arange(40)  # integer fitness too
-    children = fn(pool, fitness, np.random.default_rng(2), **kw)
-    real = fn(pool.astype(float), fitness.astype(float), np.random.default_rng(2), **kw)
+    children = fn(pool, fitness, np.random.default_rng(2), Operators(**kw))
+    real = fn(pool.astype(float), fitness.astype(float), np.random.default_rng(2), Operators(**kw))
     assert children.dtype == np.float64 and np.array_equal(children, real)
     assert ((children > 0) & (children < 1)).any()
 

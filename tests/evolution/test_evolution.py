@@ -175,6 +175,7 @@ def test_breed_is_the_reference_breeding_to_the_bit():
         seed = int(rng.integers(1 << 30))
         fast, slow = np.random.default_rng(seed), np.random.default_rng(seed)
         assert np.array_equal(
-            breed(pool, fitness, fast, Operators(**kw)), breed_reference(pool, fitness, slow, **kw)
+            breed(pool, fitness, fast, Operators(**kw)),
+            breed_reference(pool, fitness, slow, Operators(**kw)),
         )
         assert fast.random() == slow.random()  # and the stream is left at the same place
