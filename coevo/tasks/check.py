@@ -1,10 +1,6 @@
-"""The conformance check every task passes: its description ([`contract.conformance`][]), its
-modules against the [`KernelModule`][coevo.tasks.contract.KernelModule] and
-[`ReferenceModule`][coevo.tasks.contract.ReferenceModule] protocols (every function there, with its
-number
-of arguments), then its kernel on a small batch, in the four cases of the method, against its
-plain reference when it has one. ``coevo tasks --check`` runs it; so does the test suite, for
-every task. Each problem is one line saying where, and by how much."""
+"""``coevo tasks --check``: a task's description, its modules against the contract's protocols,
+then its kernel on a small batch in the four cases against its plain reference; each problem is
+one line saying where, and by how much."""
 
 from __future__ import annotations
 
@@ -19,7 +15,7 @@ COMPARED = ("episode_reward", "structures", "values", "credit_sum")
 
 
 def protocol_problems(module, protocol: type, role: str) -> list[str]:
-    """Every function of ``protocol`` that ``module`` lacks, or takes other arguments."""
+    """Every function of ``protocol`` that ``module`` lacks, or whose arguments differ."""
     problems = []
     for name, spec in inspect.getmembers(protocol, inspect.isfunction):
         if name.startswith("_"):
@@ -82,7 +78,6 @@ def _run_checks(task: Task, has_reference: bool, trials: int, episodes: int, see
     from coevo.lifetime import draw_lifetimes, evaluate, replay
     from coevo.streams import generation_streams
 
-    problems: list[str] = []
     sim = task.params()
     rng = generation_streams(seed, 1)
     states = task.states(sim)
@@ -94,13 +89,10 @@ def _run_checks(task: Task, has_reference: bool, trials: int, episodes: int, see
         draws = draw_lifetimes(rng, task, sim, trials, episodes, 5)
     except Exception as exc:
         return [f"draw_world fails: {type(exc).__name__}: {exc}"]
-    for a in draws.world:
-        if a.shape[:2] != (trials, episodes):
-            problems.append(
-                f"draw_world arrays need leading shape (trials, episodes), got {a.shape}"
-            )
-    if problems:
-        return problems
+    wrong = [a.shape for a in draws.world if a.shape[:2] != (trials, episodes)]
+    if wrong:
+        return [f"draw_world arrays need leading shape (trials, episodes), got {s}" for s in wrong]
+    problems: list[str] = []
     fixed = structure_index(task.index(task.hand_order), permutations(task.n))
     alpha = alpha_schedule(0.1, 0.99, episodes)
     for label, activity in (("evolved", evolved), ("hand", hand)):

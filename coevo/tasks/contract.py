@@ -1,31 +1,6 @@
-"""The task contract: what a simulator gives coevo so that the method runs on it unchanged.
-
-The method (behaviours as greedy tables, purely parallel subsumption, Zero-Order structure
-learning, fitness sharing and breeding) is written once, for any task. A task supplies three
-things; ``docs/adding-a-task.md`` walks through one.
-
-**The description**, a [`Task`][] (cheap to import: composing a config or printing help never
-imports numba): its parameters (a [`SimulatorConf`][] subclass: the ``simulator.*`` keys), the
-robots of a team, its behaviours and the number of percept states of each, the map from a robot's
-joint percept to each behaviour's state (M_i of eq 1), the hand-designed activity tables and
-structure, and, apart, how it is shown ([`Presentation`][]).
-
-**The kernel module** (``Task.kernel``, a [`KernelModule`][]): numba functions
-(``@njit(cache=True)``) that the generic lifetime kernel calls by direct reference, each acting on
-a *block* of trials at once (arrays batch-last: ``(robots, block)``), and ``draw_world``. Its
-optional attributes: ``Params``, the named tuple of constants the numba functions take, filled
-from the parameters by field name (or ``params(P)``, a function that makes it, for derived
-constants); ``TRACE``, the names of what ``record`` writes; ``trajectory(columns, P)``, the
-replayed episode's table (units, derived columns); ``BLOCK``, the most trials a block steps
-together (default 64).
-
-**The reference module** (``Task.reference``, optional, a [`ReferenceModule`][]): the task
-written plainly, one trial at a time, against which ``coevo tasks --check`` and the tests hold the
-kernel.
-
-All randomness is drawn beforehand (``draw_world``, from the run's stream): a lifetime is a pure
-function of its inputs, the same on any machine and with any number of threads.
-"""
+"""The task contract (docs/adding-a-task.md): a [`Task`][] description (cheap to import: no
+numba), a [`KernelModule`][] of numba functions acting on blocks of trials, and optionally a plain
+[`ReferenceModule`][] the kernel is held against. All randomness is drawn beforehand."""
 
 from __future__ import annotations
 
@@ -38,6 +13,9 @@ if TYPE_CHECKING:  # numpy is imported where it is used: a task's description ne
 
 MAX_BEHAVIOURS = 8  # structures are the n! orders of the behaviours; 8! = 40320
 PALETTE = ("#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02", "#a6761d", "#666666")
+# Robots in figures: their own colours and line styles, none a behaviour's, none grey ("none", the
+# walls) or gold (a goal), so that a robot's line is not read as a behaviour.
+ROBOT_STYLES = (("black", "-"), ("#8c564b", "--"), ("#17becf", "-."), ("#e377c2", ":"))
 
 
 @dataclass
@@ -50,38 +28,27 @@ class SimulatorConf:
 
 @runtime_checkable
 class KernelModule(Protocol):
-    """The functions of a task's kernel module. ``state`` is the tuple of arrays ``new_state``
-    returned; ``world`` the tuple ``draw_world`` returned, each array of leading shape (trials,
-    episodes, ...); ``p`` the named tuple of constants; ``t0`` the block's first trial; ``e`` the
-    episode; ``k`` the step, 1-based."""
+    """A task's kernel module, the functions of the table in docs/adding-a-task.md §1: ``state`` is
+    what ``new_state`` returned, ``world`` what ``draw_world`` returned, ``p`` the named tuple of
+    constants, ``t0`` the block's first trial, ``e`` the episode, ``k`` the step, 1-based."""
 
-    def new_state(self, block: int) -> tuple:
-        """The task's state of ``block`` trials, allocated once per block."""
+    def new_state(self, block: int) -> tuple: ...
 
-    def reset(self, state, world, t0: int, e: int, p) -> None:
-        """The initial state of episode ``e`` of trials ``t0 .. t0+block-1``, from ``world``."""
+    def reset(self, state, world, t0: int, e: int, p) -> None: ...
 
-    def perceive(self, state, world, t0: int, e: int, p, percept) -> None:
-        """Every robot's joint percept index into ``percept`` ``(robots, block)`` int64, read
-        from the state after the previous step."""
+    def perceive(self, state, world, t0: int, e: int, p, percept) -> None: ...
 
-    def step(self, state, world, t0: int, e: int, k: int, p, behaviour, reward) -> None:
-        """Step ``k``: every robot executes its controlling behaviour's action (``behaviour``
-        ``(robots, block)``; -1 where no layer acts: No-Action), the world moves, and each
-        robot's reward goes to ``reward`` ``(robots, block)``."""
+    def step(self, state, world, t0: int, e: int, k: int, p, behaviour, reward) -> None: ...
 
-    def record(self, state, b: int, out) -> None:
-        """Trial ``b``'s values for the trajectory into ``out`` ``(robots, len(TRACE))``."""
+    def record(self, state, b: int, out) -> None: ...
 
-    def draw_world(self, rng: np.random.Generator, trials: int, episodes: int, params) -> tuple:
-        """Every episode's random start (plain Python and NumPy, not compiled): a tuple of
-        arrays of leading shape ``(trials, episodes)``."""
+    def draw_world(self, rng: np.random.Generator, trials: int, episodes: int, params) -> tuple: ...
 
 
 @runtime_checkable
 class ReferenceModule(Protocol):
-    """The task written plainly, one trial at a time (the oracle of [`coevo.reference`][]).
-    ``state`` is any Python object the module keeps; ``i`` a robot, ``b`` a behaviour."""
+    """The task written plainly, one trial at a time (the oracle of [`coevo.reference`][]);
+    ``state`` is any Python object, ``i`` a robot, ``b`` a behaviour."""
 
     def reset(self, world, t: int, e: int, sim) -> Any:
         """The state at the start of episode ``e`` of trial ``t`` (``world`` as lists)."""
@@ -141,15 +108,32 @@ class Task:
         short = self.presentation.abbreviations
         return short[self.behaviours.index(name)] if short else name
 
+    def label(self, name: str) -> str:
+        """``"Name (abbreviation)"``, for a figure's legend."""
+        return f"{name} ({self.abbreviation(name)})"
+
     def colour(self, name: str) -> str:
         colours = self.presentation.colours
         b = self.behaviours.index(name)
         return colours[b] if colours else PALETTE[b % len(PALETTE)]
 
 
+def robot_style(robot: int) -> tuple[str, str]:
+    """(colour, line style) of a robot in a task's figures."""
+    return ROBOT_STYLES[robot % len(ROBOT_STYLES)]
+
+
+def check_ranges(*rules: tuple[bool, str, Any, str]) -> None:
+    """A task's ``check``: ValueError for the first failing ``(ok, key, value, allowed)`` rule, one
+    line naming the key and what is allowed."""
+    for ok, key, value, allowed in rules:
+        if not ok:
+            raise ValueError(f"simulator.{key}={value} is out of range: {allowed}")
+
+
 def conformance(task: Task, params: Any | None = None) -> list[str]:
-    """What is wrong with a task's description (an empty list when nothing): the checks every
-    task passes before coevo runs it (``coevo tasks --check`` checks its modules too)."""
+    """What is wrong with a task's description (empty when nothing), checked before coevo runs
+    it."""
     problems = []
     p = params if params is not None else task.params()
     n = task.n

@@ -1,10 +1,7 @@
-"""The lifting task written the way one first writes it from the paper: one trial, Python floats,
-``math``, the tilt in degrees, every behaviour's perception computed literally from Table 4, every
-reward term as printed. It shares nothing with [`coevo.tasks.lifting.kernel`][] and serves as the
-tests' oracle and the benchmark's baseline, through [`coevo.reference`][].
-
-A state is a dict: heights ``z``, velocities ``v``, tilt ``tau`` (degrees) and the steps ``k``.
-"""
+"""The lifting task written literally from the paper (one trial, Python floats, the tilt in
+degrees, Tables 4 and eqs 20-25 as printed), sharing nothing with [`coevo.tasks.lifting.kernel`][]:
+the tests' oracle and the benchmark's baseline, through [`coevo.reference`][]. A state is a dict
+of heights ``z``, velocities ``v`` and tilt ``tau``."""
 
 from __future__ import annotations
 
@@ -46,18 +43,9 @@ def behaviour_state(state: dict, i: int, b: int, sim) -> int:
 
 def act(state: dict, i: int, b: int, sim) -> None:
     """Behaviour b's action on robot i's velocity (Table 4)."""
-    v = state["v"][i]
-    if b == PUSH_MORE:
-        v = v + sim.dv
-    elif b == DONT_GO_FAST:
-        v = min(v, sim.v_max)
-    elif b == STOP:
-        v = 0
-    elif b == HURRY_UP:
-        v = min(v + sim.dv, sim.v_max)
-    else:
-        v = max(v - sim.dv, 0)
-    state["v"][i] = v
+    v, dv = state["v"][i], sim.dv
+    # PushMore, DontGoFast, Stop, HurryUp, SlowDown
+    state["v"][i] = (v + dv, min(v, sim.v_max), 0, min(v + dv, sim.v_max), max(v - dv, 0))[b]
 
 
 def advance(state: dict, k: int, sim) -> list[float]:

@@ -1,10 +1,5 @@
-"""The navigation task's trajectory figure: one replayed episode of a champion. One panel per robot
-shows the arena (walls and obstacles), the goal, the robot's start and its path, each move and turn
-coloured by the behaviour in control; below, each robot's distance to the goal over the steps, in
-the robot's own colour and line style (never a behaviour's colour).
-
-The layout is drawn again from the run's ``replay`` stream, exactly as the run drew it (the figure
-checks that the robots' first cells agree with the table)."""
+"""The navigation task's trajectory figure (docs/tasks/navigation.md §6): one replayed episode of
+a champion, its layout drawn again from the run's ``replay`` stream."""
 
 from __future__ import annotations
 
@@ -14,18 +9,11 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
+from coevo.tasks.contract import robot_style
 from coevo.tasks.navigation import TASK, NavigationConf
 
 HEADING_MARKERS = ("^", ">", "v", "<")  # north, east, south, west
 NONE_COLOUR = "#bbbbbb"
-# Robots: their own colours and line styles, none a behaviour's (TASK.colour), none grey (the
-# walls, "none") or gold (the goal): a robot's distance line is not read as a behaviour.
-ROBOT_STYLES = (("black", "-"), ("#8c564b", "--"), ("#17becf", "-."), ("#e377c2", ":"))
-
-
-def robot_style(robot: int) -> tuple[str, str]:
-    """(colour, line style) of a robot."""
-    return ROBOT_STYLES[robot % len(ROBOT_STYLES)]
 
 
 def layout(config: dict):
@@ -87,21 +75,12 @@ def trajectory_figure(
     for i in robots:
         path = frame[frame["robot"] == i].sort_values("step")
         colour, style = robot_style(i)
-        ax.plot(
-            path["step"],
-            path["distance"],
-            label=f"robot {i}",
-            lw=1.5,
-            color=colour,
-            linestyle=style,
-            gid=f"distance:{i}",
-        )
+        distance, gid = path["distance"], f"distance:{i}"
+        ax.plot(path["step"], distance, label=f"robot {i}", lw=1.5, color=colour, ls=style, gid=gid)
     ax.set_xlabel("step")
     ax.set_ylabel("distance to goal")
     ax.set_ylim(bottom=0)
-    handles = [
-        Patch(color=TASK.colour(n), label=f"{n} ({TASK.abbreviation(n)})") for n in TASK.hand_order
-    ]
+    handles = [Patch(color=TASK.colour(n), label=TASK.label(n)) for n in TASK.hand_order]
     handles.append(Patch(color=NONE_COLOUR, label="none"))
     handles.append(Line2D([], [], marker="^", ls="", color="black", label="start"))
     fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=8)
