@@ -88,15 +88,8 @@ def mark_mutation_off(ax: Any, offs: Sequence[int]) -> None:
 def mutation_handle(offs: Sequence[int]) -> Any:
     from matplotlib.lines import Line2D
 
-    after = ", ".join(str(o) for o in offs)
-    return Line2D(
-        [],
-        [],
-        color="0.35",
-        linestyle="--",
-        linewidth=1,
-        label=f"mutation off after generation {after} (ga.mutation_off_after)",
-    )
+    label = f"mutation off after generation {', '.join(map(str, offs))} (ga.mutation_off_after)"
+    return Line2D([], [], color="0.35", linestyle="--", linewidth=1, label=label)
 
 
 def legend_below(fig: Figure, handles: Sequence[Any], title: str | None = None) -> Any:
@@ -124,11 +117,9 @@ PNG = {"metadata": {"Software": None}, "pil_kwargs": {"compress_level": 3}}
 
 
 def save(fig: Figure, out: Path, name: str, dpi: int = 150) -> list[Path]:
-    """``name.png`` and ``name.svg`` in ``out``, each written atomically; reproducible bytes (no
-    dates, fixed SVG ids). The layout is solved once ([`lay_out`][], at the PNG's ``dpi``) for
-    both files: the PNG is what ``savefig(bbox_inches="tight")`` writes, to the byte; the SVG
-    takes the same layout instead of solving it again with text measured at 72 dpi (positions
-    within a fraction of a point of that), which saved a third of the drawing time."""
+    """``name.png`` and ``name.svg`` in ``out``, each written atomically, reproducible bytes (no
+    dates, fixed SVG ids); one layout ([`lay_out`][], at the PNG's ``dpi``) for both: the PNG is
+    ``savefig(bbox_inches="tight")``'s to the byte, the SVG within a fraction of a point."""
     import matplotlib
 
     written = []
@@ -147,11 +138,9 @@ def save(fig: Figure, out: Path, name: str, dpi: int = 150) -> list[Path]:
 
 
 def lay_out(fig: Figure, dpi: float) -> Any:
-    """Solve the figure's layout (its layout engine, text measured at ``dpi``) and fix it: the
-    engine is removed, so that saving does not solve it again. Returns the tight bounding box
-    (inches, with savefig's padding) that ``bbox_inches="tight"`` would crop to. What savefig
-    does first, but for a draw without rendering between the two (the bounding box computes
-    what it needs; a test checks that the PNG is savefig's, byte for byte)."""
+    """Solve the figure's layout (text measured at ``dpi``) and fix it (the engine removed, so
+    that saving does not solve it again); returns the bounding box, with savefig's padding,
+    that ``bbox_inches="tight"`` would crop to."""
     import matplotlib
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
@@ -196,13 +185,10 @@ def in_parallel(
     workers: int | None = None,
     meanwhile: Callable[[], Any] | None = None,
 ) -> list[T]:
-    """``[job() for job in jobs]``, the jobs shared among ``workers`` forked processes (default:
-    one per core; never more than there are jobs), handed out one at a time as each finishes.
-    The workers are forks of this process: they inherit the jobs and the figures they close
-    over (nothing is pickled but the results). With one worker, one job, in a daemon process
-    (a pool's worker) or where there is no fork, the jobs run here, one after the other. An
-    exception of a job is raised here. ``meanwhile()`` runs here while the workers work (after
-    the jobs, without workers)."""
+    """``[job() for job in jobs]`` in ``workers`` forked processes (default: one per core, at
+    most one per job) that inherit the jobs (only results are pickled); here, in order, where
+    [`can_fork`][] says no. A job's exception is raised here. ``meanwhile()`` runs here while
+    the workers work (after the jobs, without workers)."""
     import multiprocessing
 
     n = min(len(jobs), cores() if workers is None else max(1, workers))
@@ -241,14 +227,10 @@ def can_fork(workers: int | None = None) -> bool:
 
 
 def in_background(fn: Callable[..., T], *args: Any, fork: bool = True) -> Callable[[], T]:
-    """``fn(*args)`` started now in a forked process, so that this one can do other work (import
-    matplotlib, [`warm_up`][]) meanwhile; the returned function waits for it and returns the
-    result or raises what ``fn`` raised. ``fn`` (a module's function), ``args`` and the result
-    are pickled. Without ``fork``, or where [`can_fork`][] says no, ``fn(*args)`` runs here,
-    when the result is asked for. Until then the objects of this process are frozen
-    (``gc.freeze``): neither its garbage collections nor the fork's walk them (a full collection
-    of an imported pandas and matplotlib was a tenth of a second, and in a fork it copies every
-    page it touches)."""
+    """``fn(*args)`` (pickled, as its result) started in a forked process; the returned function
+    waits and returns the result or raises. Without ``fork``, or where [`can_fork`][] says no,
+    it runs here when asked for. Objects stay frozen (``gc.freeze``) until then
+    (docs/performance.md)."""
     import multiprocessing
 
     if not (fork and can_fork()):
@@ -293,9 +275,8 @@ def warm_up() -> None:
 
 @contextlib.contextmanager
 def no_collections() -> Iterator[None]:
-    """No garbage collection in the block (``gc.disable``): for imports (pandas, matplotlib),
-    which make hundreds of thousands of objects and no garbage; the collections that they
-    triggered were a sixth of their time."""
+    """No garbage collection in the block (``gc.disable``), for imports that make many objects
+    and no garbage (pandas, matplotlib: docs/performance.md)."""
     enabled = gc.isenabled()
     gc.disable()
     try:

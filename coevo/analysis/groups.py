@@ -178,14 +178,19 @@ def _variant_keys(config: dict, case: str) -> dict[str, Any]:
     return flat
 
 
-def _relevant_keys(config: dict, case: str) -> dict[str, Any]:
-    """[`_variant_keys`][] without the keys the run's case cannot use."""
+def ignored_keys(config: dict) -> set[str]:
+    """The keys the run's case cannot use (``coevo.config.effective.ignored``)."""
     from coevo.config.effective import ignored
 
     try:
-        skip = set(ignored(config))
+        return set(ignored(config))
     except (KeyError, TypeError):  # a config of another shape: every key counts
-        skip = set()
+        return set()
+
+
+def _relevant_keys(config: dict, case: str) -> dict[str, Any]:
+    """[`_variant_keys`][] without the [`ignored_keys`][]."""
+    skip = ignored_keys(config)
     return {k: v for k, v in _variant_keys(config, case).items() if k not in skip}
 
 

@@ -28,13 +28,9 @@ def drawn_in_parallel(
     jobs: int | None = None,
     meanwhile: Callable[[], Any] | None = None,
 ) -> list[tuple[str, str, Any]]:
-    """(stem, task, ``finish(stem, figure)``) for every figure of the plan, in its order (that
-    of [`build_figures`][coevo.analysis.plot.build_figures]), each figure drawn and finished
-    (saved, or made PNG bytes) in one of ``jobs`` forked processes
-    ([`coevo.analysis.draw.in_parallel`][]; default: one per core); the jobs' warnings are
-    added to ``warnings``, in the order of the figures. ``meanwhile``: work of this process
-    done while the workers draw (after them without workers), before their warnings are
-    added."""
+    """(stem, task, ``finish(stem, figure)``) for every figure of the plan, in its order, drawn
+    and finished in ``jobs`` forked processes ([`coevo.analysis.draw.in_parallel`][], with
+    ``meanwhile``); the jobs' warnings are added to ``warnings`` in that order, afterwards."""
 
     def work(i: int) -> tuple[Any, list[str]]:
         stem, _, job = plan.jobs[i]

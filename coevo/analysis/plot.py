@@ -6,7 +6,7 @@ are silenced: what the user needs to know is in the ``warnings`` lines."""
 from __future__ import annotations
 
 import importlib
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -91,10 +91,8 @@ def analyse_warming(
     root: Path | str, where: Sequence[str] = (), by: str = "variant", jobs: int | None = None
 ) -> Analysis:
     """[`analyse`][], computed in a forked process while this one imports matplotlib and loads
-    its fonts ([`coevo.analysis.draw.warm_up`][]), which the figures need next: the two take
-    about as long, and each would leave a core idle. With ``jobs=1``, or where
-    [`coevo.analysis.draw.in_background`][] does not fork, it is computed here (and matplotlib
-    is imported when the first figure is drawn). The same Analysis either way (pickled)."""
+    its fonts ([`coevo.analysis.draw.warm_up`][]); here with ``jobs=1`` or where
+    [`coevo.analysis.draw.in_background`][] does not fork. The same Analysis either way."""
     from coevo.analysis import draw
 
     fork = jobs != 1 and draw.can_fork(jobs)
@@ -121,10 +119,8 @@ def _attach_structures(groups: Sequence[Group], warnings: list[str]) -> None:
 
 
 def _attach_optima(root: Path, groups: Sequence[Group]) -> None:
-    """Each group's optimum: the ``optimum.json`` below ``root`` of the same config
-    ([`coevo.optimum.find_optimum`][coevo.optimum.store.find_optimum]; the tree is read once for
-    all groups). coevo.optimum
-    (numba and the kernels, 0.6 s to import) is imported only when the tree holds one."""
+    """Each group's optimum, the ``optimum.json`` below ``root`` of its config (the tree read
+    once); coevo.optimum (0.6 s to import) is imported only when the tree holds one."""
     if not _has_optimum(root):
         return
     from coevo.optimum import match_optimum, scan_optima
@@ -203,17 +199,6 @@ def _champions(analysis: Analysis, task: str) -> list[Champion]:
     return out
 
 
-def trajectory_function(task_name: str) -> Callable[..., Figure] | None:
-    """The task's trajectory figure (``Task.figure``, ``"module:function"``), or None."""
-    from coevo import tasks
-
-    task = tasks.get(task_name)
-    if task.presentation.figure is None:
-        return None
-    module, _, name = task.presentation.figure.partition(":")
-    return getattr(importlib.import_module(module), name)
-
-
 def trajectory_figure(
     analysis: Analysis, task: str, run: Champion | None, warnings: list[str]
 ) -> Figure | None:
@@ -222,11 +207,13 @@ def trajectory_figure(
     from coevo import tasks
 
     try:
-        draw = trajectory_function(task)
+        spec = tasks.get(task).presentation.figure  # "module:function", or None
+        if spec is None:
+            return None
+        module, _, name = spec.partition(":")
+        draw = getattr(importlib.import_module(module), name)
     except (tasks.TaskError, ImportError, AttributeError) as exc:
         warnings.append(f"no trajectory figure for task {task}: {exc}")
-        return None
-    if draw is None:
         return None
     chosen = run is not None and run.task == task
     candidates = [run] if chosen else _champions(analysis, task)
@@ -352,13 +339,10 @@ def make_figures(
     dpi: int = 150,
     jobs: int | None = None,
 ) -> PlotReport:
-    """Read every run below ``root`` (those ``where`` selects), and write the figures (PNG and
-    SVG), ``summary.csv`` and ``comparisons.csv`` into ``out`` (default ``root/figures``).
-    ``by``: the facet of Fig. 3; ``run``: the run folder of the trajectory figure (default: the best
-    seed of the first case present, at its defaults); ``dpi``: of the PNG files; ``jobs``: the
-    processes that draw and save the figures (default: one per core; 1: this one alone).
-    AnalysisError (one line) for a missing folder, no usable run, a bad ``where``, ``by`` or
-    ``run``, or an unwritable ``out``; nothing is written then."""
+    """Write the figures (PNG, SVG), ``summary.csv`` and ``comparisons.csv`` of the runs below
+    ``root`` (``coevo plot``'s options; ``jobs``: processes drawing, default one per core) into
+    ``out`` (default ``root/figures``). AnalysisError (one line) for bad input or an unwritable
+    ``out``; nothing is written then."""
     from coevo.analysis import draw
 
     root = Path(root)

@@ -8,19 +8,17 @@ import datetime as _dt
 import shlex
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
 
 from coevo import results as R
 from coevo.analysis import AnalysisError
 from coevo.analysis.cases import CASE_ORDER, case_colour, case_label, case_short
-from coevo.analysis.groups import Group, common_changes
+from coevo.analysis.groups import Group, common_changes, ignored_keys
 from coevo.analysis.plot import (
     Analysis,
     analyse_warming,
     check_run,
     drawn_in_parallel,
     plan_figures,
-    quiet,
 )
 from coevo.analysis.report_tables import COMPARISONS_SHOWN, SUMMARY_SHOWN, table
 from coevo.analysis.terminal import DIFFERENCES, family_lines, legend, matrix
@@ -105,15 +103,6 @@ def seeds_spec(seeds: Sequence[int]) -> str:
     return ",".join(map(str, seeds))
 
 
-def _ignored(g: Group) -> set[str]:
-    from coevo.config.effective import ignored
-
-    try:
-        return set(ignored(g.config))
-    except (KeyError, TypeError):  # a config of another shape: every key counts
-        return set()
-
-
 def commands(analysis: Analysis) -> list[str]:
     """Command lines that recreate the groups' runs: groups of a task with the same seeds share
     one ``coevo sweep`` when their overrides agree on every key each of them uses (a key a case
@@ -123,7 +112,7 @@ def commands(analysis: Analysis) -> list[str]:
     merged: list[dict] = []  # task, seeds, words {key: word}, cases, ignored sets
     for g in analysis.groups:
         words = {key_of(w): w for w in overrides(g, analysis)}
-        skip, seeds = _ignored(g), seeds_spec(g.seeds)
+        skip, seeds = ignored_keys(g.config), seeds_spec(g.seeds)
         for m in merged:
             if m["task"] != g.task or m["seeds"] != seeds or g.case in m["cases"]:
                 continue
@@ -185,15 +174,6 @@ def group_info(g: Group, analysis: Analysis) -> dict:
 # --------------------------------------------------------------------------- the page
 
 
-def render(analysis: Analysis, figures: Sequence[tuple[str, str, Any]], dpi: int = 90) -> str:
-    """The HTML page of an analysis and its figures ((stem, task, Figure) triples)."""
-    from coevo.analysis import draw
-
-    with quiet():
-        pngs = [(stem, task, draw.png_bytes(fig, dpi)) for stem, task, fig in figures]
-    return page(analysis)(pngs)
-
-
 def page(analysis: Analysis) -> Callable[[Sequence[tuple[str, str, bytes]]], str]:
     """Everything of the page but its figures (Jinja2 imported, the template compiled, the
     tables made; what [`write_report`][] does while the figures are drawn), and the function
@@ -207,19 +187,16 @@ def page(analysis: Analysis) -> Callable[[Sequence[tuple[str, str, bytes]]], str
     )
     template = env.from_string((files("coevo.analysis") / "templates" / TEMPLATE).read_text())
     by = _BY.get(analysis.by, f"one panel per value of {analysis.by}")
-    tasks = []
-    for task in analysis.tasks:
-        mine = analysis.of(task)
-        tasks.append(
-            {
-                "name": task,
-                "matrix": matrix(analysis.summary, task, analysis.comparisons),
-                "lines": family_lines(analysis.summary, analysis.comparisons, task),
-                "legend": legend(analysis.summary, analysis.comparisons, task),
-                "common": common_changes(mine),
-                "figures": [],
-            }
-        )
+    tasks = [
+        {
+            "name": task,
+            "matrix": matrix(analysis.summary, task, analysis.comparisons),
+            "lines": family_lines(analysis.summary, analysis.comparisons, task),
+            "legend": legend(analysis.summary, analysis.comparisons, task),
+            "common": common_changes(analysis.of(task)),
+        }
+        for task in analysis.tasks
+    ]
     runs = analysis.results.runs
     families = []
     for (task, family, within), rows in analysis.comparisons.groupby(
@@ -229,15 +206,11 @@ def page(analysis: Analysis) -> Callable[[Sequence[tuple[str, str, bytes]]], str
         if family == "cases":
             label = next((g.label for g in named.values() if g.variant == within), "")
             title = f"{task}: the cases of {label or 'the runs'}"
-            rows = rows.assign(
-                a=[case_short(named[k].case) for k in rows["a"]],
-                b=[case_short(named[k].case) for k in rows["b"]],
-            )
+            names = {k: case_short(g.case) for k, g in named.items()}
         else:
             title = f"{task}: the variants of {case_label(within)}"
-            rows = rows.assign(
-                a=[named[k].label for k in rows["a"]], b=[named[k].label for k in rows["b"]]
-            )
+            names = {k: g.label for k, g in named.items()}
+        rows = rows.assign(a=[names[k] for k in rows["a"]], b=[names[k] for k in rows["b"]])
         families.append({"title": title, "table": table(rows, COMPARISONS_SHOWN)})
     context = {
         "title": f"coevo results: {analysis.root}",

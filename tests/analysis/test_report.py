@@ -16,8 +16,9 @@ import pandas as pd
 import pytest
 from synthetic_runs import make_run, make_tree
 
+from coevo.analysis import draw, report
 from coevo.analysis.plot import analyse, build_figures, make_figures
-from coevo.analysis.report import commands, render, write_report
+from coevo.analysis.report import commands, write_report
 from coevo.analysis.report_tables import SUMMARY_SHOWN, number
 
 
@@ -121,6 +122,12 @@ def test_page_has_configs_differences_and_commands(tree: Path, page: str) -> Non
     ]
     for line in lines:
         assert line in page
+
+
+def render(analysis, figures, dpi: int) -> str:
+    """The report page of ``analysis`` with its (stem, task, Figure) ``figures`` as PNG."""
+    pngs = [(stem, task, draw.png_bytes(fig, dpi)) for stem, task, fig in figures]
+    return report.page(analysis)(pngs)
 
 
 def test_text_from_a_results_folder_is_escaped(tmp_path: Path) -> None:
