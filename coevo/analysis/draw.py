@@ -61,6 +61,15 @@ def wrap(text: str, width: int = 44) -> str:
     return "\n".join(textwrap.wrap(text, width, break_on_hyphens=False)) or text
 
 
+def all_runs(groups: Sequence[Group], width: int = 110) -> str:
+    """``"\\nall runs: key=value, ..."`` (wrapped) for a figure's title: what the ``groups``
+    share that is not at the defaults ([`coevo.analysis.groups.common_changes`][]); or ``""``."""
+    from coevo.analysis.groups import common_changes
+
+    common = common_changes(groups)
+    return "\n" + wrap("all runs: " + ", ".join(common), width) if common else ""
+
+
 def fitness_label(groups: Sequence[Group]) -> str:
     """The fitness axis label, with the runs' own ``ga.fitness_episodes``."""
     ks = sorted({g.fitness_episodes for g in groups if g.fitness_episodes is not None})
@@ -76,6 +85,11 @@ def fitness_label(groups: Sequence[Group]) -> str:
 def mutation_offs(groups: Sequence[Group]) -> list[int]:
     """The distinct ``ga.mutation_off_after`` of the evolving groups that switch mutation off."""
     return sorted({g.mutation_off_after for g in groups if g.mutation_off_after is not None})
+
+
+def note(ax: Any, text: str) -> None:
+    """``text`` in the middle of an empty panel."""
+    ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center")
 
 
 def mark_mutation_off(ax: Any, offs: Sequence[int]) -> None:

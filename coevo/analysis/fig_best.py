@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from coevo.analysis import draw
-from coevo.analysis.groups import Group, common_changes
+from coevo.analysis.groups import Group
 from coevo.analysis.stats import bootstrap_ci
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -51,8 +51,7 @@ def best_figure(groups: Sequence[Group]) -> Figure:
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.grid(alpha=0.3)
     if not shown:
-        ax.text(0.5, 0.5, "no runs with ga.assess > 0 in these results", transform=ax.transAxes,
-                ha="center", va="center")  # fmt: skip
+        draw.note(ax, "no runs with ga.assess > 0 in these results")
     else:
         draw.legend_below(fig, list(ax.get_lines())[::2])
     what = "; shaded: 95 % bootstrap CI" if banded else ""
@@ -60,9 +59,6 @@ def best_figure(groups: Sequence[Group]) -> Figure:
         f"Best so far, re-evaluated on fresh trials (mean over seeds{what}; dotted: each "
         "generation's best set)"
     )
-    heading = draw.wrap(heading, 110)
-    caption = common_changes(groups)
-    if caption:
-        heading += "\n" + draw.wrap("all runs: " + ", ".join(caption), 110)
+    heading = draw.wrap(heading, 110) + draw.all_runs(groups)
     fig.suptitle(heading, fontsize="medium")
     return fig

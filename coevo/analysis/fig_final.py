@@ -11,7 +11,7 @@ import numpy as np
 
 from coevo.analysis import draw
 from coevo.analysis.cases import case_label
-from coevo.analysis.groups import Group, common_changes
+from coevo.analysis.groups import Group
 from coevo.analysis.stats import bootstrap_ci
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -133,10 +133,7 @@ def final_figure(groups: Sequence[Group], title: str | None = None) -> Figure:
         ),
     ]
     draw.legend_below(fig, handles)
-    heading = title or "Final fitness per group"
-    caption = common_changes(groups)
-    if caption:
-        heading += "\n" + draw.wrap("all runs: " + ", ".join(caption), 110)
+    heading = (title or "Final fitness per group") + draw.all_runs(groups)
     if len(ks) > 1:
         heading += f"\nfitness windows differ: ga.fitness_episodes = {sorted(ks)}"
     fig.suptitle(heading, fontsize="medium")

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 from coevo.analysis import draw
 from coevo.analysis.cases import case_label, case_short
-from coevo.analysis.groups import Group, Panel, common_changes, facets, grid
+from coevo.analysis.groups import Group, Panel, facets, grid
 from coevo.analysis.stats import bootstrap_ci
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -139,10 +139,7 @@ def fitness_figure(
     if offs:
         handles.append(draw.mutation_handle(offs))
     draw.legend_below(fig, handles)
-    caption = common_changes(groups)
-    heading = title or TITLE
-    if caption:
-        heading += "\n" + draw.wrap("all runs: " + ", ".join(caption), 110)
+    heading = (title or TITLE) + draw.all_runs(groups)
     fig.suptitle(heading, fontsize="medium")
     return fig
 

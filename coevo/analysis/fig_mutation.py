@@ -7,7 +7,7 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 from coevo.analysis import draw
-from coevo.analysis.groups import Group, common_changes
+from coevo.analysis.groups import Group
 from coevo.analysis.stats import bootstrap_ci
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -66,14 +66,7 @@ def mutation_figure(groups: Sequence[Group]) -> Figure:
         ax.grid(alpha=0.3)
     if not evolving:
         for ax in axes:
-            ax.text(
-                0.5,
-                0.5,
-                "no evolving runs in these results",
-                transform=ax.transAxes,
-                ha="center",
-                va="center",
-            )
+            draw.note(ax, "no evolving runs in these results")
         fig.suptitle("Mutation rates", fontsize="medium")
         return fig
     handles = list(axes[0].get_lines())
@@ -83,9 +76,6 @@ def mutation_figure(groups: Sequence[Group]) -> Figure:
         handles.append(draw.mutation_handle(offs))
     draw.legend_below(fig, handles)
     what = "; shaded: 95 % bootstrap CI" if banded else ""
-    heading = f"Mutation rates (mean over seeds{what})"
-    caption = common_changes(groups)
-    if caption:
-        heading += "\n" + draw.wrap("all runs: " + ", ".join(caption), 110)
+    heading = f"Mutation rates (mean over seeds{what})" + draw.all_runs(groups)
     fig.suptitle(heading, fontsize="medium")
     return fig

@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 
 from coevo.analysis import draw
-from coevo.analysis.groups import Group, common_changes
+from coevo.analysis.groups import Group
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -115,9 +115,6 @@ def structures_figure(groups: Sequence[Group], task: Task) -> Figure:
     if not learning:
         heading = "No structure-learning runs in these results: the hand-designed structure"
     key = ", ".join(f"{task.abbreviation(b)} = {b}" for b in order)
-    caption = common_changes(groups)
-    heading += "\n" + draw.wrap(key, 120)
-    if caption:
-        heading += "\n" + draw.wrap("all runs: " + ", ".join(caption), 120)
+    heading += "\n" + draw.wrap(key, 120) + draw.all_runs(groups, 120)
     fig.suptitle(heading, fontsize="medium")
     return fig
