@@ -10,7 +10,6 @@ import numpy as np
 
 from coevo.analysis import draw
 from coevo.analysis.groups import Group
-from coevo.analysis.stats import bootstrap_ci
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -35,11 +34,7 @@ def best_figure(groups: Sequence[Group]) -> Figure:
     banded = False
     for g in shown:
         gens, best = g.matrix("best_so_far")
-        if g.n > 1:
-            low, high = bootstrap_ci(best)
-            ax.fill_between(gens, low, high, color=g.colour, alpha=0.18, linewidth=0,
-                            gid=f"band_best_so_far:{g.key}")  # fmt: skip
-            banded = True
+        banded = draw.band(ax, g, gens, best, f"band_best_so_far:{g.key}") or banded
         style = draw.style(styles[g.label])
         ax.plot(gens, best.mean(axis=0), color=g.colour, linewidth=1.8, linestyle=style,
                 gid=f"best_so_far:{g.key}", label=f"{g.name} (n={g.n})")  # fmt: skip

@@ -8,7 +8,6 @@ from typing import TYPE_CHECKING
 
 from coevo.analysis import draw
 from coevo.analysis.groups import Group
-from coevo.analysis.stats import bootstrap_ci
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -33,19 +32,8 @@ def mutation_figure(groups: Sequence[Group]) -> Figure:
     ):
         for g in evolving:
             gens, values = g.matrix(column)
-            if g.n > 1:
-                low, high = bootstrap_ci(values)
-                ax.fill_between(
-                    gens,
-                    low,
-                    high,
-                    color=g.colour,
-                    alpha=0.18,
-                    linewidth=0,
-                    step="mid",
-                    gid=f"band_{column}:{g.key}",
-                )
-                banded = True
+            gid = f"band_{column}:{g.key}"
+            banded = draw.band(ax, g, gens, values, gid, step="mid") or banded
             name = g.name + (f" (= {'; '.join(twins[g.key])})" if twins[g.key] else "")
             ax.plot(
                 gens,
