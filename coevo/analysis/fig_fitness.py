@@ -37,16 +37,11 @@ def seeds_line(panel: Panel) -> str:
 def fitness_figure(
     groups: Sequence[Group], by: str = "variant", band: str = "ci", title: str | None = None
 ) -> Figure:
-    """Fig. 3 for the groups of one task. Per group: the mean over seeds of the generation mean
-    fitness (solid or the group's line style, gid ``mean:<key>``); a band (gid ``band:<key>``),
-    ``"ci"`` the 95 % percentile bootstrap interval of that mean over seeds, or ``"std"`` +-1
-    sample standard deviation (no band for one run); the mean over seeds of the best trial
-    (dotted, gid ``best:<key>``, drawn when every panel has one line per case); a dashed line after
-    each group's ``ga.mutation_off_after`` (gid ``mutation_off:<g>``); and, as a ceiling, a
-    dash-dot line at each group's optimum (``coevo optimum`` of its config, found in the tree:
-    ``Group.optimum``), one per distinct optimum of a panel (gid ``optimum:<path>``), labelled
-    with its value and structure. Panels ([`facets`][]): one per variant by default; the legend
-    is a row of its own below them."""
+    """Fig. 3 for one task's groups in [`facets`][] panels, the legend below: per group the mean
+    over seeds of the generation mean fitness (gid ``mean:<key>``), a band (``band:<key>``;
+    ``"ci"``: 95 % bootstrap interval, ``"std"``: +-1 s.d.; none for one run), the mean best trial
+    (dotted, ``best:<key>``, when every panel has one line per case), ``mutation_off:<g>`` lines
+    and each distinct optimum in the tree (dash-dot, ``optimum:<path>``, labelled)."""
     if band not in ("ci", "std"):
         raise ValueError(f"band must be 'ci' or 'std', not {band!r}")
     from matplotlib.lines import Line2D

@@ -14,11 +14,10 @@ if TYPE_CHECKING:  # pragma: no cover
 
 
 def mutation_figure(groups: Sequence[Group]) -> Figure:
-    """p_hard and p_soft over generations for the evolving groups of one task (a group with
-    ``same_as`` is named on its twin's line): mean over seeds (gid ``p_hard:<key>`` /
-    ``p_soft:<key>``; colour: the case, line style: the variant) with the 95 % bootstrap band over
-    seeds (gid ``band_p_hard:<key>`` ...; none for one run), and the mutation-off marker. A row g
-    is the rate that bred generation g's population (row 1: the initial rates)."""
+    """p_hard and p_soft over generations of one task's breeding groups (a ``same_as`` group named
+    on its twin's line): mean over seeds (gid ``p_hard:<key>`` ...; colour: case, style: variant),
+    the 95 % bootstrap band (``band_p_hard:<key>`` ...) and the mutation-off marker. Row g is the
+    rate that bred generation g (row 1: the initial rates)."""
     from matplotlib.ticker import MaxNLocator
 
     evolving = [g for g in groups if g.breeds and g.same_as is None]  # random search: no rates

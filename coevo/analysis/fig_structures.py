@@ -49,12 +49,10 @@ def abbreviate(structure: str, task: Task) -> str:
 
 
 def structures_figure(groups: Sequence[Group], task: Task) -> Figure:
-    """One heatmap per structure-learning group of ``task`` with structures (a group with
-    ``same_as`` is named in its twin's panel): the share of the robots (all robots of all trials of
-    the final generation, pooled over seeds) whose final structure has behaviour b (columns, in the
-    task's hand order) in layer l (rows, highest first); each panel's image is that share (gid of
-    the axes: ``structure:<key>``). The last panel is the hand-designed structure (gid
-    ``structure:hand``), the identity in this column order. At most four panels a row."""
+    """One heatmap per structure-learning group of ``task`` (a ``same_as`` group named in its
+    twin's panel; axes gid ``structure:<key>``): the share of the final generation's robots, pooled
+    over seeds, whose structure has behaviour b (columns, the task's hand order) in layer l (rows,
+    highest first); last the hand-designed structure (``structure:hand``); four panels a row."""
     order = list(task.hand_order)
     n = len(order)
     learning = [g for g in groups if g.learn and g.structures is not None and g.same_as is None]

@@ -104,11 +104,9 @@ def seeds_spec(seeds: Sequence[int]) -> str:
 
 
 def commands(analysis: Analysis) -> list[str]:
-    """Command lines that recreate the groups' runs: groups of a task with the same seeds share
-    one ``coevo sweep`` when their overrides agree on every key each of them uses (a key a case
-    ignores, such as ``ga.population`` in a hand-designed case, does not split them: the sweep
-    folds it); ``case=`` is left out when it covers the four cases; a group of one run is a
-    ``coevo run``."""
+    """Command lines that recreate the groups' runs: groups of a task with the same seeds share one
+    ``coevo sweep`` when their overrides agree on every key each uses (a key a case ignores does
+    not split them); no ``case=`` for the four cases; a group of one run is a ``coevo run``."""
     merged: list[dict] = []  # task, seeds, words {key: word}, cases, ignored sets
     for g in analysis.groups:
         words = {key_of(w): w for w in overrides(g, analysis)}
