@@ -1,10 +1,6 @@
 """coevo: hybrid behaviour co-evolution and structure learning (Farahmand, Nili Ahmadabadi, Lucas,
-Araabi, IEEE CEC 2006), with the paper's multi-robot object-lifting task, as a configurable
-experiment tool.
-
-From Python, what the commands do: ``coevo.run(overrides, out=...)``, ``coevo.sweep(overrides,
-out=..., jobs=...)`` and ``coevo.load(folder)`` ([`coevo.api`][]), imported on first use so that
-``import coevo`` stays cheap."""
+Araabi, IEEE CEC 2006) as a configurable experiment tool. From Python: ``coevo.run``,
+``coevo.sweep`` and ``coevo.load`` ([`coevo.api`][]), imported on first use."""
 
 from __future__ import annotations
 

@@ -1,11 +1,7 @@
-"""What the commands do, callable from Python: ``coevo.run``, ``coevo.sweep``, ``coevo.load``.
-
-They take the overrides and options of ``coevo run`` and ``coevo sweep``, make the same decisions
-about complete, stale and damaged runs, and return what [`load`][] gives for their runs (a
-[`Results`][coevo.analysis.load.Results]). Errors are raised as
-[`CoevoError`][coevo.errors.CoevoError] subclasses; runs of a sweep that fail raise
-[`RunsFailed`][coevo.errors.RunsFailed] once the others are done. Examples: docs/reference/api.md.
-"""
+"""What the commands do, callable from Python: ``coevo.run``, ``coevo.sweep``, ``coevo.load``, with
+the same decisions about complete, stale and damaged runs; they return a
+[`Results`][coevo.analysis.load.Results] and raise [`CoevoError`][coevo.errors.CoevoError]
+subclasses. Examples: docs/reference/api.md."""
 
 from __future__ import annotations
 

@@ -12,18 +12,12 @@ from coevo.config.schema import Mode, Search
 from coevo.evolution.fitness import trial_fitness
 from coevo.evolution.prior import inject_candidate, prior_structure
 from coevo.lifetime import draw_lifetimes, evaluate
-from coevo.streams import stream
-
-
-def assess_stream(cfg, generation: int) -> np.random.Generator:
-    """The generation's ``assess`` stream: every draw of its assessments, one after the other."""
-    return stream(cfg.seed, "assess", generation)
 
 
 def assess(cfg, task, mask, structures, alpha, prior_table, one: np.random.Generator,
            q=None) -> float:  # fmt: skip
     """The mean trial fitness (eq 13) of one behaviour set (its percept ``mask``) on ``ga.assess``
-    fresh trials drawn from ``one`` (the generation's [`assess_stream`][]): with ``structures``
+    fresh trials drawn from ``one`` (the generation's ``assess`` stream): with ``structures``
     (one a robot) when the structure is not learned, else learning them from the generation's
     start (``prior_table``, if any), as its trial did. With learned behaviours, ``q`` (R, n, W, 2):
     the team's tables, frozen (docs/method.md §10), instead of ``mask``."""

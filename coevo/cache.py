@@ -1,12 +1,6 @@
-"""coevo's cache folder and its small files.
-
-Everything coevo keeps between processes lives in one folder, ``$XDG_CACHE_HOME/coevo`` (by
-default ``~/.cache/coevo``; ``COEVO_CACHE_DIR`` names another): the generated kernel modules and
-their compiled code (``kernels/``), the compositions of configs and the expansions of sweeps
-(``compose/``), and the syntax-tree digests of the sources (``digests.json``). Each entry is keyed
-on everything that can change it ([`coevo.identity`][]), so a stale entry is never read; ``coevo
-cache clear`` removes the folder. A cache that cannot be read or written only makes coevo slower.
-"""
+"""coevo's cache folder (``$XDG_CACHE_HOME/coevo``, or ``COEVO_CACHE_DIR``) and its small JSON
+files; every entry is keyed on what can change it ([`coevo.identity`][]), so a cache that cannot be
+read or written only makes coevo slower (docs/commands.md, coevo cache)."""
 
 from __future__ import annotations
 

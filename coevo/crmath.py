@@ -1,15 +1,6 @@
-"""Correctly rounded ``atan`` and ``tan`` in degrees, the same bits on every machine.
-
-NumPy dispatches its transcendental functions to SIMD code chosen by the CPU (AVX-512 machines get
-a vectorised ``arctan`` that is not correctly rounded), and the C library's ``atan`` (glibc's, for
-one) is not correctly rounded either, with variants picked by CPU feature. A number coevo writes
-must not depend on the machine, so the few transcendental values it writes or compares with
-(the trajectory's tilt, the lifting task's tilt thresholds) come from here: fixed-point integer
-arithmetic with 160 fraction bits, then one rounding to the nearest double (Python's ``int / int``
-is correctly rounded). The result is the double nearest to the exact value, except where the
-exact value lies within about 2**-150 of the midpoint between two doubles, which no input of
-these tasks comes near.
-"""
+"""Correctly rounded ``atan`` and ``tan`` in degrees, the same bits on every machine
+(docs/reproducibility.md): fixed-point integer arithmetic with 160 fraction bits, then one rounding
+to the nearest double (exact unless the value lies within about 2**-150 of a midpoint)."""
 
 from __future__ import annotations
 

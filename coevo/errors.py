@@ -1,9 +1,6 @@
-"""coevo's errors: each one a line for the user and the exit code of the command that meets it.
-
-Every error coevo raises on purpose is a [`CoevoError`][]; the command line prints its message
-on one line and exits with its ``code`` (2: bad input, nothing was written; 1: work was attempted
-and failed or could not go on). In Python (``coevo.run``, ``coevo.sweep``, ``coevo.load``) they are
-raised as they are."""
+"""coevo's errors: every error raised on purpose is a [`CoevoError`][], one line for the user;
+the command line exits with its ``code`` (2: bad input, nothing was written; 1: work was attempted
+and failed or could not go on)."""
 
 from __future__ import annotations
 

@@ -1,21 +1,6 @@
-"""One run of the method: the generation loop of the paper's Table 1, wired from the science
-modules.
-
-    initialise one pool per behaviour kind
-    for each generation:
-        draw one individual per pool for every trial
-        every trial's team lives its lifetime, learning its structure (the kernel)
-        trial fitness (13), shared to the behaviours that took part (14)
-        adapt the mutation rates (26, 27) and breed every pool
-
-The hand-designed cases run the same loop with the behaviours of Table 2 and no breeding. The
-alternatives of ``ga.method`` (docs/method.md §8) change only the draw and the breeding: ``joint``
-keeps one pool of whole behaviour sets ([`coevo.evolution.joint`][]), ``random`` draws fresh sets
-every trial and breeds none ([`coevo.evolution.random_search`][]). With learned behaviours
-(``behaviours.kind=learned``, docs/method.md §10) nothing evolves: trial t of every generation is
-the same team living on, its robots' behaviour tables (and structure tables) carried from one
-generation to the next. The run returns its tables; writing them is [`coevo.results`][]' job.
-"""
+"""One run of the method: the generation loop of the paper's Table 1 (docs/method.md §5), with
+the alternatives of ``ga.method`` (§8), the evolved structure (§9) and learned behaviours (§10).
+The run returns its tables; writing them is [`coevo.results`][]' job."""
 
 from __future__ import annotations
 
@@ -29,7 +14,7 @@ import numpy as np
 from coevo import tasks
 from coevo.agent.behaviours import greedy_activity, hand_q_tables, percept_masks, stack_activity
 from coevo.agent.structure import alpha_schedule, permutations, structure_index
-from coevo.assessment import assess, assess_stream
+from coevo.assessment import assess
 from coevo.config.schema import Config, Credit, Kind, Method, Mode, Prior, Search
 from coevo.evolution.fitness import (
     lifetime_credit,
@@ -91,14 +76,11 @@ def frame(columns: Columns):
     return pd.DataFrame({k: list(v) if np.ndim(v) == 2 else v for k, v in columns.items()})
 
 
-ProgressFn = Callable[[dict], None]
-
-
 def run(
     cfg: Config,
     *,
     threads: int | None = None,
-    on_generation: ProgressFn | None = None,
+    on_generation: Callable[[dict], None] | None = None,
     announce: Callable[[str], None] | None = None,
 ):
     """Run one experiment; ``on_generation`` receives a small dict after every generation
@@ -235,7 +217,7 @@ def run(
         a0 = time.perf_counter()
         if g.assess > 0:  # bookkeeping, not search: its own stream, its own count of steps
             best = int(np.argmax(fitness))
-            one = assess_stream(cfg, m)
+            one = stream(cfg.seed, "assess", m)  # every draw of its assessments
             args = (cfg, task, masks[best], life.structures[best, -1], alpha, start_table, one)
             if learned:  # the team's behaviours, frozen (§10)
                 args = (*args, q_tables[best])

@@ -1,18 +1,6 @@
-"""What makes a run stale, and what every cache is keyed on: the one place that decides it.
-
-- [`code_digest`][] (in every manifest): the syntax trees of the code that computes a run's
-  numbers: [`SCIENCE`][], the task's own modules, and every coevo module these import (found by
-  reading the imports, so no list is kept by hand); every module of the task's own package,
-  wherever it is installed (a plug-in task is part of its runs' identity as coevo's own tasks
-  are); and the templates (``*.tmpl.py``, read as text, not imported: the kernel's) in the
-  folders of those modules.
-  Comments, docstrings and formatting do not change it; a folder made by other code is stale and
-  redone.
-- [`installation_digest`][]: the bytes of the whole installed coevo package (its sources and
-  ``conf/``), of every task package that can be loaded, and the versions of Python, Hydra and
-  OmegaConf: the key of the caches of compositions and sweep expansions ([`coevo.cache`][]).
-- [`kernel_digest`][]: the bytes of what a task's compiled kernel is built from.
-"""
+"""What makes a run stale, and what every cache is keyed on, the one place that decides it:
+[`code_digest`][] (in every manifest), [`installation_digest`][] (compositions, sweep expansions)
+and [`kernel_digest`][] (a compiled kernel); what each covers: docs/reproducibility.md."""
 
 from __future__ import annotations
 
@@ -37,24 +25,15 @@ def normalised(text: str) -> str:
     """``ast.dump`` of a module without its docstrings (module, class and function ones)."""
     tree = ast.parse(text)
     for node in ast.walk(tree):
-        if isinstance(node, _SCOPES) and node.body and _is_docstring(node.body[0]):
+        if isinstance(node, _SCOPES) and ast.get_docstring(node, clean=False) is not None:
             node.body = node.body[1:] or [ast.Pass()]
     return ast.dump(tree, annotate_fields=False, include_attributes=False)
 
 
-def _is_docstring(statement: ast.stmt) -> bool:
-    return (
-        isinstance(statement, ast.Expr)
-        and isinstance(statement.value, ast.Constant)
-        and isinstance(statement.value.value, str)
-    )
-
-
 def imports(text: str, module: str, functions: bool = True) -> set[str]:
     """The modules a module's source imports (absolute names; ``from a import b`` gives ``a`` and
-    ``a.b``, which may be a module); with ``functions`` False only the module-level ones (a
-    package's ``__init__`` runs those when any submodule is imported; the ones inside its
-    functions, such as lazy attributes, run only when called)."""
+    ``a.b``); with ``functions`` False only the module-level ones (what a package's ``__init__``
+    runs when any submodule is imported)."""
     out: set[str] = set()
     package = module.rsplit(".", 1)[0] if "." in module else ""
     tree = ast.parse(text)
@@ -189,7 +168,7 @@ def _label(path: Path) -> str:
 @cache
 def code_digest(task_name: str) -> str:
     """12 hex digits: the normalised syntax trees of the science sources and of the task's own
-    package (see the module docstring)."""
+    package (docs/reproducibility.md)."""
     from coevo import tasks
 
     task = tasks.get(task_name)
@@ -199,7 +178,7 @@ def code_digest(task_name: str) -> str:
     files = [*files, *templates, *task_files(task)]
     digest = hashlib.sha256()
     for path in sorted(set(files), key=_label):
-        entry = memo.entry(path, _module_name(path) if _within(path) else path.stem)
+        entry = memo.entry(path, _module_name(path))
         digest.update(f"{_label(path)}\0{entry['tree']}\0".encode())
     memo.save()
     return digest.hexdigest()[:12]
@@ -250,13 +229,9 @@ def kernel_files(task, text: str) -> list[Path]:
     return sorted({*science_files((*roots, task.kernel), memo), *task_files(task)})
 
 
+@cache
 def kernel_digest(task, text: str) -> str:
     """16 hex digits over a generated kernel's text and every file it compiles (bytes); once a
     process, as the kernel is imported once a process."""
-    return _kernel_digest(task, text)
-
-
-@cache
-def _kernel_digest(task, text: str) -> str:
     digest = hashlib.sha256(text.encode())
     return _bytes_digest(kernel_files(task, text), digest).hexdigest()[:16]

@@ -91,15 +91,10 @@ def execute(
     on_state: Callable[[str], None] | None = None,
     announce: Callable[[str], None] | None = None,
 ) -> Done:
-    """Run ``job`` unless its folder is complete (or ``force``); returns what was done.
-
-    Under the folder's lock (RunBusy if taken): leftovers of killed processes are cleared, the
-    state is read, and a complete run is skipped; ``mismatch`` and ``unreadable`` folders raise
-    ResultsError unless ``force``. ``on_state(state)`` is called before computing. The new run is
-    built in the staging area and swapped in once its manifest is written: an interrupted, failed
-    or killed job leaves the folder as it was. A failure marks a folder that holds no run as
-    failed, under the lock. ResultsError (one line) if the folder cannot be written.
-    ``announce(line)``: told when the task's kernel is compiled (a first use)."""
+    """Run ``job`` under its folder's lock (RunBusy if taken) unless the folder is complete (or
+    ``force``); ResultsError for a ``mismatch``, ``unreadable`` or unwritable folder. Built in the
+    staging area and swapped in (docs/reliability.md). ``on_state(state)`` before computing,
+    ``announce(line)`` when the task's kernel is compiled."""
     from coevo.experiment import run
     from coevo.results import tables  # numpy: only a job that runs writes tables
 

@@ -1,15 +1,7 @@
-"""The hot path's Python side: draw a batch's randomness, run the task's compiled kernel on it.
-
-[`evaluate`][] runs every trial of a generation in one call of the task's kernel
-([`coevo.kernel`][]), [`replay`][] one recorded episode of a finished agent. All randomness is
-drawn beforehand ([`draw_lifetimes`][]), so a lifetime is a pure function of its inputs: the
-same draws give the same numbers whatever the number of threads, and the same numbers as the
-plain implementation in [`coevo.reference`][]. [`prepare`][] compiles a task's kernel once,
-before any run's clock starts (later processes load it from the cache).
-
-Array shapes: T trials, E episodes, R robots, K stochastic-search candidates, n behaviours, P
-joint percepts, S steps.
-"""
+"""The hot path's Python side: all randomness drawn beforehand ([`draw_lifetimes`][]), then the
+task's compiled kernel ([`coevo.kernel`][]) on every trial of a generation ([`evaluate`][]) or one
+recorded episode ([`replay`][]); [`prepare`][] compiles it once. Shapes: T trials, E episodes, R
+robots, K candidates, n behaviours, P joint percepts, S steps."""
 
 from __future__ import annotations
 
@@ -135,15 +127,10 @@ def draw_lifetimes(
     candidates: int, *, learn: bool = True, exact: bool | None = None,
     epsilon: float | None = None, behaviour_epsilon: float = 0.0,
 ) -> Draws:  # fmt: skip
-    """Draw a batch's randomness, each kind from its own stream (common random numbers: the task's
-    draws do not depend on the search settings, nor the candidates on the task).
-
-    Draws a lifetime cannot use are skipped (zeros in their place): all but the task's with a
-    fixed structure, the candidates with the exact search (``exact=True``), the tie-breaks with
-    the stochastic one (``exact=False``), the exploration draws when ``epsilon=0``. Each kind
-    comes from its own stream, so skipping one changes no other number. ``None``: draw it.
-    ``behaviour_epsilon`` > 0: the exploration draws of learned behaviours (docs/method.md §10),
-    from the ``behaviours`` stream."""
+    """A batch's randomness, each kind from its own stream, so skipping the draws a lifetime cannot
+    use (zeros instead: all but the task's when not ``learn``, candidates when ``exact``, ties when
+    ``exact`` is False, exploration when ``epsilon`` is 0; None: draw it) changes no other number.
+    ``behaviour_epsilon`` > 0: learned behaviours' exploration draws (docs/method.md §10)."""
     shape = (trials, episodes, task.robots)
     n_structures = math.factorial(task.n)
     world = kernel_module(task).draw_world(rngs["world"], trials, episodes, params)
@@ -216,15 +203,10 @@ def evaluate(
     beta: float = 0.0,
     behaviour_epsilon: float = 0.0,
 ) -> Lifetimes:
-    """Run every trial's lifetime. ``masks`` (T, P): one behaviour set a trial; ``fixed``: the
-    structure (a row index of ``permutations(n)``; one, one a robot, or ``(T, R)``) used when
-    ``learn`` is False; ``prior`` (T, R, n, n): the robots' initial V (zeros when None); with
-    ``credit_window`` = w, each behaviour's rewards while controlling are summed over the last w
-    episodes. ``block``: trials a kernel block steps together (default: the task's); the numbers
-    depend neither on it nor on the number of threads. With ``q`` (T, R, n, W, 2), each robot's
-    initial behaviour tables, the behaviours are learned in the lifetime (docs/method.md §10; at
-    rate ``beta``, exploring with ``behaviour_epsilon`` from ``draws.beh_u``) and ``masks`` is
-    not read; their final tables are ``.q``."""
+    """Every trial's lifetime; ``masks`` (T, P) one behaviour set a trial, ``fixed`` the structure
+    (rows of ``permutations(n)``: one, one a robot, or (T, R)) when not ``learn``, ``prior`` the
+    initial V, ``credit_window`` w: rewards summed over the last w episodes. ``block`` and the
+    threads change no number. ``q`` (T, R, n, W, 2): learned behaviours (§10), not ``masks``."""
     from coevo.kernel import module_for
 
     T, E, R = draws.tie_u.shape
@@ -253,14 +235,10 @@ def evaluate(
 
 
 def replay(task: Task, params, mask: np.ndarray, structures, world: tuple, q=None) -> dict:
-    """One episode of a finished agent with frozen structures (no learning), recorded step by step.
-
-    ``mask`` (P,), or with learned behaviours ``q`` (R, n, W, 2) each robot's frozen tables
-    (greedy, eq 16), ``structures`` (R,) rows of ``permutations(n)``, ``world`` the task's draws of
-    one trial and one episode (each array of leading shape (1, 1)). Returns arrays over steps
-    0..S: ``trace`` (S+1, R, len(TRACE)), ``ctrl`` (S+1, R: at step k the layer that controlled,
-    -1 for none; -1 at step 0) and ``reward`` (S+1, R; 0 at step 0); plus ``episode_reward``.
-    """
+    """One recorded episode of a finished agent (``mask`` (P,) or frozen tables ``q`` (R, n, W, 2);
+    ``structures`` (R,); ``world``: one trial's draws, leading shape (1, 1)): ``trace`` (S+1, R,
+    len(TRACE)), ``ctrl`` (S+1, R: the controlling layer, -1 for none and at step 0), ``reward``
+    (S+1, R; 0 at step 0) and ``episode_reward``."""
     from coevo.kernel import module_for
 
     S, R, n = int(params.steps), task.robots, task.n
@@ -297,11 +275,9 @@ def set_threads(n: int | None) -> int:
 
 
 def prepare(task: Task, announce: Callable[[str], None] | None = None) -> float:
-    """Compile (or load from the cache) everything a run of ``task`` calls, before the run's
-    clock starts; returns the seconds it took. Processes that start at once compile once: the
-    first takes the task's compile lock, the others wait for it and load the cache.
-    ``announce(line)`` is called first when the kernel was not compiled here before
-    ([`coevo.kernel.is_compiled`][])."""
+    """Compile (or load) everything a run of ``task`` calls, before the run's clock starts; returns
+    the seconds. Processes that start at once compile once (the task's compile lock);
+    ``announce(line)`` first when it was not compiled here ([`coevo.kernel.is_compiled`][])."""
     from coevo import kernel
 
     started = time.perf_counter()

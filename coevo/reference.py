@@ -1,16 +1,7 @@
-"""A plain, scalar implementation of a trial's lifetime, written the way one first writes it from
-the paper: Python loops and lists, one robot at a time, every behaviour's perception read from the
-task's literal description, every equation as printed.
-
-The method's part (subsumption, Zero-Order learning, the structure search) is written here; the
-task's part comes from the task's *reference module* (``Task.reference``, e.g.
-[`coevo.tasks.lifting.reference`][]): ``reset(world, t, e, sim) -> state``,
-``behaviour_state(state, i, b, sim) -> int``, ``act(state, i, b, sim)`` and
-``advance(state, k, sim) -> rewards``. It shares nothing with the kernel in [`coevo.kernel`][]
-but the input draws and the order of the structures (``itertools.permutations``), so it serves as
-the tests' oracle (both must return identical numbers on the same draws) and as the benchmark's
-baseline.
-"""
+"""The method in plain, scalar Python (loops, one robot at a time, every equation as printed), over
+the task's reference module (``Task.reference``, e.g. [`coevo.tasks.lifting.reference`][]): the
+tests' oracle of the kernel ([`coevo.kernel`][]: identical numbers on the same draws) and the
+benchmark's baseline."""
 
 from __future__ import annotations
 
@@ -22,10 +13,7 @@ import numpy as np
 
 def structure_value(V: list[list[float]], structure) -> float:
     """Eq (8): the sum over layers of ``V[layer][behaviour in that layer]``."""
-    total = 0.0
-    for layer, b in enumerate(structure):
-        total += V[layer][b]
-    return total
+    return sum(V[layer][b] for layer, b in enumerate(structure))
 
 
 def choose(V, structures, candidates, tie_u, eps_u, eps_pick, epsilon, exact) -> int:

@@ -1,12 +1,6 @@
-"""Named, independent random streams derived from the run's seed (docs/method.md §7).
-
-Every stream is ``SeedSequence(seed, spawn_key=(stream, generation))``: it depends on the seed, its
-name and the generation only, never on which worker runs the job, nor on how much another stream
-consumed. Hence common random numbers: with one seed, all four cases see the same task draws
-(``world``: the lifting task's initial heights, the navigation task's layouts) and search candidates
-in every generation, and the evolving cases start from the same pools. (``world`` was called
-``heights`` before the task contract; the name does not enter the seed, its index does.)
-"""
+"""Named, independent random streams derived from the run's seed: ``SeedSequence(seed,
+spawn_key=(stream, generation))``, hence common random numbers (docs/method.md §7,
+docs/reproducibility.md)."""
 
 from __future__ import annotations
 

@@ -55,13 +55,9 @@ def keys(cls: type, prefix: str = "", instance: Any = None) -> list[Key]:
         if is_dataclass(value):
             out += keys(type(value), f"{name}.", value)
             continue
-        default = "(required)" if value is MISSING else format_value(_plain(value))
+        default = "(required)" if value is MISSING else format_value(value)
         out.append(Key(name, _type_name(hints.get(f.name)), default, help_of.get(f.name, "")))
     return out
-
-
-def _plain(value: Any) -> Any:
-    return str(value) if hasattr(value, "value") and isinstance(value, str) else value
 
 
 def _type_name(kind: Any) -> str:

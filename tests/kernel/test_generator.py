@@ -45,9 +45,9 @@ def sandbox(tmp_path, monkeypatch):
     monkeypatch.setattr(identity, "kernel_files", lambda task, text: [helper])
     monkeypatch.setattr(generator, "folder", lambda: out)
     monkeypatch.setattr(generator, "_modules", {})
-    identity._kernel_digest.cache_clear()  # each test a new process
+    identity.kernel_digest.cache_clear()  # each test a new process
     yield helper, out
-    identity._kernel_digest.cache_clear()
+    identity.kernel_digest.cache_clear()
 
 
 def test_an_edited_source_gives_a_new_kernel_and_the_old_one_is_pruned(sandbox, monkeypatch):
@@ -60,7 +60,7 @@ def test_an_edited_source_gives_a_new_kernel_and_the_old_one_is_pruned(sandbox, 
     (cached / f"{first}.evaluate-1.py311.nbi").write_text("index")
     (cached / f"{other}.evaluate-1.py311.nbi").write_text("index")
     monkeypatch.setattr(generator, "_modules", {})
-    identity._kernel_digest.cache_clear()  # a new process
+    identity.kernel_digest.cache_clear()  # a new process
     helper.write_text("X = 2\n")
     monkeypatch.setattr(generator, "PRUNE_AFTER", 0.0)  # the old one's last use is long past
     second = generator.module_for(lifting).__name__
@@ -78,7 +78,7 @@ def test_a_kernel_another_checkout_used_lately_is_kept(sandbox, monkeypatch):
     lifting = tasks.get("lifting")
     first = generator.module_for(lifting).__name__
     monkeypatch.setattr(generator, "_modules", {})
-    identity._kernel_digest.cache_clear()
+    identity.kernel_digest.cache_clear()
     helper.write_text("X = 2\n")  # the other checkout's sources
     second = generator.module_for(lifting).__name__
     assert {first, second} <= {p.stem for p in out.glob("coevo_kernel_lifting_*.py")}
