@@ -16,11 +16,9 @@ from coevo.lifetime import draw_lifetimes, evaluate
 
 def assess(cfg, task, mask, structures, alpha, prior_table, one: np.random.Generator,
            q=None) -> float:  # fmt: skip
-    """The mean trial fitness (eq 13) of one behaviour set (its percept ``mask``) on ``ga.assess``
-    fresh trials drawn from ``one`` (the generation's ``assess`` stream): with ``structures``
-    (one a robot) when the structure is not learned, else learning them from the generation's
-    start (``prior_table``, if any), as its trial did. With learned behaviours, ``q`` (R, n, W, 2):
-    the team's tables, frozen (docs/method.md §10), instead of ``mask``."""
+    """Mean trial fitness (eq 13) of one behaviour set (``mask``; or learned behaviours' frozen
+    tables ``q`` (R, n, W, 2), §10) on ``ga.assess`` trials drawn from ``one``: with ``structures``
+    (one a robot), or learning them from the generation's start (``prior_table``) as its trial."""
     g, st, sim = cfg.ga, cfg.structure, cfg.simulator
     rngs = dict.fromkeys(("world", "search", "ties", "explore"), one)  # in that order
     learn = st.mode == Mode.learned

@@ -1,8 +1,5 @@
-"""``coevo bench``: the figures behind coevo's speed claims, measured here and now, with targets.
-
-What each figure measures and how to read it: docs/performance.md. Each is the median of several
-repeats (``--repeats``); ratios come from measurements interleaved in one process.
-"""
+"""``coevo bench``: the figures behind coevo's speed claims, measured here and now, with targets
+(docs/performance.md): each the median of ``--repeats``, ratios measured interleaved."""
 
 from __future__ import annotations
 

@@ -83,11 +83,10 @@ def run(
     on_generation: Callable[[dict], None] | None = None,
     announce: Callable[[str], None] | None = None,
 ):
-    """Run one experiment; ``on_generation`` receives a small dict after every generation
-    (``generation``, ``generations``, ``fitness_mean``, ``fitness_best``, ``p_hard``, ``p_soft``,
-    ``seconds``, ``robot_steps_per_s``); the other statistics are computed once at the end. The
-    task's kernel is compiled (or loaded) first, outside the run's time (``announce(line)`` says
-    so when it compiles)."""
+    """Run one experiment; ``on_generation(row)`` after every generation (``generation``,
+    ``generations``, ``fitness_mean``, ``fitness_best``, ``p_hard``, ``p_soft``, ``seconds``,
+    ``robot_steps_per_s``). The kernel is compiled (or loaded) first, outside the run's time
+    (``announce(line)`` when it compiles)."""
     g, st, sim = cfg.ga, cfg.structure, cfg.simulator
     task = tasks.get(sim.name)
     compile_seconds = prepare(task, announce)

@@ -104,7 +104,7 @@ class _Memo:
 
 
 def _module_name(path: Path) -> str:
-    if not _within(path):
+    if PACKAGE not in path.parents:
         return path.stem
     parts = path.relative_to(PACKAGE).with_suffix("").parts
     parts = parts[:-1] if parts[-1] == "__init__" else parts
@@ -182,10 +182,6 @@ def code_digest(task_name: str) -> str:
         digest.update(f"{_label(path)}\0{entry['tree']}\0".encode())
     memo.save()
     return digest.hexdigest()[:12]
-
-
-def _within(path: Path) -> bool:
-    return PACKAGE in path.parents
 
 
 def _bytes_digest(files: Iterable[Path], digest=None):

@@ -48,13 +48,10 @@ def acts(activity, q, u, epsilon, i, b, s) -> bool:
 
 def lifetime(ref, sim, activity, world, t, draws, *, learn, fixed, epsilon, exact, alpha, V,
              window, q=None, beta=0.0, behaviour_epsilon=0.0):  # fmt: skip
-    """Trial ``t``. ``activity[b][s]`` is 1 where behaviour b acts in its state s; ``V`` the robots'
-    initial Zero-Order tables (changed in place). Returns the per-episode mean team reward, the
-    structure of each robot in each episode, and each behaviour's summed reward and robot-steps
-    while controlling from episode ``window`` on. With ``q`` (robot, behaviour, state, 2; changed
-    in place) the behaviours are learned instead (docs/method.md §10): a behaviour's value of
-    acting moves towards the reward where it controlled, its value of passing where it passed
-    and no layer above it acted."""
+    """Trial ``t`` (``activity[b][s]`` 1 where behaviour b acts; ``V`` and ``q`` changed in place):
+    each episode's mean team reward and each robot's structures, each behaviour's summed reward and
+    robot-steps while controlling from episode ``window`` on. With ``q`` (robot, behaviour, state,
+    2) the behaviours are learned (docs/method.md §10)."""
     n = len(activity) if q is None else len(q[0])
     structures = list(permutations(range(n)))
     episodes, robots = draws.tie_u.shape[1], draws.tie_u.shape[2]
