@@ -40,9 +40,8 @@ def run(
     on_generation: Callable[[dict], None] | None = None,
     on_state: Callable[[str], None] | None = None,
 ):
-    """``coevo run``: run one experiment (unless its folder is complete, or with ``force``) and
-    return its results. ``threads``: numba threads (0: all cores); ``on_generation(row)`` after
-    each generation, ``on_state(state)`` once the folder's state is known and work begins."""
+    """``coevo run``: one experiment (unless complete, or ``force``), its results returned;
+    ``threads`` (0: all); ``on_generation(row)`` each generation, ``on_state(state)`` first."""
     from coevo.job import execute
     from coevo.results.durable import check_writable
 

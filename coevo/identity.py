@@ -112,9 +112,8 @@ def _module_name(path: Path) -> str:
 
 
 def science_files(roots=(SCIENCE,), memo: _Memo | None = None) -> list[Path]:
-    """The modules ``roots`` (names) and every coevo module they import, directly or not (with
-    the packages' ``__init__`` files, which every import of a submodule runs, and the modules
-    their module-level code imports)."""
+    """The modules ``roots`` and every coevo module they import, directly or not (with the
+    packages' ``__init__`` files, which every import of a submodule runs)."""
     memo = memo or _Memo()
     seen: dict[str, Path] = {}
     todo = list(roots)

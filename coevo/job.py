@@ -72,9 +72,8 @@ class Done:
 
 
 def make_job(config: dict, overrides: Sequence[str], out: Path | str) -> Job:
-    """The job of a composed config. Keys that cannot change the run's numbers are folded to the
-    defaults of its case and task first ([`coevo.config.effective.fold`][]); the rest name the
-    folder's variant segment (the keys whose values differ from those defaults)."""
+    """The job of a composed config: folded to its case's and task's defaults first
+    ([`coevo.config.effective.fold`][]), the keys still differing name its variant segment."""
     reference = shared(config["case"], config["simulator"]["name"])
     config, notes = fold(config, reference)
     variant = layout.variant(config, reference)

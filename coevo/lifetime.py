@@ -107,9 +107,8 @@ def kernel_module(task: Task):
 
 
 def kernel_params(task: Task, params) -> tuple:
-    """The named tuple of constants the task's numba functions take: its kernel module's
-    ``params(P)``, else its ``Params`` named tuple filled from the parameters by field name, else
-    an empty tuple."""
+    """The constants the task's numba functions take: its kernel module's ``params(P)``, else its
+    ``Params`` named tuple filled from the parameters by field name, else ``()``."""
     module = kernel_module(task)
     if hasattr(module, "params"):
         return module.params(params)

@@ -23,8 +23,7 @@ def stream(seed: int, name: str, generation: int = 0) -> np.random.Generator:
 
 
 class Streams(dict):
-    """The streams of one generation by name, each made when first asked for (making a Generator
-    costs some 30 microseconds, and a run does not use every stream in every generation)."""
+    """The streams of one generation by name, each made when first asked for (30 µs each)."""
 
     def __init__(self, seed: int, generation: int):
         super().__init__()

@@ -68,9 +68,8 @@ BY_HELP = (
 
 @contextlib.contextmanager
 def interruptible() -> Iterator[list[int]]:
-    """Ctrl-C raises KeyboardInterrupt as usual and is remembered (the yielded list): one that
-    lands in a callback of numba's compiler, which swallows exceptions, still stops the run at
-    the end of the generation (check the list in the progress callback)."""
+    """Ctrl-C raises KeyboardInterrupt and is remembered (the yielded list), so one that numba's
+    compiler swallows still stops the run at the generation's end (the progress callback checks)."""
     hit: list[int] = []
 
     def handler(signum, frame):
@@ -96,9 +95,8 @@ def interruptible() -> Iterator[list[int]]:
 
 @contextlib.contextmanager
 def progress(quiet: bool, fields: str = "") -> Iterator[Any]:
-    """The commands' one progress display (rich's ``Progress``, on stderr; nothing when quiet): a
-    bar per task with its count, ``fields`` (a format string of the task's values, as rich writes
-    them: ``"mean {task.fields[mean]:+.3f}"``), the time left and the time spent."""
+    """The commands' one progress display (rich's ``Progress`` on stderr, none when quiet): a bar a
+    task, its count, ``fields`` (rich's format: ``"mean {task.fields[mean]:+.3f}"``) and times."""
     from rich import progress as rich
 
     columns = [rich.TextColumn("[bold]{task.description}"), rich.BarColumn()]
