@@ -1,11 +1,7 @@
-"""What the commands do, callable from Python: ``coevo.run``, ``coevo.sweep``, ``coevo.load``.
-
-They take the overrides and options of ``coevo run`` and ``coevo sweep``, make the same decisions
-about complete, stale and damaged runs, and return what [`load`][] gives for their runs (a
-[`Results`][coevo.analysis.load.Results]). Errors are raised as
-[`CoevoError`][coevo.errors.CoevoError] subclasses; runs of a sweep that fail raise
-[`RunsFailed`][coevo.errors.RunsFailed] once the others are done. Examples: docs/reference/api.md.
-"""
+"""What the commands do, callable from Python: ``coevo.run``, ``coevo.sweep``, ``coevo.load``, with
+the same decisions about complete, stale and damaged runs; they return a
+[`Results`][coevo.analysis.load.Results] and raise [`CoevoError`][coevo.errors.CoevoError]
+subclasses. Examples: docs/reference/api.md."""
 
 from __future__ import annotations
 
@@ -44,9 +40,8 @@ def run(
     on_generation: Callable[[dict], None] | None = None,
     on_state: Callable[[str], None] | None = None,
 ):
-    """``coevo run``: run one experiment (unless its folder is complete, or with ``force``) and
-    return its results. ``threads``: numba threads (0: all cores); ``on_generation(row)`` after
-    each generation, ``on_state(state)`` once the folder's state is known and work begins."""
+    """``coevo run``: one experiment (unless complete, or ``force``), its results returned;
+    ``threads`` (0: all); ``on_generation(row)`` each generation, ``on_state(state)`` first."""
     from coevo.job import execute
     from coevo.results.durable import check_writable
 

@@ -1,16 +1,7 @@
-"""A plain, scalar implementation of a trial's lifetime, written the way one first writes it from
-the paper: Python loops and lists, one robot at a time, every behaviour's perception read from the
-task's literal description, every equation as printed.
-
-The method's part (subsumption, Zero-Order learning, the structure search) is written here; the
-task's part comes from the task's *reference module* (``Task.reference``, e.g.
-[`coevo.tasks.lifting.reference`][]): ``reset(world, t, e, sim) -> state``,
-``behaviour_state(state, i, b, sim) -> int``, ``act(state, i, b, sim)`` and
-``advance(state, k, sim) -> rewards``. It shares nothing with the kernel in [`coevo.kernel`][]
-but the input draws and the order of the structures (``itertools.permutations``), so it serves as
-the tests' oracle (both must return identical numbers on the same draws) and as the benchmark's
-baseline.
-"""
+"""The method in plain, scalar Python (loops, one robot at a time, every equation as printed), over
+the task's reference module (``Task.reference``, e.g. [`coevo.tasks.lifting.reference`][]): the
+tests' oracle of the kernel ([`coevo.kernel`][]: identical numbers on the same draws) and the
+benchmark's baseline."""
 
 from __future__ import annotations
 
@@ -22,10 +13,7 @@ import numpy as np
 
 def structure_value(V: list[list[float]], structure) -> float:
     """Eq (8): the sum over layers of ``V[layer][behaviour in that layer]``."""
-    total = 0.0
-    for layer, b in enumerate(structure):
-        total += V[layer][b]
-    return total
+    return sum(V[layer][b] for layer, b in enumerate(structure))
 
 
 def choose(V, structures, candidates, tie_u, eps_u, eps_pick, epsilon, exact) -> int:
@@ -60,13 +48,10 @@ def acts(activity, q, u, epsilon, i, b, s) -> bool:
 
 def lifetime(ref, sim, activity, world, t, draws, *, learn, fixed, epsilon, exact, alpha, V,
              window, q=None, beta=0.0, behaviour_epsilon=0.0):  # fmt: skip
-    """Trial ``t``. ``activity[b][s]`` is 1 where behaviour b acts in its state s; ``V`` the robots'
-    initial Zero-Order tables (changed in place). Returns the per-episode mean team reward, the
-    structure of each robot in each episode, and each behaviour's summed reward and robot-steps
-    while controlling from episode ``window`` on. With ``q`` (robot, behaviour, state, 2; changed
-    in place) the behaviours are learned instead (docs/method.md §10): a behaviour's value of
-    acting moves towards the reward where it controlled, its value of passing where it passed
-    and no layer above it acted."""
+    """Trial ``t`` (``activity[b][s]`` 1 where behaviour b acts; ``V`` and ``q`` changed in place):
+    each episode's mean team reward and each robot's structures, each behaviour's summed reward and
+    robot-steps while controlling from episode ``window`` on. With ``q`` (robot, behaviour, state,
+    2) the behaviours are learned (docs/method.md §10)."""
     n = len(activity) if q is None else len(q[0])
     structures = list(permutations(range(n)))
     episodes, robots = draws.tie_u.shape[1], draws.tie_u.shape[2]
