@@ -36,8 +36,7 @@ def lifetime_credit(
 
 
 def optimistic_fitness(members: np.ndarray, trial_fit: np.ndarray, population: int) -> np.ndarray:
-    """``ga.credit=optimistic``: the best fitness of the trials each individual joined, not the
-    mean (else as eq 14)."""
+    """``ga.credit=optimistic``: eq 14 with the best fitness of the trials joined, not the mean."""
     fitness = np.full(population, -np.inf)
     np.maximum.at(fitness, members, np.asarray(trial_fit, dtype=np.float64))
     joined = np.isfinite(fitness)

@@ -19,9 +19,7 @@ def draw_sets(
     return np.repeat(one, kinds, axis=1)
 
 
-def set_fitness(members: np.ndarray, trial_fit: np.ndarray, population: int) -> np.ndarray:
-    """Eq (14) for whole sets (``members`` (T,): the set of each trial)."""
-    return share_fitness(members, trial_fit, population)
+set_fitness = share_fitness  # eq (14) for whole sets (members (T,): the set of each trial)
 
 
 def breed_sets(
@@ -31,10 +29,9 @@ def breed_sets(
     ops: Operators,
     chosen: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> list[np.ndarray]:
-    """The next generation of the one pool of sets (docs/method.md §8): the rules of
-    [`breed`][coevo.evolution.pools.breed], one crossover draw a child, eqs (17-19) on each table.
-    ``chosen``: the [`selection`][coevo.evolution.structures.selection] already drawn from ``rng``,
-    so that an evolved structure, part of the set, is bred from the same parents."""
+    """The next generation of the one pool of sets (docs/method.md §8): eqs (17-19) on each table,
+    one crossover draw a child; ``chosen``: a [`selection`][coevo.evolution.structures.selection]
+    already drawn (an evolved structure of the set is bred from the same parents)."""
     population = pools[0].shape[0]
     n = population - ops.elites
     if chosen is None:
@@ -50,9 +47,7 @@ def breed_sets(
         q1, q2 = pool[parent1], pool[parent2]
         child = np.where(cross[:, None, None], alpha * q1 + (1.0 - alpha) * q2, q1)  # eq (19)
         child = np.where(hard[:, None, None], fresh, child)  # eq (17)
-        norm = np.sqrt(np.sum(child * child, axis=(1, 2)))[:, None, None]
-        child = np.where(
-            soft[:, None, None], child + noise * (ops.soft_scale * norm), child
-        )  # (18)
+        sigma = ops.soft_scale * np.sqrt(np.sum(child * child, axis=(1, 2)))[:, None, None]
+        child = np.where(soft[:, None, None], child + noise * sigma, child)  # eq (18)
         out.append(np.concatenate([pool[order[: ops.elites]], child]))
     return out

@@ -3,7 +3,7 @@ one file (numba caches a function with the code it calls from its own file only)
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import astuple, dataclass
 
 import numpy as np
 from numba import njit
@@ -52,17 +52,9 @@ def breed(
     """The next generation of one pool (docs/method.md §5): elites, roulette, eq (19), then eq (17)
     or else eq (18). All draws are taken whatever the rates, so the streams do not shift when a
     rate changes; the tests hold it to a plain NumPy version (tests/oracles.py), to the bit."""
-    return _breed(
-        np.ascontiguousarray(pool, dtype=np.float64),
-        np.ascontiguousarray(fitness, dtype=np.float64),
-        rng,
-        int(ops.elites),
-        float(ops.p_crossover),
-        float(ops.p_hard),
-        float(ops.p_soft),
-        float(ops.soft_scale),
-        float(ops.init_sigma),
-    )
+    pool, fitness = (np.ascontiguousarray(a, dtype=np.float64) for a in (pool, fitness))
+    rates = (float(v) for v in astuple(ops)[1:])  # p_crossover .. init_sigma, in _breed's order
+    return _breed(pool, fitness, rng, int(ops.elites), *rates)
 
 
 @njit(cache=True)

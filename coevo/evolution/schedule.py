@@ -7,8 +7,7 @@ from collections.abc import Sequence
 
 
 def fitness_derivative(fbar: Sequence[float], m: int, l1: int, l2: int) -> float:
-    """Eq (26) at generation m >= L2 + 1 (docs/method.md §5; ``fbar[k - 1]``: the mean trial
-    fitness of generation k)."""
+    """Eq (26) at generation m >= L2 + 1 (docs/method.md §5; ``fbar[k - 1]``: generation k's)."""
     if m < l2 + 1:
         raise ValueError(f"eq (26) needs m >= L2 + 1 = {l2 + 1}, got m = {m}")
     recent = sum(fbar[k - 1] for k in range(m - l1, m + 1))

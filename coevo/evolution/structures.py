@@ -24,9 +24,8 @@ def draw_structures(
     rng: np.random.Generator, pool: np.ndarray | None, members: np.ndarray, trials: int,
     sampling: str, method: str | None,
 ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
-    """Each trial's structure individual ``(trials,)`` and structure ``(trials, n)``: drawn from the
-    pool (``esp``; the hand behaviours: ``method`` None), the set's own (``joint``), or fresh
-    (``random``)."""
+    """Each trial's structure individual ``(trials,)`` and structure ``(trials, n)``: from the pool
+    (``esp``; hand behaviours: ``method`` None), the set's own (``joint``) or fresh (``random``)."""
     if method == "random":
         return np.arange(trials), random_structures(rng, trials, members.shape[1])
     if method == "joint":
