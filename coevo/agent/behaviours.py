@@ -21,8 +21,7 @@ def activity_to_q(activity: np.ndarray) -> np.ndarray:
 
 
 def hand_q_tables(hand: np.ndarray, states: tuple[int, ...]) -> list[np.ndarray]:
-    """A task's hand-designed behaviours ``(n, max states)`` as one Q-table per kind,
-    shapes ``(states_b, 2)``."""
+    """A task's hand-designed behaviours ``(n, max states)`` as Q-tables ``(states_b, 2)``."""
     return [activity_to_q(hand[b, :s]) for b, s in enumerate(states)]
 
 
@@ -37,8 +36,7 @@ def stack_activity(tables: list[np.ndarray], width: int | None = None) -> np.nda
 
 def percept_masks(activity: np.ndarray, state_of_percept: np.ndarray) -> np.ndarray:
     """Bit masks of active behaviours per joint percept, ``(T, n, width)`` -> ``(T, percepts)``:
-    bit ``b`` of ``mask[t, p]`` is behaviour b's activity in its state ``state_of_percept[b, p]``.
-    """
+    bit ``b`` of ``mask[t, p]`` is behaviour b's activity in state ``state_of_percept[b, p]``."""
     activity = np.asarray(activity, dtype=np.uint8)
     state_of_percept = np.asarray(state_of_percept, dtype=np.intp)
     n = state_of_percept.shape[0]

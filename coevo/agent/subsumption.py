@@ -7,6 +7,8 @@ from functools import cache
 
 import numpy as np
 
+from coevo.agent.structure import permutations
+
 
 def subsumption_controller(mask: int, structure) -> int:
     """The controlling layer for an activity bit mask: the first (highest) active layer, or -1."""
@@ -20,8 +22,6 @@ def subsumption_controller(mask: int, structure) -> int:
 def controller_codes(n: int) -> np.ndarray:
     """Every structure's subsumption table, ``(n!, 2**n)`` int8, read-only: ``codes[p, mask]`` is
     ``layer * 16 + behaviour`` of the controlling layer, or -1 when none is active."""
-    from coevo.agent.structure import permutations
-
     perms = permutations(n)
     codes = np.full((perms.shape[0], 1 << n), -1, dtype=np.int8)
     for p, structure in enumerate(perms):

@@ -8,10 +8,15 @@ import contextlib
 import importlib.util
 import json
 import os
+import platform
 import sys
 import time
+from importlib.metadata import version
 from pathlib import Path
 from types import ModuleType
+
+from coevo import cache
+from coevo.identity import kernel_digest
 
 TEMPLATE = Path(__file__).resolve().with_name("lifetime.tmpl.py")
 TASK_LINE = "import coevo_task_kernel as task  # coevo:task"
@@ -30,14 +35,10 @@ def text(task) -> str:
 def name_of(task) -> str:
     """``coevo_kernel_<task>_<digest>``: the digest of its text and of every file it compiles
     ([`coevo.identity.kernel_digest`][])."""
-    from coevo.identity import kernel_digest
-
     return f"coevo_kernel_{task.name}_{kernel_digest(task, text(task))}"
 
 
 def folder() -> Path:
-    from coevo import cache
-
     return cache.folder("kernels")
 
 
@@ -69,17 +70,15 @@ def _last_use(stem: str) -> float:
     return max(times, default=0.0)
 
 
-def prune(task, keep: str, after: float | None = None) -> list[Path]:
+def prune(task, keep: str) -> list[Path]:
     """Remove, and return, the files of the task's generated modules other than ``keep`` unused for
-    ``after`` seconds (default [`PRUNE_AFTER`][]), their compiled code included (in
-    ``__pycache__`` or below ``NUMBA_CACHE_DIR``)."""
-    after = PRUNE_AFTER if after is None else after
+    [`PRUNE_AFTER`][], their compiled code included (in ``__pycache__`` or ``NUMBA_CACHE_DIR``)."""
     head = f"coevo_kernel_{task.name}_"
     old = {
         p.stem for p in folder().glob(f"{head}*.*") if p.stem != keep and len(p.stem) == len(keep)
     }
     now = time.time()
-    old = {stem for stem in old if now - _last_use(stem) >= after}
+    old = {stem for stem in old if now - _last_use(stem) >= PRUNE_AFTER}
     places = [folder()]
     if os.environ.get("NUMBA_CACHE_DIR"):
         places.append(Path(os.environ["NUMBA_CACHE_DIR"]))
@@ -97,9 +96,6 @@ def prune(task, keep: str, after: float | None = None) -> list[Path]:
 
 def _stamp() -> str:
     """What, besides the sources, decides whether numba can load a compiled kernel."""
-    import platform
-    from importlib.metadata import version
-
     return json.dumps(
         [version("numba"), sys.version, platform.machine(),
          os.environ.get("NUMBA_CPU_NAME", ""), os.environ.get("NUMBA_CACHE_DIR", "")]
@@ -129,8 +125,7 @@ def _write_once(path: Path, source: str) -> None:
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     tmp.write_text(source)
     try:
-        os.link(tmp, path)
-    except FileExistsError:
-        pass
+        with contextlib.suppress(FileExistsError):
+            os.link(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)

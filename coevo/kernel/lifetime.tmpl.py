@@ -1,8 +1,6 @@
-"""The lifetime kernel (Table 1's inner loop), written once for every task: a template, not a
-module; [`coevo.kernel`][] writes a copy per task naming its kernel module in the ``coevo:task``
-line. Inputs and outputs: [`coevo.lifetime.Inputs`][], [`coevo.lifetime.Outputs`][]; how and why
-it is written so: docs/performance.md. Shapes: T trials, E episodes, R robots, K candidates, n
-behaviours, P joint percepts, S steps, B trials in a block."""
+"""The lifetime kernel (Table 1's inner loop) of every task, a template: [`coevo.kernel`][] writes
+a copy per task. Inputs, outputs and shapes: [`coevo.lifetime`][]; why it is written so:
+docs/performance.md; B: the trials of a block."""
 
 from __future__ import annotations
 

@@ -4,9 +4,8 @@
 
 from __future__ import annotations
 
-import importlib
 import importlib.util
-from importlib.metadata import entry_points
+from importlib.metadata import EntryPoint, entry_points
 from pathlib import Path
 
 from coevo.errors import TaskError
@@ -18,11 +17,6 @@ BUILTIN = {
 }
 ENTRY_POINTS = "coevo.tasks"
 _registered: dict[str, Task] = {}
-
-
-def _load(target: str) -> Task:
-    module, _, attr = target.partition(":")
-    return getattr(importlib.import_module(module), attr)
 
 
 def _entry_points() -> dict:
@@ -42,7 +36,8 @@ def get(name: str) -> Task:
     if name not in BUILTIN and name not in found:
         raise TaskError(f"simulator.name={name} is unknown; choose one of: {', '.join(names())}")
     try:
-        task = _load(BUILTIN[name]) if name in BUILTIN else found[name].load()
+        builtin = EntryPoint(name, BUILTIN[name], ENTRY_POINTS) if name in BUILTIN else None
+        task = (builtin or found[name]).load()
     except Exception as exc:  # a broken plug-in: say which, in one line
         raise TaskError(f"task '{name}' cannot be loaded: {type(exc).__name__}: {exc}") from None
     if not isinstance(task, Task) or task.name != name:
@@ -61,8 +56,7 @@ def register(task: Task) -> Task:
 
 
 def source_folders() -> list[Path]:
-    """The folder of every task from outside coevo (plug-ins, registered by hand), found without
-    importing them."""
+    """The folder of every task from outside coevo (plug-ins, registered), without importing it."""
     modules = [ep.value.partition(":")[0] for ep in _entry_points().values()]
     modules += [t.params.__module__ for t in _registered.values()]
     folders = set()

@@ -1,6 +1,5 @@
-"""``coevo tasks --check``: a task's description, its modules against the contract's protocols,
-then its kernel on a small batch in the four cases against its plain reference; each problem is
-one line saying where, and by how much."""
+"""``coevo tasks --check``: a task's description, its modules against the contract, then its kernel
+on a small batch in four cases against its reference; each problem one line: where, how much."""
 
 from __future__ import annotations
 
@@ -66,9 +65,7 @@ def check_task(task: Task, trials: int = 3, episodes: int = 3, seed: int = 0) ->
     problems += protocol_problems(kernel, KernelModule, "kernel")
     if reference_module is not None:
         problems += protocol_problems(reference_module, ReferenceModule, "reference")
-    if problems:
-        return problems
-    return _run_checks(task, reference_module is not None, trials, episodes, seed)
+    return problems or _run_checks(task, reference_module is not None, trials, episodes, seed)
 
 
 def _run_checks(task: Task, has_reference: bool, trials: int, episodes: int, seed: int):

@@ -131,11 +131,10 @@ def check_ranges(*rules: tuple[bool, str, Any, str]) -> None:
             raise ValueError(f"simulator.{key}={value} is out of range: {allowed}")
 
 
-def conformance(task: Task, params: Any | None = None) -> list[str]:
-    """What is wrong with a task's description (empty when nothing), checked before coevo runs
-    it."""
+def conformance(task: Task) -> list[str]:
+    """What is wrong with a task's description (empty when nothing), checked before a run."""
     problems = []
-    p = params if params is not None else task.params()
+    p = task.params()
     n = task.n
     if not 2 <= n <= MAX_BEHAVIOURS:
         problems.append(f"needs 2 to {MAX_BEHAVIOURS} behaviours, has {n}")

@@ -1,12 +1,7 @@
-"""The paper's task (Section IV, Tables 2-5; settled in docs/method.md §1-2): three robots lift a
-bulky object to a goal height, keeping it level. This is its description;
-[`coevo.tasks.lifting.kernel`][] has its numba functions. A robot's joint percept is
-
-    percept = ((bucket(v) * 2 + [z >= z_goal]) * 3 + rank) * 2 + [tau > tau0]
-
-with Table 4's velocity ``bucket`` (0 for v <= 0 .. v_max for v >= v_max) and ``rank`` 0 (lowest)
-.. 2 (highest), ties by robot index: 72 percepts at v_max = 5.
-"""
+"""The paper's task (Section IV, Tables 2-5; docs/method.md §1-2), its description; the numba
+functions are in [`coevo.tasks.lifting.kernel`][]. A joint percept is ``((bucket(v) * 2 + [z >=
+z_goal]) * 3 + rank) * 2 + [tau > tau0]``, Table 4's velocity ``bucket`` 0 (v <= 0) .. v_max,
+``rank`` 0 (lowest) .. 2, ties by robot index: 72 percepts at v_max = 5."""
 
 from __future__ import annotations
 
@@ -91,8 +86,7 @@ def state_of_percept(p: LiftingConf) -> np.ndarray:
 
 
 def hand_activity(p: LiftingConf) -> np.ndarray:
-    """The hand-designed behaviours of Table 2 as activity tables, ``(5, max states)``, 0/1
-    (docs/method.md §2)."""
+    """Table 2's hand-designed behaviours as 0/1 activity tables ``(5, max states)``."""
     import numpy as np
 
     act = np.zeros((5, max(states(p))), dtype=np.uint8)

@@ -37,10 +37,9 @@ def trajectory_figure(
     frame: pd.DataFrame, config: dict, structures: list[list[str]] | None, title: str
 ) -> Figure:
     """Fig. 4: one episode of a champion (``frame``: its ``trajectory.parquet``): each robot's
-    height with ``simulator.z_goal`` (gids ``z:<robot>``, ``z_goal``), the tilt with
-    ``simulator.tau0`` (``tilt``, ``tau0``), and a strip a robot coloured by its controlling
-    behaviour (``controlling``: codes in hand order, ``n`` for none) with each robot's
-    ``structures`` at its right (``structures``)."""
+    height with ``simulator.z_goal`` (gids ``z:<robot>``, ``z_goal``), the tilt with ``tau0``
+    (``tilt``, ``tau0``), a strip a robot coloured by its controlling behaviour (``controlling``,
+    codes in hand order, ``n``: none) and each robot's ``structures`` at its right (same gid)."""
     from matplotlib.colors import BoundaryNorm, ListedColormap
     from matplotlib.patches import Patch
 
@@ -66,9 +65,8 @@ def trajectory_figure(
     ax_z.legend(loc="lower right", fontsize="small")
     ax_z.grid(alpha=0.3)
     ax_t.plot(steps, tilt, color="0.2", linewidth=1.8, gid="tilt", label="tilt")
-    ax_t.axhline(
-        tau0, color="tab:red", linestyle=":", linewidth=1.5, gid="tau0", label=f"τ0 = {tau0:g}°"
-    )
+    threshold = f"τ0 = {tau0:g}°"
+    ax_t.axhline(tau0, color="tab:red", linestyle=":", linewidth=1.5, gid="tau0", label=threshold)
     ax_t.set_ylabel("tilt τ (degrees)")
     ax_t.legend(loc="upper right", fontsize="small")
     ax_t.grid(alpha=0.3)

@@ -1,9 +1,6 @@
 """The lifting task's numba functions (the kernel half of [`coevo.tasks.lifting`][]) on a block of
-trials, batch-last: the state is heights ``z`` (3, B), integer velocities ``v`` (3, B) and the
-slope ``g = tan(tau) = |grad z|`` (B,). Loops over trials index 1-D rows (``z0 = z[0]``), which
-LLVM vectorises (``z[i, b]``: half the speed); tilts are compared through their tangents, exactly
-(docs/performance.md); ``error_model="numpy"`` keeps the loops free of exits (no division here
-can be by zero)."""
+trials, batch-last: heights ``z`` (3, B), integer velocities ``v`` (3, B), slope ``g = tan(tau)``
+(B,). How and why they are written so: docs/performance.md."""
 
 from __future__ import annotations
 

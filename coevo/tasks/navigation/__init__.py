@@ -1,5 +1,4 @@
-"""The paper's introductory example as a test bed (settled in docs/tasks/navigation.md): robots
-navigate a grid arena with walls and obstacles to a goal. This is its description;
+"""The paper's introductory example as a test bed (docs/tasks/navigation.md), its description;
 [`coevo.tasks.navigation.kernel`][] has its numba functions, [`coevo.tasks.navigation.reference`][]
 its plain version."""
 

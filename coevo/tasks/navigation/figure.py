@@ -33,10 +33,6 @@ def layout(config: dict):
     return grid[0, 0], (int(goal[0, 0, 0]), int(goal[0, 0, 1])), start[0, 0]
 
 
-def _colour(name: str) -> str:
-    return TASK.colour(name) if name in TASK.behaviours else NONE_COLOUR
-
-
 def trajectory_figure(
     frame: pd.DataFrame, config: dict, structures: list[list[str]] | None, title: str
 ) -> Figure:
@@ -59,7 +55,8 @@ def trajectory_figure(
             ax.plot(gx, gy, marker="*", markersize=18, color="gold", markeredgecolor="black")
         controlling = path["controlling"].to_numpy()
         for k in range(1, len(path)):
-            colour = _colour(controlling[k])
+            name = controlling[k]
+            colour = TASK.colour(name) if name in TASK.behaviours else NONE_COLOUR
             if (x[k], y[k]) != (x[k - 1], y[k - 1]):
                 ax.plot(x[k - 1 : k + 1], y[k - 1 : k + 1], color=colour, lw=2.5)
             elif heading[k] != heading[k - 1]:

@@ -1,7 +1,6 @@
 """The navigation task's numba functions (the kernel half of [`coevo.tasks.navigation`][]) on a
-block of trials, batch-last, and the layouts of its ``draw_world``. The state is ``(x, y, heading,
-distance)``, each (3, B) int64; ``world`` is ``(grid, goal, start)``, ``grid[t, e, y, x]`` 1 for a
-wall or an obstacle."""
+block of trials, batch-last: the state is ``(x, y, heading, distance)``, each (3, B) int64;
+``world`` is ``(grid, goal, start)`` of [`draw_world`][]."""
 
 from __future__ import annotations
 
@@ -92,12 +91,8 @@ def goal_direction(ox: int, oy: int, heading: int) -> int:
 
 @njit(cache=True)
 def new_state(block: int):
-    return (
-        np.empty((R, block), np.int64),
-        np.empty((R, block), np.int64),
-        np.empty((R, block), np.int64),
-        np.empty((R, block), np.int64),
-    )
+    x = np.empty((R, block), np.int64)
+    return x, x.copy(), x.copy(), x.copy()
 
 
 @njit(cache=True)
@@ -116,8 +111,7 @@ def reset(state, world, t0, e, p) -> None:
 
 @njit(cache=True)
 def perceive(state, world, t0, e, p, out) -> None:
-    """Each robot's joint percept (docs/tasks/navigation.md §2), from the state after the previous
-    step."""
+    """Each robot's joint percept (docs/tasks/navigation.md §2) after the last step."""
     x, y, heading, distance = state
     grid, goal, _ = world
     for b in range(x.shape[1]):
@@ -164,20 +158,16 @@ def step(state, world, t0, e, k, p, behaviour, reward) -> None:
 @njit(cache=True)
 def record(state, b, out) -> None:
     """Trial ``b``'s trace values (x, y, heading, distance) of every robot, ``out`` (3, 4)."""
-    x, y, heading, distance = state
     for i in range(R):
-        out[i, 0] = x[i, b]
-        out[i, 1] = y[i, b]
-        out[i, 2] = heading[i, b]
-        out[i, 3] = distance[i, b]
+        for c, values in enumerate(state):
+            out[i, c] = values[i, b]
 
 
 @njit(cache=True)
 def build_layouts(segments, goal_u, start_u, size, max_length, min_distance):
-    """Layouts from uniform draws (docs/tasks/navigation.md §1): ``segments`` (n, S, 4) obstacle
-    segments (x, y, length, orientation), ``goal_u`` (n,) the goal, ``start_u`` (n, R, 2) each
-    robot's start and heading. Returns grid (n, size+2, size+2) uint8, goal (n, 2) and start
-    (n, R, 3) int64."""
+    """Layouts from uniform draws (docs/tasks/navigation.md §1): ``segments`` (n, S, 4) as (x, y,
+    length, orientation), ``goal_u`` (n,), ``start_u`` (n, R, 2) each robot's start and heading;
+    the arrays of [`draw_world`][] with a leading n."""
     n = segments.shape[0]
     g = size + 2
     grid = np.zeros((n, g, g), np.uint8)
