@@ -1,5 +1,4 @@
-"""How the optimum is searched (docs/optimum.md): the procedure's options, its stages and their
-random streams."""
+"""How the optimum is searched (docs/optimum.md): options, stages and their random streams."""
 
 from __future__ import annotations
 
@@ -21,8 +20,7 @@ ProgressFn = Callable[[str, int, int], None]  # (stage, done, total)
 
 @dataclass
 class Procedure:
-    """How the optimum is searched; ``None`` picks the default of the structure mode
-    (fixed / learned)."""
+    """How the optimum is searched; ``None``: the structure mode's default (fixed / learned)."""
 
     screen_trials: int | None = None  # 8 / 1
     refine: int = 4096  # classes kept after the screen

@@ -11,6 +11,7 @@ from numba import njit, prange
 
 from coevo import tasks
 from coevo.agent.structure import alpha_schedule, permutations, structure_index
+from coevo.agent.subsumption import controller_codes
 from coevo.config.schema import Config, Mode, Search
 from coevo.errors import ConfigError
 from coevo.optimum.procedure import Procedure, ProgressFn, stage_streams
@@ -34,7 +35,6 @@ class Context:
     candidates: int
     alpha: np.ndarray
     fixed: int
-    order: np.ndarray  # the fixed structure's behaviours, highest first
     robot_steps: int = 0
     kernel_seconds: float = 0.0
 
@@ -50,7 +50,6 @@ def context(cfg: Config) -> Context:
     states = tuple(int(s) for s in task.states(sim))
     bits = sum(states)
     learned = st.mode == Mode.learned
-    order = np.array(task.index(st.order), dtype=np.int64)
     return Context(
         cfg=cfg,
         task=task,
@@ -63,8 +62,7 @@ def context(cfg: Config) -> Context:
         episodes=g.episodes if learned else g.fitness_episodes,
         candidates=st.candidates if learned and st.search == Search.stochastic else 1,
         alpha=alpha_schedule(st.alpha0, st.alpha_decay, g.episodes if learned else 1),
-        fixed=structure_index(order, permutations(task.n)),
-        order=order,
+        fixed=structure_index(task.index(st.order), permutations(task.n)),
     )
 
 
@@ -109,10 +107,8 @@ def phenotypes(ctx: Context, packed: np.ndarray) -> np.ndarray:
     masks = set_masks(ctx, packed)
     if ctx.learned:
         return masks
-    table = np.full(1 << ctx.task.n, -1, dtype=np.int8)
-    for m in range(1, 1 << ctx.task.n):
-        table[m] = next(b for b in ctx.order if (m >> b) & 1)
-    return table[masks]
+    codes = controller_codes(ctx.task.n)[ctx.fixed]  # layer * 16 + behaviour, or -1
+    return np.where(codes < 0, -1, codes & 15).astype(np.int8)[masks]
 
 
 def hash_rows(rows: np.ndarray) -> np.ndarray:
@@ -124,8 +120,7 @@ def hash_rows(rows: np.ndarray) -> np.ndarray:
 
 
 def group(keys: np.ndarray):
-    """Classes of equal keys ``(N, 2)``: (first member, class of every row, size) with classes
-    in the order of their first member."""
+    """Classes of equal keys ``(N, 2)``: (first member, class of every row, size), in order."""
     order = np.lexsort((keys[:, 1], keys[:, 0]))
     k = keys[order]
     starts = np.ones(len(order), dtype=bool)
@@ -141,10 +136,8 @@ def group(keys: np.ndarray):
 
 
 def enumerate_sets(ctx: Context, proc: Procedure, seed: int, progress: ProgressFn | None):
-    """The searched sets, grouped into classes of equal phenotype.
-
-    Returns (class representatives, packed ``(K, nbytes)``; sets per class ``(K,)``; searched
-    sets; exhaustive?)."""
+    """The searched sets in classes of equal phenotype: (class representatives, packed ``(K,
+    nbytes)``; sets per class ``(K,)``; searched sets; exhaustive?)."""
     total = 2**ctx.bits
     exhaustive = total <= proc.exhaustive_limit
     n_sets = total if exhaustive else proc.sample

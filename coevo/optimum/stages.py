@@ -56,10 +56,10 @@ def _run(ctx: Context, masks: np.ndarray, draws: Draws) -> np.ndarray:
     return trial_fitness(life.episode_reward, ctx.cfg.ga.fitness_episodes)
 
 
-def _common(ctx, packed, draws: Draws, stage: str, progress, keep_trials: bool = False):
-    """Every set on the same lifetimes ``draws`` (S trials): the mean fitness of each set
+def _common(ctx, packed, seed: int, stage: str, S: int, progress, keep_trials: bool = False):
+    """Every set on the same S lifetimes of the stage's streams: the mean fitness of each set
     ``(C,)`` and, with ``keep_trials``, every trial's ``(C, S)``."""
-    S, C = draws.tie_u.shape[0], packed.shape[0]
+    draws, C = _draws(ctx, stage_streams(seed, stage), S), packed.shape[0]
     per_call = max(1, DRAW_BYTES // (_bytes_per_trial(draws) * S))  # sets a kernel call
     tiled = _tile(draws, min(per_call, C))
     means = np.empty(C)
@@ -88,10 +88,8 @@ def _confirm(ctx, packed: np.ndarray, proc: Procedure, seed: int, progress, pilo
     done = 0
     while True:
         size = min(batch, proc.max_trials - done)
-        draws = _draws(ctx, rngs, size)
-        both = _tile(draws, 2)
-        fit = _run(ctx, np.repeat(masks, size, axis=0), both).reshape(2, size)
-        chunks.append(fit)
+        both = _tile(_draws(ctx, rngs, size), 2)
+        chunks.append(_run(ctx, np.repeat(masks, size, axis=0), both).reshape(2, size))
         done += size
         trials = np.concatenate(chunks, axis=1)
         se = trials[0].std(ddof=1) / math.sqrt(done)
@@ -127,18 +125,16 @@ def search(cfg: Config | dict, proc: Procedure | None = None, progress: Progress
     with _timed(timings, "classes"):
         reps, counts, n_sets, exhaustive = enumerate_sets(ctx, proc, seed, progress)
     with _timed(timings, "screen"):
-        screen_draws = _draws(ctx, stage_streams(seed, "screen"), proc.screen_trials)
-        screen, _ = _common(ctx, reps, screen_draws, "screen", progress)
+        screen, _ = _common(ctx, reps, seed, "screen", proc.screen_trials, progress)
     with _timed(timings, "refine"):
         refine_n = min(proc.refine, reps.shape[0])
         best = np.argsort(-screen, kind="stable")[:refine_n]
-        refine_draws = _draws(ctx, stage_streams(seed, "refine"), proc.refine_trials)
-        refined, _ = _common(ctx, reps[best], refine_draws, "refine", progress)
+        refined, _ = _common(ctx, reps[best], seed, "refine", proc.refine_trials, progress)
     with _timed(timings, "select"):
         top_n = min(proc.top, refine_n)
         top = best[np.argsort(-refined, kind="stable")[:top_n]]
-        select_draws = _draws(ctx, stage_streams(seed, "select"), proc.select_trials)
-        selected, select_trials = _common(ctx, reps[top], select_draws, "select", progress, True)
+        trials = proc.select_trials
+        selected, select_trials = _common(ctx, reps[top], seed, "select", trials, progress, True)
     order = np.argsort(-selected, kind="stable")
     winner = top[order[0]]
     with _timed(timings, "confirm"):

@@ -39,9 +39,7 @@ def write(folder: Path | str, result: Optimum) -> Path:
     sets = pa.FixedSizeBinaryArray.from_buffers(
         pa.binary(c["set"].shape[1]), len(c["fitness"]), [None, pa.py_buffer(c["set"].tobytes())]
     )
-    table = pa.table(
-        {"fitness": c["fitness"], "sets": c["sets"], "phenotypes": c["phenotypes"], "set": sets}
-    )
+    table = pa.table(c | {"set": sets})  # the columns in the order of Optimum.classes
     write_atomic(folder / PARQUET_NAME, lambda tmp: pq.write_table(table, tmp))
     write_json(folder / JSON_NAME, result.summary)
     return folder / JSON_NAME
@@ -88,9 +86,8 @@ _NOT_A_CONFIG = (KeyError, TypeError, AttributeError, tasks.TaskError)
 
 
 def find_optimum(root: Path | str, config: dict) -> dict | None:
-    """The ``optimum.json`` below ``root`` (any depth) whose config has the same [`identity`][]
-    as ``config`` (a resolved config dict, e.g. a run's ``config.yaml``), or None. Among several,
-    an exhaustive search first, then the smallest ``best_se``. The dict gets a ``path`` key."""
+    """The ``optimum.json`` below ``root`` (any depth) of [`identity`][] ``config``'s (a resolved
+    config dict), as [`match_optimum`][] picks it, with a ``path`` key; or None."""
     return match_optimum(scan_optima(root), config)
 
 
@@ -120,9 +117,8 @@ def match_optimum(optima: list[dict], config: dict) -> dict | None:
 
 def previous(folder: Path | str, config: dict, proc: Procedure) -> str:
     """What ``folder`` holds for this config and procedure: ``absent``, ``complete`` (the same
-    optimum, [`identity`][] and seed, and options, made by this code), ``stale`` (made by other
-    code, whose config may lack keys added since) or ``other`` (another optimum or other
-    options)."""
+    [`identity`][], seed and options, by this code), ``stale`` (by other code, whose config may
+    lack keys added since) or ``other`` (another optimum or other options)."""
     from coevo.identity import code_digest
     from coevo.results import read_json
 

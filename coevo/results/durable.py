@@ -1,5 +1,5 @@
-"""Writes that survive a crash: flushed (fsync) temporary files moved into place, and the folder
-swap (docs/reliability.md)."""
+"""Writes that survive a crash: flushed temporary files moved into place, the folder swap
+(docs/reliability.md)."""
 
 from __future__ import annotations
 
@@ -144,8 +144,7 @@ def check_writable(out: Path | str) -> None:
 
 
 def check_folder(path: Path) -> None:
-    """Raise ResultsError unless a run folder (if present) and its parent can be written, so
-    that a redo can swap it out."""
+    """Raise ResultsError unless a run folder (if any) and its parent can be written (a swap)."""
     for folder in (path, path.parent):
         if folder.exists() and not os.access(folder, os.W_OK | os.X_OK):
             raise ResultsError(f"{path} cannot be written: {folder} is read-only")

@@ -36,10 +36,9 @@ def run_dir(out: Path | str, case: str, seed: int, variant: str | None = None) -
 
 
 def variant(config: dict, reference: dict) -> str | None:
-    """The readable folder segment of a config: its keys that differ from ``reference`` (the
-    defaults of its case and task), sorted, as ``key=value,...``, after ``simulator=<task>`` for a
-    task other than the paper's; None when only case and seed differ. Named from the resolved
-    config, so ``ga.generations=40`` (the default) is no variant; a long one ends in a hash."""
+    """The folder segment of a resolved config: ``simulator=<task>`` for a task not the paper's,
+    then its keys that differ from ``reference`` (its case's and task's defaults), sorted, as
+    ``key=value,...``; None when only case and seed differ; a long one ends in a hash."""
     ours, theirs = flatten(config), flatten(reference)
     keys = (ours.keys() | theirs.keys()) - _OWN_KEYS
     diff = sorted(k for k in keys if ours.get(k) != theirs.get(k))
@@ -55,8 +54,7 @@ def variant(config: dict, reference: dict) -> str | None:
 
 
 def lock_path(path: Path) -> Path:
-    """The lock file of a run folder: beside it (``.seed=<k>.lock``), so that it stays the same
-    file while the folder is swapped."""
+    """The lock file of a run folder, beside it (``.seed=<k>.lock``): the same file across swaps."""
     return path.with_name(f".{path.name}.lock")
 
 

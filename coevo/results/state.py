@@ -10,6 +10,7 @@ from pathlib import Path
 
 import yaml
 
+from coevo.results import durable
 from coevo.results.durable import fsync, load_yaml, read_json, swap, write_json, write_text
 from coevo.results.layout import (
     CHAMPION,
@@ -30,8 +31,6 @@ REFUSE = frozenset({"mismatch", "unreadable"})  # stop, unless --force
 def damage(path: Path, manifest: dict, hashes: bool = False) -> str | None:
     """Why a run folder's files do not match its manifest (sizes; with ``hashes`` also SHA-256),
     or None when they match. A manifest that records no sizes (older coevo) cannot be checked."""
-    from coevo.results.durable import file_record
-
     files = manifest.get("files")
     if not isinstance(files, dict):
         return None
@@ -43,7 +42,7 @@ def damage(path: Path, manifest: dict, hashes: bool = False) -> str | None:
         size = file.stat().st_size
         if record.get("size") not in (None, size):
             return f"{name} has {size} bytes, its manifest says {record['size']}"
-        if hashes and record.get("sha256") != file_record(file)["sha256"]:
+        if hashes and record.get("sha256") != durable.file_record(file)["sha256"]:
             return f"{name} does not match its SHA-256 in the manifest"
     return None
 
@@ -97,36 +96,29 @@ def explain(path: Path, state: str) -> str:
 
 def prepare(path: Path, config: dict, overrides: Sequence[str]) -> None:
     """Make ``path`` a fresh folder holding the config (the staging folder of a run)."""
-    from coevo.results.durable import dump_yaml
-
     if path.exists():
         shutil.rmtree(path)
     path.mkdir(parents=True)
-    write_text(path / CONFIG, dump_yaml(config))
-    write_text(path / OVERRIDES, dump_yaml(list(overrides)))
+    write_text(path / CONFIG, durable.dump_yaml(config))
+    write_text(path / OVERRIDES, durable.dump_yaml(list(overrides)))
 
 
-def finish(folder: Path) -> None:
-    """Give a run's tables their names (``X.parquet.part`` -> ``X.parquet``)."""
+def finish(folder: Path, hidden: str = PART, named: str = "") -> None:
+    """Give a run's tables their names: ``X.parquet<hidden>`` -> ``X.parquet<named>``."""
     for name in TABLES:
-        part = folder / (table_file(name) + PART)
-        if part.exists():
-            os.replace(part, folder / table_file(name))
+        if (folder / (table_file(name) + hidden)).exists():
+            os.replace(folder / (table_file(name) + hidden), folder / (table_file(name) + named))
 
 
 def hide(folder: Path) -> None:
     """The reverse of [`finish`][]: ``X.parquet`` -> ``X.parquet.part``."""
-    for name in TABLES:
-        table = folder / table_file(name)
-        if table.exists():
-            os.replace(table, folder / (table_file(name) + PART))
+    finish(folder, "", PART)
 
 
 def publish(staging: Path, path: Path) -> None:
     """Swap a built run (its manifest written, its tables still ``X.parquet.part``) into ``path``
-    and name its tables only there (the old run's are hidden first), so that a glob over the tree
-    meets no run outside its folder (docs/results.md); a crash in between is mended by
-    [`recover`][]."""
+    and name its tables only there, the old run's hidden first (docs/results.md); a crash in
+    between is mended by [`recover`][]."""
     if (path / MANIFEST).exists():
         hide(path)
     old = swap(staging, path)

@@ -83,8 +83,7 @@ def _arrow_array(values):
 
 
 def _strings(values: list, n: int):
-    """A string column, each distinct value encoded once (a table repeats few strings: case,
-    variant, structures)."""
+    """A string column, each distinct value encoded once (tables repeat few strings)."""
     import pyarrow as pa
 
     if n and values.count(values[0]) == n:  # a constant column (the identity): at once
@@ -115,10 +114,9 @@ def write_parquet(table, path: Path) -> None:
 def write_run(
     staging: Path, result, config: dict, who: Identity, overrides: Sequence[str], code: str
 ) -> dict:
-    """Write a finished run into its staging folder (made by
-    [`coevo.results.state.prepare`][]): the tables (as ``X.parquet.part``), the champion, then
-    the manifest, which records every file under its final name with its size and SHA-256, last;
-    each flushed to disk. Returns the manifest."""
+    """Write a finished run into its staging folder ([`coevo.results.state.prepare`][]): tables
+    (``X.parquet.part``), champion, and last the manifest, recording every file's final name, size
+    and SHA-256; each flushed to disk. Returns the manifest."""
     for name in TABLES:
         table = arrow_table(identify(result.tables[name], who))
         part = staging / (table_file(name) + PART)

@@ -1,5 +1,4 @@
-"""A sweep's runs: the cartesian product of its axes, with Hydra's own override parser (the
-grammar: docs/commands.md, ``coevo sweep``)."""
+"""A sweep's runs: the product of its axes, by Hydra's override parser (docs/commands.md)."""
 
 from __future__ import annotations
 
@@ -46,9 +45,8 @@ def desugar_seeds(overrides: Sequence[str]) -> list[str]:
 
 def expand(overrides: Sequence[str]) -> list[list[str]]:
     """The runs of a sweep: one list of single-value overrides per run, the product in the order
-    the axes were given (the same overrides, the same runs); a key given twice counts the last
-    time. SweepError for an empty sweep or one of more than MAX_RUNS runs (counted before any is
-    listed). Cached: Hydra's parser costs a tenth of a second to load."""
+    the axes were given (a key given twice: the last); SweepError for an empty sweep or one of more
+    than MAX_RUNS runs (counted first). Cached: Hydra's parser takes 0.1 s to load."""
     check_keys(overrides)
     word = ["#expand", str(MAX_RUNS), *overrides]
     runs = cache_get(word)

@@ -72,10 +72,9 @@ def states_of(jobs: Sequence[Job]) -> list[str]:
 
 
 def decide(jobs: Sequence[Job], states: Sequence[str], force: bool = False) -> list[Job]:
-    """The resume policy, before any work: the jobs to send to the workers (all with ``force``,
-    else those not complete, or complete beside a killed process's leftovers, which the worker
-    clears). ResultsError (one line) for a folder holding another config or an unreadable one,
-    unless ``force``. Each worker decides again under the folder's lock."""
+    """The resume policy (docs/commands.md): the jobs to send to the workers (all with ``force``,
+    else those not complete or beside a killed process's leftovers); ResultsError for a folder of
+    another config or an unreadable one, unless ``force``."""
     if not force:
         for job, now in zip(jobs, states, strict=True):
             if now in state.REFUSE:

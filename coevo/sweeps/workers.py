@@ -37,8 +37,7 @@ class Outcome:
 
 def worker(job: Job, threads: int, quiet: bool = True, force: bool = False) -> Outcome:
     """Run one job; never raises for a failing run (the job marks it failed, under its lock).
-    ``quiet``: swallow anything printed (in a worker process, where it would garble the parent's
-    progress bar)."""
+    ``quiet``: swallow anything printed (it would garble the parent's progress bar)."""
     outcome = Outcome(str(job.path), job.config["case"], job.config["seed"], job.label, ok=False)
     mute = contextlib.ExitStack()
     if quiet:
@@ -123,14 +122,9 @@ def execute(
     on_wait: Callable[[int], None] | None = None,
     announce: Callable[[str], None] | None = None,
 ) -> list[Outcome]:
-    """Run ``jobs`` over joblib workers, calling ``on_outcome`` as each one finishes.
-
-    A run whose folder another process is writing is left to it: once the other runs are done,
-    the sweep waits for those folders' locks (``on_wait(n)`` says how many) and sends them again,
-    so a run the other process finished is skipped and one it gave up on is computed. A lock held
-    by this very process cannot be waited for: such runs come back busy. A full disk stops the
-    sweep (Stopped) after the runs in flight. The tasks' kernels are compiled (or loaded) here
-    first, once (``announce(line)`` when one is compiled), so that the workers only load them."""
+    """Run ``jobs`` over joblib workers, calling ``on_outcome`` as each one finishes; runs another
+    process writes are waited for and sent again (``on_wait(n)``), a full disk stops the sweep
+    (Stopped) (docs/commands.md). Kernels are compiled here first (``announce(line)``)."""
     if jobs and not scheduler:  # a first use compiles here, once: the workers load the cache
         from coevo import kernel, tasks
         from coevo.lifetime import prepare
