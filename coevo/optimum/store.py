@@ -13,6 +13,7 @@ import numpy as np
 
 from coevo import tasks
 from coevo.config.convert import to_config
+from coevo.config.schema import GAConf, StructureConf
 from coevo.optimum.procedure import JSON_NAME, PARQUET_NAME, Procedure
 from coevo.optimum.sets import context, set_tables
 
@@ -58,20 +59,23 @@ def identity(config: dict) -> dict:
     docs/optimum.md, "Which optimum belongs to a run", says why."""
     sim = dict(config.get("simulator") or {"name": "lifting"})
     st, g = config.get("structure", {}), config.get("ga", {})
-    out: dict = {"simulator": sim, "structure.mode": st.get("mode", "learned")}
+    d, dg = StructureConf(), GAConf()  # a key an older folder lacks has its default
+    out: dict = {"simulator": sim, "structure.mode": st.get("mode", d.mode.value)}
     if out["structure.mode"] == "fixed":
         out["structure.order"] = list(st.get("order") or tasks.get(sim["name"]).hand_order)
         return out
-    search = st.get("search", "stochastic")
+    search = st.get("search", d.search.value)
     out.update(
         {
             "structure.search": search,
-            "structure.candidates": st.get("candidates", 20) if search == "stochastic" else None,
-            "structure.epsilon": float(st.get("epsilon", 0.0)),
-            "structure.alpha0": float(st.get("alpha0", 0.1)),
-            "structure.alpha_decay": float(st.get("alpha_decay", 0.99)),
-            "ga.episodes": int(g.get("episodes", 20)),
-            "ga.fitness_episodes": int(g.get("fitness_episodes", 6)),
+            "structure.candidates": st.get("candidates", d.candidates)
+            if search == "stochastic"
+            else None,
+            "structure.epsilon": float(st.get("epsilon", d.epsilon)),
+            "structure.alpha0": float(st.get("alpha0", d.alpha0)),
+            "structure.alpha_decay": float(st.get("alpha_decay", d.alpha_decay)),
+            "ga.episodes": int(g.get("episodes", dg.episodes)),
+            "ga.fitness_episodes": int(g.get("fitness_episodes", dg.fitness_episodes)),
         }
     )
     return out
