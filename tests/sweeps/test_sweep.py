@@ -49,6 +49,18 @@ def sweep(*args: str):
     return runner.invoke(app, ["sweep", *args])
 
 
+def assert_workers_agree(tmp_path: Path, args: list[str], runs: int) -> None:
+    """The sweep on 1 and on 2 workers: the same tables and the same champions, bit for bit."""
+    one, two = tmp_path / "one", tmp_path / "two"
+    for out, jobs in ((one, "1"), (two, "2")):
+        r = sweep(*args, "--out", str(out), "-j", jobs, "-q")
+        assert r.exit_code == 0, r.output
+    assert len(tree(one)) == runs
+    assert_same_tree(one, two)
+    for champion in one.rglob("champion.json"):  # the bred, drawn or learned tables too
+        assert champion.read_text() == (two / champion.relative_to(one)).read_text()
+
+
 def test_seeds_sugar():
     assert desugar_seeds(["seeds=0-29"]) == ["seed=range(0,30)"]
     assert desugar_seeds(["seeds=3,5,8"]) == ["seed=3,5,8"]
@@ -136,16 +148,9 @@ def test_workers_resume_and_give_identical_tables(tmp_path):
 
 def test_workers_give_identical_tables_for_every_method(tmp_path):
     """ga.method=joint and random (docs/method.md §8) are as deterministic as the co-evolution."""
-    one, two = tmp_path / "one", tmp_path / "two"
     longer = [k if not k.startswith("ga.generations") else "ga.generations=4" for k in TINY]
     args = ["case=evolve_learn,evolve_fixed", "seeds=0-1", "ga.method=joint,random", *longer]
-    for out, jobs in ((one, "1"), (two, "2")):
-        r = sweep(*args, "--out", str(out), "-j", jobs, "-q")
-        assert r.exit_code == 0, r.output
-    assert len(tree(one)) == 8
-    assert_same_tree(one, two)
-    for champion in one.rglob("champion.json"):  # the bred or drawn tables too
-        assert champion.read_text() == (two / champion.relative_to(one)).read_text()
+    assert_workers_agree(tmp_path, args, runs=8)
 
 
 def test_a_failing_run_does_not_stop_the_others(tmp_path, monkeypatch):
@@ -408,12 +413,5 @@ def test_settle_names_the_tables_of_a_run_stopped_between_swap_and_naming(tmp_pa
 
 def test_workers_give_identical_tables_for_learned_behaviours(tmp_path):
     """behaviours=learned (docs/method.md §10), with its exploration draws, on both tasks."""
-    one, two = tmp_path / "one", tmp_path / "two"
     args = ["case=learn_fixed,learn_learn", "seeds=0-1", "simulator=lifting,navigation", *TINY]
-    for out, jobs in ((one, "1"), (two, "2")):
-        r = sweep(*args, "--out", str(out), "-j", jobs, "-q")
-        assert r.exit_code == 0, r.output
-    assert len(tree(one)) == 8
-    assert_same_tree(one, two)
-    for champion in one.rglob("champion.json"):  # the robots' learned tables too
-        assert champion.read_text() == (two / champion.relative_to(one)).read_text()
+    assert_workers_agree(tmp_path, args, runs=8)
