@@ -6,7 +6,7 @@ from __future__ import annotations
 import os
 
 # The suite composes thousands of configs (the property tests): none goes into the user's
-# composition cache. tests/test_lean_run.py turns it on where it tests it.
+# composition cache. tests/config/test_cache.py turns it on where it tests it.
 os.environ["COEVO_COMPOSE_CACHE"] = "0"
 
 import numpy as np
