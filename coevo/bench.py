@@ -33,9 +33,10 @@ TARGETS = {
     "resume_run": (1.0, False),  # ms a complete run adds to a resume, 100 to 10,000 runs
 }
 BENCH_TASKS = ("lifting", "navigation")
+COLUMNS = ("measure", "value", "unit", "target", "ok")
 
 
-def _generation_inputs(trials: int, seed: int = 0, task_name: str = "lifting"):
+def _generation_inputs(trials: int, task_name: str = "lifting"):
     """A paper-size generation of random evolved behaviour sets of a task, and its draws:
     (task, params, activity, masks, draws, alpha)."""
     from coevo import tasks
@@ -47,7 +48,7 @@ def _generation_inputs(trials: int, seed: int = 0, task_name: str = "lifting"):
 
     task = tasks.get(task_name)
     sim = task.params()
-    rng = generation_streams(seed, 1)
+    rng = generation_streams(0, 1)
     pools = init_pools(rng["init"], trials, task.states(sim), 1.0)
     activity = stack_activity([greedy_activity(p) for p in pools])
     draws = draw_lifetimes(rng, task, sim, trials, 20, 20)
@@ -55,17 +56,25 @@ def _generation_inputs(trials: int, seed: int = 0, task_name: str = "lifting"):
     return task, sim, activity, masks, draws, alpha_schedule(0.1, 0.99, 20)
 
 
-def _times(fn: Callable[[], object], repeats: int, inner: int = 1) -> list[float]:
-    out = []
+def _seconds(fn: Callable[[], object], inner: int = 1) -> float:
+    """Seconds of one call of ``fn``, the mean of ``inner`` calls in a row."""
+    t0 = time.perf_counter()
+    for _ in range(inner):
+        fn()
+    return (time.perf_counter() - t0) / inner
+
+
+def _medians(repeats: int, *timers: Callable[[], float]) -> list[float]:
+    """The median of each timer's seconds, the timers called in turn ``repeats`` times
+    (interleaved, so that all see the same machine)."""
+    times: list[list[float]] = [[] for _ in timers]
     for _ in range(repeats):
-        t0 = time.perf_counter()
-        for _ in range(inner):
-            fn()
-        out.append((time.perf_counter() - t0) / inner)
-    return out
+        for timer, seconds in zip(timers, times, strict=True):
+            seconds.append(timer())
+    return [statistics.median(seconds) for seconds in times]
 
 
-def kernel_throughputs(repeats: int, task_name: str = "lifting") -> tuple[float, float]:
+def kernel_throughputs(repeats: int, task_name: str) -> tuple[float, float]:
     """(one thread, all threads) robot-steps/s of a task's kernel on a paper-size generation,
     the two measured interleaved, so that both see the same machine."""
     from coevo.lifetime import evaluate, set_threads
@@ -75,28 +84,28 @@ def kernel_throughputs(repeats: int, task_name: str = "lifting") -> tuple[float,
     def once():
         evaluate(task, sim, masks, draws, alpha, learn=True)
 
+    def on(threads: int) -> float:
+        set_threads(threads)
+        return _seconds(once, 5)
+
     steps = draws.tie_u.size * sim.steps
     once()  # compile or load
-    one, many = [], []
     try:
-        for _ in range(repeats):
-            set_threads(1)
-            one += _times(once, 1, 5)
-            set_threads(0)
-            many += _times(once, 1, 5)
+        one, many = _medians(repeats, lambda: on(1), lambda: on(0))
     finally:
         set_threads(0)
-    return steps / statistics.median(one), steps / statistics.median(many)
+    return steps / one, steps / many
 
 
-def paper_run(repeats: int, case: str = "evolve_learn") -> tuple[float, float]:
-    """Median seconds of a paper-size run (compute only, nothing written), and its robot-steps."""
+def paper_run(repeats: int) -> tuple[float, float]:
+    """Median seconds of a paper-size evolve_learn run (compute only, nothing written), and its
+    robot-steps."""
     from coevo.config import compose, to_config
     from coevo.experiment import run
 
-    cfg = to_config(compose([f"case={case}"]))
-    run(to_config(compose([f"case={case}", "ga.generations=1"])))  # warm up
-    seconds = statistics.median(_times(lambda: run(cfg), repeats))
+    cfg = to_config(compose(["case=evolve_learn"]))
+    run(to_config(compose(["case=evolve_learn", "ga.generations=1"])))  # warm up
+    seconds = statistics.median(_seconds(lambda: run(cfg)) for _ in range(repeats))
     g = cfg.ga
     return seconds, g.generations * g.trials * g.episodes * 3 * cfg.simulator.steps
 
@@ -111,24 +120,23 @@ def reference_speedup(repeats: int, trials: int = 4) -> tuple[float, float, floa
     try:
         evaluate(task, sim, masks, draws, alpha, learn=True)
         fast = statistics.median(
-            _times(lambda: evaluate(task, sim, masks, draws, alpha, learn=True), repeats, 50)
+            _seconds(lambda: evaluate(task, sim, masks, draws, alpha, learn=True), 50)
+            for _ in range(repeats)
         )
         slow = statistics.median(
-            _times(
-                lambda: reference.evaluate(task, sim, activity, draws, alpha, learn=True),
-                max(1, repeats // 2),
-            )
+            _seconds(lambda: reference.evaluate(task, sim, activity, draws, alpha, learn=True))
+            for _ in range(max(1, repeats // 2))
         )
     finally:
         set_threads(0)
     return slow, fast, slow / fast
 
 
-def _process(args: list[str], env: dict | None = None) -> float:
+def _process(args: list[str]) -> float:
     """Wall seconds of a fresh ``python -m coevo.cli ARGS`` process."""
     t0 = time.perf_counter()
     done = subprocess.run(
-        [sys.executable, "-m", "coevo.cli", *args], capture_output=True, text=True, env=env
+        [sys.executable, "-m", "coevo.cli", *args], capture_output=True, text=True
     )
     seconds = time.perf_counter() - t0
     if done.returncode != 0:
@@ -140,17 +148,17 @@ def _process(args: list[str], env: dict | None = None) -> float:
 def processes(repeats: int) -> dict[str, float]:
     """Median wall seconds of whole coevo processes (kernels cached)."""
     with tempfile.TemporaryDirectory() as tmp:
-        run = ["run", "case=evolve_learn", "--out", tmp, "--force", "-q"]
-        _process(run)  # compile or load once
-        out = {"run": statistics.median(_process(run) for _ in range(repeats))}
-        light = {
+        commands = {
+            "run": ["run", "case=evolve_learn", "--out", tmp, "--force", "-q"],
             "help": ["--help"],
             "cfg": ["run", "case=evolve_learn", "--cfg"],
             "dry_run": ["sweep", "seeds=0-29", "--out", tmp, "--dry-run"],
         }
-        for name, args in light.items():
-            out[name] = statistics.median(_process(args) for _ in range(repeats))
-    return out
+        _process(commands["run"])  # compile or load once
+        return {
+            name: statistics.median(_process(args) for _ in range(repeats))
+            for name, args in commands.items()
+        }
 
 
 def sweep_time(seeds: int, jobs: int, threads: int, out: Path) -> tuple[float, dict]:
@@ -160,13 +168,9 @@ def sweep_time(seeds: int, jobs: int, threads: int, out: Path) -> tuple[float, d
         ["sweep", f"seeds=0-{seeds - 1}", "--jobs", str(jobs), "--threads", str(threads),
          "--out", str(out), "--quiet"]
     )  # fmt: skip
-    sums = {"seconds": 0.0, "kernel_seconds": 0.0, "runs": 0}
-    for manifest in out.rglob("manifest.json"):
-        t = json.loads(manifest.read_text()).get("timings", {})
-        sums["seconds"] += t.get("seconds", 0.0)
-        sums["kernel_seconds"] += t.get("kernel_seconds", 0.0)
-        sums["runs"] += 1
-    return wall, sums
+    timings = [json.loads(m.read_text()).get("timings", {}) for m in out.rglob("manifest.json")]
+    sums = {key: sum(t.get(key, 0.0) for t in timings) for key in ("seconds", "kernel_seconds")}
+    return wall, {**sums, "runs": len(timings)}
 
 
 def plot_times(repeats: int, tree: Path | None = None) -> tuple[float, float, int]:
@@ -181,11 +185,8 @@ def plot_times(repeats: int, tree: Path | None = None) -> tuple[float, float, in
         plot = ["plot", str(tree), "--out", str(Path(tmp) / "figures")]
         report = ["report", str(tree), "--out", str(Path(tmp) / "report.html")]
         _process(plot)  # the first reads the files from disk, later ones from the page cache
-        times: dict[str, list[float]] = {"plot": [], "report": []}
-        for _ in range(repeats):
-            times["plot"].append(_process(plot))
-            times["report"].append(_process(report))
-    return statistics.median(times["plot"]), statistics.median(times["report"]), runs
+        plot_s, report_s = _medians(repeats, lambda: _process(plot), lambda: _process(report))
+    return plot_s, report_s, runs
 
 
 RESUME_SIZES = (100, 1000, 10_000)
@@ -256,12 +257,13 @@ def main(
     rows: list[tuple] = []
 
     def add(name, value, unit, target: str | None = None, scale: float = 1.0):
-        goal = TARGETS.get(target) if target else None
-        ok = None
-        if goal is not None:
-            bound, higher = goal
+        """A row; ``target`` names its TARGETS entry, in units ``scale`` times the row's."""
+        goal, ok = "", None
+        if target:
+            bound, higher = TARGETS[target]
+            goal = f"{'>=' if higher else '<='} {bound / scale:g}"
             ok = value * scale >= bound if higher else value * scale <= bound
-        rows.append((name, value, unit, goal, scale, ok))
+        rows.append((name, value, unit, goal, ok))
 
     console.print(
         f"coevo bench: {cores} cores, numba {threads} threads, median of {repeats} repeats"
@@ -320,22 +322,16 @@ def main(
                 add(f"  per run, {smallest:,} -> {n:,} runs", per_run * 1e3, "ms", "resume_run")
 
     table = Table(title="coevo bench")
-    for col in ("measure", "value", "unit", "target", "ok"):
+    for col in COLUMNS:
         table.add_column(col, justify="right" if col in ("value", "target") else "left")
-    for name, value, unit, goal, scale, ok in rows:
-        target = target_text(goal, scale)
+    for name, value, unit, goal, ok in rows:
         mark = "" if ok is None else ("[green]yes[/]" if ok else "[red]no[/]")
         text = f"{value:,.3g}" if abs(value) < 1000 else f"{value:,.0f}"
-        table.add_row(name, text, unit, target, mark)
+        table.add_row(name, text, unit, goal, mark)
     console.print(table)
     if csv is not None:
         write_csv(rows, csv)
     return rows
-
-
-def target_text(goal: tuple[float, bool] | None, scale: float) -> str:
-    """A target as the table writes it: ``>= 200`` or ``<= 1``, in the row's unit."""
-    return "" if goal is None else f"{'>=' if goal[1] else '<='} {goal[0] / scale:g}"
 
 
 def write_csv(rows: list[tuple], path: Path) -> None:
@@ -344,11 +340,10 @@ def write_csv(rows: list[tuple], path: Path) -> None:
 
     with open(path, "w", newline="") as f:
         writer = csv.writer(f)
-        writer.writerow(["measure", "value", "unit", "target", "ok"])
-        for name, value, unit, goal, scale, ok in rows:
-            target = target_text(goal, scale)
-            writer.writerow([name.strip(), f"{value:.4g}", unit, target,
-                             "" if ok is None else ("yes" if ok else "no")])  # fmt: skip
+        writer.writerow(COLUMNS)
+        for name, value, unit, goal, ok in rows:
+            verdict = "" if ok is None else ("yes" if ok else "no")
+            writer.writerow([name.strip(), f"{value:.4g}", unit, goal, verdict])
 
 
 if __name__ == "__main__":
