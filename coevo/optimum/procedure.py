@@ -50,10 +50,8 @@ class Procedure:
 
 
 def stage_streams(seed: int, stage: str) -> dict[str, np.random.Generator]:
-    s = STAGES.index(stage)
+    key = (STREAM_ROOT, STAGES.index(stage))
     return {
-        name: np.random.Generator(
-            np.random.PCG64(np.random.SeedSequence(seed, spawn_key=(STREAM_ROOT, s, i)))
-        )
+        name: np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(*key, i)))
         for i, name in enumerate(STREAMS)
     }

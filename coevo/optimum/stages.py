@@ -76,13 +76,22 @@ def _common(ctx, packed, seed: int, stage: str, S: int, progress, keep_trials: b
     return means, trials
 
 
+def _se(trials: np.ndarray) -> float:
+    """The standard error of the mean of ``trials``."""
+    return float(trials.std(ddof=1) / math.sqrt(trials.size))
+
+
 def _confirm(ctx, packed: np.ndarray, proc: Procedure, seed: int, progress, pilot_sd: float):
     """The winner (row 0) and the hand set (row 1) on the same fresh lifetimes, in batches, until
     the winner's standard error is at most the target. Returns the trials ``(2, N)``."""
+
+    def aim(sd: float) -> int:  # the trials for the target standard error, at a spread of sd
+        return min(proc.max_trials, math.ceil(1.2 * (sd / proc.target_se) ** 2))
+
     rngs = stage_streams(seed, "confirm")
     one = _draws(ctx, rngs, 1)
     batch = int(min(proc.max_trials, max(64, DRAW_BYTES // (2 * _bytes_per_trial(one)))))
-    want = min(proc.max_trials, max(256, math.ceil(1.2 * (pilot_sd / proc.target_se) ** 2)))
+    want = min(proc.max_trials, max(256, aim(pilot_sd)))
     masks = set_masks(ctx, packed).astype(np.int64)
     chunks: list[np.ndarray] = []
     done = 0
@@ -92,15 +101,12 @@ def _confirm(ctx, packed: np.ndarray, proc: Procedure, seed: int, progress, pilo
         chunks.append(_run(ctx, np.repeat(masks, size, axis=0), both).reshape(2, size))
         done += size
         trials = np.concatenate(chunks, axis=1)
-        se = trials[0].std(ddof=1) / math.sqrt(done)
         if progress:
             progress("confirm", min(done, want), want)
-        if done >= proc.max_trials or (done >= want and se <= proc.target_se):
+        if done >= proc.max_trials or (done >= want and _se(trials[0]) <= proc.target_se):
             return trials
         if done >= want:  # the pilot's spread was too low: aim again from what is seen
-            want = min(
-                proc.max_trials, math.ceil(1.2 * (trials[0].std(ddof=1) / proc.target_se) ** 2)
-            )
+            want = aim(trials[0].std(ddof=1))
 
 
 @contextlib.contextmanager
@@ -144,7 +150,7 @@ def search(cfg: Config | dict, proc: Procedure | None = None, progress: Progress
         confirmed = _confirm(ctx, both, proc, seed, progress, pilot_sd)
 
     n = confirmed.shape[1]
-    best_se = float(confirmed[0].std(ddof=1) / math.sqrt(n))
+    best_se = _se(confirmed[0])
     diff = confirmed[0] - confirmed[1]
     runner_ups = []
     for rank, i in enumerate(order[: min(10, top_n)]):
@@ -153,9 +159,9 @@ def search(cfg: Config | dict, proc: Procedure | None = None, progress: Progress
             {
                 "rank": rank + 1,
                 "select_fitness": float(selected[i]),
-                "select_se": float(select_trials[i].std(ddof=1) / math.sqrt(proc.select_trials)),
+                "select_se": _se(select_trials[i]),
                 "winner_minus_this": float(d.mean()),
-                "winner_minus_this_se": float(d.std(ddof=1) / math.sqrt(d.size)) if rank else 0.0,
+                "winner_minus_this_se": _se(d) if rank else 0.0,
                 "screen_fitness": float(screen[top[i]]),
                 "refine_fitness": float(refined[np.flatnonzero(best == top[i])[0]]),
                 "sets_in_class": int(counts[top[i]]),
@@ -171,9 +177,9 @@ def search(cfg: Config | dict, proc: Procedure | None = None, progress: Progress
         "best_behaviours": set_tables(ctx, reps[winner]),
         "best_sets_in_class": int(counts[winner]),
         "hand_fitness": float(confirmed[1].mean()),
-        "hand_se": float(confirmed[1].std(ddof=1) / math.sqrt(n)),
+        "hand_se": _se(confirmed[1]),
         "best_minus_hand": float(diff.mean()),
-        "best_minus_hand_se": float(diff.std(ddof=1) / math.sqrt(n)),
+        "best_minus_hand_se": _se(diff),
         "task": ctx.task.name,
         "structure_mode": cfg.structure.mode.value,
         "structure": list(cfg.structure.order) if not ctx.learned else None,
