@@ -57,13 +57,11 @@ def trials_table(history: dict[str, list[np.ndarray]], trials: int, task, names)
         "generation": np.repeat(np.arange(1, generations + 1), trials),
         "trial": np.tile(np.arange(trials), generations),
     }
-    for b, name in enumerate(task.behaviours):
-        data[f"ind_{name}"] = members[:, b]
+    data |= {f"ind_{name}": members[:, b] for b, name in enumerate(task.behaviours)}
     if "structure_ind" in history:  # the structure individual of each trial (§9)
         data["ind_structure"] = np.concatenate(history["structure_ind"])
     data["fitness"] = np.concatenate(history["fitness"])
-    for i in range(final.shape[1]):
-        data[f"structure_r{i}"] = names.structures[final[:, i]]
+    data |= {f"structure_r{i}": names.structures[final[:, i]] for i in range(final.shape[1])}
     data["episode_reward"] = np.concatenate(history["ep"])  # (rows, episodes): a list column
     return data
 
@@ -102,16 +100,15 @@ def champion_of(cfg, task, names, tables, masks, members, fitness, life, q=None)
     world = module.draw_world(stream(cfg.seed, "replay"), 1, 1, cfg.simulator)
     rec = replay(task, cfg.simulator, masks[best], structures, world,
                  None if q is None else q[best])  # fmt: skip
-    steps, robots = rec["ctrl"].shape
     layer = rec["ctrl"]  # (steps, R) controlling layer, -1 for none
+    steps, robots = layer.shape
     behaviour = perms[structures][np.arange(robots), np.maximum(layer, 0)]
     behaviour = np.where(layer >= 0, behaviour, -1)
     data: Columns = {
         "step": np.repeat(np.arange(steps), robots),
         "robot": np.tile(np.arange(robots), steps),
     }
-    for j, name in enumerate(trace_names(task)):
-        data[name] = rec["trace"][:, :, j].ravel()
+    data |= {name: rec["trace"][:, :, j].ravel() for j, name in enumerate(trace_names(task))}
     data["layer"] = layer.ravel()
     data["controlling"] = names.control[behaviour.ravel()]
     data["reward"] = rec["reward"].ravel()

@@ -29,10 +29,7 @@ def table_file(name: str) -> str:
 
 def run_dir(out: Path | str, case: str, seed: int, variant: str | None = None) -> Path:
     """The folder of one run: ``<out>/<case>/[<variant>/]seed=<k>``."""
-    path = Path(out) / case
-    if variant:
-        path = path / variant
-    return path / f"seed={seed}"
+    return Path(out, case, variant or "", f"seed={seed}")
 
 
 def variant(config: dict, reference: dict) -> str | None:

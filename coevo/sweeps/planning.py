@@ -11,7 +11,7 @@ from pathlib import Path
 
 from coevo.config.composition import compose_many
 from coevo.config.overrides import key_of, value_of
-from coevo.config.schema import SEED_MAX
+from coevo.config.validate import RANGES
 from coevo.errors import ConfigError, ResultsError, SweepError
 from coevo.job import Job, make_job
 from coevo.results import layout, state
@@ -42,10 +42,9 @@ def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
     seen: dict[Path, Job] = {}
     for run in runs:
         config = copy.deepcopy(configs[bases[_base(run)]])
-        seed = _seed_of(run)
-        if seed is not None and seed > SEED_MAX:
-            raise ConfigError(f"seed={seed} is out of range: must be in [0, {SEED_MAX}] (int64)")
-        if seed is not None:
+        if (seed := _seed_of(run)) is not None:
+            if not RANGES["seed"][0](seed):
+                raise ConfigError(f"seed={seed} is out of range: {RANGES['seed'][1]}")
             config["seed"] = seed
         job = make_job(config, run, out)
         if job.path in seen:
