@@ -142,11 +142,10 @@ def enumerate_sets(ctx: Context, proc: Procedure, seed: int, progress: ProgressF
     exhaustive = total <= proc.exhaustive_limit
     n_sets = total if exhaustive else proc.sample
     sampler = stage_streams(seed, "sample")["world"]
-    chunk = 1 << 16
+    chunks = [(lo, min(n_sets, lo + 2**16)) for lo in range(0, n_sets, 2**16)]
     keys = np.empty((n_sets, 2), dtype=np.uint64)
     packed_all = np.empty((n_sets, ctx.nbytes), dtype=np.uint8)
-    for lo in range(0, n_sets, chunk):
-        hi = min(n_sets, lo + chunk)
+    for lo, hi in chunks:
         if exhaustive:
             packed = np.arange(lo, hi, dtype="<u8").view(np.uint8).reshape(-1, 8)[:, : ctx.nbytes]
         else:
@@ -159,8 +158,7 @@ def enumerate_sets(ctx: Context, proc: Procedure, seed: int, progress: ProgressF
     first, inverse, counts = group(keys)
     reps = packed_all[first]
     rep_rows = phenotypes(ctx, reps)
-    for lo in range(0, n_sets, chunk):  # the hash is checked: every set acts like its class
-        hi = min(n_sets, lo + chunk)
+    for lo, hi in chunks:  # the hash is checked: every set acts like its class
         if not np.array_equal(phenotypes(ctx, packed_all[lo:hi]), rep_rows[inverse[lo:hi]]):
             raise RuntimeError("two phenotypes share a 128-bit hash; change HASH_SEED")
     return reps, counts, n_sets, exhaustive

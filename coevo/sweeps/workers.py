@@ -35,7 +35,7 @@ class Outcome:
     disk_full: bool = False  # the disk is full: the sweep stops
 
 
-def worker(job: Job, threads: int, quiet: bool = True, force: bool = False) -> Outcome:
+def worker(job: Job, threads: int, quiet: bool, force: bool) -> Outcome:
     """Run one job; never raises for a failing run (the job marks it failed, under its lock).
     ``quiet``: swallow anything printed (it would garble the parent's progress bar)."""
     outcome = Outcome(str(job.path), job.config["case"], job.config["seed"], job.label, ok=False)
@@ -65,49 +65,42 @@ def _backend(backend: str, scheduler: str | None, jobs: int) -> Iterator[int]:
         with joblib.parallel_config(backend="loky", n_jobs=jobs):
             yield jobs
         return
-    cluster = None
-    if scheduler:
-        client = _connect(scheduler)
-    else:
-        distributed = _distributed()
-        try:
-            cluster = distributed.LocalCluster(
-                n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None
-            )
-            client = distributed.Client(cluster)
-        except Exception as exc:
-            raise SweepError(f"cannot start a local dask cluster: {exc}") from None
+    client = _client(scheduler, jobs)
     try:
         with joblib.parallel_config(backend="dask", n_jobs=-1):
             yield -1
     finally:
         client.close()
-        if cluster is not None:
-            cluster.close()
+        if client.cluster is not None:  # the local cluster started for this sweep
+            client.cluster.close()
 
 
-def _distributed():
+def _client(scheduler: str | None, jobs: int = 1):
+    """A dask client of ``scheduler``, or else of a new local cluster of ``jobs`` workers."""
     try:
-        import dask.distributed
+        import dask.distributed as distributed
     except ImportError:
         raise SweepError(
             "--backend dask needs dask.distributed: pip install 'coevo[dask]'"
         ) from None
-    return dask.distributed
-
-
-def _connect(scheduler: str):
-    distributed = _distributed()
+    if scheduler:
+        try:
+            return distributed.Client(scheduler, timeout="10s")
+        except Exception as exc:  # OSError, TimeoutError, ValueError for a malformed address ...
+            reason = " ".join(str(exc).split()) or type(exc).__name__
+            raise SweepError(f"cannot reach the dask scheduler {scheduler}: {reason}") from None
     try:
-        return distributed.Client(scheduler, timeout="10s")
-    except Exception as exc:  # OSError, TimeoutError, ValueError for a malformed address ...
-        reason = " ".join(str(exc).split()) or type(exc).__name__
-        raise SweepError(f"cannot reach the dask scheduler {scheduler}: {reason}") from None
+        cluster = distributed.LocalCluster(
+            n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None
+        )
+        return distributed.Client(cluster)
+    except Exception as exc:
+        raise SweepError(f"cannot start a local dask cluster: {exc}") from None
 
 
 def check_scheduler(scheduler: str) -> None:
     """Raise SweepError unless the dask scheduler answers (before any work or output)."""
-    _connect(scheduler).close()
+    _client(scheduler).close()
 
 
 def execute(
