@@ -3,7 +3,6 @@ fitness of a behaviour set depends on."""
 
 from __future__ import annotations
 
-import contextlib
 import json
 import math
 from dataclasses import asdict, dataclass
@@ -86,7 +85,12 @@ def _key(config) -> str:
     return json.dumps(identity(config), sort_keys=True, default=str)
 
 
-_NOT_A_CONFIG = (KeyError, TypeError, AttributeError, tasks.TaskError)
+def _held_key(config) -> str | None:
+    """``_key`` of a config read from a file; None when it is not one."""
+    try:
+        return _key(config)
+    except (KeyError, TypeError, AttributeError, tasks.TaskError):
+        return None
 
 
 def find_optimum(root: Path | str, config: dict) -> dict | None:
@@ -110,11 +114,7 @@ def match_optimum(optima: list[dict], config: dict) -> dict | None:
     """The optimum of [`scan_optima`][]'s list with the same [`identity`][] as ``config``:
     an exhaustive search first, then the smallest ``best_se``, then the path; None if none."""
     want = _key(config)
-    same = []
-    for data in optima:
-        with contextlib.suppress(*_NOT_A_CONFIG):
-            if _key(data["config"]) == want:
-                same.append(data)
+    same = [data for data in optima if _held_key(data.get("config")) == want]
     same.sort(key=lambda d: (not d.get("exhaustive", False), d.get("best_se", math.inf), d["path"]))
     return same[0] if same else None
 
@@ -130,10 +130,7 @@ def previous(folder: Path | str, config: dict, proc: Procedure) -> str:
     if existing is None:
         return "absent"
     held = existing.get("config")
-    try:
-        same = _key(held) == _key(config) and held.get("seed") == config.get("seed")
-    except _NOT_A_CONFIG:
-        same = False
+    same = _held_key(held) == _key(config) and held.get("seed") == config.get("seed")
     if not same or existing.get("procedure") != asdict(proc):
         return "other"
     task = config["simulator"]["name"]
