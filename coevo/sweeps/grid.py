@@ -49,11 +49,9 @@ def expand(overrides: Sequence[str]) -> list[list[str]]:
     than MAX_RUNS runs (counted first). Cached: Hydra's parser takes 0.1 s to load."""
     check_keys(overrides)
     word = ["#expand", str(MAX_RUNS), *overrides]
-    runs = cache_get(word)
-    if isinstance(runs, list):
-        return runs
-    runs = _expand(overrides)
-    cache_put(word, runs)
+    if not isinstance(runs := cache_get(word), list):
+        runs = _expand(overrides)
+        cache_put(word, runs)
     return runs
 
 
