@@ -7,14 +7,9 @@ from coevo.exports import lazy
 __getattr__, __dir__ = lazy(
     "coevo.optimum",
     {
-        "Procedure": "procedure",
-        "JSON_NAME": "procedure",
+        **dict.fromkeys(("Procedure", "JSON_NAME"), "procedure"),
         "search": "stages",
-        "write": "store",
-        "decode_set": "store",
-        "find_optimum": "store",
-        "scan_optima": "store",
-        "match_optimum": "store",
-        "previous": "store",
+        **dict.fromkeys(("write", "decode_set", "find_optimum", "previous"), "store"),
+        **dict.fromkeys(("scan_optima", "match_optimum"), "store"),
     },
 )

@@ -6,13 +6,8 @@ from coevo.exports import lazy
 __getattr__, __dir__ = lazy(
     "coevo.sweeps",
     {
-        "check_scheduler": "workers",
-        "execute": "workers",
-        "MAX_RUNS": "grid",
-        "desugar_seeds": "grid",
-        "expand": "grid",
-        "decide": "planning",
-        "plan": "planning",
-        "states_of": "planning",
+        **dict.fromkeys(("check_scheduler", "execute"), "workers"),
+        **dict.fromkeys(("MAX_RUNS", "desugar_seeds", "expand"), "grid"),
+        **dict.fromkeys(("decide", "plan", "states_of"), "planning"),
     },
 )
