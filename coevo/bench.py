@@ -13,10 +13,21 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
+import numba
+import yaml
 from rich.console import Console
 from rich.table import Table
 
+from coevo import reference, tasks
+from coevo.agent.behaviours import greedy_activity, percept_masks, stack_activity
+from coevo.agent.structure import alpha_schedule
+from coevo.config import compose, config_hash, to_config
 from coevo.errors import BenchError
+from coevo.evolution.pools import init_pools
+from coevo.experiment import run
+from coevo.lifetime import draw_lifetimes, evaluate, set_threads
+from coevo.results.durable import file_record
+from coevo.streams import generation_streams
 
 # (target, higher is better) of each figure that has one
 TARGETS = {
@@ -39,13 +50,6 @@ COLUMNS = ("measure", "value", "unit", "target", "ok")
 def _generation_inputs(trials: int, task_name: str = "lifting"):
     """A paper-size generation of random evolved behaviour sets of a task, and its draws:
     (task, params, activity, masks, draws, alpha)."""
-    from coevo import tasks
-    from coevo.agent.behaviours import greedy_activity, percept_masks, stack_activity
-    from coevo.agent.structure import alpha_schedule
-    from coevo.evolution.pools import init_pools
-    from coevo.lifetime import draw_lifetimes
-    from coevo.streams import generation_streams
-
     task = tasks.get(task_name)
     sim = task.params()
     rng = generation_streams(0, 1)
@@ -77,8 +81,6 @@ def _medians(repeats: int, *timers: Callable[[], float]) -> list[float]:
 def kernel_throughputs(repeats: int, task_name: str) -> tuple[float, float]:
     """(one thread, all threads) robot-steps/s of a task's kernel on a paper-size generation,
     the two measured interleaved, so that both see the same machine."""
-    from coevo.lifetime import evaluate, set_threads
-
     task, sim, _, masks, draws, alpha = _generation_inputs(100, task_name=task_name)
 
     def once():
@@ -100,9 +102,6 @@ def kernel_throughputs(repeats: int, task_name: str) -> tuple[float, float]:
 def paper_run(repeats: int) -> tuple[float, float]:
     """Median seconds of a paper-size evolve_learn run (compute only, nothing written), and its
     robot-steps."""
-    from coevo.config import compose, to_config
-    from coevo.experiment import run
-
     cfg = to_config(compose(["case=evolve_learn"]))
     run(to_config(compose(["case=evolve_learn", "ga.generations=1"])))  # warm up
     seconds = statistics.median(_seconds(lambda: run(cfg)) for _ in range(repeats))
@@ -112,9 +111,6 @@ def paper_run(repeats: int) -> tuple[float, float]:
 
 def reference_speedup(repeats: int, trials: int = 4) -> tuple[float, float, float]:
     """(reference seconds, kernel seconds, ratio) on the same trials, one thread, same process."""
-    from coevo import reference
-    from coevo.lifetime import evaluate, set_threads
-
     task, sim, activity, masks, draws, alpha = _generation_inputs(trials)
     set_threads(1)
     try:
@@ -196,11 +192,6 @@ def clone_runs(first: Path, seeds: range) -> None:
     """Complete runs of seeds ``seeds`` beside the run folder ``first``: its files with the seed
     changed in the config and the manifest (whose identity and file records follow), its tables
     hard links (no disk)."""
-    import yaml
-
-    from coevo.config.convert import config_hash
-    from coevo.results.durable import file_record
-
     config = yaml.safe_load((first / "config.yaml").read_text())
     manifest = json.loads((first / "manifest.json").read_text())
     links = [p for p in first.iterdir() if p.suffix == ".parquet"]
@@ -250,8 +241,6 @@ def main(
     """Measure, print the table and return its rows; with ``csv``, also write them there
     (measure, value, unit, target, ok: the docs' performance table is made from that file)."""
     console = console or Console()
-    import numba
-
     cores = os.cpu_count() or 1
     threads = numba.config.NUMBA_NUM_THREADS
     rows: list[tuple] = []

@@ -128,9 +128,7 @@ def swap(new: Path, path: Path) -> Path | None:
 def check_writable(out: Path | str) -> None:
     """Raise ResultsError unless ``out`` could be created and written; leaves nothing behind."""
     out = Path(out).absolute()
-    existing = out
-    while not existing.exists() and existing != existing.parent:
-        existing = existing.parent
+    existing = next(p for p in (out, *out.parents) if p.exists())  # the root always exists
     if not existing.is_dir():
         raise ResultsError(f"--out {out} cannot be written: {existing} is not a folder")
     if not os.access(existing, os.W_OK | os.X_OK):
