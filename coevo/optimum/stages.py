@@ -10,9 +10,10 @@ from dataclasses import asdict
 
 import numpy as np
 
-from coevo.config.convert import to_config
+from coevo.config.convert import to_config, to_dict
 from coevo.config.schema import Config, Search
 from coevo.evolution.fitness import trial_fitness
+from coevo.identity import code_digest
 from coevo.lifetime import Draws, draw_lifetimes, evaluate
 from coevo.optimum.procedure import STAGES, STREAM_ROOT, Procedure, ProgressFn, stage_streams
 from coevo.optimum.sets import Context, context, enumerate_sets, pack, set_masks, set_tables
@@ -118,9 +119,6 @@ def _timed(timings: dict[str, float], stage: str) -> Iterator[None]:
 
 def search(cfg: Config | dict, proc: Procedure | None = None, progress: ProgressFn | None = None):
     """The optimum of ``cfg`` (the procedure: docs/optimum.md)."""
-    from coevo.config import to_dict
-    from coevo.identity import code_digest
-
     cfg = to_config(cfg) if isinstance(cfg, dict) else cfg
     ctx = context(cfg)
     proc = (proc or Procedure()).resolved(ctx.learned)

@@ -13,8 +13,10 @@ import numpy as np
 from coevo import tasks
 from coevo.config.convert import to_config
 from coevo.config.schema import GAConf, StructureConf
+from coevo.identity import code_digest
 from coevo.optimum.procedure import JSON_NAME, PARQUET_NAME, Procedure
 from coevo.optimum.sets import context, set_tables
+from coevo.results import read_json, walk_followed, write_atomic, write_json
 
 
 @dataclass
@@ -30,8 +32,6 @@ def write(folder: Path | str, result: Optimum) -> Path:
     """``optimum.json`` and ``optimum.parquet`` into ``folder`` (atomically, JSON last)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
-
-    from coevo.results import write_atomic, write_json
 
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
@@ -103,8 +103,6 @@ def scan_optima(root: Path | str) -> list[dict]:
     """Every readable ``optimum.json`` below ``root`` (hidden folders skipped; symbolic links to
     folders followed, each real folder once), each with its ``path``, in path order: what
     [`match_optimum`][] chooses from (read once for many runs)."""
-    from coevo.results import read_json, walk_followed
-
     paths = [Path(d) / JSON_NAME for d, _, names in walk_followed(root) if JSON_NAME in names]
     found = [(path, read_json(path)) for path in paths]
     return [{**d, "path": str(p)} for p, d in found if d and "best_fitness" in d and "config" in d]
@@ -123,9 +121,6 @@ def previous(folder: Path | str, config: dict, proc: Procedure) -> str:
     """What ``folder`` holds for this config and procedure: ``absent``, ``complete`` (the same
     [`identity`][], seed and options, by this code), ``stale`` (by other code, whose config may
     lack keys added since) or ``other`` (another optimum or other options)."""
-    from coevo.identity import code_digest
-    from coevo.results import read_json
-
     existing = read_json(Path(folder) / JSON_NAME)
     if existing is None:
         return "absent"

@@ -10,6 +10,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from coevo.config.convert import config_hash, group_hash
 from coevo.results import durable
 from coevo.results.durable import file_record, fsync, write_json
 from coevo.results.layout import CHAMPION, MANIFEST, PART, TABLES, table_file
@@ -32,8 +33,6 @@ IDENTITY = Identity._fields
 
 def identity(config: dict, variant: str | None) -> Identity:
     """The identity of a run of ``config`` whose folder's variant segment is ``variant``."""
-    from coevo.config.convert import config_hash, group_hash
-
     return Identity(
         task=str(config["simulator"]["name"]),
         case=str(config["case"]),

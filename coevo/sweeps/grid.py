@@ -9,6 +9,7 @@ import re
 from collections.abc import Sequence
 
 from coevo.config.composition import cache_get, cache_put
+from coevo.config.options import groups
 from coevo.config.overrides import check_keys, key_of, parse, value_of
 from coevo.config.schema import PAPER_CASES
 from coevo.errors import ConfigError, SweepError
@@ -115,8 +116,6 @@ def _size(override) -> int:
 def _unglob(override):
     """A ``glob(...)`` sweep of a config group, as the sweep of the group's matching options."""
     from hydra.core.override_parser.types import Glob
-
-    from coevo.config.options import groups
 
     value = override.value() if override.is_sweep_override() else None
     if not isinstance(value, Glob):
