@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
+import pyarrow as pa
 
 from coevo.config.convert import config_hash, group_hash
 from coevo.results import durable
@@ -53,14 +54,10 @@ def identify(table: dict[str, np.ndarray], who: Identity) -> dict[str, np.ndarra
 def arrow_table(columns: dict):
     """A table (ordered NumPy columns; a 2-D one is a list column) as a pyarrow Table, built
     from the arrays' buffers (``pa.array`` would import pandas, 0.3 s). NaN is written as null."""
-    import pyarrow as pa
-
     return pa.Table.from_arrays([_arrow_array(v) for v in columns.values()], names=list(columns))
 
 
 def _arrow_array(values):
-    import pyarrow as pa
-
     values = np.asarray(values)
     if values.ndim == 2:  # a list column: one list of ``width`` values per row
         rows, width = values.shape
@@ -83,8 +80,6 @@ def _arrow_array(values):
 
 def _strings(values: list, n: int):
     """A string column, each distinct value encoded once (tables repeat few strings)."""
-    import pyarrow as pa
-
     if n and values.count(values[0]) == n:  # a constant column (the identity): at once
         one = str(values[0]).encode()
         offsets, data = np.arange(n + 1, dtype=np.int64) * len(one), one * n
@@ -103,7 +98,6 @@ def _strings(values: list, n: int):
 def write_parquet(table, path: Path) -> None:
     """Write a table to Parquet, dictionary-encoding its string columns only: the float columns
     (fitness, the episode rewards) hardly repeat, and trying costs half the write."""
-    import pyarrow as pa
     import pyarrow.parquet as pq
 
     strings = [f.name for f in table.schema if pa.types.is_large_string(f.type)]
