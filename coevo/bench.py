@@ -27,6 +27,7 @@ from coevo.evolution.pools import init_pools
 from coevo.experiment import run
 from coevo.lifetime import draw_lifetimes, evaluate, set_threads
 from coevo.results.durable import file_record
+from coevo.results.layout import CHAMPION, CONFIG, MANIFEST, OVERRIDES
 from coevo.streams import generation_streams
 
 # (target, higher is better) of each figure that has one
@@ -164,7 +165,7 @@ def sweep_time(seeds: int, jobs: int, threads: int, out: Path) -> tuple[float, d
         ["sweep", f"seeds=0-{seeds - 1}", "--jobs", str(jobs), "--threads", str(threads),
          "--out", str(out), "--quiet"]
     )  # fmt: skip
-    timings = [json.loads(m.read_text()).get("timings", {}) for m in out.rglob("manifest.json")]
+    timings = [json.loads(m.read_text()).get("timings", {}) for m in out.rglob(MANIFEST)]
     sums = {key: sum(t.get(key, 0.0) for t in timings) for key in ("seconds", "kernel_seconds")}
     return wall, {**sums, "runs": len(timings)}
 
@@ -177,7 +178,7 @@ def plot_times(repeats: int, tree: Path | None = None) -> tuple[float, float, in
         if tree is None:
             tree = Path(tmp) / "paper"
             _process(["sweep", "seeds=0-29", "--out", str(tree), "--quiet"])
-        runs = sum(1 for _ in Path(tree).rglob("manifest.json"))
+        runs = sum(1 for _ in Path(tree).rglob(MANIFEST))
         plot = ["plot", str(tree), "--out", str(Path(tmp) / "figures")]
         report = ["report", str(tree), "--out", str(Path(tmp) / "report.html")]
         _process(plot)  # the first reads the files from disk, later ones from the page cache
@@ -185,31 +186,28 @@ def plot_times(repeats: int, tree: Path | None = None) -> tuple[float, float, in
     return plot_s, report_s, runs
 
 
-RESUME_SIZES = (100, 1000, 10_000)
-
-
 def clone_runs(first: Path, seeds: range) -> None:
     """Complete runs of seeds ``seeds`` beside the run folder ``first``: its files with the seed
     changed in the config and the manifest (whose identity and file records follow), its tables
     hard links (no disk)."""
-    config = yaml.safe_load((first / "config.yaml").read_text())
-    manifest = json.loads((first / "manifest.json").read_text())
+    config = yaml.safe_load((first / CONFIG).read_text())
+    manifest = json.loads((first / MANIFEST).read_text())
     links = [p for p in first.iterdir() if p.suffix == ".parquet"]
     for seed in seeds:
         folder = first.with_name(f"seed={seed}")
         folder.mkdir()
         for p in links:
             os.link(p, folder / p.name)
-        for name in ("overrides.yaml", "champion.json"):
+        for name in (OVERRIDES, CHAMPION):
             (folder / name).write_bytes((first / name).read_bytes())
         config["seed"] = seed
-        (folder / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+        (folder / CONFIG).write_text(yaml.safe_dump(config, sort_keys=False))
         manifest.update(seed=seed, config_hash=config_hash(config))
-        manifest["files"]["config.yaml"] = file_record(folder / "config.yaml")
-        (folder / "manifest.json").write_text(json.dumps(manifest))
+        manifest["files"][CONFIG] = file_record(folder / CONFIG)
+        (folder / MANIFEST).write_text(json.dumps(manifest))
 
 
-def resume_times(repeats: int, sizes: tuple[int, ...] = RESUME_SIZES) -> dict[int, float]:
+def resume_times(repeats: int, sizes: tuple[int, ...] = (100, 1000, 10_000)) -> dict[int, float]:
     """Median wall seconds of ``coevo sweep case=hand_fixed seeds=0-<n-1>`` over ``n`` complete
     runs in one folder (nothing to compute: the plan, the state of every run, the decision),
     for every ``n`` of ``sizes``."""
