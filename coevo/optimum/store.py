@@ -3,7 +3,6 @@ fitness of a behaviour set depends on."""
 
 from __future__ import annotations
 
-import contextlib
 import json
 import math
 from dataclasses import asdict, dataclass
@@ -14,8 +13,10 @@ import numpy as np
 from coevo import tasks
 from coevo.config.convert import to_config
 from coevo.config.schema import GAConf, StructureConf
+from coevo.identity import code_digest
 from coevo.optimum.procedure import JSON_NAME, PARQUET_NAME, Procedure
 from coevo.optimum.sets import context, set_tables
+from coevo.results import read_json, walk_followed, write_atomic, write_json
 
 
 @dataclass
@@ -31,8 +32,6 @@ def write(folder: Path | str, result: Optimum) -> Path:
     """``optimum.json`` and ``optimum.parquet`` into ``folder`` (atomically, JSON last)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
-
-    from coevo.results import write_atomic, write_json
 
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
@@ -86,7 +85,12 @@ def _key(config) -> str:
     return json.dumps(identity(config), sort_keys=True, default=str)
 
 
-_NOT_A_CONFIG = (KeyError, TypeError, AttributeError, tasks.TaskError)
+def _held_key(config) -> str | None:
+    """``_key`` of a config read from a file; None when it is not one."""
+    try:
+        return _key(config)
+    except (KeyError, TypeError, AttributeError, tasks.TaskError):
+        return None
 
 
 def find_optimum(root: Path | str, config: dict) -> dict | None:
@@ -99,8 +103,6 @@ def scan_optima(root: Path | str) -> list[dict]:
     """Every readable ``optimum.json`` below ``root`` (hidden folders skipped; symbolic links to
     folders followed, each real folder once), each with its ``path``, in path order: what
     [`match_optimum`][] chooses from (read once for many runs)."""
-    from coevo.results import read_json, walk_followed
-
     paths = [Path(d) / JSON_NAME for d, _, names in walk_followed(root) if JSON_NAME in names]
     found = [(path, read_json(path)) for path in paths]
     return [{**d, "path": str(p)} for p, d in found if d and "best_fitness" in d and "config" in d]
@@ -110,11 +112,7 @@ def match_optimum(optima: list[dict], config: dict) -> dict | None:
     """The optimum of [`scan_optima`][]'s list with the same [`identity`][] as ``config``:
     an exhaustive search first, then the smallest ``best_se``, then the path; None if none."""
     want = _key(config)
-    same = []
-    for data in optima:
-        with contextlib.suppress(*_NOT_A_CONFIG):
-            if _key(data["config"]) == want:
-                same.append(data)
+    same = [data for data in optima if _held_key(data.get("config")) == want]
     same.sort(key=lambda d: (not d.get("exhaustive", False), d.get("best_se", math.inf), d["path"]))
     return same[0] if same else None
 
@@ -123,17 +121,11 @@ def previous(folder: Path | str, config: dict, proc: Procedure) -> str:
     """What ``folder`` holds for this config and procedure: ``absent``, ``complete`` (the same
     [`identity`][], seed and options, by this code), ``stale`` (by other code, whose config may
     lack keys added since) or ``other`` (another optimum or other options)."""
-    from coevo.identity import code_digest
-    from coevo.results import read_json
-
     existing = read_json(Path(folder) / JSON_NAME)
     if existing is None:
         return "absent"
     held = existing.get("config")
-    try:
-        same = _key(held) == _key(config) and held.get("seed") == config.get("seed")
-    except _NOT_A_CONFIG:
-        same = False
+    same = _held_key(held) == _key(config) and held.get("seed") == config.get("seed")
     if not same or existing.get("procedure") != asdict(proc):
         return "other"
     task = config["simulator"]["name"]
