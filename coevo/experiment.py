@@ -55,18 +55,9 @@ class RunResult:
     tables: dict[str, Columns]  # "generations", "trials", "trajectory"
     champion: dict
     timings: dict = field(default_factory=dict)
-
-    @property
-    def generations(self):
-        return frame(self.tables["generations"])
-
-    @property
-    def trials(self):
-        return frame(self.tables["trials"])
-
-    @property
-    def trajectory(self):
-        return frame(self.tables["trajectory"])
+    generations = property(lambda self: frame(self.tables["generations"]))
+    trials = property(lambda self: frame(self.tables["trials"]))
+    trajectory = property(lambda self: frame(self.tables["trajectory"]))
 
 
 def frame(columns: Columns):

@@ -9,7 +9,7 @@ import signal
 import sys
 import threading
 from collections.abc import Iterator
-from typing import Any, NoReturn
+from typing import Annotated, Any, NoReturn
 
 import typer
 from rich.console import Console
@@ -55,6 +55,11 @@ class WithGroups(typer.core.TyperCommand):
             with formatter.indentation():
                 formatter.write_text(epilog)
 
+
+Threads = Annotated[
+    int, typer.Option("--threads", "-t", min=0, help="Numba threads (0: all cores).")
+]
+Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")]
 
 WHERE_HELP = (
     "Only runs with KEY=VALUE: a config key (structure.search, ga.p_hard ...), task, case, "

@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from coevo.cli.common import fail, note, out, progress
+from coevo.cli.common import Quiet, Threads, fail, note, out, progress
 
 HELP = (
     "The yardstick: the best trial fitness (eq 13) any behaviour set reaches under a config, by "
@@ -53,10 +53,8 @@ def command(
     ] = 2**22,
     sample: Annotated[int, typer.Option(help="Otherwise, sets drawn uniformly.")] = 2**20,
     force: Annotated[bool, typer.Option("--force", help="Redo it even if DIR holds it.")] = False,
-    threads: Annotated[
-        int, typer.Option("--threads", "-t", min=0, help="Numba threads (0: all cores).")
-    ] = 0,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    threads: Threads = 0,
+    quiet: Quiet = False,
 ) -> None:
     from coevo import optimum
     from coevo.config import compose, to_config

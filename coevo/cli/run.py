@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 from rich.markup import escape
 
-from coevo.cli.common import err, fail, interruptible, note, out, progress
+from coevo.cli.common import Quiet, Threads, err, fail, interruptible, note, out, progress
 
 HELP = (
     "Run one experiment and write its folder under --out.\n\n"
@@ -61,10 +61,8 @@ def command(
         bool,
         typer.Option("--cfg", help="Print the config that runs and exit (Hydra's --cfg job)."),
     ] = False,
-    threads: Annotated[
-        int, typer.Option("--threads", "-t", min=0, help="Numba threads (0: all cores).")
-    ] = 0,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    threads: Threads = 0,
+    quiet: Quiet = False,
 ) -> None:
     from coevo import api
     from coevo.results import MANIFEST

@@ -11,7 +11,7 @@ from typing import Annotated
 import typer
 from rich.markup import escape
 
-from coevo.cli.common import err, fail, note, out, progress
+from coevo.cli.common import Quiet, err, fail, note, out, progress
 
 HELP = (
     "Run a grid of experiments over joblib workers; re-running resumes.\n\n"
@@ -56,7 +56,7 @@ def command(
     force: Annotated[
         bool, typer.Option("--force", help="Redo every run, complete or not.")
     ] = False,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    quiet: Quiet = False,
 ) -> None:
     from coevo import api
     from coevo.results.durable import check_writable

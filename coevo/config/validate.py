@@ -15,14 +15,15 @@ AT_LEAST_1 = (lambda v: v >= 1, "must be >= 1")
 PROBABILITY = (lambda v: 0 <= v <= 1, "a probability must be in [0, 1]")
 UNIT = (lambda v: 0 < v <= 1, "must be in (0, 1]")
 NON_NEGATIVE = (lambda v: v >= 0, "must be >= 0")
+FRACTION = (lambda v: 0 <= v <= 1, "must be in [0, 1]")
 RANGES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "seed": (lambda v: 0 <= v <= SEED_MAX, f"must be in [0, {SEED_MAX}] (int64)"),
     "simulator.steps": AT_LEAST_1,
     "structure.candidates": AT_LEAST_1,
-    "behaviours.alpha": (lambda v: 0 <= v <= 1, "must be in [0, 1]"),
+    "behaviours.alpha": FRACTION,
     "behaviours.epsilon": PROBABILITY,
     "behaviours.epsilon_decay": UNIT,
-    "structure.epsilon": (lambda v: 0 <= v <= 1, "must be in [0, 1]"),
+    "structure.epsilon": FRACTION,
     "structure.alpha0": UNIT,
     "structure.alpha_decay": UNIT,
     "structure.prior_weight": NON_NEGATIVE,
@@ -35,11 +36,11 @@ RANGES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "ga.p_soft": PROBABILITY,
     "ga.soft_scale": NON_NEGATIVE,
     "ga.init_sigma": (lambda v: v > 0, "must be > 0"),
-    "ga.credit_weight": (lambda v: 0 <= v <= 1, "must be in [0, 1]"),
+    "ga.credit_weight": FRACTION,
     "ga.mutation_off_after": NON_NEGATIVE,
     "ga.assess": NON_NEGATIVE,
     "ga.adapt.eta": UNIT,
-    "ga.adapt.kappa": (lambda v: v >= 1, "must be >= 1"),
+    "ga.adapt.kappa": AT_LEAST_1,
     "ga.adapt.theta": NON_NEGATIVE,
     "ga.adapt.gamma": NON_NEGATIVE,
     "ga.adapt.l1": AT_LEAST_1,
