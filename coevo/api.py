@@ -5,6 +5,7 @@ subclasses. Examples: docs/reference/api.md."""
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -102,13 +103,11 @@ def sweep(
     if failed:
         raise RunsFailed(
             f"{len(failed)} run(s) failed, the first {failed[0].label}: {failed[0].error}; run "
-            "the same sweep again to retry them",
+            "the same sweep again to retry them"
         )
     return load(out).only({j.hash for j in planned.jobs})
 
 
 def workers(jobs: int, runs: int) -> int:
     """The worker processes of a sweep: ``jobs`` (0: every core), never more than its runs."""
-    import os
-
     return max(1, min(jobs or os.cpu_count() or 1, max(runs, 1)))

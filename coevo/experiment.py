@@ -101,7 +101,6 @@ def run(
     prior_table: np.ndarray | None = None  # the inherited table for the next generation
     evolved_structure = st.mode == Mode.evolved  # docs/method.md §9
     structure_pool = evolved_structure and method != Method.random  # random: fresh every trial
-    breeds_any = breeds or structure_pool
 
     pools = init_pools(stream(cfg.seed, "init"), g.population, states, g.init_sigma)
     spool = None
@@ -176,7 +175,7 @@ def run(
         if structure_pool and not breeds:  # the structures alone breed: swap at p_hard (§9)
             row["p_hard"] = bred[0]
 
-        if breeds_any and m < g.generations:
+        if (breeds or structure_pool) and m < g.generations:
             if m >= g.adapt.l2 + 1:  # eqs (26), (27)
                 a = g.adapt
                 d = fitness_derivative(fbar, m, a.l1, a.l2)

@@ -147,13 +147,8 @@ def task_modules(task) -> list[str]:
 
 def task_files(task) -> list[Path]:
     """Every source of the packages holding a task's modules (the folder of each, not below)."""
-    files: set[Path] = set()
-    for name in task_modules(task):
-        found = importlib.util.find_spec(name)
-        if found is None or not found.origin:
-            continue
-        files.update(Path(found.origin).resolve().parent.glob("*.py"))
-    return sorted(files)
+    folders = {path.parent for path in map(_spec_file, task_modules(task)) if path is not None}
+    return sorted({file for folder in folders for file in folder.glob("*.py")})
 
 
 def _label(path: Path) -> str:
@@ -183,8 +178,7 @@ def code_digest(task_name: str) -> str:
     return digest.hexdigest()[:12]
 
 
-def _bytes_digest(files: Iterable[Path], digest=None):
-    digest = digest or hashlib.sha256()
+def _bytes_digest(files: Iterable[Path], digest):
     for path in sorted(files):
         digest.update(str(path).encode() + b"\0")
         try:

@@ -38,13 +38,9 @@ class Job:
     def hash(self) -> str:
         return config_hash(self.config)
 
-    @property
-    def label(self) -> str:
-        return " ".join(self.overrides) or "(defaults)"
-
-    @property
-    def task(self) -> str:
-        return self.config["simulator"]["name"]
+    label = property(lambda self: " ".join(self.overrides) or "(defaults)")
+    task = property(lambda self: self.config["simulator"]["name"])
+    staging = property(lambda self: layout.staging_dir(self.out, self.path))
 
     @property
     def code(self) -> str:
@@ -52,10 +48,6 @@ class Job:
         from coevo.identity import code_digest
 
         return code_digest(self.task)
-
-    @property
-    def staging(self) -> Path:
-        return layout.staging_dir(self.out, self.path)
 
     def status(self) -> str:
         """The state of the job's folder ([`coevo.results.state.status`][])."""

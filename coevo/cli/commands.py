@@ -21,8 +21,7 @@ from coevo.version import __version__
 
 
 class Commands(typer.core.TyperGroup):
-    """coevo's commands: a CoevoError from any of them is caught here, once, and becomes one
-    line on stderr and its exit code."""
+    """coevo's commands, each one's CoevoError caught here (the module's docstring says how)."""
 
     def invoke(self, ctx):
         try:

@@ -105,10 +105,7 @@ def progress(quiet: bool, fields: str = "") -> Iterator[Any]:
     from rich import progress as rich
 
     columns = [rich.TextColumn("[bold]{task.description}"), rich.BarColumn()]
-    columns.append(rich.MofNCompleteColumn())
-    if fields:
-        columns.append(rich.TextColumn(fields))
-    columns.append(rich.TextColumn("eta"))
-    columns += [rich.TimeRemainingColumn(), rich.TimeElapsedColumn()]
+    columns += [rich.MofNCompleteColumn(), *([rich.TextColumn(fields)] if fields else [])]
+    columns += [rich.TextColumn("eta"), rich.TimeRemainingColumn(), rich.TimeElapsedColumn()]
     with rich.Progress(*columns, console=err, disable=quiet) as bar:
         yield bar

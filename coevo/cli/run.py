@@ -10,6 +10,7 @@ import typer
 from rich.markup import escape
 
 from coevo.cli.common import Quiet, Threads, err, fail, interruptible, note, out, progress
+from coevo.errors import ConfigError
 
 HELP = (
     "Run one experiment and write its folder under --out.\n\n"
@@ -26,8 +27,6 @@ EPILOG = (
 
 def cfg_words(overrides: list[str]) -> list[str]:
     """Hydra spells it ``--cfg job``: drop that word (``all`` too) from the overrides."""
-    from coevo.errors import ConfigError
-
     if "hydra" in overrides:
         raise ConfigError("--cfg hydra: coevo has no Hydra run config; use --cfg or --cfg job")
     return [o for o in overrides if o not in ("job", "all")]
@@ -58,8 +57,7 @@ def command(
         ),
     ] = False,
     cfg: Annotated[
-        bool,
-        typer.Option("--cfg", help="Print the config that runs and exit (Hydra's --cfg job)."),
+        bool, typer.Option("--cfg", help="Print the config that runs and exit (Hydra's --cfg job).")
     ] = False,
     threads: Threads = 0,
     quiet: Quiet = False,

@@ -114,9 +114,8 @@ def command(
             soft_wrap=True,
         )
         raise typer.Exit(130) from None
-    wall = time.perf_counter() - t0
     failed = [o for o in outcomes if not o.ok]
-    print_summary(planned.jobs, outcomes, wall)
+    print_summary(planned.jobs, outcomes, time.perf_counter() - t0)
     computed = sum(o.computed for o in outcomes)
     out.print(
         f"{len(planned.jobs)} runs: {computed} computed now, "

@@ -13,6 +13,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
+from coevo import cache, identity
 from coevo.config.convert import flatten, to_config, to_dict
 from coevo.config.options import conf_dir
 from coevo.config.overrides import check_keys, key_of, value_of
@@ -113,8 +114,6 @@ def _checked(data: Any, overrides: Sequence[str]) -> dict:
 
 
 def _cache_path(words: Sequence[str]) -> Path | None:
-    from coevo import cache, identity
-
     if os.environ.get("COEVO_COMPOSE_CACHE") == "0" or any("$" in w for w in words):
         return None
     text = identity.installation_digest() + json.dumps(list(words))
@@ -123,16 +122,12 @@ def _cache_path(words: Sequence[str]) -> Path | None:
 
 def cache_get(words: Sequence[str]) -> Any:
     """What [`cache_put`][] kept under ``words`` for this installation, else None."""
-    from coevo import cache
-
     path = _cache_path(words)
     return None if path is None else cache.read(path)
 
 
 def cache_put(words: Sequence[str], value: Any) -> None:
     """Keep a JSON value that is a pure function of ``words`` and the installation."""
-    from coevo import cache
-
     path = _cache_path(words)
     if path is not None:
         cache.write(path, value)
