@@ -6,6 +6,7 @@ others, and no submodule's import of a sibling runs back through the package."""
 from __future__ import annotations
 
 import importlib
+import sys
 from collections.abc import Callable
 from typing import Any
 
@@ -21,7 +22,7 @@ def lazy(package: str, names: dict[str, str]) -> tuple[Callable[[str], Any], Cal
         return getattr(importlib.import_module(module if module.startswith("coevo.") else
                                                f"{package}.{module}"), name)  # fmt: skip
 
-    def __dir__() -> list:
-        return sorted(names)
+    def __dir__() -> list:  # the package's own attributes too, as dir() of a module lists them
+        return sorted({*vars(sys.modules[package]), *names})
 
     return __getattr__, __dir__

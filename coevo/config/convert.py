@@ -33,9 +33,7 @@ def to_config(data: dict, check: bool = True) -> Config:
 
 def to_dict(cfg: Config | dict) -> dict[str, Any]:
     """The plain dict of a config (enums as strings); a dict comes back as it is."""
-    if isinstance(cfg, dict):
-        return cfg
-    return _plain(asdict(cfg))
+    return cfg if isinstance(cfg, dict) else _plain(asdict(cfg))
 
 
 def _plain(value: Any) -> Any:
