@@ -1,7 +1,5 @@
-"""Lazy re-exports for a package's ``__init__``: ``coevo.config.compose`` is
-``coevo.config.composition.compose``, imported when first asked for (PEP 562). A package's
-``__init__`` then imports none of its submodules, so importing one submodule never runs the
-others, and no submodule's import of a sibling runs back through the package."""
+"""Lazy re-exports for a package's ``__init__`` (PEP 562): ``coevo.config.compose`` is
+``coevo.config.composition.compose``, imported when first asked for (docs/development.md)."""
 
 from __future__ import annotations
 

@@ -1,7 +1,5 @@
-"""One job: a config becomes a run folder. The single code path of ``coevo run``, of every sweep
-worker and of ``coevo.run``, and the resume policy of all ([`coevo.results.state`][]): under the
-folder's lock, the job reads the folder's state and skips it (complete), refuses it (another
-config, or unreadable: unless forced) or (re)computes it in the staging area and swaps it in."""
+"""One job: a config becomes a run folder; the one code path of ``coevo run``, of every sweep worker
+and of ``coevo.run``, and their resume policy ([`execute`][], docs/reliability.md)."""
 
 from __future__ import annotations
 

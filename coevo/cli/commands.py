@@ -1,7 +1,5 @@
-"""The ``coevo`` command line: it parses, reports and exits; every
-[`CoevoError`][coevo.errors.CoevoError] is caught once, by [`Commands`][], and becomes one line on
-stderr and its exit code (2: bad input, nothing written; 1: work failed or could not go on; 130:
-interrupted); [`main`][] does the same for click's usage errors."""
+"""The ``coevo`` command line: it parses, reports and exits; every error is one line on stderr and
+an exit code ([`coevo.errors`][]; 130: interrupted), click's usage errors too ([`main`][])."""
 
 from __future__ import annotations
 
@@ -21,7 +19,7 @@ from coevo.version import __version__
 
 
 class Commands(typer.core.TyperGroup):
-    """coevo's commands, each one's CoevoError caught here (the module's docstring says how)."""
+    """coevo's commands: a CoevoError from any of them is caught here, once."""
 
     def invoke(self, ctx):
         try:

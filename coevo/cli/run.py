@@ -66,9 +66,7 @@ def command(
     from coevo.results import MANIFEST
     from coevo.results.durable import check_writable, disk_full
 
-    words = list(overrides or [])
-    if cfg:
-        words = cfg_words(words)
+    words = cfg_words(overrides or []) if cfg else overrides or []
     job = api.plan_run(words, out_dir)
     if cfg:
         print_config(job)
@@ -85,9 +83,8 @@ def command(
         raise typer.Exit(130) from None
     except OSError as exc:  # e.g. a full disk while writing the tables
         what = "the disk is full" if disk_full(exc) else "cannot write"
-        why = exc.strerror or exc
-        fail(f"{what} ({why}) while writing {job.path}; it is as it was before: fix that and "
-             "run the same command again", code=1)  # fmt: skip
+        fail(f"{what} ({exc.strerror or exc}) while writing {job.path}; it is as it was before: "
+             "fix that and run the same command again", code=1)  # fmt: skip
     if not done.computed:
         announce(job, "complete")
         out.print(f"already complete: {job.path} (use --force to redo it)")
