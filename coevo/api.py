@@ -13,13 +13,6 @@ from pathlib import Path
 from coevo.errors import RunsFailed
 
 
-def load(root: Path | str):
-    """Every complete run below ``root``, as tidy frames ([`coevo.analysis.load.load`][])."""
-    from coevo.analysis.load import load as load_tree
-
-    return load_tree(root)
-
-
 def plan_run(overrides: Sequence[str] = (), out: Path | str = "outputs"):
     """The job of ``coevo run OVERRIDES --out OUT``: composed, validated, folded and placed
     ([`coevo.job.Job`][]); nothing is written."""
@@ -43,6 +36,7 @@ def run(
 ):
     """``coevo run``: one experiment (unless complete, or ``force``), its results returned;
     ``threads`` (0: all); ``on_generation(row)`` each generation, ``on_state(state)`` first."""
+    from coevo.analysis.load import load
     from coevo.job import execute
     from coevo.results.durable import check_writable
 
@@ -87,6 +81,7 @@ def sweep(
     """``coevo sweep``: run every run of the sweep that is not complete over ``jobs`` workers (0:
     all cores, at most one a run) and return the results of all its runs. RunsFailed after the
     others are done if some failed."""
+    from coevo.analysis.load import load
     from coevo.results.durable import check_writable
     from coevo.sweeps import check_scheduler, execute
 

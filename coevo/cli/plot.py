@@ -38,6 +38,8 @@ REPORT_HELP = (
     "figures, the summary and the comparisons, each group's config and how it differs from the "
     "paper's defaults, code digests, and the commands that reproduce the runs."
 )
+OUT_HELP = "Figures folder (default DIR/figures; beside a single run folder: <DIR>-figures)."
+DIGEST_HELP = "Only runs made by this code digest (--where code_digest=)."
 Root = Annotated[
     Path, typer.Argument(metavar="DIR", help="A results folder (any tree of run folders).")
 ]
@@ -54,19 +56,9 @@ def plot(
     root: Root,
     where: Where = None,
     by: By = "variant",
-    out_dir: Annotated[
-        Path | None,
-        typer.Option(
-            "--out",
-            "-o",
-            help="Figures folder (default DIR/figures; beside a single run folder: <DIR>-figures).",
-        ),
-    ] = None,
+    out_dir: Annotated[Path | None, typer.Option("--out", "-o", help=OUT_HELP)] = None,
     run: Run = None,
-    digest: Annotated[
-        str | None,
-        typer.Option("--digest", help="Only runs made by this code digest (--where code_digest=)."),
-    ] = None,
+    digest: Annotated[str | None, typer.Option("--digest", help=DIGEST_HELP)] = None,
     dpi: Annotated[int, typer.Option("--dpi", min=30, max=600, help="PNG resolution.")] = 150,
 ) -> None:
     from coevo.analysis.draw import no_collections

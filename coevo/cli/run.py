@@ -23,6 +23,9 @@ EPILOG = (
     "  coevo run case=hand_learn seed=3 ga.generations=10 structure.search=exact\n"
     "  coevo run case=evolve_fixed --cfg     (print the config that runs, run nothing)"
 )
+FORCE_HELP = (
+    "Redo the run even if its folder is complete (or holds another config, or is unreadable)."
+)
 
 
 def cfg_words(overrides: list[str]) -> list[str]:
@@ -48,14 +51,7 @@ def command(
         list[str] | None, typer.Argument(help="Hydra overrides, e.g. case=hand_fixed seed=3")
     ] = None,
     out_dir: Annotated[Path, typer.Option("--out", "-o", help="Results folder.")] = Path("outputs"),
-    force: Annotated[
-        bool,
-        typer.Option(
-            "--force",
-            help="Redo the run even if its folder is complete (or holds another config, or is "
-            "unreadable).",
-        ),
-    ] = False,
+    force: Annotated[bool, typer.Option("--force", help=FORCE_HELP)] = False,
     cfg: Annotated[
         bool, typer.Option("--cfg", help="Print the config that runs and exit (Hydra's --cfg job).")
     ] = False,

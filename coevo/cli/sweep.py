@@ -27,6 +27,7 @@ EPILOG = (
     "  coevo sweep seeds=0-29 --dry-run        (list the runs and their state)\n"
     "  coevo sweep seeds=0-29 --backend dask --scheduler tcp://10.0.0.5:8786"
 )
+JOBS_HELP = "Parallel workers (0: all cores; at most one a run)."
 
 
 def command(
@@ -34,12 +35,7 @@ def command(
         list[str] | None, typer.Argument(help="Hydra sweep overrides, e.g. seeds=0-29")
     ] = None,
     out_dir: Annotated[Path, typer.Option("--out", "-o", help="Results folder.")] = Path("outputs"),
-    jobs: Annotated[
-        int,
-        typer.Option(
-            "--jobs", "-j", min=0, help="Parallel workers (0: all cores; at most one a run)."
-        ),
-    ] = 0,
+    jobs: Annotated[int, typer.Option("--jobs", "-j", min=0, help=JOBS_HELP)] = 0,
     backend: Annotated[
         str, typer.Option("--backend", "-b", help="joblib backend: loky or dask.")
     ] = "loky",
