@@ -180,14 +180,9 @@ def run(
                 a = g.adapt
                 d = fitness_derivative(fbar, m, a.l1, a.l2)
                 rates = [mutation_rate_step(p, d, a.eta, a.theta, a.kappa, a.gamma) for p in rates]
-            mutate = mutation_on(m + 1, g.mutation_off_after)
+            p_hard, p_soft = rates if mutation_on(m + 1, g.mutation_off_after) else (0.0, 0.0)
             operators = Operators(
-                elites=g.elites,
-                p_crossover=g.p_crossover,
-                p_hard=rates[0] if mutate else 0.0,
-                p_soft=rates[1] if mutate else 0.0,
-                soft_scale=g.soft_scale,
-                init_sigma=g.init_sigma,
+                g.elites, g.p_crossover, p_hard, p_soft, g.soft_scale, g.init_sigma
             )
             chosen = None
             if method == Method.joint:  # one pool of whole sets (docs/method.md §8)

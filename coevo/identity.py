@@ -65,14 +65,8 @@ def _module_level(tree: ast.Module):
 
 def module_file(name: str) -> Path | None:
     """The source file of a coevo module (``coevo.a.b``), without importing it."""
-    parts = name.split(".")
-    if parts[0] != "coevo":
-        return None
-    base = PACKAGE.joinpath(*parts[1:])
-    for candidate in (base.with_suffix(".py"), base / "__init__.py"):
-        if candidate.is_file():
-            return candidate
-    return None
+    base = PACKAGE.joinpath(*name.split(".")[1:])
+    return next((f for f in (base.with_suffix(".py"), base / "__init__.py") if f.is_file()), None)
 
 
 class _Memo:
