@@ -10,6 +10,8 @@ import typer
 from coevo.cli.common import out
 
 HELP = "Measure the kernel, a paper-size run, whole commands and the speed-up over the reference."
+PLOT_HELP = "Also time coevo plot and report of the paper's 120 runs."
+PLOT_TREE_HELP = "Time plot and report of this tree (implies --plot)."
 
 
 def command(
@@ -18,14 +20,8 @@ def command(
         bool, typer.Option("--sweep", help="Also time the paper's full sweep (4 x 30 runs).")
     ] = False,
     seeds: Annotated[int, typer.Option("--seeds", min=1, help="Seeds of the timed sweep.")] = 30,
-    plot: Annotated[
-        bool,
-        typer.Option("--plot", help="Also time coevo plot and report of the paper's 120 runs."),
-    ] = False,
-    plot_tree: Annotated[
-        Path | None,
-        typer.Option("--plot-tree", help="Time plot and report of this tree (implies --plot)."),
-    ] = None,
+    plot: Annotated[bool, typer.Option("--plot", help=PLOT_HELP)] = False,
+    plot_tree: Annotated[Path | None, typer.Option("--plot-tree", help=PLOT_TREE_HELP)] = None,
     resume: Annotated[
         bool, typer.Option("--resume", help="Also time resuming 100 to 10,000 complete runs.")
     ] = False,

@@ -24,12 +24,11 @@ EPILOG = (
     "  coevo optimum case=evolve_learn --out outputs/optimum/learned\n"
     "  coevo optimum simulator=navigation case=hand_fixed --out outputs/optimum/navigation"
 )
+OVERRIDES_HELP = "Hydra overrides, e.g. case=evolve_fixed"
 
 
 def command(
-    overrides: Annotated[
-        list[str] | None, typer.Argument(help="Hydra overrides, e.g. case=evolve_fixed")
-    ] = None,
+    overrides: Annotated[list[str] | None, typer.Argument(help=OVERRIDES_HELP)] = None,
     out_dir: Annotated[
         Path, typer.Option("--out", "-o", help="Folder for optimum.json/.parquet.")
     ] = ...,

@@ -23,6 +23,7 @@ EPILOG = (
     "  coevo run case=hand_learn seed=3 ga.generations=10 structure.search=exact\n"
     "  coevo run case=evolve_fixed --cfg     (print the config that runs, run nothing)"
 )
+OVERRIDES_HELP = "Hydra overrides, e.g. case=hand_fixed seed=3"
 FORCE_HELP = (
     "Redo the run even if its folder is complete (or holds another config, or is unreadable)."
 )
@@ -47,9 +48,7 @@ def print_config(job) -> None:
 
 
 def command(
-    overrides: Annotated[
-        list[str] | None, typer.Argument(help="Hydra overrides, e.g. case=hand_fixed seed=3")
-    ] = None,
+    overrides: Annotated[list[str] | None, typer.Argument(help=OVERRIDES_HELP)] = None,
     out_dir: Annotated[Path, typer.Option("--out", "-o", help="Results folder.")] = Path("outputs"),
     force: Annotated[bool, typer.Option("--force", help=FORCE_HELP)] = False,
     cfg: Annotated[

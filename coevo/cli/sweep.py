@@ -27,22 +27,19 @@ EPILOG = (
     "  coevo sweep seeds=0-29 --dry-run        (list the runs and their state)\n"
     "  coevo sweep seeds=0-29 --backend dask --scheduler tcp://10.0.0.5:8786"
 )
+OVERRIDES_HELP = "Hydra sweep overrides, e.g. seeds=0-29"
 JOBS_HELP = "Parallel workers (0: all cores; at most one a run)."
+SCHEDULER_HELP = "Dask scheduler address (with --backend dask)."
 
 
 def command(
-    overrides: Annotated[
-        list[str] | None, typer.Argument(help="Hydra sweep overrides, e.g. seeds=0-29")
-    ] = None,
+    overrides: Annotated[list[str] | None, typer.Argument(help=OVERRIDES_HELP)] = None,
     out_dir: Annotated[Path, typer.Option("--out", "-o", help="Results folder.")] = Path("outputs"),
     jobs: Annotated[int, typer.Option("--jobs", "-j", min=0, help=JOBS_HELP)] = 0,
     backend: Annotated[
         str, typer.Option("--backend", "-b", help="joblib backend: loky or dask.")
     ] = "loky",
-    scheduler: Annotated[
-        str | None,
-        typer.Option("--scheduler", help="Dask scheduler address (with --backend dask)."),
-    ] = None,
+    scheduler: Annotated[str | None, typer.Option("--scheduler", help=SCHEDULER_HELP)] = None,
     threads: Annotated[
         int, typer.Option("--threads", "-t", min=0, help="Numba threads per worker (0: auto).")
     ] = 0,
