@@ -1,7 +1,6 @@
-"""What the commands do, callable from Python: ``coevo.run``, ``coevo.sweep``, ``coevo.load``, with
-the same decisions about complete, stale and damaged runs; they return a
-[`Results`][coevo.analysis.load.Results] and raise [`CoevoError`][coevo.errors.CoevoError]
-subclasses. Examples: docs/reference/api.md."""
+"""What the commands do, from Python (``coevo.run``, ``coevo.sweep``), with their decisions about
+complete, stale and damaged runs; they return a [`Results`][coevo.analysis.load.Results] and raise
+[`CoevoError`][coevo.errors.CoevoError] subclasses. Examples: docs/reference/api.md."""
 
 from __future__ import annotations
 

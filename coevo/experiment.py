@@ -48,9 +48,8 @@ ASSESS_COLUMNS = ["assessed", "best_so_far", "assess_robot_steps"]
 
 @dataclass
 class RunResult:
-    """The tables of one run (docs/results.md has every column), as columns: a run needs no
-    pandas (0.3 s of imports); [`generations`][], [`trials`][] and [`trajectory`][] give
-    them as DataFrames."""
+    """The tables of one run (docs/results.md) as columns, so a run needs no pandas;
+    [`generations`][], [`trials`][] and [`trajectory`][] give them as DataFrames."""
 
     tables: dict[str, Columns]  # "generations", "trials", "trajectory"
     champion: dict

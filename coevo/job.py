@@ -80,10 +80,9 @@ def execute(
     on_state: Callable[[str], None] | None = None,
     announce: Callable[[str], None] | None = None,
 ) -> Done:
-    """Run ``job`` under its folder's lock (RunBusy if taken) unless the folder is complete (or
-    ``force``); ResultsError for a ``mismatch``, ``unreadable`` or unwritable folder. Built in the
-    staging area and swapped in (docs/reliability.md). ``on_state(state)`` before computing,
-    ``announce(line)`` when the task's kernel is compiled."""
+    """Run ``job`` under its folder's lock (RunBusy if taken), in the staging area, then swap it in,
+    unless the folder is complete (or ``force``); ResultsError for a ``mismatch``, ``unreadable`` or
+    unwritable folder. ``on_state(state)`` first, ``announce(line)`` if the kernel compiles."""
     from coevo.experiment import run
     from coevo.results import tables  # numpy: only a job that runs writes tables
 
