@@ -180,10 +180,9 @@ def _key_hint(key: str, overrides: Sequence[str]) -> str:
 
     name = next((value_of(o) for o in reversed(overrides) if key_of(o) == "simulator"), "lifting")
     try:
-        simulator = tasks.get(name).params()
+        config = to_dict(Config(simulator=tasks.get(name).params()))
     except TaskError:
-        simulator = None
-    config = to_dict(Config(simulator=simulator) if simulator is not None else Config())
+        config = to_dict(Config())
     keys = list(flatten(config))
     close = difflib.get_close_matches(key, keys, n=1, cutoff=0.75)
     if close:
