@@ -82,7 +82,7 @@ def main(args: list[str] | None = None) -> int:
             return 0
         ctx = getattr(exc, "ctx", None)
         hint = f" (see {ctx.command_path} --help)" if ctx is not None else ""
-        err.print(f"[bold red]error:[/] {escape(exc.format_message())}{hint}", soft_wrap=True)
+        err.print(f"[bold red]error:[/] {escape(exc.format_message())}{hint}")
         return getattr(exc, "exit_code", 2)
     except (KeyboardInterrupt, typer.Abort):
         err.print("[bold red]interrupted[/]")

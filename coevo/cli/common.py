@@ -24,13 +24,13 @@ out = Console(highlight=False, soft_wrap=True, width=None if sys.stdout.isatty()
 
 def fail(message: str, code: int = 2) -> NoReturn:
     """One line on stderr (``error: ...``) and the exit code."""
-    err.print(f"[bold red]error:[/] {escape(message)}", soft_wrap=True)
+    err.print(f"[bold red]error:[/] {escape(message)}")
     raise typer.Exit(code)
 
 
 def note(message: str) -> None:
     """One line on stderr that says what coevo does about something."""
-    err.print(escape(message), soft_wrap=True)
+    err.print(escape(message))
 
 
 def groups_help() -> str:

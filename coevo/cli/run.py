@@ -71,10 +71,7 @@ def command(
         done = work(job, force, threads, quiet)
     except KeyboardInterrupt:
         kept = "the run it held before" if (job.path / MANIFEST).exists() else "no run"
-        err.print(
-            f"[bold red]interrupted[/]: {escape(str(job.path))} is as it was: {kept}",
-            soft_wrap=True,
-        )
+        err.print(f"[bold red]interrupted[/]: {escape(str(job.path))} is as it was: {kept}")
         raise typer.Exit(130) from None
     except OSError as exc:  # e.g. a full disk while writing the tables
         what = "the disk is full" if disk_full(exc) else "cannot write"

@@ -103,8 +103,7 @@ def command(
         done = sum(job.status() == "complete" for job in todo)
         err.print(
             f"[bold red]interrupted[/]: {done} of {len(todo)} runs finished and kept; run the same "
-            "command again to resume",
-            soft_wrap=True,
+            "command again to resume"
         )
         raise typer.Exit(130) from None
     failed = [o for o in outcomes if not o.ok]
@@ -116,9 +115,7 @@ def command(
         f"{len(failed)} failed"
     )
     for o in failed:
-        err.print(
-            f"[bold red]failed:[/] {escape(f'{o.label}: {o.error} ({o.path})')}", soft_wrap=True
-        )
+        err.print(f"[bold red]failed:[/] {escape(f'{o.label}: {o.error} ({o.path})')}")
     if failed:
         fail(f"{len(failed)} run(s) failed; run the same command again to retry them", code=1)
 

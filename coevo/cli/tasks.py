@@ -55,7 +55,7 @@ def command(
         show_keys(tasks.get(name))
     for task_name, lines in problems.items():
         for line in lines:
-            err.print(f"[bold red]{escape(task_name)}:[/] {escape(line)}", soft_wrap=True)
+            err.print(f"[bold red]{escape(task_name)}:[/] {escape(line)}")
     if any(problems.values()):
         raise typer.Exit(1)
 
