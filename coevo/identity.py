@@ -35,7 +35,7 @@ def imports(text: str, module: str, functions: bool = True) -> set[str]:
     ``a.b``); with ``functions`` False only the module-level ones (what a package's ``__init__``
     runs when any submodule is imported)."""
     out: set[str] = set()
-    package = module.rsplit(".", 1)[0] if "." in module else ""
+    package = module.rpartition(".")[0]
     tree = ast.parse(text)
     nodes = ast.walk(tree) if functions else _module_level(tree)
     for node in nodes:

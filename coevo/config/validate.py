@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from dataclasses import asdict
+from functools import reduce
 from typing import Any
 
 from coevo.config.schema import CASES, SEED_MAX, Config
@@ -57,10 +58,7 @@ PAIRS = (
 
 
 def _get(cfg: Config, key: str) -> Any:
-    node: Any = cfg
-    for part in key.split("."):
-        node = getattr(node, part)
-    return node
+    return reduce(getattr, key.split("."), cfg)
 
 
 def _fail(key: str, value: Any, allowed: str) -> None:
