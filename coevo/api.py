@@ -1,22 +1,15 @@
-"""What the commands do, callable from Python: ``coevo.run``, ``coevo.sweep``, ``coevo.load``, with
-the same decisions about complete, stale and damaged runs; they return a
-[`Results`][coevo.analysis.load.Results] and raise [`CoevoError`][coevo.errors.CoevoError]
-subclasses. Examples: docs/reference/api.md."""
+"""What the commands do, from Python (``coevo.run``, ``coevo.sweep``), with their decisions about
+complete, stale and damaged runs; they return a [`Results`][coevo.analysis.load.Results] and raise
+[`CoevoError`][coevo.errors.CoevoError] subclasses. Examples: docs/reference/api.md."""
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from coevo.errors import RunsFailed
-
-
-def load(root: Path | str):
-    """Every complete run below ``root``, as tidy frames ([`coevo.analysis.load.load`][])."""
-    from coevo.analysis.load import load as load_tree
-
-    return load_tree(root)
 
 
 def plan_run(overrides: Sequence[str] = (), out: Path | str = "outputs"):
@@ -42,6 +35,7 @@ def run(
 ):
     """``coevo run``: one experiment (unless complete, or ``force``), its results returned;
     ``threads`` (0: all); ``on_generation(row)`` each generation, ``on_state(state)`` first."""
+    from coevo.analysis.load import load
     from coevo.job import execute
     from coevo.results.durable import check_writable
 
@@ -86,6 +80,7 @@ def sweep(
     """``coevo sweep``: run every run of the sweep that is not complete over ``jobs`` workers (0:
     all cores, at most one a run) and return the results of all its runs. RunsFailed after the
     others are done if some failed."""
+    from coevo.analysis.load import load
     from coevo.results.durable import check_writable
     from coevo.sweeps import check_scheduler, execute
 
@@ -102,13 +97,11 @@ def sweep(
     if failed:
         raise RunsFailed(
             f"{len(failed)} run(s) failed, the first {failed[0].label}: {failed[0].error}; run "
-            "the same sweep again to retry them",
+            "the same sweep again to retry them"
         )
     return load(out).only({j.hash for j in planned.jobs})
 
 
 def workers(jobs: int, runs: int) -> int:
     """The worker processes of a sweep: ``jobs`` (0: every core), never more than its runs."""
-    import os
-
     return max(1, min(jobs or os.cpu_count() or 1, max(runs, 1)))

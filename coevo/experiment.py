@@ -48,25 +48,15 @@ ASSESS_COLUMNS = ["assessed", "best_so_far", "assess_robot_steps"]
 
 @dataclass
 class RunResult:
-    """The tables of one run (docs/results.md has every column), as columns: a run needs no
-    pandas (0.3 s of imports); [`generations`][], [`trials`][] and [`trajectory`][] give
-    them as DataFrames."""
+    """The tables of one run (docs/results.md) as columns, so a run needs no pandas;
+    [`generations`][], [`trials`][] and [`trajectory`][] give them as DataFrames."""
 
     tables: dict[str, Columns]  # "generations", "trials", "trajectory"
     champion: dict
     timings: dict = field(default_factory=dict)
-
-    @property
-    def generations(self):
-        return frame(self.tables["generations"])
-
-    @property
-    def trials(self):
-        return frame(self.tables["trials"])
-
-    @property
-    def trajectory(self):
-        return frame(self.tables["trajectory"])
+    generations = property(lambda self: frame(self.tables["generations"]))
+    trials = property(lambda self: frame(self.tables["trials"]))
+    trajectory = property(lambda self: frame(self.tables["trajectory"]))
 
 
 def frame(columns: Columns):
@@ -110,7 +100,6 @@ def run(
     prior_table: np.ndarray | None = None  # the inherited table for the next generation
     evolved_structure = st.mode == Mode.evolved  # docs/method.md §9
     structure_pool = evolved_structure and method != Method.random  # random: fresh every trial
-    breeds_any = breeds or structure_pool
 
     pools = init_pools(stream(cfg.seed, "init"), g.population, states, g.init_sigma)
     spool = None
@@ -185,19 +174,14 @@ def run(
         if structure_pool and not breeds:  # the structures alone breed: swap at p_hard (§9)
             row["p_hard"] = bred[0]
 
-        if breeds_any and m < g.generations:
+        if (breeds or structure_pool) and m < g.generations:
             if m >= g.adapt.l2 + 1:  # eqs (26), (27)
                 a = g.adapt
                 d = fitness_derivative(fbar, m, a.l1, a.l2)
                 rates = [mutation_rate_step(p, d, a.eta, a.theta, a.kappa, a.gamma) for p in rates]
-            mutate = mutation_on(m + 1, g.mutation_off_after)
+            p_hard, p_soft = rates if mutation_on(m + 1, g.mutation_off_after) else (0.0, 0.0)
             operators = Operators(
-                elites=g.elites,
-                p_crossover=g.p_crossover,
-                p_hard=rates[0] if mutate else 0.0,
-                p_soft=rates[1] if mutate else 0.0,
-                soft_scale=g.soft_scale,
-                init_sigma=g.init_sigma,
+                g.elites, g.p_crossover, p_hard, p_soft, g.soft_scale, g.init_sigma
             )
             chosen = None
             if method == Method.joint:  # one pool of whole sets (docs/method.md §8)

@@ -1,11 +1,10 @@
-"""Lazy re-exports for a package's ``__init__``: ``coevo.config.compose`` is
-``coevo.config.composition.compose``, imported when first asked for (PEP 562). A package's
-``__init__`` then imports none of its submodules, so importing one submodule never runs the
-others, and no submodule's import of a sibling runs back through the package."""
+"""Lazy re-exports for a package's ``__init__`` (PEP 562): ``coevo.config.compose`` is
+``coevo.config.composition.compose``, imported when first asked for (docs/development.md)."""
 
 from __future__ import annotations
 
 import importlib
+import sys
 from collections.abc import Callable
 from typing import Any
 
@@ -21,7 +20,7 @@ def lazy(package: str, names: dict[str, str]) -> tuple[Callable[[str], Any], Cal
         return getattr(importlib.import_module(module if module.startswith("coevo.") else
                                                f"{package}.{module}"), name)  # fmt: skip
 
-    def __dir__() -> list:
-        return sorted(names)
+    def __dir__() -> list:  # the package's own attributes too, as dir() of a module lists them
+        return sorted({*vars(sys.modules[package]), *names})
 
     return __getattr__, __dir__

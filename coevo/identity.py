@@ -35,7 +35,7 @@ def imports(text: str, module: str, functions: bool = True) -> set[str]:
     ``a.b``); with ``functions`` False only the module-level ones (what a package's ``__init__``
     runs when any submodule is imported)."""
     out: set[str] = set()
-    package = module.rsplit(".", 1)[0] if "." in module else ""
+    package = module.rpartition(".")[0]
     tree = ast.parse(text)
     nodes = ast.walk(tree) if functions else _module_level(tree)
     for node in nodes:
@@ -65,14 +65,8 @@ def _module_level(tree: ast.Module):
 
 def module_file(name: str) -> Path | None:
     """The source file of a coevo module (``coevo.a.b``), without importing it."""
-    parts = name.split(".")
-    if parts[0] != "coevo":
-        return None
-    base = PACKAGE.joinpath(*parts[1:])
-    for candidate in (base.with_suffix(".py"), base / "__init__.py"):
-        if candidate.is_file():
-            return candidate
-    return None
+    base = PACKAGE.joinpath(*name.split(".")[1:])
+    return next((f for f in (base.with_suffix(".py"), base / "__init__.py") if f.is_file()), None)
 
 
 class _Memo:
@@ -147,13 +141,8 @@ def task_modules(task) -> list[str]:
 
 def task_files(task) -> list[Path]:
     """Every source of the packages holding a task's modules (the folder of each, not below)."""
-    files: set[Path] = set()
-    for name in task_modules(task):
-        found = importlib.util.find_spec(name)
-        if found is None or not found.origin:
-            continue
-        files.update(Path(found.origin).resolve().parent.glob("*.py"))
-    return sorted(files)
+    folders = {path.parent for path in map(_spec_file, task_modules(task)) if path is not None}
+    return sorted({file for folder in folders for file in folder.glob("*.py")})
 
 
 def _label(path: Path) -> str:
@@ -183,8 +172,7 @@ def code_digest(task_name: str) -> str:
     return digest.hexdigest()[:12]
 
 
-def _bytes_digest(files: Iterable[Path], digest=None):
-    digest = digest or hashlib.sha256()
+def _bytes_digest(files: Iterable[Path], digest):
     for path in sorted(files):
         digest.update(str(path).encode() + b"\0")
         try:

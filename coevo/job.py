@@ -1,7 +1,5 @@
-"""One job: a config becomes a run folder. The single code path of ``coevo run``, of every sweep
-worker and of ``coevo.run``, and the resume policy of all ([`coevo.results.state`][]): under the
-folder's lock, the job reads the folder's state and skips it (complete), refuses it (another
-config, or unreadable: unless forced) or (re)computes it in the staging area and swaps it in."""
+"""One job: a config becomes a run folder; the one code path of ``coevo run``, of every sweep worker
+and of ``coevo.run``, and their resume policy ([`execute`][], docs/reliability.md)."""
 
 from __future__ import annotations
 
@@ -38,13 +36,9 @@ class Job:
     def hash(self) -> str:
         return config_hash(self.config)
 
-    @property
-    def label(self) -> str:
-        return " ".join(self.overrides) or "(defaults)"
-
-    @property
-    def task(self) -> str:
-        return self.config["simulator"]["name"]
+    label = property(lambda self: " ".join(self.overrides) or "(defaults)")
+    task = property(lambda self: self.config["simulator"]["name"])
+    staging = property(lambda self: layout.staging_dir(self.out, self.path))
 
     @property
     def code(self) -> str:
@@ -52,10 +46,6 @@ class Job:
         from coevo.identity import code_digest
 
         return code_digest(self.task)
-
-    @property
-    def staging(self) -> Path:
-        return layout.staging_dir(self.out, self.path)
 
     def status(self) -> str:
         """The state of the job's folder ([`coevo.results.state.status`][])."""
@@ -90,10 +80,9 @@ def execute(
     on_state: Callable[[str], None] | None = None,
     announce: Callable[[str], None] | None = None,
 ) -> Done:
-    """Run ``job`` under its folder's lock (RunBusy if taken) unless the folder is complete (or
-    ``force``); ResultsError for a ``mismatch``, ``unreadable`` or unwritable folder. Built in the
-    staging area and swapped in (docs/reliability.md). ``on_state(state)`` before computing,
-    ``announce(line)`` when the task's kernel is compiled."""
+    """Run ``job`` under its folder's lock (RunBusy if taken), in the staging area, then swap it in,
+    unless the folder is complete (or ``force``); ResultsError for a ``mismatch``, ``unreadable`` or
+    unwritable folder. ``on_state(state)`` first, ``announce(line)`` if the kernel compiles."""
     from coevo.experiment import run
     from coevo.results import tables  # numpy: only a job that runs writes tables
 

@@ -9,7 +9,7 @@ import signal
 import sys
 import threading
 from collections.abc import Iterator
-from typing import Any, NoReturn
+from typing import Annotated, Any, NoReturn
 
 import typer
 from rich.console import Console
@@ -24,13 +24,13 @@ out = Console(highlight=False, soft_wrap=True, width=None if sys.stdout.isatty()
 
 def fail(message: str, code: int = 2) -> NoReturn:
     """One line on stderr (``error: ...``) and the exit code."""
-    err.print(f"[bold red]error:[/] {escape(message)}", soft_wrap=True)
+    err.print(f"[bold red]error:[/] {escape(message)}")
     raise typer.Exit(code)
 
 
 def note(message: str) -> None:
     """One line on stderr that says what coevo does about something."""
-    err.print(escape(message), soft_wrap=True)
+    err.print(escape(message))
 
 
 def groups_help() -> str:
@@ -55,6 +55,11 @@ class WithGroups(typer.core.TyperCommand):
             with formatter.indentation():
                 formatter.write_text(epilog)
 
+
+Threads = Annotated[
+    int, typer.Option("--threads", "-t", min=0, help="Numba threads (0: all cores).")
+]
+Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")]
 
 WHERE_HELP = (
     "Only runs with KEY=VALUE: a config key (structure.search, ga.p_hard ...), task, case, "
@@ -100,10 +105,7 @@ def progress(quiet: bool, fields: str = "") -> Iterator[Any]:
     from rich import progress as rich
 
     columns = [rich.TextColumn("[bold]{task.description}"), rich.BarColumn()]
-    columns.append(rich.MofNCompleteColumn())
-    if fields:
-        columns.append(rich.TextColumn(fields))
-    columns.append(rich.TextColumn("eta"))
-    columns += [rich.TimeRemainingColumn(), rich.TimeElapsedColumn()]
+    columns += [rich.MofNCompleteColumn(), *([rich.TextColumn(fields)] if fields else [])]
+    columns += [rich.TextColumn("eta"), rich.TimeRemainingColumn(), rich.TimeElapsedColumn()]
     with rich.Progress(*columns, console=err, disable=quiet) as bar:
         yield bar

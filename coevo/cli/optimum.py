@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from coevo.cli.common import fail, note, out, progress
+from coevo.cli.common import Quiet, Threads, fail, note, out, progress
 
 HELP = (
     "The yardstick: the best trial fitness (eq 13) any behaviour set reaches under a config, by "
@@ -24,12 +24,11 @@ EPILOG = (
     "  coevo optimum case=evolve_learn --out outputs/optimum/learned\n"
     "  coevo optimum simulator=navigation case=hand_fixed --out outputs/optimum/navigation"
 )
+OVERRIDES_HELP = "Hydra overrides, e.g. case=evolve_fixed"
 
 
 def command(
-    overrides: Annotated[
-        list[str] | None, typer.Argument(help="Hydra overrides, e.g. case=evolve_fixed")
-    ] = None,
+    overrides: Annotated[list[str] | None, typer.Argument(help=OVERRIDES_HELP)] = None,
     out_dir: Annotated[
         Path, typer.Option("--out", "-o", help="Folder for optimum.json/.parquet.")
     ] = ...,
@@ -53,10 +52,8 @@ def command(
     ] = 2**22,
     sample: Annotated[int, typer.Option(help="Otherwise, sets drawn uniformly.")] = 2**20,
     force: Annotated[bool, typer.Option("--force", help="Redo it even if DIR holds it.")] = False,
-    threads: Annotated[
-        int, typer.Option("--threads", "-t", min=0, help="Numba threads (0: all cores).")
-    ] = 0,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    threads: Threads = 0,
+    quiet: Quiet = False,
 ) -> None:
     from coevo import optimum
     from coevo.config import compose, to_config

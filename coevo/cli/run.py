@@ -9,7 +9,8 @@ from typing import Annotated
 import typer
 from rich.markup import escape
 
-from coevo.cli.common import err, fail, interruptible, note, out, progress
+from coevo.cli.common import Quiet, Threads, err, fail, interruptible, note, out, progress
+from coevo.errors import ConfigError
 
 HELP = (
     "Run one experiment and write its folder under --out.\n\n"
@@ -22,12 +23,14 @@ EPILOG = (
     "  coevo run case=hand_learn seed=3 ga.generations=10 structure.search=exact\n"
     "  coevo run case=evolve_fixed --cfg     (print the config that runs, run nothing)"
 )
+OVERRIDES_HELP = "Hydra overrides, e.g. case=hand_fixed seed=3"
+FORCE_HELP = (
+    "Redo the run even if its folder is complete (or holds another config, or is unreadable)."
+)
 
 
 def cfg_words(overrides: list[str]) -> list[str]:
     """Hydra spells it ``--cfg job``: drop that word (``all`` too) from the overrides."""
-    from coevo.errors import ConfigError
-
     if "hydra" in overrides:
         raise ConfigError("--cfg hydra: coevo has no Hydra run config; use --cfg or --cfg job")
     return [o for o in overrides if o not in ("job", "all")]
@@ -45,34 +48,20 @@ def print_config(job) -> None:
 
 
 def command(
-    overrides: Annotated[
-        list[str] | None, typer.Argument(help="Hydra overrides, e.g. case=hand_fixed seed=3")
-    ] = None,
+    overrides: Annotated[list[str] | None, typer.Argument(help=OVERRIDES_HELP)] = None,
     out_dir: Annotated[Path, typer.Option("--out", "-o", help="Results folder.")] = Path("outputs"),
-    force: Annotated[
-        bool,
-        typer.Option(
-            "--force",
-            help="Redo the run even if its folder is complete (or holds another config, or is "
-            "unreadable).",
-        ),
-    ] = False,
+    force: Annotated[bool, typer.Option("--force", help=FORCE_HELP)] = False,
     cfg: Annotated[
-        bool,
-        typer.Option("--cfg", help="Print the config that runs and exit (Hydra's --cfg job)."),
+        bool, typer.Option("--cfg", help="Print the config that runs and exit (Hydra's --cfg job).")
     ] = False,
-    threads: Annotated[
-        int, typer.Option("--threads", "-t", min=0, help="Numba threads (0: all cores).")
-    ] = 0,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    threads: Threads = 0,
+    quiet: Quiet = False,
 ) -> None:
     from coevo import api
     from coevo.results import MANIFEST
     from coevo.results.durable import check_writable, disk_full
 
-    words = list(overrides or [])
-    if cfg:
-        words = cfg_words(words)
+    words = cfg_words(overrides or []) if cfg else overrides or []
     job = api.plan_run(words, out_dir)
     if cfg:
         print_config(job)
@@ -82,16 +71,12 @@ def command(
         done = work(job, force, threads, quiet)
     except KeyboardInterrupt:
         kept = "the run it held before" if (job.path / MANIFEST).exists() else "no run"
-        err.print(
-            f"[bold red]interrupted[/]: {escape(str(job.path))} is as it was: {kept}",
-            soft_wrap=True,
-        )
+        err.print(f"[bold red]interrupted[/]: {escape(str(job.path))} is as it was: {kept}")
         raise typer.Exit(130) from None
     except OSError as exc:  # e.g. a full disk while writing the tables
         what = "the disk is full" if disk_full(exc) else "cannot write"
-        why = exc.strerror or exc
-        fail(f"{what} ({why}) while writing {job.path}; it is as it was before: fix that and "
-             "run the same command again", code=1)  # fmt: skip
+        fail(f"{what} ({exc.strerror or exc}) while writing {job.path}; it is as it was before: "
+             "fix that and run the same command again", code=1)  # fmt: skip
     if not done.computed:
         announce(job, "complete")
         out.print(f"already complete: {job.path} (use --force to redo it)")

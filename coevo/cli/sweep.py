@@ -11,7 +11,7 @@ from typing import Annotated
 import typer
 from rich.markup import escape
 
-from coevo.cli.common import err, fail, note, out, progress
+from coevo.cli.common import Quiet, err, fail, note, out, progress
 
 HELP = (
     "Run a grid of experiments over joblib workers; re-running resumes.\n\n"
@@ -27,26 +27,19 @@ EPILOG = (
     "  coevo sweep seeds=0-29 --dry-run        (list the runs and their state)\n"
     "  coevo sweep seeds=0-29 --backend dask --scheduler tcp://10.0.0.5:8786"
 )
+OVERRIDES_HELP = "Hydra sweep overrides, e.g. seeds=0-29"
+JOBS_HELP = "Parallel workers (0: all cores; at most one a run)."
+SCHEDULER_HELP = "Dask scheduler address (with --backend dask)."
 
 
 def command(
-    overrides: Annotated[
-        list[str] | None, typer.Argument(help="Hydra sweep overrides, e.g. seeds=0-29")
-    ] = None,
+    overrides: Annotated[list[str] | None, typer.Argument(help=OVERRIDES_HELP)] = None,
     out_dir: Annotated[Path, typer.Option("--out", "-o", help="Results folder.")] = Path("outputs"),
-    jobs: Annotated[
-        int,
-        typer.Option(
-            "--jobs", "-j", min=0, help="Parallel workers (0: all cores; at most one a run)."
-        ),
-    ] = 0,
+    jobs: Annotated[int, typer.Option("--jobs", "-j", min=0, help=JOBS_HELP)] = 0,
     backend: Annotated[
         str, typer.Option("--backend", "-b", help="joblib backend: loky or dask.")
     ] = "loky",
-    scheduler: Annotated[
-        str | None,
-        typer.Option("--scheduler", help="Dask scheduler address (with --backend dask)."),
-    ] = None,
+    scheduler: Annotated[str | None, typer.Option("--scheduler", help=SCHEDULER_HELP)] = None,
     threads: Annotated[
         int, typer.Option("--threads", "-t", min=0, help="Numba threads per worker (0: auto).")
     ] = 0,
@@ -56,7 +49,7 @@ def command(
     force: Annotated[
         bool, typer.Option("--force", help="Redo every run, complete or not.")
     ] = False,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    quiet: Quiet = False,
 ) -> None:
     from coevo import api
     from coevo.results.durable import check_writable
@@ -110,13 +103,11 @@ def command(
         done = sum(job.status() == "complete" for job in todo)
         err.print(
             f"[bold red]interrupted[/]: {done} of {len(todo)} runs finished and kept; run the same "
-            "command again to resume",
-            soft_wrap=True,
+            "command again to resume"
         )
         raise typer.Exit(130) from None
-    wall = time.perf_counter() - t0
     failed = [o for o in outcomes if not o.ok]
-    print_summary(planned.jobs, outcomes, wall)
+    print_summary(planned.jobs, outcomes, time.perf_counter() - t0)
     computed = sum(o.computed for o in outcomes)
     out.print(
         f"{len(planned.jobs)} runs: {computed} computed now, "
@@ -124,9 +115,7 @@ def command(
         f"{len(failed)} failed"
     )
     for o in failed:
-        err.print(
-            f"[bold red]failed:[/] {escape(f'{o.label}: {o.error} ({o.path})')}", soft_wrap=True
-        )
+        err.print(f"[bold red]failed:[/] {escape(f'{o.label}: {o.error} ({o.path})')}")
     if failed:
         fail(f"{len(failed)} run(s) failed; run the same command again to retry them", code=1)
 
