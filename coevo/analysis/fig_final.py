@@ -44,20 +44,14 @@ def final_figure(groups: Sequence[Group], title: str | None = None) -> Figure:
     ax = fig.add_subplot()
     rng = np.random.default_rng(JITTER_SEED)
     ticks, names = [], []
+
+    def write(x: float, y: float, text: str, **kwargs) -> None:  # x in axes, y in data units
+        ax.text(x, y, text, transform=ax.get_yaxis_transform(), va="center", **kwargs)
+
     for pos, item in layout:
         if isinstance(item, str):
             colour = next(g.colour for g in kept if g.case == item)
-            ax.text(
-                0.005,
-                pos,
-                case_label(item),
-                transform=ax.get_yaxis_transform(),
-                ha="left",
-                va="center",
-                fontweight="bold",
-                fontsize="small",
-                color=colour,
-            )
+            write(0.005, pos, case_label(item), fontweight="bold", fontsize="small", color=colour)
             continue
         g = item
         final = g.final()
@@ -82,25 +76,9 @@ def final_figure(groups: Sequence[Group], title: str | None = None) -> Figure:
             linestyle="none",
             gid=f"mean:{g.key}",
         )
-        ax.text(
-            1.01,
-            pos,
-            text,
-            transform=ax.get_yaxis_transform(),
-            va="center",
-            fontsize="small",
-            family="monospace",
-        )
+        write(1.01, pos, text, fontsize="small", family="monospace")
         for k, line in enumerate(_twin_lines(twins[g.key])):
-            ax.text(
-                1.01,
-                pos + 0.42 * (k + 1),
-                line,
-                transform=ax.get_yaxis_transform(),
-                va="center",
-                fontsize="x-small",
-                color="0.35",
-            )
+            write(1.01, pos + 0.42 * (k + 1), line, fontsize="x-small", color="0.35")
         ticks.append(pos)
         names.append(g.label if several else case_label(g.case))
     ax.set_yticks(ticks, names, fontsize="small")
@@ -110,27 +88,11 @@ def final_figure(groups: Sequence[Group], title: str | None = None) -> Figure:
     last = {g.last for g in groups}
     which = f"generation {min(last)}" if len(last) == 1 else "the final generation"
     ax.set_xlabel(f"mean fitness of {which} (eq. 13), one dot per seed")
+    marker = {"color": "0.5", "linestyle": "none"}
     handles = [
-        Line2D(
-            [],
-            [],
-            marker="D",
-            color="0.5",
-            markeredgecolor="black",
-            linestyle="none",
-            label="mean over seeds",
-        ),
+        Line2D([], [], marker="D", markeredgecolor="black", label="mean over seeds", **marker),
         Line2D([], [], color="black", linewidth=2, label="95 % bootstrap CI of the mean"),
-        Line2D(
-            [],
-            [],
-            marker="o",
-            color="0.5",
-            alpha=0.5,
-            linestyle="none",
-            markersize=4,
-            label="one seed",
-        ),
+        Line2D([], [], marker="o", alpha=0.5, markersize=4, label="one seed", **marker),
     ]
     draw.legend_below(fig, handles)
     heading = (title or "Final fitness per group") + draw.all_runs(groups)
