@@ -7,6 +7,7 @@ from __future__ import annotations
 import copy
 import functools
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -216,3 +217,14 @@ def add_damage(root: Path) -> None:
     failed = root / "evolve_learn" / "seed=9"
     failed.mkdir()
     write_json(failed / "failed.json", {"status": "failed", "error": "RuntimeError: boom\nmore"})
+
+
+def build_figures(analysis) -> list[tuple[str, str, Any]]:
+    """(file stem, task, figure) for every figure ``coevo plot`` draws of ``analysis``, drawn here
+    (its warnings added to ``analysis.warnings``)."""
+    from coevo.analysis.draw import quiet
+    from coevo.analysis.plot import figure_jobs
+
+    with quiet():
+        drawn = [(stem, task, job(analysis.warnings)) for stem, task, job in figure_jobs(analysis)]
+    return [(stem, task, fig) for stem, task, fig in drawn if fig is not None]

@@ -1,7 +1,7 @@
-"""What ``coevo plot`` does: [`analyse`][] a results folder, [`build_figures`][] (each a
-``matplotlib.figure.Figure`` from loaded data, so tests can inspect what is drawn) and
-[`make_figures`][] (PNG, SVG and the tables written, stale figures removed). Library warnings
-are silenced: what the user needs to know is in the ``warnings`` lines."""
+"""What ``coevo plot`` does: [`analyse`][] a results folder, plan its figures ([`figure_jobs`][],
+each a ``matplotlib.figure.Figure`` from loaded data) and [`make_figures`][] (PNG, SVG and the
+tables written, stale figures removed). Library warnings are silenced: what the user needs to
+know is in the ``warnings`` lines."""
 
 from __future__ import annotations
 
@@ -237,9 +237,10 @@ def trajectory_figure(
 def figure_jobs(
     analysis: Analysis, run: Champion | None = None
 ) -> list[tuple[str, str, FigureJob]]:
-    """(file stem, task, job) for every figure of every task, in the order of
-    [`build_figures`][]: each job draws its figure (None when there is none to draw) and
-    appends its warnings to the list it is given, so that jobs can run in other processes."""
+    """(file stem, task, job) for every figure of every task (a tree of one task gets the paper's
+    names, ``fig3_fitness``; several tasks get ``fig3_fitness_<task>``): each job draws its figure
+    (None when there is none to draw) and appends its warnings to the list it is given, so that
+    jobs can run in other processes."""
     from coevo import tasks
     from coevo.analysis.fig_best import assessed, best_figure
     from coevo.analysis.fig_final import final_figure
@@ -287,47 +288,32 @@ def figure_jobs(
     return out
 
 
-def build_figures(
-    analysis: Analysis, run: Champion | None = None, warnings: list[str] | None = None
-) -> list[tuple[str, str, Figure]]:
-    """(file stem, task, figure) for every figure of every task. A tree of one task gets the
-    paper's names (``fig3_fitness``); several tasks get ``fig3_fitness_<task>``. AnalysisError if
-    ``run`` cannot be drawn."""
-    warnings = analysis.warnings if warnings is None else warnings
-    out = []
-    with quiet():
-        for stem, task, job in figure_jobs(analysis, run):
-            fig = job(warnings)
-            if fig is not None:
-                out.append((stem, task, fig))
-    return out
-
-
-def plan_figures(analysis: Analysis, run: Champion | None = None) -> FigurePlan:
-    """The figure jobs of an analysis; a ``run``'s trajectory figure is drawn here, first, so
-    that its AnalysisError comes before anything is written."""
-    plan = FigurePlan(figure_jobs(analysis, run))
-    if run is not None:
+def plan_figures(
+    root: Path, where: Sequence[str], by: str, run: Path | str | None, jobs: int | None
+) -> tuple[Analysis, FigurePlan]:
+    """[`analyse_warming`][] and the figure jobs of the analysis; the ``--run`` folder is checked
+    ([`check_run`][]) and its trajectory figure drawn here, first, so that their AnalysisError
+    comes before anything is written."""
+    analysis = analyse_warming(root, where, by, jobs)
+    champion = check_run(run) if run is not None else None
+    plan = FigurePlan(figure_jobs(analysis, champion))
+    if champion is not None:
         for i, (stem, task, job) in enumerate(plan.jobs):
-            if stem.startswith("fig4_trajectory") and task == run.task:
+            if stem.startswith("fig4_trajectory") and task == champion.task:
                 with quiet():
                     plan.ready[i] = job(analysis.warnings)
-    return plan
+    return analysis, plan
 
 
 @dataclass
 class PlotReport:
-    """What [`make_figures`][] did."""
+    """What [`make_figures`][] did: its analysis (tables, runs, warnings), every file written
+    into ``out``, and the stale figures of an earlier plot removed."""
 
-    files: list[Path]  # every file written
-    summary: pd.DataFrame  # what summary.csv holds
-    comparisons: pd.DataFrame  # what comparisons.csv holds
-    warnings: list[str]  # one line each (skipped runs, figures that could not be drawn ...)
-    runs: int  # complete runs used
-    skipped: int  # run folders skipped (incomplete, failed, corrupt, duplicate)
+    analysis: Analysis
+    files: list[Path]
     out: Path
-    analysis: Analysis | None = None
-    removed: list[Path] = field(default_factory=list)  # stale figures of an earlier plot
+    removed: list[Path] = field(default_factory=list)
 
 
 def make_figures(
@@ -346,9 +332,7 @@ def make_figures(
     from coevo.analysis import draw
 
     root = Path(root)
-    analysis = analyse_warming(root, where, by, jobs)
-    champion = check_run(run) if run is not None else None
-    plan = plan_figures(analysis, champion)  # the --run figure drawn before anything is written
+    analysis, plan = plan_figures(root, where, by, run, jobs)
     out = prepare_out(Path(out) if out is not None else root / "figures")
     files: list[Path] = []
     before = earlier_tasks(out)
@@ -365,14 +349,4 @@ def make_figures(
             path.unlink(missing_ok=True)
     except OSError as exc:
         raise AnalysisError(f"cannot write into {out}: {exc.strerror or exc}") from None
-    return PlotReport(
-        files,
-        analysis.summary,
-        analysis.comparisons,
-        analysis.warnings,
-        analysis.runs,
-        analysis.skipped,
-        out,
-        analysis,
-        removed,
-    )
+    return PlotReport(analysis, files, out, removed)

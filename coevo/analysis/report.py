@@ -13,13 +13,7 @@ from coevo import results as R
 from coevo.analysis import AnalysisError
 from coevo.analysis.cases import CASE_ORDER, case_colour, case_label, case_short
 from coevo.analysis.groups import Group, common_changes, ignored_keys
-from coevo.analysis.plot import (
-    Analysis,
-    analyse_warming,
-    check_run,
-    drawn_in_parallel,
-    plan_figures,
-)
+from coevo.analysis.plot import Analysis, drawn_in_parallel, plan_figures
 from coevo.analysis.report_tables import COMPARISONS_SHOWN, SUMMARY_SHOWN, table
 from coevo.analysis.terminal import DIFFERENCES, family_lines, legend, matrix
 from coevo.config.convert import flatten, format_value, seed_list
@@ -278,8 +272,7 @@ def write_report(
     ``root/report.html``), atomically. AnalysisError (one line) for bad input or an unwritable
     ``out``; nothing is written then."""
     root = Path(root)
-    analysis = analyse_warming(root, where, by, jobs)
-    champion = check_run(run) if run is not None else None
+    analysis, plan = plan_figures(root, where, by, run, jobs)  # before anything is written
     out = Path(out) if out is not None else root / "report.html"
     if out.is_dir():
         raise AnalysisError(f"--out {out} is a folder; give the HTML file to write")
@@ -289,7 +282,6 @@ def write_report(
         raise AnalysisError(str(exc)) from None
     from coevo.analysis import draw
 
-    plan = plan_figures(analysis, champion)  # the --run figure drawn before anything is written
     prepared = []  # the page but its figures, made here while the workers draw them
     pngs = drawn_in_parallel(
         analysis.warnings,

@@ -245,8 +245,8 @@ def print_report(report: PlotReport, console: Console, warn: Console | None = No
     (at most 10 shown) on ``warn`` (default: ``console``), then what was written."""
     from rich.markup import escape
 
-    warn = warn or console
-    summary, comparisons = report.summary, report.comparisons
+    warn, analysis = warn or console, report.analysis
+    summary, comparisons = analysis.summary, analysis.comparisons
     for task in dict.fromkeys(summary["task"]):
         s = summary[summary["task"] == task]
         cases, variants = s["case"].nunique(), s["variant_label"].nunique()
@@ -254,10 +254,9 @@ def print_report(report: PlotReport, console: Console, warn: Console | None = No
             f"[bold]{escape(task)}[/]: {int(s['seeds'].sum())} runs in {len(s)} groups "
             f"({cases} case{'s' * (cases != 1)} x {variants} variant{'s' * (variants != 1)})"
         )
-        if report.analysis is not None:
-            common = common_changes(report.analysis.of(task))
-            if common:  # what no label names: the same in every run, not the defaults
-                console.print(escape("all runs: " + ", ".join(common)), soft_wrap=True)
+        common = common_changes(analysis.of(task))
+        if common:  # what no label names: the same in every run, not the defaults
+            console.print(escape("all runs: " + ", ".join(common)), soft_wrap=True)
         console.print(fitness_table(summary, task, comparisons))
         lines = family_lines(summary, comparisons, task)
         if lines:
@@ -266,15 +265,15 @@ def print_report(report: PlotReport, console: Console, warn: Console | None = No
                 console.print("  " + escape(line), soft_wrap=True)
             for line in legend(summary, comparisons, task):
                 console.print("  " + escape(line), soft_wrap=True, style="dim")
-    for line in report.warnings[:MAX_WARNINGS]:
+    for line in analysis.warnings[:MAX_WARNINGS]:
         warn.print(f"[yellow]warning:[/] {escape(line)}", highlight=False, soft_wrap=True)
-    if len(report.warnings) > MAX_WARNINGS:
-        warn.print(f"[yellow]warning:[/] ... and {len(report.warnings) - MAX_WARNINGS} more")
+    if len(analysis.warnings) > MAX_WARNINGS:
+        warn.print(f"[yellow]warning:[/] ... and {len(analysis.warnings) - MAX_WARNINGS} more")
     text = (
-        f"{report.runs} runs used, {report.skipped} skipped; {len(report.files)} files in "
+        f"{analysis.runs} runs used, {analysis.skipped} skipped; {len(report.files)} files in "
         f"{report.out} (full tables: summary.csv, comparisons.csv)"
     )
-    if removed := len(getattr(report, "removed", [])):
+    if removed := len(report.removed):
         text += f"; removed {removed} figure file{'s' * (removed != 1)} of an earlier plot that "
         text += "this one did not draw"
     console.print(escape(text), soft_wrap=True)

@@ -22,7 +22,9 @@ def test_plot_and_report_show_the_best_so_far(tmp_path):
     made = make_figures(tmp_path, dpi=30)
     names = {p.name for p in made.files}
     assert {"best_so_far.png", "best_so_far.svg"} <= names
-    from coevo.analysis.plot import analyse, build_figures
+    from synthetic_runs import build_figures
+
+    from coevo.analysis.plot import analyse
 
     (fig,) = [f for stem, _, f in build_figures(analyse(tmp_path)) if stem == "best_so_far"]
     gids = [str(line.get_gid()) for line in fig.axes[0].get_lines()]

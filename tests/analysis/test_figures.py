@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from synthetic_runs import MEANS, OFF, G, K, best, make_run, make_tree, rates
+from synthetic_runs import MEANS, OFF, G, K, best, build_figures, make_run, make_tree, rates
 
 from coevo.analysis.cases import CASE_COLOURS
 from coevo.analysis.fig_final import final_figure
@@ -283,7 +283,6 @@ def test_saving_lays_out_once_as_savefig_tight_does(which: str, request, tmp_pat
     import matplotlib
 
     from coevo.analysis import draw
-    from coevo.analysis.plot import build_figures
 
     analysis = analyse(request.getfixturevalue(which))
     ours, theirs = build_figures(analysis), build_figures(analysis)

@@ -11,11 +11,11 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from synthetic_runs import add_damage, make_run, make_tree
+from synthetic_runs import add_damage, build_figures, make_run, make_tree
 
 from coevo import tasks
 from coevo.analysis import AnalysisError
-from coevo.analysis.plot import FIGURES, _champions, analyse, build_figures, make_figures
+from coevo.analysis.plot import FIGURES, _champions, analyse, make_figures
 from coevo.tasks.contract import Presentation
 
 
@@ -41,13 +41,14 @@ def test_make_figures_writes_every_file(tree: Path, report) -> None:
     assert {"summary.csv", "comparisons.csv"} <= names and len(names) == 12
     assert all(p.parent == out and p.exists() for p in report.files)
     assert not [p for p in out.iterdir() if p.name.startswith(".")]  # no temporary files left
-    assert (report.runs, report.skipped, len(report.warnings)) == (8, 3, 3)
+    analysis = report.analysis
+    assert (analysis.runs, analysis.skipped, len(analysis.warnings)) == (8, 3, 3)
     csv = pd.read_csv(out / "summary.csv").set_index("case")
     assert csv.loc["evolve_learn", "final_mean"] == pytest.approx(0.5)
     assert csv.loc["evolve_learn", "gen_to_90"] == 6
-    assert list(csv.reset_index().columns) == list(report.summary.columns)
-    numeric = report.summary.select_dtypes("number").columns
-    np.testing.assert_allclose(csv.reset_index()[numeric], report.summary[numeric].astype(float))
+    assert list(csv.reset_index().columns) == list(analysis.summary.columns)
+    numeric = analysis.summary.select_dtypes("number").columns
+    np.testing.assert_allclose(csv.reset_index()[numeric], analysis.summary[numeric].astype(float))
     assert len(pd.read_csv(out / "comparisons.csv")) == 3
 
 
@@ -64,7 +65,8 @@ def test_run_option_chooses_fig4(tree: Path, tmp_path: Path) -> None:
     shutil.copytree(source, single / "hand_fixed" / "seed=1")
     run = next((tree / "hand_learn").rglob("seed=0"))
     rep = make_figures(single, out=tmp_path / "out", run=run, dpi=30)
-    assert rep.runs == 1 and rep.comparisons.empty and (tmp_path / "out" / "summary.csv").exists()
+    assert rep.analysis.runs == 1 and rep.analysis.comparisons.empty
+    assert (tmp_path / "out" / "summary.csv").exists()
     assert {p.parent for p in rep.files} == {tmp_path / "out"}
     svg = (tmp_path / "out" / "fig4_trajectory.svg").read_text()  # text kept as text in the SVG
     assert "hand-designed beh. &amp; str. learning" in svg
@@ -108,9 +110,9 @@ def test_tasks_are_never_drawn_or_compared_together(tmp_path: Path) -> None:
     names = {p.name for p in rep.files}
     assert {"fig3_fitness_lifting.png", "fig3_fitness_othertask.png"} <= names
     assert "fig4_trajectory_lifting.png" in names and "fig4_trajectory_othertask.png" not in names
-    assert any("othertask" in w for w in rep.warnings)  # not installed: no trajectory figure
-    assert set(rep.summary["task"]) == {"lifting", "othertask"}
-    for row in rep.comparisons.itertuples(index=False):
+    assert any("othertask" in w for w in rep.analysis.warnings)  # not installed: no Fig. 4
+    assert set(rep.analysis.summary["task"]) == {"lifting", "othertask"}
+    for row in rep.analysis.comparisons.itertuples(index=False):
         assert row.task == "lifting"  # othertask has one group: nothing to compare it with
 
 
@@ -249,7 +251,7 @@ def test_figures_drawn_in_parallel_are_the_same_bytes(tree: Path, tmp_path: Path
     assert [p.name for p in one.files] == [p.name for p in two.files]
     for a, b in zip(one.files, two.files, strict=True):
         assert a.read_bytes() == b.read_bytes(), a.name
-    assert one.warnings == two.warnings
+    assert one.analysis.warnings == two.analysis.warnings
 
 
 def test_in_parallel_keeps_the_order_and_raises_what_a_job_raises() -> None:

@@ -14,10 +14,10 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from synthetic_runs import make_run, make_tree
+from synthetic_runs import build_figures, make_run, make_tree
 
 from coevo.analysis import draw, report
-from coevo.analysis.plot import analyse, build_figures, make_figures
+from coevo.analysis.plot import analyse, make_figures
 from coevo.analysis.report import commands, write_report
 from coevo.analysis.report_tables import SUMMARY_SHOWN, number
 

@@ -25,7 +25,7 @@ def report(tmp_path_factory):
 
 
 def test_matrix_by_hand(report) -> None:
-    m = matrix(report.summary, "lifting")
+    m = matrix(report.analysis.summary, "lifting")
     assert m["columns"] == ["variant", "1) evolve_learn", "3) hand_learn", "4) hand_fixed"]
     # bootstrap of [0.8, 0.7]: resampled means 0.7, 0.75, 0.8 with 1/4, 1/2, 1/4
     assert m["rows"] == [
@@ -48,7 +48,7 @@ def test_family_lines_by_hand(report) -> None:
     # p = 2/4 (its family's only test).
     # Every pair is below 6 seeds: each shows its floor, the smallest p_holm its seeds allow
     # (Mann-Whitney of 2 and 3 seeds: exact 2/10, 0.0956 with every sample tied; x 3 for Holm).
-    assert family_lines(report.summary, report.comparisons, "lifting") == [
+    assert family_lines(report.analysis.summary, report.analysis.comparisons, "lifting") == [
         "cases of (a): 4) hand_fixed 1.000 ~ 3) hand_learn 0.750 (p 0.600, floor 0.287) ~ "
         "1) evolve_learn 0.500 (p 0.600, floor 0.287)",
         # hand_fixed ignores the search: the control of (c) too (seeds 0-1 vs 0-2: Mann-Whitney)
@@ -59,7 +59,7 @@ def test_family_lines_by_hand(report) -> None:
 
 
 def test_legend_says_what_the_marks_mean_and_why_no_pair_can_differ(report) -> None:
-    lines = legend(report.summary, report.comparisons, "lifting")
+    lines = legend(report.analysis.summary, report.analysis.comparisons, "lifting")
     assert lines[0] == "'=': the same numbers seed by seed (one experiment twice): no test"
     assert lines[1].startswith("'floor': the smallest p_holm a pair can get with its seeds")
     assert lines[2] == (
@@ -100,7 +100,10 @@ def test_print_report(report) -> None:
 
 
 def test_warnings_one_line_each_at_most_ten(report) -> None:
-    many = dataclasses.replace(report, warnings=[f"skipped /r/{i}: failed" for i in range(12)])
+    warnings = [f"skipped /r/{i}: failed" for i in range(12)]
+    many = dataclasses.replace(
+        report, analysis=dataclasses.replace(report.analysis, warnings=warnings)
+    )
     out, err = Console(record=True, width=200), Console(record=True, width=200)
     print_report(many, out, warn=err)
     lines = err.export_text().splitlines()

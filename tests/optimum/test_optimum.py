@@ -296,7 +296,9 @@ def test_plot_draws_the_optimum_and_the_summary_gives_the_share(tmp_path, small_
     """A tiny tree: the four cases x 2 seeds, and tiny optima of the fixed and of the learned
     structure (a sample of the sets) beside them. Fig. 3 draws each optimum once per panel, the
     summary gives each case's final fitness as a fraction of its own, and the terminal says it."""
-    from coevo.analysis.plot import analyse, build_figures
+    from synthetic_runs import build_figures
+
+    from coevo.analysis.plot import analyse
 
     tree = tmp_path / "tree"
     runs = ["sweep", "seeds=0-1", *small_overrides, "--out", str(tree / "runs"), "-j", "1", "-q"]
@@ -350,7 +352,9 @@ def test_plot_draws_the_optimum_and_the_summary_gives_the_share(tmp_path, small_
 
 
 def test_plot_without_an_optimum_has_no_ceiling(tmp_path, small_overrides):
-    from coevo.analysis.plot import analyse, build_figures
+    from synthetic_runs import build_figures
+
+    from coevo.analysis.plot import analyse
 
     r = CliRunner().invoke(app, ["run", "case=hand_fixed", *small_overrides, "--out",
                                  str(tmp_path), "-q"])  # fmt: skip
