@@ -87,14 +87,20 @@ def mutation_offs(groups: Sequence[Group]) -> list[int]:
     return sorted({g.mutation_off_after for g in groups if g.mutation_off_after is not None})
 
 
-def band(ax: Any, group: Group, gens: Any, values: Any, gid: str, **kwargs: Any) -> bool:
-    """The 95 % bootstrap band over seeds of ``values`` (seeds, generations); whether drawn (not
-    for one run)."""
+def band(
+    ax: Any, group: Group, gens: Any, values: Any, gid: str, sd: bool = False, **kwargs: Any
+) -> bool:
+    """The 95 % bootstrap band over seeds of ``values`` (seeds, generations), or with ``sd`` the
+    mean +-1 s.d.; whether drawn (not for one run)."""
     from coevo.analysis.stats import bootstrap_ci
 
     if group.n < 2:
         return False
-    low, high = bootstrap_ci(values)
+    if sd:
+        centre, spread = values.mean(axis=0), values.std(axis=0, ddof=1)
+        low, high = centre - spread, centre + spread
+    else:
+        low, high = bootstrap_ci(values)
     ax.fill_between(gens, low, high, color=group.colour, alpha=0.18, linewidth=0, gid=gid, **kwargs)
     return True
 

@@ -9,7 +9,6 @@ from typing import TYPE_CHECKING
 from coevo.analysis import draw
 from coevo.analysis.cases import case_label, case_short
 from coevo.analysis.groups import Group, Panel, facets, grid
-from coevo.analysis.stats import bootstrap_ci
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -62,16 +61,7 @@ def fitness_figure(
         for g in panel.groups:
             gens, mean = g.matrix("fitness_mean")
             centre = mean.mean(axis=0)
-            if g.n > 1:
-                if band == "ci":
-                    low, high = bootstrap_ci(mean)
-                else:
-                    sd = mean.std(axis=0, ddof=1)
-                    low, high = centre - sd, centre + sd
-                ax.fill_between(
-                    gens, low, high, color=g.colour, alpha=0.18, linewidth=0, gid=f"band:{g.key}"
-                )
-                banded = True
+            banded = draw.band(ax, g, gens, mean, f"band:{g.key}", sd=band == "std") or banded
             ax.plot(
                 gens,
                 centre,

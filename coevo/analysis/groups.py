@@ -29,6 +29,11 @@ _NOT_VARIANT = {"seed", "case", "simulator.name"}  # identity, not variant keys
 _MISSING = object()
 
 
+def group_key(case: str, variant: str) -> str:
+    """A group's key, unique within a task: ``case`` or ``case [variant]``."""
+    return f"{case} [{variant}]" if variant else case
+
+
 @dataclass
 class Group:
     """The runs of one task, case and variant; ``values[column]`` has shape (seeds, generations)
@@ -51,8 +56,7 @@ class Group:
 
     @property
     def key(self) -> str:
-        """Unique within a task: ``case`` or ``case [variant]``."""
-        return f"{self.case} [{self.variant}]" if self.variant else self.case
+        return group_key(self.case, self.variant)
 
     @property
     def name(self) -> str:

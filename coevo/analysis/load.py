@@ -19,7 +19,7 @@ import pandas as pd
 
 from coevo import results as R
 from coevo.analysis.cases import case_rank
-from coevo.analysis.parquet import final_structures, open_parquet, parquet_rows, read_columns
+from coevo.analysis.parquet import final_structures, parquet_rows, read_present
 from coevo.analysis.where import hashable, parse_condition, plain, unknown_key, value_matches
 from coevo.config.case_defaults import defaults_or_none
 from coevo.config.convert import config_hash, flatten, format_value, group_hash
@@ -268,14 +268,7 @@ def _read_run_table(path: Path, run: Any, columns: Sequence[str] | None):
     written before a column existed, or with a wrong one, reads as the runs frame says)."""
     import pyarrow as pa
 
-    try:
-        with open_parquet(path) as file:
-            names = file.schema_arrow.names
-            wanted = [c for c in columns if c in names and c not in IDENTITY] if columns else None
-            table = read_columns(file, path, wanted) if wanted != [] else pa.table({})
-            n = file.metadata.num_rows
-    except (OSError, ValueError) as exc:
-        raise AnalysisError(f"{path}: {exc}") from None
+    table, n = read_present(path, [c for c in columns if c not in IDENTITY] if columns else None)
     identity = [
         pa.array(np.full(n, getattr(run, key), np.int64 if key == "seed" else object))
         for key in IDENTITY

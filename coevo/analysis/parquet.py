@@ -63,18 +63,26 @@ def read_parquet(path: Path):
         return read_columns(file, path, None)
 
 
-def run_columns(path: Path, columns: Sequence[str]) -> dict[str, np.ndarray]:
-    """Numeric ``columns`` of one run's table as float arrays (NaN where null; all NaN for a
-    column the file lacks), read in one pass. AnalysisError (one line) if unreadable."""
+def read_present(path: Path, columns: Sequence[str] | None):
+    """(those ``columns`` the file has, all for None, as a pyarrow Table; its number of rows) of
+    one run's table; AnalysisError (one line) if unreadable."""
     try:
         with open_parquet(path) as file:
             names = set(file.schema_arrow.names)
-            table = read_columns(file, path, [c for c in columns if c in names])
-            n = file.metadata.num_rows
+            wanted = None if columns is None else [c for c in columns if c in names]
+            return read_columns(file, path, wanted), file.metadata.num_rows
     except (OSError, ValueError) as exc:
         raise AnalysisError(f"{path}: {exc}") from None
+
+
+def run_columns(path: Path, columns: Sequence[str]) -> dict[str, np.ndarray]:
+    """Numeric ``columns`` of one run's table as float arrays (NaN where null; all NaN for a
+    column the file lacks), read in one pass. AnalysisError (one line) if unreadable."""
+    table, n = read_present(path, columns)
     return {  # nulls become NaN (integers become floats then)
-        c: np.asarray(table[c].to_numpy(), dtype=float) if c in names else np.full(n, np.nan)
+        c: np.asarray(table[c].to_numpy(), dtype=float)
+        if c in table.column_names
+        else np.full(n, np.nan)
         for c in columns
     }
 

@@ -21,14 +21,10 @@ def _ranks(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return ranks, counts.astype(float)
 
 
-def _ndtr(x):
-    from scipy import special
-
-    return special.ndtr(x)
-
-
 def mannwhitneyu(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
     """(U of x, two-sided p) as ``scipy.stats.mannwhitneyu(x, y)``."""
+    from scipy.special import ndtr
+
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     n1, n2 = len(x), len(y)
     xy = np.concatenate([x, y])
@@ -46,7 +42,7 @@ def mannwhitneyu(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
     s = np.sqrt(n1 * n2 / 12 * ((n + 1) - np.sum(counts**3 - counts) / (n * (n - 1))))
     with np.errstate(divide="ignore", invalid="ignore"):
         z = (u - mu - 0.5) / s
-    p = 2 * _ndtr(-z)
+    p = 2 * ndtr(-z)
     return float(u1), float(np.clip(p, 0.0, 1.0))
 
 
@@ -87,6 +83,8 @@ def _var_ddof1(a: np.ndarray) -> np.ndarray:
 
 def wilcoxon(d: np.ndarray) -> float:
     """The two-sided p of ``scipy.stats.wilcoxon(d)`` for differences ``d`` without zeros."""
+    from scipy.special import ndtr
+
     d = np.asarray(d, dtype=float)
     n = len(d)
     if n == 0 or np.isnan(d).any() or (d == 0).any():
@@ -108,7 +106,7 @@ def wilcoxon(d: np.ndarray) -> float:
     se = count * (count + 1.0) * (2.0 * count + 1.0)
     se = np.sqrt((se - np.sum(counts**3 - counts) / 2) / 24)
     z = (r_plus - mn) / se
-    return float(2 * _ndtr(-np.abs(z)))
+    return float(2 * ndtr(-np.abs(z)))
 
 
 def _signed_rank_pmf(n: int) -> np.ndarray:

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 import pandas as pd
 
 from coevo.analysis.cases import case_short
-from coevo.analysis.groups import common_changes, label_order
+from coevo.analysis.groups import common_changes, group_key, label_order
 from coevo.analysis.stats import ALPHA, smallest_p
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -23,10 +23,6 @@ DIFFERENCES = (
     "Differences (final-generation mean fitness; neighbours: '>' Holm-adjusted p < "
     f"{ALPHA:g} within the family, '~' not; paired Wilcoxon on common seeds, else Mann-Whitney)"
 )
-
-
-def _key(case: str, variant: str) -> str:
-    return f"{case} [{variant}]" if variant else case
 
 
 def _p(x: float) -> str:
@@ -70,10 +66,10 @@ def matrix(summary: pd.DataFrame, task: str, comparisons: pd.DataFrame | None = 
     (lettered when there are several) and an ``of the optimum`` row below each when the tree
     holds an optimum, a column per case; ``title``, ``caption``, ``columns`` and ``rows``."""
     s = summary[summary["task"] == task]
-    keyed = {_key(r.case, r.variant): r for r in s.itertuples(index=False)}
+    keyed = {group_key(r.case, r.variant): r for r in s.itertuples(index=False)}
     by_label: dict[str, object] = {}
     for r in s.itertuples(index=False):  # first group of a case under a label
-        by_label.setdefault(_key(r.case, r.variant_label), r)
+        by_label.setdefault(group_key(r.case, r.variant_label), r)
     cases = list(dict.fromkeys(s["case"]))
     letter = letters(summary, task)
     family = _members(comparisons, task, summary)
@@ -91,7 +87,7 @@ def matrix(summary: pd.DataFrame, task: str, comparisons: pd.DataFrame | None = 
     for variant in variants_of(summary, task):
         cells, shares = [], []
         for case in cases:
-            r = by_label.get(_key(case, variant))
+            r = by_label.get(group_key(case, variant))
             shared = [keyed[k] for k in family.get(variant, ()) if k in keyed]
             control = next((x for x in shared if x.case == case), None)
             if r is None and control is not None and control.variant_label in letter:
@@ -149,7 +145,7 @@ def family_lines(summary: pd.DataFrame, comparisons: pd.DataFrame, task: str) ->
     [`matrix`][]) from the highest final mean to the lowest, with ``>``, ``~``, ``=`` or ``?``
     between neighbours and the floor of a p that cannot reach ``ALPHA`` ([`legend`][])."""
     s = summary[summary["task"] == task]
-    rows = {_key(r.case, r.variant): r for r in s.itertuples(index=False)}
+    rows = {group_key(r.case, r.variant): r for r in s.itertuples(index=False)}
     c = comparisons[comparisons["task"] == task]
     pairs = {}
     for r in c.itertuples(index=False):
