@@ -37,6 +37,4 @@ def case_short(case: str) -> str:
 
 def case_colour(case: str) -> str:
     """The case's colour; a case outside these gets a stable colour of its own."""
-    if case in CASE_COLOURS:
-        return CASE_COLOURS[case]
-    return _OTHER_COLOURS[sum(map(ord, case)) % len(_OTHER_COLOURS)]
+    return CASE_COLOURS.get(case) or _OTHER_COLOURS[sum(map(ord, case)) % len(_OTHER_COLOURS)]

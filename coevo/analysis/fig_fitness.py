@@ -36,11 +36,10 @@ def seeds_line(panel: Panel) -> str:
 def fitness_figure(
     groups: Sequence[Group], by: str = "variant", band: str = "ci", title: str | None = None
 ) -> Figure:
-    """Fig. 3 for one task's groups in [`facets`][] panels, the legend below: per group the mean
-    over seeds of the generation mean fitness (gid ``mean:<key>``), a band (``band:<key>``;
-    ``"ci"``: 95 % bootstrap interval, ``"std"``: +-1 s.d.; none for one run), the mean best trial
-    (dotted, ``best:<key>``, when every panel has one line per case), ``mutation_off:<g>`` lines
-    and each distinct optimum in the tree (dash-dot, ``optimum:<path>``, labelled)."""
+    """Fig. 3 of one task's groups in [`facets`][] panels: per group the mean over seeds of the
+    generation mean fitness (gid ``mean:<key>``), a band (``band:<key>``, none for one run; ``ci``:
+    95 % bootstrap, ``std``: +-1 s.d.), the mean best trial (``best:<key>``, when every panel has
+    one line per case), ``mutation_off:<g>`` lines, each optimum found (``optimum:<path>``)."""
     if band not in ("ci", "std"):
         raise ValueError(f"band must be 'ci' or 'std', not {band!r}")
     from matplotlib.lines import Line2D

@@ -1,10 +1,5 @@
 """``coevo.load(DIR)``: every complete run below a folder, as tidy pandas frames; docs/results.md,
-"Reading a tree in Python", says what each frame holds and which runs are skipped.
-
->>> import coevo
->>> r = coevo.load("outputs/")
->>> r.where("structure.search=exact", "case=hand_learn").runs
-"""
+"Reading a tree in Python", says what each frame holds and which runs are skipped."""
 
 from __future__ import annotations
 

@@ -126,8 +126,6 @@ def _attach_optima(root: Path, groups: Sequence[Group]) -> None:
     from coevo.optimum import match_optimum, scan_optima
 
     optima = scan_optima(root)
-    if not optima:
-        return
     for g in groups:
         g.optimum = match_optimum(optima, g.config)
 

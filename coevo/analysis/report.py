@@ -179,6 +179,7 @@ def page(analysis: Analysis) -> Callable[[Sequence[tuple[str, str, bytes]]], str
     )
     template = env.from_string((files("coevo.analysis") / "templates" / TEMPLATE).read_text())
     by = _BY.get(analysis.by, f"one panel per value of {analysis.by}")
+    captions = {kind: text.format(by=by) for kind, text in CAPTIONS.items()}
     tasks = [
         {
             "name": task,
@@ -223,18 +224,15 @@ def page(analysis: Analysis) -> Callable[[Sequence[tuple[str, str, bytes]]], str
     }
 
     def with_figures(pngs: Sequence[tuple[str, str, bytes]]) -> str:
-        images = []
-        for stem, task, data in pngs:
-            kind = next((k for k in CAPTIONS if stem.startswith(k)), stem)
-            png = base64.b64encode(data).decode("ascii")
-            images.append(
-                {
-                    "id": stem,
-                    "task": task,
-                    "caption": CAPTIONS.get(kind, "").format(by=by),
-                    "src": f"data:image/png;base64,{png}",
-                }
-            )
+        images = [
+            {
+                "id": stem,
+                "task": task,
+                "caption": next((c for k, c in captions.items() if stem.startswith(k)), ""),
+                "src": "data:image/png;base64," + base64.b64encode(data).decode("ascii"),
+            }
+            for stem, task, data in pngs
+        ]
         shown = [{**t, "figures": [f for f in images if f["task"] == t["name"]]} for t in tasks]
         generated = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
         return template.render(

@@ -147,10 +147,7 @@ def wilcoxon(d: np.ndarray) -> dict[str, float]:
     d = np.asarray(d, dtype=float)
     d = d[d != 0]
     if len(d) == 0:
-        return {
-            "n_pairs": 0,
-            **dict.fromkeys(("W", "p_wilcoxon", "rank_biserial_paired"), math.nan),
-        }
+        return {"n_pairs": 0} | dict.fromkeys(("W", "p_wilcoxon", "rank_biserial_paired"), math.nan)
     plus, minus = pvalues.rank_sums(d)
     p = pvalues.wilcoxon(d)
     return {
