@@ -56,8 +56,7 @@ def mutation_figure(groups: Sequence[Group]) -> Figure:
             draw.note(ax, "no evolving runs in these results")
         fig.suptitle("Mutation rates", fontsize="medium")
         return fig
-    handles = list(axes[0].get_lines())
-    handles = [h for h in handles if not str(h.get_gid()).startswith("mutation_off")]
+    handles = [h for h in axes[0].get_lines() if not str(h.get_gid()).startswith("mutation_off")]
     offs = draw.mutation_offs(evolving)
     if offs:
         handles.append(draw.mutation_handle(offs))

@@ -143,6 +143,7 @@ def make_groups(results: Results, warnings: list[str]) -> list[Group]:
         values = {c: np.vstack([r[c] for r in rows]) for c in GEN_COLUMNS[1:]}
         chosen = runs.loc[kept].reset_index(drop=True)
         config = results.config(chosen["config_hash"].iloc[0])
+        flat, skip = _variant_keys(config, str(case)), ignored_keys(config)
         groups.append(
             Group(
                 task=str(task),
@@ -153,8 +154,8 @@ def make_groups(results: Results, warnings: list[str]) -> list[Group]:
                 defaults=results.defaults(str(task), str(case)),
                 generations=gens,
                 values=values,
-                flat=_variant_keys(config, str(case)),
-                relevant=_relevant_keys(config, str(case)),
+                flat=flat,
+                relevant={k: v for k, v in flat.items() if k not in skip},
             )
         )
     label_groups(groups)
@@ -190,12 +191,6 @@ def ignored_keys(config: dict) -> set[str]:
         return set(ignored(config))
     except (KeyError, TypeError):  # a config of another shape: every key counts
         return set()
-
-
-def _relevant_keys(config: dict, case: str) -> dict[str, Any]:
-    """[`_variant_keys`][] without the [`ignored_keys`][]."""
-    skip = ignored_keys(config)
-    return {k: v for k, v in _variant_keys(config, case).items() if k not in skip}
 
 
 def varying_keys(groups: Sequence[Group], exclude: Sequence[str] = ()) -> list[str]:

@@ -1,14 +1,12 @@
-"""The figures folder of ``coevo plot``: created and checked, the tables written, and the
-figures an earlier plot left there that this one did not draw found (to be removed)."""
+"""The figures folder of ``coevo plot``: created and checked, and the figures an earlier plot
+left there that this one did not draw found (to be removed)."""
 
 from __future__ import annotations
 
 import os
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
 
-from coevo import results as R
 from coevo.analysis import AnalysisError
 
 FIGURES = ("fig3_fitness", "final_fitness", "fig4_trajectory", "structures", "mutation_rates")
@@ -24,12 +22,6 @@ def prepare_out(out: Path) -> Path:
     if not os.access(out, os.W_OK):
         raise AnalysisError(f"--out {out} cannot be written")
     return out
-
-
-def write_csv(frame: Any, path: Path) -> Path:
-    """A DataFrame as CSV (no index), written atomically."""
-    R.write_atomic(path, lambda tmp: frame.to_csv(tmp, index=False))
-    return path
 
 
 def figure_names(tasks: Sequence[str]) -> set[str]:

@@ -20,7 +20,7 @@ from coevo.analysis.draw import quiet
 from coevo.analysis.groups import Group, check_by, make_groups, tasks_of
 from coevo.analysis.load import Results, load, skip_reason
 from coevo.analysis.outdir import FIGURES as FIGURES  # where it was
-from coevo.analysis.outdir import earlier_tasks, prepare_out, stale_figures, write_csv
+from coevo.analysis.outdir import earlier_tasks, prepare_out, stale_figures
 from coevo.analysis.parallel import FigureJob, FigurePlan, drawn_in_parallel
 from coevo.analysis.parquet import final_structure_values, read_parquet, structure_counts
 from coevo.analysis.stats import compare, summarise
@@ -332,16 +332,15 @@ def make_figures(
     root = Path(root)
     analysis, plan = plan_figures(root, where, by, run, jobs)
     out = prepare_out(Path(out) if out is not None else root / "figures")
-    files: list[Path] = []
     before = earlier_tasks(out)
     try:
         saved = drawn_in_parallel(
             analysis.warnings, plan, lambda name, fig: draw.save(fig, out, name, dpi), jobs
         )
-        for _, _, paths in saved:
-            files += paths
-        files.append(write_csv(analysis.summary, out / "summary.csv"))
-        files.append(write_csv(analysis.comparisons, out / "comparisons.csv"))
+        files = [path for _, _, paths in saved for path in paths]
+        for name, table in (("summary", analysis.summary), ("comparisons", analysis.comparisons)):
+            files.append(out / f"{name}.csv")  # written atomically, without the index
+            R.write_atomic(files[-1], lambda tmp, table=table: table.to_csv(tmp, index=False))
         removed = stale_figures(out, files, [*analysis.tasks, *before])
         for path in removed:
             path.unlink(missing_ok=True)
