@@ -18,6 +18,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
 
 JITTER_SEED = 0  # the vertical spread of the seed dots is fixed, so figures are reproducible
+MEAN_MARKER = {"marker": "D", "markeredgecolor": "black", "linestyle": "none"}  # mean over seeds
 
 
 def final_figure(groups: Sequence[Group], title: str | None = None) -> Figure:
@@ -66,16 +67,7 @@ def final_figure(groups: Sequence[Group], title: str | None = None) -> Figure:
             text = f"{mean:.3f} [{low:.3f}, {high:.3f}]  n={g.n}"
         else:
             text = f"{mean:.3f}  (1 run: no CI)"
-        ax.plot(
-            [mean],
-            [pos],
-            marker="D",
-            markersize=6,
-            color=g.colour,
-            markeredgecolor="black",
-            linestyle="none",
-            gid=f"mean:{g.key}",
-        )
+        ax.plot([mean], [pos], markersize=6, color=g.colour, gid=f"mean:{g.key}", **MEAN_MARKER)
         write(1.01, pos, text, fontsize="small", family="monospace")
         for k, line in enumerate(_twin_lines(twins[g.key])):
             write(1.01, pos + 0.42 * (k + 1), line, fontsize="x-small", color="0.35")
@@ -88,11 +80,11 @@ def final_figure(groups: Sequence[Group], title: str | None = None) -> Figure:
     last = {g.last for g in groups}
     which = f"generation {min(last)}" if len(last) == 1 else "the final generation"
     ax.set_xlabel(f"mean fitness of {which} (eq. 13), one dot per seed")
-    marker = {"color": "0.5", "linestyle": "none"}
+    dot = {"marker": "o", "color": "0.5", "alpha": 0.5, "linestyle": "none", "markersize": 4}
     handles = [
-        Line2D([], [], marker="D", markeredgecolor="black", label="mean over seeds", **marker),
+        Line2D([], [], color="0.5", label="mean over seeds", **MEAN_MARKER),
         Line2D([], [], color="black", linewidth=2, label="95 % bootstrap CI of the mean"),
-        Line2D([], [], marker="o", alpha=0.5, markersize=4, label="one seed", **marker),
+        Line2D([], [], label="one seed", **dot),
     ]
     draw.legend_below(fig, handles)
     heading = (title or "Final fitness per group") + draw.all_runs(groups)

@@ -71,15 +71,8 @@ def fitness_figure(
                 label=g.name,
             )
             if draw_best:
-                _, best = g.matrix("fitness_best")
-                ax.plot(
-                    gens,
-                    best.mean(axis=0),
-                    color=g.colour,
-                    linestyle=":",
-                    linewidth=1.4,
-                    gid=f"best:{g.key}",
-                )
+                best = g.values["fitness_best"].mean(axis=0)
+                ax.plot(gens, best, color=g.colour, **BEST_STYLE, gid=f"best:{g.key}")
         ceilings = _draw_optima(ax, panel.groups) or ceilings
         draw.mark_mutation_off(ax, draw.mutation_offs(panel.groups))
         heading = [draw.wrap(panel.title, 60 if single else 48)] if panel.title else []
@@ -109,9 +102,7 @@ def fitness_figure(
         for i, label in sorted(styles.items())
     ]
     if draw_best:
-        handles.append(
-            Line2D([], [], color="0.3", linestyle=":", linewidth=1.4, label="mean best trial")
-        )
+        handles.append(Line2D([], [], color="0.3", **BEST_STYLE, label="mean best trial"))
     if ceilings:
         handles.append(
             Line2D([], [], **OPTIMUM_STYLE, label="the optimum of the config (coevo optimum)")
@@ -129,6 +120,7 @@ def fitness_figure(
 
 
 OPTIMUM_STYLE = {"color": "0.1", "linestyle": "-.", "linewidth": 1.1}
+BEST_STYLE = {"linestyle": ":", "linewidth": 1.4}  # the mean best trial's dotted line
 
 
 def optimum_name(optimum: dict) -> str:
