@@ -19,6 +19,8 @@ if TYPE_CHECKING:  # pragma: no cover
     from coevo.tasks.contract import Task
 
 PER_ROW = 4  # panels a row: the figure wraps instead of growing wide
+# a share in its cell (inside it: the layout need not measure it)
+CELL_TEXT = {"ha": "center", "va": "center", "fontsize": 7, "in_layout": False}
 
 
 def parse_structure(text: str, behaviours: Sequence[str]) -> list[str]:
@@ -60,10 +62,8 @@ def structures_figure(groups: Sequence[Group], task: Task) -> Figure:
     panels = [*learning, None]
     cols = min(PER_ROW, len(panels))
     rows = math.ceil(len(panels) / cols)
-    cell = 0.52
-    width = cols * (n * cell + 1.3) + 1.6
-    height = rows * (n * cell + 2.1) + 0.9
-    fig = draw.figure(figsize=(width, height))
+    side = n * 0.52  # of a heatmap, in inches
+    fig = draw.figure(figsize=(cols * (side + 1.3) + 1.6, rows * (side + 2.1) + 0.9))
     axes = fig.subplots(rows, cols, squeeze=False)
     image = None
     for ax, g in zip(axes.flat, panels, strict=False):
@@ -71,16 +71,8 @@ def structures_figure(groups: Sequence[Group], task: Task) -> Figure:
         share = counts / counts.sum(axis=1, keepdims=True)
         image = ax.imshow(share, vmin=0, vmax=1, cmap="Blues")
         for (i, j), value in np.ndenumerate(share):
-            ax.text(
-                j,
-                i,
-                f"{100 * value:.0f}",
-                ha="center",
-                va="center",
-                fontsize=7,
-                color="white" if value > 0.6 else "black",
-                in_layout=False,  # inside its cell: the layout need not measure it
-            )
+            colour = "white" if value > 0.6 else "black"
+            ax.text(j, i, f"{100 * value:.0f}", color=colour, **CELL_TEXT)
         ax.set_xticks(range(n), order, rotation=45, ha="right", fontsize="small")
         ax.set_yticks(range(n), [f"layer {k + 1}" for k in range(n)], fontsize="small")
         if g is None:
