@@ -16,12 +16,11 @@ import pandas as pd
 from coevo import results as R
 from coevo.analysis import AnalysisError
 from coevo.analysis.cases import case_label
-from coevo.analysis.draw import quiet
+from coevo.analysis.draw import FigureJob, FigurePlan, drawn_in_parallel, quiet
 from coevo.analysis.groups import Group, check_by, make_groups, tasks_of
 from coevo.analysis.load import Results, load, skip_reason
 from coevo.analysis.outdir import FIGURES as FIGURES  # where it was
 from coevo.analysis.outdir import earlier_tasks, prepare_out, stale_figures
-from coevo.analysis.parallel import FigureJob, FigurePlan, drawn_in_parallel
 from coevo.analysis.parquet import final_structure_values, read_parquet, structure_counts
 from coevo.analysis.stats import compare, summarise
 
