@@ -33,12 +33,12 @@ def best_figure(groups: Sequence[Group]) -> Figure:
     ax = fig.subplots()
     banded = False
     for g in shown:
-        gens, best = g.matrix("best_so_far")
+        gens, best = g.generations, g.values["best_so_far"]
         banded = draw.band(ax, g, gens, best, f"band_best_so_far:{g.key}") or banded
         style = draw.style(styles[g.label])
         ax.plot(gens, best.mean(axis=0), color=g.colour, linewidth=1.8, linestyle=style,
                 gid=f"best_so_far:{g.key}", label=f"{g.name} (n={g.n})")  # fmt: skip
-        _, each = g.matrix("assessed")
+        each = g.values["assessed"]
         ax.plot(gens, each.mean(axis=0), color=g.colour, linewidth=0.9, linestyle=":",
                 gid=f"assessed:{g.key}")  # fmt: skip
     ax.set_xlabel("generation")

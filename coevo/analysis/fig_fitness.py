@@ -58,7 +58,7 @@ def fitness_figure(
     banded = ceilings = False
     for ax, panel in zip(axes.flat, panels, strict=False):
         for g in panel.groups:
-            gens, mean = g.matrix("fitness_mean")
+            gens, mean = g.generations, g.values["fitness_mean"]
             centre = mean.mean(axis=0)
             banded = draw.band(ax, g, gens, mean, f"band:{g.key}", sd=band == "std") or banded
             ax.plot(

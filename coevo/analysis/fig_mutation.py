@@ -30,7 +30,7 @@ def mutation_figure(groups: Sequence[Group]) -> Figure:
         axes, ("p_hard", "p_soft"), ("hard (eq. 17)", "soft (eq. 18)"), strict=True
     ):
         for g in evolving:
-            gens, values = g.matrix(column)
+            gens, values = g.generations, g.values[column]
             gid = f"band_{column}:{g.key}"
             banded = draw.band(ax, g, gens, values, gid, step="mid") or banded
             name = g.name + (f" (= {'; '.join(twins[g.key])})" if twins[g.key] else "")

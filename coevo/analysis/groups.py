@@ -102,10 +102,6 @@ class Group:
         value = self.flat.get("ga.fitness_episodes")
         return None if value is None else int(value)
 
-    def matrix(self, column: str) -> tuple[np.ndarray, np.ndarray]:
-        """(generations, values) with values of shape (seeds, generations)."""
-        return self.generations, self.values[column]
-
     def final(self) -> np.ndarray:
         """The final generation's mean fitness of every seed, ``(seeds,)``."""
         return self.values["fitness_mean"][:, -1]

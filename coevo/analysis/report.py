@@ -69,11 +69,10 @@ def differences(g: Group) -> list[tuple[str, str, str]] | None:
     if g.defaults is None:
         return None
     ours, theirs = flatten(g.config), flatten(g.defaults)
-    missing = object()
     return [
         (k, format_value(v), format_value(theirs[k]) if k in theirs else "(none)")
         for k, v in ours.items()
-        if k != "seed" and theirs.get(k, missing) != v
+        if k != "seed" and (k not in theirs or theirs[k] != v)
     ]
 
 

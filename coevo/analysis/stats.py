@@ -78,8 +78,7 @@ def summarise(groups: Sequence[Group]) -> pd.DataFrame:
     ([`coevo.optimum.find_optimum`][coevo.optimum.store.find_optimum])."""
     rows = []
     for g in groups:
-        gens, mean = g.matrix("fitness_mean")
-        _, best = g.matrix("fitness_best")
+        gens, mean, best = g.generations, g.values["fitness_mean"], g.values["fitness_best"]
         final = mean[:, -1]
         low, high = bootstrap_ci(final)
         spread = float(final.std(ddof=1)) if len(final) > 1 else math.nan
