@@ -9,7 +9,6 @@ from typing import TYPE_CHECKING
 from coevo.analysis import draw
 from coevo.analysis.cases import case_label, case_short
 from coevo.analysis.groups import Group, Panel, facets, grid
-from coevo.analysis.stats import bootstrap_ci
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure
@@ -37,11 +36,10 @@ def seeds_line(panel: Panel) -> str:
 def fitness_figure(
     groups: Sequence[Group], by: str = "variant", band: str = "ci", title: str | None = None
 ) -> Figure:
-    """Fig. 3 for one task's groups in [`facets`][] panels, the legend below: per group the mean
-    over seeds of the generation mean fitness (gid ``mean:<key>``), a band (``band:<key>``;
-    ``"ci"``: 95 % bootstrap interval, ``"std"``: +-1 s.d.; none for one run), the mean best trial
-    (dotted, ``best:<key>``, when every panel has one line per case), ``mutation_off:<g>`` lines
-    and each distinct optimum in the tree (dash-dot, ``optimum:<path>``, labelled)."""
+    """Fig. 3 of one task's groups in [`facets`][] panels: per group the mean over seeds of the
+    generation mean fitness (gid ``mean:<key>``), a band (``band:<key>``, none for one run; ``ci``:
+    95 % bootstrap, ``std``: +-1 s.d.), the mean best trial (``best:<key>``, when every panel has
+    one line per case), ``mutation_off:<g>`` lines, each optimum found (``optimum:<path>``)."""
     if band not in ("ci", "std"):
         raise ValueError(f"band must be 'ci' or 'std', not {band!r}")
     from matplotlib.lines import Line2D
@@ -60,18 +58,9 @@ def fitness_figure(
     banded = ceilings = False
     for ax, panel in zip(axes.flat, panels, strict=False):
         for g in panel.groups:
-            gens, mean = g.matrix("fitness_mean")
+            gens, mean = g.generations, g.values["fitness_mean"]
             centre = mean.mean(axis=0)
-            if g.n > 1:
-                if band == "ci":
-                    low, high = bootstrap_ci(mean)
-                else:
-                    sd = mean.std(axis=0, ddof=1)
-                    low, high = centre - sd, centre + sd
-                ax.fill_between(
-                    gens, low, high, color=g.colour, alpha=0.18, linewidth=0, gid=f"band:{g.key}"
-                )
-                banded = True
+            banded = draw.band(ax, g, gens, mean, f"band:{g.key}", sd=band == "std") or banded
             ax.plot(
                 gens,
                 centre,
@@ -82,15 +71,8 @@ def fitness_figure(
                 label=g.name,
             )
             if draw_best:
-                _, best = g.matrix("fitness_best")
-                ax.plot(
-                    gens,
-                    best.mean(axis=0),
-                    color=g.colour,
-                    linestyle=":",
-                    linewidth=1.4,
-                    gid=f"best:{g.key}",
-                )
+                best = g.values["fitness_best"].mean(axis=0)
+                ax.plot(gens, best, color=g.colour, **BEST_STYLE, gid=f"best:{g.key}")
         ceilings = _draw_optima(ax, panel.groups) or ceilings
         draw.mark_mutation_off(ax, draw.mutation_offs(panel.groups))
         heading = [draw.wrap(panel.title, 60 if single else 48)] if panel.title else []
@@ -120,9 +102,7 @@ def fitness_figure(
         for i, label in sorted(styles.items())
     ]
     if draw_best:
-        handles.append(
-            Line2D([], [], color="0.3", linestyle=":", linewidth=1.4, label="mean best trial")
-        )
+        handles.append(Line2D([], [], color="0.3", **BEST_STYLE, label="mean best trial"))
     if ceilings:
         handles.append(
             Line2D([], [], **OPTIMUM_STYLE, label="the optimum of the config (coevo optimum)")
@@ -140,6 +120,7 @@ def fitness_figure(
 
 
 OPTIMUM_STYLE = {"color": "0.1", "linestyle": "-.", "linewidth": 1.1}
+BEST_STYLE = {"linestyle": ":", "linewidth": 1.4}  # the mean best trial's dotted line
 
 
 def optimum_name(optimum: dict) -> str:

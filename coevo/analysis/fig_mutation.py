@@ -30,7 +30,7 @@ def mutation_figure(groups: Sequence[Group]) -> Figure:
         axes, ("p_hard", "p_soft"), ("hard (eq. 17)", "soft (eq. 18)"), strict=True
     ):
         for g in evolving:
-            gens, values = g.matrix(column)
+            gens, values = g.generations, g.values[column]
             gid = f"band_{column}:{g.key}"
             banded = draw.band(ax, g, gens, values, gid, step="mid") or banded
             name = g.name + (f" (= {'; '.join(twins[g.key])})" if twins[g.key] else "")
@@ -56,8 +56,7 @@ def mutation_figure(groups: Sequence[Group]) -> Figure:
             draw.note(ax, "no evolving runs in these results")
         fig.suptitle("Mutation rates", fontsize="medium")
         return fig
-    handles = list(axes[0].get_lines())
-    handles = [h for h in handles if not str(h.get_gid()).startswith("mutation_off")]
+    handles = [h for h in axes[0].get_lines() if not str(h.get_gid()).startswith("mutation_off")]
     offs = draw.mutation_offs(evolving)
     if offs:
         handles.append(draw.mutation_handle(offs))

@@ -29,6 +29,11 @@ _NOT_VARIANT = {"seed", "case", "simulator.name"}  # identity, not variant keys
 _MISSING = object()
 
 
+def group_key(case: str, variant: str) -> str:
+    """A group's key, unique within a task: ``case`` or ``case [variant]``."""
+    return f"{case} [{variant}]" if variant else case
+
+
 @dataclass
 class Group:
     """The runs of one task, case and variant; ``values[column]`` has shape (seeds, generations)
@@ -51,8 +56,7 @@ class Group:
 
     @property
     def key(self) -> str:
-        """Unique within a task: ``case`` or ``case [variant]``."""
-        return f"{self.case} [{self.variant}]" if self.variant else self.case
+        return group_key(self.case, self.variant)
 
     @property
     def name(self) -> str:
@@ -98,10 +102,6 @@ class Group:
         value = self.flat.get("ga.fitness_episodes")
         return None if value is None else int(value)
 
-    def matrix(self, column: str) -> tuple[np.ndarray, np.ndarray]:
-        """(generations, values) with values of shape (seeds, generations)."""
-        return self.generations, self.values[column]
-
     def final(self) -> np.ndarray:
         """The final generation's mean fitness of every seed, ``(seeds,)``."""
         return self.values["fitness_mean"][:, -1]
@@ -139,6 +139,7 @@ def make_groups(results: Results, warnings: list[str]) -> list[Group]:
         values = {c: np.vstack([r[c] for r in rows]) for c in GEN_COLUMNS[1:]}
         chosen = runs.loc[kept].reset_index(drop=True)
         config = results.config(chosen["config_hash"].iloc[0])
+        flat, skip = _variant_keys(config, str(case)), ignored_keys(config)
         groups.append(
             Group(
                 task=str(task),
@@ -149,8 +150,8 @@ def make_groups(results: Results, warnings: list[str]) -> list[Group]:
                 defaults=results.defaults(str(task), str(case)),
                 generations=gens,
                 values=values,
-                flat=_variant_keys(config, str(case)),
-                relevant=_relevant_keys(config, str(case)),
+                flat=flat,
+                relevant={k: v for k, v in flat.items() if k not in skip},
             )
         )
     label_groups(groups)
@@ -186,12 +187,6 @@ def ignored_keys(config: dict) -> set[str]:
         return set(ignored(config))
     except (KeyError, TypeError):  # a config of another shape: every key counts
         return set()
-
-
-def _relevant_keys(config: dict, case: str) -> dict[str, Any]:
-    """[`_variant_keys`][] without the [`ignored_keys`][]."""
-    skip = ignored_keys(config)
-    return {k: v for k, v in _variant_keys(config, case).items() if k not in skip}
 
 
 def varying_keys(groups: Sequence[Group], exclude: Sequence[str] = ()) -> list[str]:

@@ -13,13 +13,7 @@ from coevo import results as R
 from coevo.analysis import AnalysisError
 from coevo.analysis.cases import CASE_ORDER, case_colour, case_label, case_short
 from coevo.analysis.groups import Group, common_changes, ignored_keys
-from coevo.analysis.plot import (
-    Analysis,
-    analyse_warming,
-    check_run,
-    drawn_in_parallel,
-    plan_figures,
-)
+from coevo.analysis.plot import Analysis, drawn_in_parallel, plan_figures
 from coevo.analysis.report_tables import COMPARISONS_SHOWN, SUMMARY_SHOWN, table
 from coevo.analysis.terminal import DIFFERENCES, family_lines, legend, matrix
 from coevo.config.convert import flatten, format_value, seed_list
@@ -75,11 +69,10 @@ def differences(g: Group) -> list[tuple[str, str, str]] | None:
     if g.defaults is None:
         return None
     ours, theirs = flatten(g.config), flatten(g.defaults)
-    missing = object()
     return [
         (k, format_value(v), format_value(theirs[k]) if k in theirs else "(none)")
         for k, v in ours.items()
-        if k != "seed" and theirs.get(k, missing) != v
+        if k != "seed" and (k not in theirs or theirs[k] != v)
     ]
 
 
@@ -185,6 +178,7 @@ def page(analysis: Analysis) -> Callable[[Sequence[tuple[str, str, bytes]]], str
     )
     template = env.from_string((files("coevo.analysis") / "templates" / TEMPLATE).read_text())
     by = _BY.get(analysis.by, f"one panel per value of {analysis.by}")
+    captions = {kind: text.format(by=by) for kind, text in CAPTIONS.items()}
     tasks = [
         {
             "name": task,
@@ -229,18 +223,15 @@ def page(analysis: Analysis) -> Callable[[Sequence[tuple[str, str, bytes]]], str
     }
 
     def with_figures(pngs: Sequence[tuple[str, str, bytes]]) -> str:
-        images = []
-        for stem, task, data in pngs:
-            kind = next((k for k in CAPTIONS if stem.startswith(k)), stem)
-            png = base64.b64encode(data).decode("ascii")
-            images.append(
-                {
-                    "id": stem,
-                    "task": task,
-                    "caption": CAPTIONS.get(kind, "").format(by=by),
-                    "src": f"data:image/png;base64,{png}",
-                }
-            )
+        images = [
+            {
+                "id": stem,
+                "task": task,
+                "caption": next((c for k, c in captions.items() if stem.startswith(k)), ""),
+                "src": "data:image/png;base64," + base64.b64encode(data).decode("ascii"),
+            }
+            for stem, task, data in pngs
+        ]
         shown = [{**t, "figures": [f for f in images if f["task"] == t["name"]]} for t in tasks]
         generated = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
         return template.render(
@@ -278,8 +269,7 @@ def write_report(
     ``root/report.html``), atomically. AnalysisError (one line) for bad input or an unwritable
     ``out``; nothing is written then."""
     root = Path(root)
-    analysis = analyse_warming(root, where, by, jobs)
-    champion = check_run(run) if run is not None else None
+    analysis, plan = plan_figures(root, where, by, run, jobs)  # before anything is written
     out = Path(out) if out is not None else root / "report.html"
     if out.is_dir():
         raise AnalysisError(f"--out {out} is a folder; give the HTML file to write")
@@ -289,7 +279,6 @@ def write_report(
         raise AnalysisError(str(exc)) from None
     from coevo.analysis import draw
 
-    plan = plan_figures(analysis, champion)  # the --run figure drawn before anything is written
     prepared = []  # the page but its figures, made here while the workers draw them
     pngs = drawn_in_parallel(
         analysis.warnings,

@@ -78,8 +78,7 @@ def summarise(groups: Sequence[Group]) -> pd.DataFrame:
     ([`coevo.optimum.find_optimum`][coevo.optimum.store.find_optimum])."""
     rows = []
     for g in groups:
-        gens, mean = g.matrix("fitness_mean")
-        _, best = g.matrix("fitness_best")
+        gens, mean, best = g.generations, g.values["fitness_mean"], g.values["fitness_best"]
         final = mean[:, -1]
         low, high = bootstrap_ci(final)
         spread = float(final.std(ddof=1)) if len(final) > 1 else math.nan
@@ -147,10 +146,7 @@ def wilcoxon(d: np.ndarray) -> dict[str, float]:
     d = np.asarray(d, dtype=float)
     d = d[d != 0]
     if len(d) == 0:
-        return {
-            "n_pairs": 0,
-            **dict.fromkeys(("W", "p_wilcoxon", "rank_biserial_paired"), math.nan),
-        }
+        return {"n_pairs": 0} | dict.fromkeys(("W", "p_wilcoxon", "rank_biserial_paired"), math.nan)
     plus, minus = pvalues.rank_sums(d)
     p = pvalues.wilcoxon(d)
     return {

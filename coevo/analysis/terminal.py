@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 import pandas as pd
 
 from coevo.analysis.cases import case_short
-from coevo.analysis.groups import common_changes, label_order
+from coevo.analysis.groups import common_changes, group_key, label_order
 from coevo.analysis.stats import ALPHA, smallest_p
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -23,10 +23,6 @@ DIFFERENCES = (
     "Differences (final-generation mean fitness; neighbours: '>' Holm-adjusted p < "
     f"{ALPHA:g} within the family, '~' not; paired Wilcoxon on common seeds, else Mann-Whitney)"
 )
-
-
-def _key(case: str, variant: str) -> str:
-    return f"{case} [{variant}]" if variant else case
 
 
 def _p(x: float) -> str:
@@ -70,10 +66,10 @@ def matrix(summary: pd.DataFrame, task: str, comparisons: pd.DataFrame | None = 
     (lettered when there are several) and an ``of the optimum`` row below each when the tree
     holds an optimum, a column per case; ``title``, ``caption``, ``columns`` and ``rows``."""
     s = summary[summary["task"] == task]
-    keyed = {_key(r.case, r.variant): r for r in s.itertuples(index=False)}
+    keyed = {group_key(r.case, r.variant): r for r in s.itertuples(index=False)}
     by_label: dict[str, object] = {}
     for r in s.itertuples(index=False):  # first group of a case under a label
-        by_label.setdefault(_key(r.case, r.variant_label), r)
+        by_label.setdefault(group_key(r.case, r.variant_label), r)
     cases = list(dict.fromkeys(s["case"]))
     letter = letters(summary, task)
     family = _members(comparisons, task, summary)
@@ -91,7 +87,7 @@ def matrix(summary: pd.DataFrame, task: str, comparisons: pd.DataFrame | None = 
     for variant in variants_of(summary, task):
         cells, shares = [], []
         for case in cases:
-            r = by_label.get(_key(case, variant))
+            r = by_label.get(group_key(case, variant))
             shared = [keyed[k] for k in family.get(variant, ()) if k in keyed]
             control = next((x for x in shared if x.case == case), None)
             if r is None and control is not None and control.variant_label in letter:
@@ -149,7 +145,7 @@ def family_lines(summary: pd.DataFrame, comparisons: pd.DataFrame, task: str) ->
     [`matrix`][]) from the highest final mean to the lowest, with ``>``, ``~``, ``=`` or ``?``
     between neighbours and the floor of a p that cannot reach ``ALPHA`` ([`legend`][])."""
     s = summary[summary["task"] == task]
-    rows = {_key(r.case, r.variant): r for r in s.itertuples(index=False)}
+    rows = {group_key(r.case, r.variant): r for r in s.itertuples(index=False)}
     c = comparisons[comparisons["task"] == task]
     pairs = {}
     for r in c.itertuples(index=False):
@@ -245,8 +241,8 @@ def print_report(report: PlotReport, console: Console, warn: Console | None = No
     (at most 10 shown) on ``warn`` (default: ``console``), then what was written."""
     from rich.markup import escape
 
-    warn = warn or console
-    summary, comparisons = report.summary, report.comparisons
+    warn, analysis = warn or console, report.analysis
+    summary, comparisons = analysis.summary, analysis.comparisons
     for task in dict.fromkeys(summary["task"]):
         s = summary[summary["task"] == task]
         cases, variants = s["case"].nunique(), s["variant_label"].nunique()
@@ -254,10 +250,9 @@ def print_report(report: PlotReport, console: Console, warn: Console | None = No
             f"[bold]{escape(task)}[/]: {int(s['seeds'].sum())} runs in {len(s)} groups "
             f"({cases} case{'s' * (cases != 1)} x {variants} variant{'s' * (variants != 1)})"
         )
-        if report.analysis is not None:
-            common = common_changes(report.analysis.of(task))
-            if common:  # what no label names: the same in every run, not the defaults
-                console.print(escape("all runs: " + ", ".join(common)), soft_wrap=True)
+        common = common_changes(analysis.of(task))
+        if common:  # what no label names: the same in every run, not the defaults
+            console.print(escape("all runs: " + ", ".join(common)), soft_wrap=True)
         console.print(fitness_table(summary, task, comparisons))
         lines = family_lines(summary, comparisons, task)
         if lines:
@@ -266,15 +261,15 @@ def print_report(report: PlotReport, console: Console, warn: Console | None = No
                 console.print("  " + escape(line), soft_wrap=True)
             for line in legend(summary, comparisons, task):
                 console.print("  " + escape(line), soft_wrap=True, style="dim")
-    for line in report.warnings[:MAX_WARNINGS]:
+    for line in analysis.warnings[:MAX_WARNINGS]:
         warn.print(f"[yellow]warning:[/] {escape(line)}", highlight=False, soft_wrap=True)
-    if len(report.warnings) > MAX_WARNINGS:
-        warn.print(f"[yellow]warning:[/] ... and {len(report.warnings) - MAX_WARNINGS} more")
+    if len(analysis.warnings) > MAX_WARNINGS:
+        warn.print(f"[yellow]warning:[/] ... and {len(analysis.warnings) - MAX_WARNINGS} more")
     text = (
-        f"{report.runs} runs used, {report.skipped} skipped; {len(report.files)} files in "
+        f"{analysis.runs} runs used, {analysis.skipped} skipped; {len(report.files)} files in "
         f"{report.out} (full tables: summary.csv, comparisons.csv)"
     )
-    if removed := len(getattr(report, "removed", [])):
+    if removed := len(report.removed):
         text += f"; removed {removed} figure file{'s' * (removed != 1)} of an earlier plot that "
         text += "this one did not draw"
     console.print(escape(text), soft_wrap=True)
