@@ -5,9 +5,7 @@ robots, K candidates, n behaviours, P joint percepts, S steps."""
 
 from __future__ import annotations
 
-import contextlib
 import math
-import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, fields
@@ -37,13 +35,9 @@ class Draws:
 
     def subset(self, trials) -> Draws:
         """The draws of some trials (an index array or slice), contiguous."""
-        return Draws(*(_pick(getattr(self, f.name), trials) for f in fields(self)))
-
-
-def _pick(value, trials):
-    if isinstance(value, tuple):
-        return tuple(_pick(a, trials) for a in value)
-    return np.ascontiguousarray(value[trials])
+        world = tuple(np.ascontiguousarray(a[trials]) for a in self.world)
+        rest = (np.ascontiguousarray(getattr(self, f.name)[trials]) for f in fields(self)[1:])
+        return Draws(world, *rest)
 
 
 @dataclass
@@ -56,6 +50,9 @@ class Lifetimes:
     credit_sum: np.ndarray  # (T, n) rewards received while each behaviour controlled (window)
     credit_steps: np.ndarray  # (T, n) robot-steps each behaviour controlled (window)
     q: np.ndarray | None = None  # (T, R, n, W, 2) learned behaviours' final tables (§10)
+    # evaluate(record=True): trial 0's first episode, the TRACE values (S+1, R, len(TRACE)), the
+    # controlling layer (S+1, R; -1 for none and at step 0) and reward (S+1, R; 0 at step 0)
+    trace: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
 
 class Inputs(NamedTuple):
@@ -161,29 +158,6 @@ def _block(trials: int, limit: int = MAX_BLOCK) -> int:
     return max(1, -(-trials // blocks))
 
 
-def _fixed(fixed, trials: int, robots: int) -> np.ndarray:
-    """The fixed structures, one a trial and robot ``(T, R)``, from one, one a robot or all."""
-    out = np.asarray(fixed, dtype=np.int64)
-    if out.ndim < 2:
-        out = np.broadcast_to(out, (robots,))
-    return np.array(np.broadcast_to(out, (trials, robots)), order="C")  # a writable copy
-
-
-def _inputs(task, params, masks, draws: Draws, alpha, *, learn, fixed, epsilon, exact,
-            window, tally, qlearn=False, beta=0.0, behaviour_epsilon=0.0) -> Inputs:  # fmt: skip
-    T, _, R = draws.tie_u.shape
-    n = task.n
-    sop = task.state_of_percept(params) if qlearn else np.zeros((n, 0))
-    return Inputs(
-        np.ascontiguousarray(masks, dtype=np.uint8), draws.candidates, draws.tie_u, draws.eps_u,
-        draws.eps_pick, _fixed(fixed, T, R), np.ascontiguousarray(alpha, np.float64),
-        permutations(n), value_offsets(n), controller_codes(n), int(params.steps), bool(learn),
-        float(epsilon), bool(exact), int(window), bool(tally),
-        np.ascontiguousarray(sop, np.int64), np.ascontiguousarray(draws.beh_u, np.float64),
-        bool(qlearn), float(beta), float(behaviour_epsilon),
-    )  # fmt: skip
-
-
 def evaluate(
     task: Task,
     params,
@@ -201,15 +175,19 @@ def evaluate(
     q: np.ndarray | None = None,
     beta: float = 0.0,
     behaviour_epsilon: float = 0.0,
+    record: bool = False,
 ) -> Lifetimes:
     """Every trial's lifetime; ``masks`` (T, P) one behaviour set a trial, ``fixed`` the structure
     (rows of ``permutations(n)``: one, one a robot, or (T, R)) when not ``learn``, ``prior`` the
-    initial V, ``credit_window`` w: rewards summed over the last w episodes. ``block`` and the
-    threads change no number. ``q`` (T, R, n, W, 2): learned behaviours (§10), not ``masks``."""
+    initial V, ``credit_window`` w: rewards summed over the last w episodes, ``record``: ``trace``
+    too. ``block`` and the threads change no number. ``q`` (T, R, n, W, 2): learned behaviours
+    (§10), not ``masks``."""
     from coevo.kernel import module_for
 
     T, E, R = draws.tie_u.shape
     n = task.n
+    S = int(params.steps) + 1 if record else 0
+    trace = (np.zeros((S, R, len(trace_names(task)))), np.zeros((S, R), np.int64), np.zeros((S, R)))
     values = np.zeros((T, R, n, n)) if prior is None else np.array(prior, np.float64, order="C")
     out = Lifetimes(
         episode_reward=np.zeros((T, E)),
@@ -218,15 +196,21 @@ def evaluate(
         credit_sum=np.zeros((T, n)),
         credit_steps=np.zeros((T, n), dtype=np.int64),
         q=None if q is None else np.array(q, np.float64, order="C"),
+        trace=trace if record else None,
     )
-    inp = _inputs(task, params, masks, draws, alpha, learn=learn, fixed=fixed, epsilon=epsilon,
-                  exact=exact, window=E - (credit_window or 0), tally=credit_window is not None,
-                  qlearn=q is not None, beta=beta,
-                  behaviour_epsilon=behaviour_epsilon)  # fmt: skip
+    sop = task.state_of_percept(params) if q is not None else np.zeros((n, 0))
+    fixed = np.array(np.broadcast_to(np.asarray(fixed, np.int64), (T, R)), order="C")  # writable
+    inp = Inputs(
+        np.ascontiguousarray(masks, dtype=np.uint8), draws.candidates, draws.tie_u, draws.eps_u,
+        draws.eps_pick, fixed, np.ascontiguousarray(alpha, np.float64),
+        permutations(n), value_offsets(n), controller_codes(n), int(params.steps), bool(learn),
+        float(epsilon), bool(exact), E - (credit_window or 0), credit_window is not None,
+        np.ascontiguousarray(sop, np.int64), np.ascontiguousarray(draws.beh_u, np.float64),
+        q is not None, float(beta), float(behaviour_epsilon),
+    )  # fmt: skip
     tables = out.q if out.q is not None else np.zeros((0, R, n, 1, 2))
     written = Outputs(out.episode_reward, out.structures, out.values, tables, out.credit_sum,
-                      out.credit_steps, np.zeros((0, R, 0)), np.zeros((0, R), np.int64),
-                      np.zeros((0, R)))  # fmt: skip
+                      out.credit_steps, *trace)  # fmt: skip
     limit = getattr(kernel_module(task), "BLOCK", 64)
     p = kernel_params(task, params)
     module_for(task).evaluate(block or _block(T, limit), inp, draws.world, p, written)
@@ -235,30 +219,19 @@ def evaluate(
 
 def replay(task: Task, params, mask: np.ndarray, structures, world: tuple, q=None) -> dict:
     """One recorded episode of a finished agent (``mask`` (P,) or frozen tables ``q`` (R, n, W, 2);
-    ``structures`` (R,); ``world``: one trial's draws, leading shape (1, 1)): ``trace`` (S+1, R,
-    len(TRACE)), ``ctrl`` (S+1, R: the controlling layer, -1 for none and at step 0), ``reward``
-    (S+1, R; 0 at step 0) and ``episode_reward``."""
-    from coevo.kernel import module_for
-
-    S, R, n = int(params.steps), task.robots, task.n
-    shape = (1, 1, R)
+    ``structures`` (R,); ``world``: one trial's draws, leading shape (1, 1)): ``trace``, ``ctrl``,
+    ``reward`` (those of [`Lifetimes`][]'s ``trace``) and ``episode_reward``."""
+    shape = (1, 1, task.robots)
     draws = Draws(tuple(np.ascontiguousarray(a) for a in world), np.zeros((*shape, 1), np.int64),
                   np.zeros(shape), np.ones(shape), np.zeros(shape, np.int64))  # fmt: skip
-    inp = _inputs(task, params, np.asarray(mask)[None], draws, np.zeros(1), learn=False,
-                  fixed=structures, epsilon=0.0, exact=False, window=1, tally=False,
-                  qlearn=q is not None)  # fmt: skip
-    tables = np.zeros((0, R, n, 1, 2)) if q is None else np.array(np.asarray(q)[None], np.float64)
-    written = Outputs(np.zeros((1, 1)), np.zeros(shape, np.int64), np.zeros((1, R, n, n)),
-                      tables, np.zeros((1, n)), np.zeros((1, n), np.int64),
-                      np.zeros((S + 1, R, len(trace_names(task)))),
-                      np.zeros((S + 1, R), np.int64), np.zeros((S + 1, R)))  # fmt: skip
-    module_for(task).evaluate(1, inp, draws.world, kernel_params(task, params), written)
-    return {
-        "trace": written.trace,
-        "ctrl": written.trace_ctrl,
-        "reward": written.trace_reward,
-        "episode_reward": float(written.ep_reward[0, 0]),
-    }
+    masks, alpha = np.asarray(mask)[None], np.zeros(1)
+    frozen = None if q is None else np.asarray(q)[None]
+    life = evaluate(
+        task, params, masks, draws, alpha, learn=False, fixed=structures, q=frozen, record=True
+    )
+    trace, ctrl, reward = life.trace
+    episode_reward = float(life.episode_reward[0, 0])
+    return {"trace": trace, "ctrl": ctrl, "reward": reward, "episode_reward": episode_reward}
 
 
 def set_threads(n: int | None) -> int:
@@ -278,6 +251,7 @@ def prepare(task: Task, announce: Callable[[str], None] | None = None) -> float:
     the seconds. Processes that start at once compile once (the task's compile lock);
     ``announce(line)`` first when it was not compiled here ([`coevo.kernel.is_compiled`][])."""
     from coevo import kernel
+    from coevo.results.lock import locked
 
     started = time.perf_counter()
     name = kernel.name_of(task)
@@ -289,7 +263,7 @@ def prepare(task: Task, announce: Callable[[str], None] | None = None) -> float:
             f"compiling the {task.name} kernel (first use, about a minute; later runs load it "
             "from coevo's cache)"
         )
-    with _compile_lock(kernel.folder() / f"{name}.lock"):
+    with locked(kernel.folder() / name, wait=math.inf):
         kernel.module_for(task)
         _warm(task)
         if not compiled:
@@ -299,21 +273,6 @@ def prepare(task: Task, announce: Callable[[str], None] | None = None) -> float:
 
 
 _prepared: set[str] = set()  # the kernels compiled or loaded in this process
-
-
-@contextlib.contextmanager
-def _compile_lock(path):
-    try:
-        import fcntl
-    except ImportError:  # not POSIX: no lock, each process compiles or loads by itself
-        yield
-        return
-    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
-    try:
-        fcntl.flock(fd, fcntl.LOCK_EX)
-        yield
-    finally:
-        os.close(fd)
 
 
 def _warm(task: Task) -> None:

@@ -120,8 +120,7 @@ def evaluate(task, sim, activity, draws, alpha, *, learn, fixed=0, epsilon=0.0, 
     ref = importlib.import_module(task.reference)
     T, E, R = draws.tie_u.shape
     n = task.n
-    fixed = np.asarray(fixed)
-    fixed = np.broadcast_to(fixed if fixed.ndim == 2 else np.broadcast_to(fixed, (R,)), (T, R))
+    fixed = np.broadcast_to(np.asarray(fixed), (T, R))  # one, one a robot, or one a trial and robot
     values = np.zeros((T, R, n, n)) if prior is None else np.array(prior, dtype=np.float64)
     out = Lifetimes(
         np.zeros((T, E)), np.zeros((T, E, R), np.int64), values, np.zeros((T, n)),

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import contextlib
 import importlib.util
-import json
 import os
 import platform
 import sys
@@ -86,37 +85,29 @@ def prune(task, keep: str) -> list[Path]:
         path
         for place in places
         if place.is_dir()
-        for path in place.rglob(f"{head}*")
-        if path.name.split(".")[0] in old
+        for path in place.rglob(f"*{head}*")  # its compile lock too, ".<stem>.lock"
+        if path.name.lstrip(".").split(".")[0] in old
     ]
     for path in removed:
         path.unlink(missing_ok=True)
     return removed
 
 
-def _stamp() -> str:
+def _stamp() -> list[str]:
     """What, besides the sources, decides whether numba can load a compiled kernel."""
-    return json.dumps(
-        [version("numba"), sys.version, platform.machine(),
-         os.environ.get("NUMBA_CPU_NAME", ""), os.environ.get("NUMBA_CACHE_DIR", "")]
-    )  # fmt: skip
+    numba_env = [os.environ.get(key, "") for key in ("NUMBA_CPU_NAME", "NUMBA_CACHE_DIR")]
+    return [version("numba"), sys.version, platform.machine(), *numba_env]
 
 
 def is_compiled(task) -> bool:
     """Whether ``task``'s kernel was compiled here for these sources and this numba (a hint for
     what to announce: numba decides what it loads)."""
-    try:
-        return (folder() / f"{name_of(task)}.ready").read_text() == _stamp()
-    except OSError:
-        return False
+    return cache.read(folder() / f"{name_of(task)}.ready") == _stamp()
 
 
 def mark_compiled(task) -> None:
     """Record that ``task``'s kernel is compiled (after a first use)."""
-    path = folder() / f"{name_of(task)}.ready"
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(_stamp())
-    os.replace(tmp, path)
+    cache.write(folder() / f"{name_of(task)}.ready", _stamp())
 
 
 def _write_once(path: Path, source: str) -> None:
