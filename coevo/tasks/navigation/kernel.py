@@ -26,15 +26,13 @@ TRACE = ("x", "y", "heading", "distance")  # what record writes, per robot
 WORLD = ("grid", "goal", "start")  # the arrays draw_world returns, by name
 
 
-class KernelParams(NamedTuple):
+class Params(NamedTuple):
+    """The rewards the numba functions take (``p``), filled from simulator.* by name."""
+
     progress: float
     goal: float
     time: float
     bump: float
-
-
-def params(p: NavigationConf) -> KernelParams:
-    return KernelParams(float(p.progress), float(p.goal), float(p.time), float(p.bump))
 
 
 def draw_world(rng: np.random.Generator, trials: int, episodes: int, p: NavigationConf) -> tuple:
