@@ -39,6 +39,13 @@ def slope(deg: float) -> float:
     return math.tan(math.radians(deg))
 
 
+def plain_slope(z0: float, z1: float, z2: float, side: float) -> float:
+    """tan(tau) of the plane through the three contact points, dividing by ``side``."""
+    gx = (z1 - z0) / side
+    gy = (2.0 * z2 - z0 - z1) / (side * math.sqrt(3.0))
+    return math.sqrt(gx * gx + gy * gy)
+
+
 def test_tilt_of_hand_computed_planes():
     # robot 1 one side higher, robot 2 at the mean of 0 and 1: plane rises along x only
     assert tilt_deg([0.0, 1.0, 0.5], side=1.0) == pytest.approx(45.0)
@@ -48,9 +55,13 @@ def test_tilt_of_hand_computed_planes():
     assert tilt_deg([2.0, 2.0, 2.0], side=1.0) == 0.0
     # a larger triangle halves the slope
     assert tilt_deg([0.0, 2.0, 1.0], side=2.0) == pytest.approx(45.0)
-    assert tilt_slope(0.0, 1.0, 0.5, 1.0) == pytest.approx(1.0)
+    p = lifting_kernel.params(PAPER)
+    assert tilt_slope(0.0, 1.0, 0.5, p, p.side_pow2) == pytest.approx(1.0)
     z = [2.1, 2.7, 2.4]
-    assert math.degrees(math.atan(tilt_slope(*z, 1.0))) == pytest.approx(tilt_deg(z, 1.0))
+    assert math.degrees(math.atan(tilt_slope(*z, p, p.side_pow2))) == pytest.approx(
+        tilt_deg(z, 1.0)
+    )
+    assert math.degrees(math.atan(plain_slope(*z, 1.0))) == pytest.approx(tilt_deg(z, 1.0))
 
 
 def test_ranks_lowest_to_highest_ties_by_index():
@@ -181,13 +192,12 @@ def test_rewards_stay_within_the_bounds_of_eq_20():
 def test_the_fast_slope_is_the_slope_to_the_bit(side, pow2):
     """Dividing by a power of two and multiplying by its (exact) reciprocal give the same bits;
     any other side keeps the division."""
-    from coevo.tasks.lifting.kernel import slope_fast
-
     p = lifting_kernel.params(LiftingConf(side=side))
     assert p.side_pow2 is pow2
     z = np.random.default_rng(1).uniform(1.0, 4.0, size=(2000, 3))
     for z0, z1, z2 in z:
-        assert slope_fast(z0, z1, z2, p, p.side_pow2) == tilt_slope(z0, z1, z2, side)
+        assert tilt_slope(z0, z1, z2, p, p.side_pow2) == plain_slope(z0, z1, z2, side)
+        assert tilt_slope(z0, z1, z2, p, False) == plain_slope(z0, z1, z2, side)
     if not pow2:  # the multiplication would not be exact here: the guard matters
-        fast = [slope_fast(*row, p, True) for row in z]
-        assert any(f != tilt_slope(*row, side) for f, row in zip(fast, z, strict=True))
+        fast = [tilt_slope(*row, p, True) for row in z]
+        assert any(f != plain_slope(*row, side) for f, row in zip(fast, z, strict=True))

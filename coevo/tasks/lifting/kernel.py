@@ -75,17 +75,10 @@ def trajectory(columns: dict[str, np.ndarray], p: LiftingConf) -> dict[str, np.n
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def tilt_slope(z0: float, z1: float, z2: float, side: float) -> float:
-    """tan(tau) = |grad z| of the plane z = z0 + gx*x + gy*y through the three contact points."""
-    gx = (z1 - z0) / side
-    gy = (2.0 * z2 - z0 - z1) / (side * _SQRT3)
-    return math.sqrt(gx * gx + gy * gy)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def slope_fast(z0: float, z1: float, z2: float, p, pow2: bool) -> float:
-    """[`tilt_slope`][], multiplying by the exact ``1 / side`` when ``pow2`` (side a power of two;
-    a constant where it is called, so each loop keeps one of the two)."""
+def tilt_slope(z0: float, z1: float, z2: float, p, pow2: bool) -> float:
+    """tan(tau) = |grad z| of the plane z = z0 + gx*x + gy*y through the three contact points,
+    multiplying by the exact ``1 / side`` when ``pow2`` (side a power of two; a constant where it
+    is called in a loop, so that each loop keeps one of the two)."""
     gx = (z1 - z0) * p.inv_side if pow2 else (z1 - z0) / p.side
     gy = (2.0 * z2 - z0 - z1) / (p.side * _SQRT3)
     return math.sqrt(gx * gx + gy * gy)
@@ -155,7 +148,7 @@ def reset(state, world, t0, e, p) -> None:
         for i in range(R):
             z[i, b] = z_init[t0 + b, e, i]
             v[i, b] = 0
-        g[b] = tilt_slope(z[0, b], z[1, b], z[2, b], p.side)  # tan(tau(0))
+        g[b] = tilt_slope(z[0, b], z[1, b], z[2, b], p, p.side_pow2)  # tan(tau(0))
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -195,7 +188,7 @@ def _step(state, k, p, behaviour, reward, pow2) -> None:
     r0, r1, r2 = reward[0], reward[1], reward[2]
     for b in range(g.shape[0]):
         g_prev = g[b]
-        g[b] = slope_fast(z0[b], z1[b], z2[b], p, pow2)
+        g[b] = tilt_slope(z0[b], z1[b], z2[b], p, pow2)
         shared = shared_reward(g_prev, g[b], k, p.tan_tau0, p.tan_drop)  # (21) + (22)
         r0[b] = robot_reward(shared, z0[b], v0[b], p.z_goal, p.v_max)
         r1[b] = robot_reward(shared, z1[b], v1[b], p.z_goal, p.v_max)
