@@ -23,7 +23,7 @@ def stream(seed: int, name: str, generation: int = 0) -> np.random.Generator:
 
 
 class Streams(dict):
-    """The streams of one generation by name, each made when first asked for (30 µs each)."""
+    """All streams of one generation by name, each made when first asked for (30 µs each)."""
 
     def __init__(self, seed: int, generation: int):
         super().__init__()
@@ -36,6 +36,4 @@ class Streams(dict):
         return self[name]
 
 
-def generation_streams(seed: int, generation: int) -> Streams:
-    """All streams of one generation, by name."""
-    return Streams(seed, generation)
+generation_streams = Streams

@@ -59,17 +59,15 @@ def trajectory_figure(
     for r in range(z.shape[0]):
         colour, style = robot_style(r)
         ax_z.plot(steps, z[r], color=colour, ls=style, lw=1.8, gid=f"z:{r}", label=f"robot {r}")
-    goal = f"goal height z = {z_goal:g}"
-    ax_z.axhline(z_goal, color="tab:red", linestyle=":", linewidth=1.5, gid="z_goal", label=goal)
-    ax_z.set_ylabel("height z")
-    ax_z.legend(loc="lower right", fontsize="small")
-    ax_z.grid(alpha=0.3)
     ax_t.plot(steps, tilt, color="0.2", linewidth=1.8, gid="tilt", label="tilt")
-    threshold = f"τ0 = {tau0:g}°"
-    ax_t.axhline(tau0, color="tab:red", linestyle=":", linewidth=1.5, gid="tau0", label=threshold)
-    ax_t.set_ylabel("tilt τ (degrees)")
-    ax_t.legend(loc="upper right", fontsize="small")
-    ax_t.grid(alpha=0.3)
+    for ax, value, gid, label, axis, corner in (
+        (ax_z, z_goal, "z_goal", f"goal height z = {z_goal:g}", "height z", "lower right"),
+        (ax_t, tau0, "tau0", f"τ0 = {tau0:g}°", "tilt τ (degrees)", "upper right"),
+    ):
+        ax.axhline(value, color="tab:red", linestyle=":", linewidth=1.5, gid=gid, label=label)
+        ax.set_ylabel(axis)
+        ax.legend(loc=corner, fontsize="small")
+        ax.grid(alpha=0.3)
     ax_c.imshow(
         codes,
         aspect="auto",
