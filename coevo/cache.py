@@ -4,6 +4,7 @@ read or written only makes coevo slower (docs/commands.md, coevo cache)."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
@@ -43,14 +44,12 @@ def read(path: Path) -> Any:
 
 def write(path: Path, value: Any) -> None:
     """Write ``value`` to ``path`` through a temporary file and a rename; errors are ignored."""
-    try:
+    with contextlib.suppress(OSError):
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
         with os.fdopen(fd, "w") as f:
             json.dump(value, f)
         os.replace(tmp, path)
-    except OSError:
-        pass
 
 
 def size() -> tuple[int, int]:
@@ -58,11 +57,9 @@ def size() -> tuple[int, int]:
     files = total = 0
     for dirpath, _, names in os.walk(root()):
         for name in names:
-            try:
+            with contextlib.suppress(OSError):  # gone meanwhile
                 total += os.path.getsize(os.path.join(dirpath, name))
                 files += 1
-            except OSError:
-                continue
     return files, total
 
 

@@ -5,6 +5,7 @@ robots, K candidates, n behaviours, P joint percepts, S steps."""
 
 from __future__ import annotations
 
+import importlib
 import math
 import time
 from collections.abc import Callable
@@ -98,8 +99,6 @@ class Outputs(NamedTuple):
 
 def kernel_module(task: Task):
     """The task's kernel module (its numba functions, its draws)."""
-    import importlib
-
     return importlib.import_module(task.kernel)
 
 

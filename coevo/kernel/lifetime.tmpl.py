@@ -231,12 +231,8 @@ def evaluate(block, inp, world, p, out):
     """Every trial's lifetime, in blocks of ``block`` trials over numba's threads; a non-empty
     ``out.trace`` records trial 0's first episode (runs and replays share this entry point)."""
     T = inp.masks.shape[0]
-    trace, trace_ctrl, trace_reward = out.trace, out.trace_ctrl, out.trace_reward
-    no_trace, no_int, no_float = trace[:0], trace_ctrl[:0], trace_reward[:0]
     for j in prange((T + block - 1) // block):
-        if j == 0:
-            rec, rec_ctrl, rec_reward = trace, trace_ctrl, trace_reward
-        else:
-            rec, rec_ctrl, rec_reward = no_trace, no_int, no_float
+        rows = out.trace.shape[0] if j == 0 else 0  # the first block records (or none)
         lo, hi = j * block, min(T, (j + 1) * block)
-        lifetimes(lo, hi, inp, world, p, out, rec, rec_ctrl, rec_reward)
+        rec = out.trace[:rows], out.trace_ctrl[:rows], out.trace_reward[:rows]
+        lifetimes(lo, hi, inp, world, p, out, *rec)

@@ -15,7 +15,7 @@ NONE_COLOUR = "#dddddd"
 COLUMNS = ("step", "robot", "z", "tilt", "controlling")
 
 
-def trajectory_arrays(frame: pd.DataFrame) -> dict[str, np.ndarray]:
+def trajectory_arrays(frame: pd.DataFrame) -> tuple[np.ndarray, ...]:
     """From a trajectory table: ``steps`` (S+1,), ``z`` (robots, S+1), ``tilt`` (S+1,),
     ``controlling`` (robots, S+1) behaviour names. ValueError if a column is missing."""
     missing = [c for c in COLUMNS if c not in frame.columns]
@@ -24,13 +24,8 @@ def trajectory_arrays(frame: pd.DataFrame) -> dict[str, np.ndarray]:
     frame = frame.sort_values(["step", "robot"])
     z = frame.pivot(index="robot", columns="step", values="z")
     ctrl = frame.pivot(index="robot", columns="step", values="controlling")
-    tilt = frame.groupby("step")["tilt"].first()
-    return {
-        "steps": z.columns.to_numpy(),
-        "z": z.to_numpy(dtype=float),
-        "tilt": tilt.to_numpy(dtype=float),
-        "controlling": ctrl.to_numpy(dtype=object),
-    }
+    tilt = frame.groupby("step")["tilt"].first().to_numpy(dtype=float)
+    return z.columns.to_numpy(), z.to_numpy(dtype=float), tilt, ctrl.to_numpy(dtype=object)
 
 
 def trajectory_figure(
@@ -47,8 +42,7 @@ def trajectory_figure(
     defaults = LiftingConf()
     z_goal = float(simulator.get("z_goal", defaults.z_goal))
     tau0 = float(simulator.get("tau0", defaults.tau0))
-    a = trajectory_arrays(frame)
-    steps, z, tilt, ctrl = a["steps"], a["z"], a["tilt"], a["controlling"]
+    steps, z, tilt, ctrl = trajectory_arrays(frame)
     names = [*TASK.hand_order, NONE]
     code = {name: i for i, name in enumerate(names)}
     codes = np.vectorize(lambda s: code.get(str(s), len(TASK.hand_order)), otypes=[int])(ctrl)
