@@ -88,8 +88,7 @@ def lifetime(ref, sim, activity, world, t, draws, *, learn, fixed, epsilon, exac
                     ref.act(state, i, T[i][controlling[i]], sim)
             rewards = ref.advance(state, k, sim)
             team = 0.0
-            for i in range(robots):
-                r = rewards[i]
+            for i, r in enumerate(rewards):
                 team += r
                 if learn:  # eq (12)
                     a = alpha[e]
@@ -130,17 +129,13 @@ def evaluate(task, sim, activity, draws, alpha, *, learn, fixed=0, epsilon=0.0, 
     for t in range(T):
         V = out.values[t].tolist()
         tables = None if out.q is None else out.q[t].tolist()
-        rewards, structures, credit_sum, credit_steps = lifetime(
+        out.episode_reward[t], out.structures[t], out.credit_sum[t], out.credit_steps[t] = lifetime(
             ref, sim, None if activity is None else np.asarray(activity[t]).tolist(), world, t,
             draws, learn=learn, fixed=fixed[t].tolist(), epsilon=epsilon, exact=exact,
-            alpha=list(alpha), V=V, window=E - (credit_window or 0) if credit_window else E,
+            alpha=list(alpha), V=V, window=E - (credit_window or 0),
             q=tables, beta=beta, behaviour_epsilon=behaviour_epsilon,
         )  # fmt: skip
+        out.values[t] = V
         if tables is not None:
             out.q[t] = tables
-        out.episode_reward[t] = rewards
-        out.structures[t] = structures
-        out.values[t] = V
-        out.credit_sum[t] = credit_sum
-        out.credit_steps[t] = credit_steps
     return out

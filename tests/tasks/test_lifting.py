@@ -87,7 +87,7 @@ def test_behaviour_states_follow_table_4():
     assert lifting.behaviour_state(HURRY_UP, p) == 2 * 2 + 1
     assert lifting.behaviour_state(SLOW_DOWN, p) == 5
     sop = lifting.state_of_percept(PAPER)
-    assert sop.shape == (5, 72) == (5, lifting.n_percepts(PAPER))
+    assert sop.shape == (5, 72)  # (v_max + 1) * 2 * 3 * 2 percepts
     for b, n in enumerate(lifting.states(PAPER)):
         assert sop[b].max() == n - 1
     assert lifting.states(PAPER) == (1, 6, 2, 6, 6)  # Table 4

@@ -52,10 +52,6 @@ def states(p: LiftingConf) -> tuple[int, ...]:
     return (1, int(p.v_max) + 1, 2, 6, 6)
 
 
-def n_percepts(p: LiftingConf) -> int:
-    return (int(p.v_max) + 1) * 12
-
-
 def decode_percept(percept: int) -> tuple[int, int, int, int]:
     """(bucket, at_goal, rank, tilted) of a joint percept index."""
     tilted, rest = percept % 2, percept // 2
@@ -80,9 +76,8 @@ def state_of_percept(p: LiftingConf) -> np.ndarray:
     """``(5, percepts)``: behaviour b's state at every joint percept."""
     import numpy as np
 
-    return np.array(
-        [[behaviour_state(b, q) for q in range(n_percepts(p))] for b in range(5)], dtype=np.int64
-    )
+    percepts = (int(p.v_max) + 1) * 2 * 3 * 2  # bucket, at goal, rank, tilted
+    return np.array([[behaviour_state(b, q) for q in range(percepts)] for b in range(5)], np.int64)
 
 
 def hand_activity(p: LiftingConf) -> np.ndarray:
