@@ -172,6 +172,7 @@ def build_layouts(segments, goal_u, start_u, size, max_length, min_distance):
     goal = np.empty((n, 2), np.int64)
     start = np.empty((n, R, 3), np.int64)
     cells = np.empty((size * size, 2), np.int64)
+    distance = np.empty(size * size, np.int64)
     for j in range(n):
         grid[j] = 1  # the border wall around free cells
         grid[j, 1:-1, 1:-1] = 0
@@ -203,21 +204,16 @@ def build_layouts(segments, goal_u, start_u, size, max_length, min_distance):
         pick = min(int(goal_u[j] * free), free - 1)
         gx, gy = cells[pick, 0], cells[pick, 1]
         goal[j, 0], goal[j, 1] = gx, gy
-        farthest = 0
         for c in range(free):
-            farthest = max(farthest, abs(cells[c, 0] - gx) + abs(cells[c, 1] - gy))
-        need = min(min_distance, farthest)
+            distance[c] = abs(cells[c, 0] - gx) + abs(cells[c, 1] - gy)
+        need = min(min_distance, distance[:free].max())
         eligible = 0
-        for c in range(free):
-            if abs(cells[c, 0] - gx) + abs(cells[c, 1] - gy) >= need:
+        for c in range(free):  # the cells far enough from the goal, in order
+            if distance[c] >= need:
+                cells[eligible] = cells[c]
                 eligible += 1
         for i in range(R):
-            pick = min(int(start_u[j, i, 0] * eligible), eligible - 1)
-            for c in range(free):
-                if abs(cells[c, 0] - gx) + abs(cells[c, 1] - gy) >= need:
-                    if pick == 0:
-                        start[j, i, 0], start[j, i, 1] = cells[c, 0], cells[c, 1]
-                        break
-                    pick -= 1
+            c = min(int(start_u[j, i, 0] * eligible), eligible - 1)
+            start[j, i, 0], start[j, i, 1] = cells[c, 0], cells[c, 1]
             start[j, i, 2] = min(int(start_u[j, i, 1] * 4), 3)
     return grid, goal, start
