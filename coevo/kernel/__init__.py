@@ -73,11 +73,8 @@ def prune(task, keep: str) -> list[Path]:
     """Remove, and return, the files of the task's generated modules other than ``keep`` unused for
     [`PRUNE_AFTER`][], their compiled code included (in ``__pycache__`` or ``NUMBA_CACHE_DIR``)."""
     head = f"coevo_kernel_{task.name}_"
-    old = {
-        p.stem for p in folder().glob(f"{head}*.*") if p.stem != keep and len(p.stem) == len(keep)
-    }
-    now = time.time()
-    old = {stem for stem in old if now - _last_use(stem) >= PRUNE_AFTER}
+    others = {p.stem for p in folder().glob(f"{head}*.*") if len(p.stem) == len(keep)} - {keep}
+    old = {stem for stem in others if time.time() - _last_use(stem) >= PRUNE_AFTER}
     places = [folder()]
     if os.environ.get("NUMBA_CACHE_DIR"):
         places.append(Path(os.environ["NUMBA_CACHE_DIR"]))
