@@ -187,14 +187,8 @@ def build_layouts(segments, goal_u, start_u, size, max_length, min_distance):
             x0 = 2 + min(int(u[0] * span_x), span_x - 1)
             y0 = 2 + min(int(u[1] * span_y), span_y - 1)
             x1, y1 = x0 + dx * (length - 1), y0 + dy * (length - 1)
-            clear = True
-            for yy in range(y0 - 1, y1 + 2):
-                for xx in range(x0 - 1, x1 + 2):
-                    if grid[j, yy, xx]:
-                        clear = False
-            if clear:
-                for c in range(length):
-                    grid[j, y0 + dy * c, x0 + dx * c] = 1
+            if not grid[j, y0 - 1 : y1 + 2, x0 - 1 : x1 + 2].any():  # clear, its ring included
+                grid[j, y0 : y1 + 1, x0 : x1 + 1] = 1
         free = 0
         for yy in range(1, size + 1):
             for xx in range(1, size + 1):
