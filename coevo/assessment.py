@@ -1,7 +1,5 @@
-"""The re-evaluated best-so-far (``ga.assess``, docs/method.md §9): bookkeeping, not search. After
-each generation the best trial's behaviour set lives ``ga.assess`` fresh lifetimes whose draws all
-come from the generation's ``assess`` stream, which nothing else reads, so the search's numbers do
-not move."""
+"""The re-evaluated best-so-far (``ga.assess``, docs/method.md §9): bookkeeping, not search, its
+draws from the generation's ``assess`` stream, which nothing else reads."""
 
 from __future__ import annotations
 

@@ -30,8 +30,7 @@ class Draws:
     tie_u: np.ndarray  # (T, E, R) U[0,1) tie-breaks of the exact search
     eps_u: np.ndarray  # (T, E, R) U[0,1) epsilon-greedy draws
     eps_pick: np.ndarray  # (T, E, R) the random structure taken when exploring
-    # (T, E, S, R, n) U[0,1) exploration draws of learned behaviours (docs/method.md §10); else
-    # (T, 0, 0, 0, 0)
+    # (T, E, S, R, n) U[0,1) exploration draws of learned behaviours (§10), else (T, 0, 0, 0, 0)
     beh_u: np.ndarray = field(default_factory=lambda: np.zeros((0, 0, 0, 0, 0)))
 
     def subset(self, trials) -> Draws:
@@ -149,8 +148,7 @@ def draw_lifetimes(
 
 
 def _block(trials: int, limit: int = MAX_BLOCK) -> int:
-    """Trials per block: equal blocks, at least one per thread, at most ``limit`` and MAX_BLOCK
-    trials."""
+    """Trials per block: equal blocks, at least one per thread, at most ``limit`` and MAX_BLOCK."""
     import numba
 
     blocks = max(numba.get_num_threads(), -(-trials // max(1, min(limit, MAX_BLOCK))))

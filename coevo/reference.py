@@ -1,7 +1,6 @@
-"""The method in plain, scalar Python (loops, one robot at a time, every equation as printed), over
-the task's reference module (``Task.reference``, e.g. [`coevo.tasks.lifting.reference`][]): the
-tests' oracle of the kernel ([`coevo.kernel`][]: identical numbers on the same draws) and the
-benchmark's baseline."""
+"""The method in plain Python, one robot at a time, every equation as printed, over the task's
+``Task.reference`` module (e.g. [`coevo.tasks.lifting.reference`][]): the kernel's oracle
+([`coevo.kernel`][]: identical numbers on the same draws) and the benchmark's baseline."""
 
 from __future__ import annotations
 

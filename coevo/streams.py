@@ -6,10 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
-# A new stream goes at the end: a stream's seed holds its index, so the others keep theirs.
-# ``structures``: the evolved structure pool (docs/method.md §9); ``assess``: the re-evaluation
-# of each generation's best set (``ga.assess``); ``behaviours``: the exploration of learned
-# behaviours (docs/method.md §10).
+# A new stream goes at the end: a stream's seed holds its index, so the others keep theirs. The
+# last three: docs/method.md §9 (``structures``, ``assess``) and §10 (``behaviours``).
 STREAMS = (
     "init", "breed", "draws", "world", "search", "ties", "explore", "replay", "structures",
     "assess", "behaviours",

@@ -15,8 +15,7 @@ def draw_sets(
 ) -> np.ndarray:
     """The set each trial takes, ``(trials, kinds)`` with equal columns: the draws of
     [`draw_trials`][coevo.evolution.pools.draw_trials] for one pool."""
-    one = draw_trials(rng, trials, population, 1, sampling)
-    return np.repeat(one, kinds, axis=1)
+    return np.repeat(draw_trials(rng, trials, population, 1, sampling), kinds, axis=1)
 
 
 set_fitness = share_fitness  # eq (14) for whole sets (members (T,): the set of each trial)

@@ -21,8 +21,7 @@ def inherited_prior(values: np.ndarray, fitness: np.ndarray, top: float = PRIOR_
 
 def prior_structure(table: np.ndarray, perms: np.ndarray) -> int:
     """The structure (row of ``perms``) maximising eq (8) under ``table``; the first on a tie."""
-    table = np.asarray(table)
-    totals = table[np.arange(perms.shape[1]), perms].sum(axis=1)
+    totals = np.asarray(table)[np.arange(perms.shape[1]), perms].sum(axis=1)
     return int(np.argmax(totals))
 
 

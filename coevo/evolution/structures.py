@@ -15,8 +15,7 @@ def random_structures(rng: np.random.Generator, count: int, n: int) -> np.ndarra
 
 def structure_rows(structures: np.ndarray, perms: np.ndarray) -> np.ndarray:
     """Each structure's row of ``perms`` (every structure, lexicographic), ``(k, n) -> (k,)``."""
-    structures = np.asarray(structures)
-    hits = (structures[:, None, :] == perms[None, :, :]).all(axis=2)
+    hits = (np.asarray(structures)[:, None, :] == perms[None, :, :]).all(axis=2)
     return hits.argmax(axis=1).astype(np.int64)
 
 

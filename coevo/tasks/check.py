@@ -65,10 +65,10 @@ def check_task(task: Task, trials: int = 3, episodes: int = 3, seed: int = 0) ->
     problems += protocol_problems(kernel, KernelModule, "kernel")
     if reference_module is not None:
         problems += protocol_problems(reference_module, ReferenceModule, "reference")
-    return problems or _run_checks(task, reference_module is not None, trials, episodes, seed)
+    return problems or _run_checks(task, trials, episodes, seed)
 
 
-def _run_checks(task: Task, has_reference: bool, trials: int, episodes: int, seed: int):
+def _run_checks(task: Task, trials: int, episodes: int, seed: int):
     from coevo import reference
     from coevo.agent.behaviours import greedy_activity, percept_masks, stack_activity
     from coevo.agent.structure import alpha_schedule, permutations, structure_index
@@ -102,7 +102,7 @@ def _run_checks(task: Task, has_reference: bool, trials: int, episodes: int, see
                 return [f"the kernel fails ({case}): {type(exc).__name__}: {exc}"]
             if not np.isfinite(fast.episode_reward).all():
                 problems.append(f"rewards are not finite ({case})")
-            if has_reference:
+            if task.reference:
                 slow = reference.evaluate(task, sim, activity, draws, alpha, **kw)
                 for name in COMPARED:
                     a, b = getattr(fast, name), getattr(slow, name)

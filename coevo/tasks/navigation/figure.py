@@ -62,8 +62,7 @@ def trajectory_figure(
             elif heading[k] != heading[k - 1]:
                 ax.plot(x[k], y[k], marker=HEADING_MARKERS[heading[k]], color=colour, ms=6)
         ax.plot(x[0], y[0], marker=HEADING_MARKERS[heading[0]], ms=11, color="black")
-        ax.set_xticks([])
-        ax.set_yticks([])
+        ax.set(xticks=[], yticks=[])
         label = f"robot {i}"
         if structures is not None and i < len(structures):
             label += "\n" + ">".join(TASK.abbreviation(n) for n in structures[i])
@@ -74,9 +73,7 @@ def trajectory_figure(
         colour, style = robot_style(i)
         distance, gid = path["distance"], f"distance:{i}"
         ax.plot(path["step"], distance, label=f"robot {i}", lw=1.5, color=colour, ls=style, gid=gid)
-    ax.set_xlabel("step")
-    ax.set_ylabel("distance to goal")
-    ax.set_ylim(bottom=0)
+    ax.set(xlabel="step", ylabel="distance to goal", ylim=(0, None))
     handles = [Patch(color=TASK.colour(n), label=TASK.label(n)) for n in TASK.hand_order]
     handles.append(Patch(color=NONE_COLOUR, label="none"))
     handles.append(Line2D([], [], marker="^", ls="", color="black", label="start"))

@@ -59,7 +59,7 @@ def trajectory(columns: dict[str, np.ndarray], p: NavigationConf) -> dict[str, n
     goal (after the distance)."""
     out = {}
     for name, values in columns.items():
-        if name in ("x", "y", "heading", "distance"):
+        if name in TRACE:
             values = values.astype(np.int64)
         out[name] = values
         if name == "distance":
