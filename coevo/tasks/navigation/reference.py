@@ -44,10 +44,6 @@ def direction_of_goal(state: dict, i: int) -> int:
     return LEFT if left > 0 else RIGHT
 
 
-def at_goal(state: dict, i: int) -> bool:
-    return (state["x"][i], state["y"][i]) == state["goal"]
-
-
 def behaviour_state(state: dict, i: int, b: int, sim) -> int:
     if b == GO_FORWARD:
         return blocked(state, i, 0)
@@ -57,7 +53,7 @@ def behaviour_state(state: dict, i: int, b: int, sim) -> int:
         direction = direction_of_goal(state, i)
         turn = {AHEAD: 0, LEFT: -1, RIGHT: 1, BEHIND: 1}[direction]
         return 2 * direction + blocked(state, i, turn)
-    return 1 if at_goal(state, i) else 0
+    return 1 if (state["x"][i], state["y"][i]) == state["goal"] else 0  # Stop: at the goal
 
 
 def act(state: dict, i: int, b: int, sim) -> None:
