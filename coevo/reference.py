@@ -1,7 +1,6 @@
-"""The method in plain, scalar Python (loops, one robot at a time, every equation as printed), over
-the task's reference module (``Task.reference``, e.g. [`coevo.tasks.lifting.reference`][]): the
-tests' oracle of the kernel ([`coevo.kernel`][]: identical numbers on the same draws) and the
-benchmark's baseline."""
+"""The method in plain Python, one robot at a time, every equation as printed, over the task's
+``Task.reference`` module (e.g. [`coevo.tasks.lifting.reference`][]): the kernel's oracle
+([`coevo.kernel`][]: identical numbers on the same draws) and the benchmark's baseline."""
 
 from __future__ import annotations
 
@@ -88,8 +87,7 @@ def lifetime(ref, sim, activity, world, t, draws, *, learn, fixed, epsilon, exac
                     ref.act(state, i, T[i][controlling[i]], sim)
             rewards = ref.advance(state, k, sim)
             team = 0.0
-            for i in range(robots):
-                r = rewards[i]
+            for i, r in enumerate(rewards):
                 team += r
                 if learn:  # eq (12)
                     a = alpha[e]
@@ -120,8 +118,7 @@ def evaluate(task, sim, activity, draws, alpha, *, learn, fixed=0, epsilon=0.0, 
     ref = importlib.import_module(task.reference)
     T, E, R = draws.tie_u.shape
     n = task.n
-    fixed = np.asarray(fixed)
-    fixed = np.broadcast_to(fixed if fixed.ndim == 2 else np.broadcast_to(fixed, (R,)), (T, R))
+    fixed = np.broadcast_to(np.asarray(fixed), (T, R))  # one, one a robot, or one a trial and robot
     values = np.zeros((T, R, n, n)) if prior is None else np.array(prior, dtype=np.float64)
     out = Lifetimes(
         np.zeros((T, E)), np.zeros((T, E, R), np.int64), values, np.zeros((T, n)),
@@ -131,17 +128,13 @@ def evaluate(task, sim, activity, draws, alpha, *, learn, fixed=0, epsilon=0.0, 
     for t in range(T):
         V = out.values[t].tolist()
         tables = None if out.q is None else out.q[t].tolist()
-        rewards, structures, credit_sum, credit_steps = lifetime(
+        out.episode_reward[t], out.structures[t], out.credit_sum[t], out.credit_steps[t] = lifetime(
             ref, sim, None if activity is None else np.asarray(activity[t]).tolist(), world, t,
             draws, learn=learn, fixed=fixed[t].tolist(), epsilon=epsilon, exact=exact,
-            alpha=list(alpha), V=V, window=E - (credit_window or 0) if credit_window else E,
+            alpha=list(alpha), V=V, window=E - (credit_window or 0),
             q=tables, beta=beta, behaviour_epsilon=behaviour_epsilon,
         )  # fmt: skip
+        out.values[t] = V
         if tables is not None:
             out.q[t] = tables
-        out.episode_reward[t] = rewards
-        out.structures[t] = structures
-        out.values[t] = V
-        out.credit_sum[t] = credit_sum
-        out.credit_steps[t] = credit_steps
     return out

@@ -6,10 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
-# A new stream goes at the end: a stream's seed holds its index, so the others keep theirs.
-# ``structures``: the evolved structure pool (docs/method.md §9); ``assess``: the re-evaluation
-# of each generation's best set (``ga.assess``); ``behaviours``: the exploration of learned
-# behaviours (docs/method.md §10).
+# A new stream goes at the end: a stream's seed holds its index, so the others keep theirs. The
+# last three: docs/method.md §9 (``structures``, ``assess``) and §10 (``behaviours``).
 STREAMS = (
     "init", "breed", "draws", "world", "search", "ties", "explore", "replay", "structures",
     "assess", "behaviours",
@@ -23,7 +21,7 @@ def stream(seed: int, name: str, generation: int = 0) -> np.random.Generator:
 
 
 class Streams(dict):
-    """The streams of one generation by name, each made when first asked for (30 µs each)."""
+    """All streams of one generation by name, each made when first asked for (30 µs each)."""
 
     def __init__(self, seed: int, generation: int):
         super().__init__()
@@ -36,6 +34,4 @@ class Streams(dict):
         return self[name]
 
 
-def generation_streams(seed: int, generation: int) -> Streams:
-    """All streams of one generation, by name."""
-    return Streams(seed, generation)
+generation_streams = Streams

@@ -15,7 +15,7 @@ NONE_COLOUR = "#dddddd"
 COLUMNS = ("step", "robot", "z", "tilt", "controlling")
 
 
-def trajectory_arrays(frame: pd.DataFrame) -> dict[str, np.ndarray]:
+def trajectory_arrays(frame: pd.DataFrame) -> tuple[np.ndarray, ...]:
     """From a trajectory table: ``steps`` (S+1,), ``z`` (robots, S+1), ``tilt`` (S+1,),
     ``controlling`` (robots, S+1) behaviour names. ValueError if a column is missing."""
     missing = [c for c in COLUMNS if c not in frame.columns]
@@ -24,13 +24,8 @@ def trajectory_arrays(frame: pd.DataFrame) -> dict[str, np.ndarray]:
     frame = frame.sort_values(["step", "robot"])
     z = frame.pivot(index="robot", columns="step", values="z")
     ctrl = frame.pivot(index="robot", columns="step", values="controlling")
-    tilt = frame.groupby("step")["tilt"].first()
-    return {
-        "steps": z.columns.to_numpy(),
-        "z": z.to_numpy(dtype=float),
-        "tilt": tilt.to_numpy(dtype=float),
-        "controlling": ctrl.to_numpy(dtype=object),
-    }
+    tilt = frame.groupby("step")["tilt"].first().to_numpy(dtype=float)
+    return z.columns.to_numpy(), z.to_numpy(dtype=float), tilt, ctrl.to_numpy(dtype=object)
 
 
 def trajectory_figure(
@@ -47,8 +42,7 @@ def trajectory_figure(
     defaults = LiftingConf()
     z_goal = float(simulator.get("z_goal", defaults.z_goal))
     tau0 = float(simulator.get("tau0", defaults.tau0))
-    a = trajectory_arrays(frame)
-    steps, z, tilt, ctrl = a["steps"], a["z"], a["tilt"], a["controlling"]
+    steps, z, tilt, ctrl = trajectory_arrays(frame)
     names = [*TASK.hand_order, NONE]
     code = {name: i for i, name in enumerate(names)}
     codes = np.vectorize(lambda s: code.get(str(s), len(TASK.hand_order)), otypes=[int])(ctrl)
@@ -59,17 +53,15 @@ def trajectory_figure(
     for r in range(z.shape[0]):
         colour, style = robot_style(r)
         ax_z.plot(steps, z[r], color=colour, ls=style, lw=1.8, gid=f"z:{r}", label=f"robot {r}")
-    goal = f"goal height z = {z_goal:g}"
-    ax_z.axhline(z_goal, color="tab:red", linestyle=":", linewidth=1.5, gid="z_goal", label=goal)
-    ax_z.set_ylabel("height z")
-    ax_z.legend(loc="lower right", fontsize="small")
-    ax_z.grid(alpha=0.3)
     ax_t.plot(steps, tilt, color="0.2", linewidth=1.8, gid="tilt", label="tilt")
-    threshold = f"τ0 = {tau0:g}°"
-    ax_t.axhline(tau0, color="tab:red", linestyle=":", linewidth=1.5, gid="tau0", label=threshold)
-    ax_t.set_ylabel("tilt τ (degrees)")
-    ax_t.legend(loc="upper right", fontsize="small")
-    ax_t.grid(alpha=0.3)
+    for ax, value, gid, label, axis, corner in (
+        (ax_z, z_goal, "z_goal", f"goal height z = {z_goal:g}", "height z", "lower right"),
+        (ax_t, tau0, "tau0", f"τ0 = {tau0:g}°", "tilt τ (degrees)", "upper right"),
+    ):
+        ax.axhline(value, color="tab:red", linestyle=":", linewidth=1.5, gid=gid, label=label)
+        ax.set_ylabel(axis)
+        ax.legend(loc=corner, fontsize="small")
+        ax.grid(alpha=0.3)
     ax_c.imshow(
         codes,
         aspect="auto",

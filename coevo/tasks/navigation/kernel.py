@@ -26,15 +26,13 @@ TRACE = ("x", "y", "heading", "distance")  # what record writes, per robot
 WORLD = ("grid", "goal", "start")  # the arrays draw_world returns, by name
 
 
-class KernelParams(NamedTuple):
+class Params(NamedTuple):
+    """The rewards the numba functions take (``p``), filled from simulator.* by name."""
+
     progress: float
     goal: float
     time: float
     bump: float
-
-
-def params(p: NavigationConf) -> KernelParams:
-    return KernelParams(float(p.progress), float(p.goal), float(p.time), float(p.bump))
 
 
 def draw_world(rng: np.random.Generator, trials: int, episodes: int, p: NavigationConf) -> tuple:
@@ -61,7 +59,7 @@ def trajectory(columns: dict[str, np.ndarray], p: NavigationConf) -> dict[str, n
     goal (after the distance)."""
     out = {}
     for name, values in columns.items():
-        if name in ("x", "y", "heading", "distance"):
+        if name in TRACE:
             values = values.astype(np.int64)
         out[name] = values
         if name == "distance":
@@ -174,6 +172,7 @@ def build_layouts(segments, goal_u, start_u, size, max_length, min_distance):
     goal = np.empty((n, 2), np.int64)
     start = np.empty((n, R, 3), np.int64)
     cells = np.empty((size * size, 2), np.int64)
+    distance = np.empty(size * size, np.int64)
     for j in range(n):
         grid[j] = 1  # the border wall around free cells
         grid[j, 1:-1, 1:-1] = 0
@@ -188,14 +187,8 @@ def build_layouts(segments, goal_u, start_u, size, max_length, min_distance):
             x0 = 2 + min(int(u[0] * span_x), span_x - 1)
             y0 = 2 + min(int(u[1] * span_y), span_y - 1)
             x1, y1 = x0 + dx * (length - 1), y0 + dy * (length - 1)
-            clear = True
-            for yy in range(y0 - 1, y1 + 2):
-                for xx in range(x0 - 1, x1 + 2):
-                    if grid[j, yy, xx]:
-                        clear = False
-            if clear:
-                for c in range(length):
-                    grid[j, y0 + dy * c, x0 + dx * c] = 1
+            if not grid[j, y0 - 1 : y1 + 2, x0 - 1 : x1 + 2].any():  # clear, its ring included
+                grid[j, y0 : y1 + 1, x0 : x1 + 1] = 1
         free = 0
         for yy in range(1, size + 1):
             for xx in range(1, size + 1):
@@ -205,21 +198,16 @@ def build_layouts(segments, goal_u, start_u, size, max_length, min_distance):
         pick = min(int(goal_u[j] * free), free - 1)
         gx, gy = cells[pick, 0], cells[pick, 1]
         goal[j, 0], goal[j, 1] = gx, gy
-        farthest = 0
         for c in range(free):
-            farthest = max(farthest, abs(cells[c, 0] - gx) + abs(cells[c, 1] - gy))
-        need = min(min_distance, farthest)
+            distance[c] = abs(cells[c, 0] - gx) + abs(cells[c, 1] - gy)
+        need = min(min_distance, distance[:free].max())
         eligible = 0
-        for c in range(free):
-            if abs(cells[c, 0] - gx) + abs(cells[c, 1] - gy) >= need:
+        for c in range(free):  # the cells far enough from the goal, in order
+            if distance[c] >= need:
+                cells[eligible] = cells[c]
                 eligible += 1
         for i in range(R):
-            pick = min(int(start_u[j, i, 0] * eligible), eligible - 1)
-            for c in range(free):
-                if abs(cells[c, 0] - gx) + abs(cells[c, 1] - gy) >= need:
-                    if pick == 0:
-                        start[j, i, 0], start[j, i, 1] = cells[c, 0], cells[c, 1]
-                        break
-                    pick -= 1
+            c = min(int(start_u[j, i, 0] * eligible), eligible - 1)
+            start[j, i, 0], start[j, i, 1] = cells[c, 0], cells[c, 1]
             start[j, i, 2] = min(int(start_u[j, i, 1] * 4), 3)
     return grid, goal, start
