@@ -5,11 +5,14 @@ robots, K candidates, n behaviours, P joint percepts, S steps."""
 
 from __future__ import annotations
 
+import contextlib
 import importlib
 import math
+import os
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, fields
+from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
@@ -248,7 +251,6 @@ def prepare(task: Task, announce: Callable[[str], None] | None = None) -> float:
     the seconds. Processes that start at once compile once (the task's compile lock);
     ``announce(line)`` first when it was not compiled here ([`coevo.kernel.is_compiled`][])."""
     from coevo import kernel
-    from coevo.results.lock import locked
 
     started = time.perf_counter()
     name = kernel.name_of(task)
@@ -260,7 +262,7 @@ def prepare(task: Task, announce: Callable[[str], None] | None = None) -> float:
             f"compiling the {task.name} kernel (first use, about a minute; later runs load it "
             "from coevo's cache)"
         )
-    with locked(kernel.folder() / name, wait=math.inf):
+    with _compile_lock(kernel.folder() / f"{name}.lock"):
         kernel.module_for(task)
         _warm(task)
         if not compiled:
@@ -270,6 +272,22 @@ def prepare(task: Task, announce: Callable[[str], None] | None = None) -> float:
 
 
 _prepared: set[str] = set()  # the kernels compiled or loaded in this process
+
+
+@contextlib.contextmanager
+def _compile_lock(path: Path) -> Iterator[None]:
+    """Held while one process compiles a kernel; the others wait for it (not POSIX: none)."""
+    try:
+        import fcntl
+    except ImportError:
+        yield
+        return
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)
 
 
 def _warm(task: Task) -> None:

@@ -163,3 +163,25 @@ def test_no_lazy_name_is_also_a_submodule():
             except AttributeError:
                 pass  # a submodule imported by the package itself (coevo.version)
         assert not served, name
+
+
+SCIENCE = ("agent", "evolution", "kernel", "lifetime", "experiment", "tasks")
+OUTER = ("cli", "api", "sweeps", "results", "analysis")
+
+
+def science_imports_of_outer_layers() -> list[tuple[str, str]]:
+    """(science module, outer module) pairs where the first imports the second, anywhere in it."""
+    layer = lambda name: name.split(".")[1] if "." in name else ""  # noqa: E731
+    return sorted(
+        (name, target)
+        for name, path in MODULES.items()
+        if layer(name) in SCIENCE
+        for target in _imports(name, path, functions=True)
+        if layer(target) in OUTER
+    )
+
+
+def test_science_modules_import_nothing_of_the_command_line_sweeps_results_or_analysis():
+    """docs/development.md: the method's modules stand below everything that runs, stores or
+    shows them."""
+    assert science_imports_of_outer_layers() == []
