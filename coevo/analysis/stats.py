@@ -203,10 +203,11 @@ def smallest_p(test: str, n_pairs: int, n_a: int, n_b: int) -> float:
     (docs/figures.md, ``p_floor``; Mann-Whitney's normal approximation at its largest tie
     correction); NaN for no test."""
     if test == "wilcoxon":
-        return min(1.0, 2.0 / 2.0**n_pairs)
+        return min(1.0, 2.0 ** (1 - n_pairs))  # 2 / 2^n, without overflow at 1024 pairs
     if test != "mannwhitney":
         return math.nan
-    exact = 2.0 / math.comb(n_a + n_b, n_a)
+    ways = math.comb(n_a + n_b, n_a)
+    exact = 2.0 / ways if ways < 2**1023 else 2 / ways  # int / int: no overflow, ~0
     n = n_a + n_b
     ties = (n_a**3 - n_a + n_b**3 - n_b) / (n * (n - 1))
     spread = math.sqrt(n_a * n_b / 12 * ((n + 1) - ties))

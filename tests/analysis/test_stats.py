@@ -237,6 +237,13 @@ def test_few_seeds_set_a_floor_under_p() -> None:
     assert math.isnan(stats.smallest_p("", 0, 1, 5))
 
 
+def test_the_floor_of_groups_of_a_thousand_seeds_is_tiny_not_an_overflow() -> None:
+    """2 / 2^n and 2 / C(n_a + n_b, n_a) beyond the largest float: near 0, not OverflowError."""
+    assert stats.smallest_p("wilcoxon", 1050, 1050, 1050) == math.ldexp(1.0, -1049)
+    assert 0.0 < stats.smallest_p("mannwhitney", 0, 520, 520) == 2 / math.comb(1040, 520)
+    assert stats.smallest_p("mannwhitney", 0, 800, 700) == 0.0
+
+
 def test_the_floor_of_a_family_is_holm_over_its_smallest() -> None:
     """Four cases of 5 seeds: 6 tests, each at least 0.0625, so p_holm at least 6 x 0.0625."""
     seeds = range(5)
