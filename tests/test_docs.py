@@ -79,3 +79,16 @@ def test_the_citation_file_names_the_paper_and_this_version():
         "Farahmand", "Nili Ahmadabadi", "Lucas", "Araabi"]  # fmt: skip
     readme = (ROOT / "README.md").read_text()
     assert "CEC 2006" in readme and len(readme.splitlines()) <= 200
+
+
+def test_the_headline_numbers_are_the_held_out_table():
+    """README's headline on the best hybrid is the held-out table's rows, rounded as printed."""
+    import csv
+
+    rows = list(csv.DictReader((ROOT / "docs" / "data" / "headline_heldout.csv").open()))
+    readme = (ROOT / "README.md").read_text().replace("\n", " ")
+    for row in rows:
+        text = (f"seeds {row['seeds']}: {float(row['mean_a']):.3f} against "
+                f"{float(row['mean_b']):.3f}, p = {float(row['p_wilcoxon']):.2f}")  # fmt: skip
+        assert text in readme, text
+        assert float(row["p_wilcoxon"]) > 0.05  # "no difference shown" is what the row says
