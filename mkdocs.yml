@@ -65,6 +65,7 @@ nav:
       - The method, settled: method.md
       - Beyond the paper: beyond.md
       - Against the alternatives: alternatives.md
+      - Campaigns (claims that replicate): campaigns.md
       - Tasks: tasks/index.md
       - Navigation: tasks/navigation.md
       - Adding a task: adding-a-task.md

@@ -4,7 +4,11 @@
   (`coevo.config.describe`): every key, its type, default and meaning, the method's keys and
   then each task's ``simulator.*`` keys;
 - ``<!-- coevo:csv PATH -->`` becomes a Markdown table of the CSV file at ``PATH`` (relative to
-  ``docs/``), optionally ``<!-- coevo:csv PATH col1,col2 -->`` for some columns only.
+  ``docs/``), optionally ``<!-- coevo:csv PATH col1,col2 -->`` for some columns only;
+- ``<!-- coevo:claims PATH [key=value,...] -->`` becomes the table of a campaign's claims
+  (``claims.csv``, docs/campaigns.md), its rows filtered by column values, and
+  ``<!-- coevo:verdicts PATH [key=value,...] -->`` the same rows as sentences
+  (`coevo.campaigns.render`): every number of a campaign page comes from its committed table.
 """
 
 from __future__ import annotations
@@ -14,7 +18,7 @@ import re
 from pathlib import Path
 
 DOCS = Path(__file__).resolve().parent
-MARK = re.compile(r"<!-- coevo:(config|csv)(?: (\S+))?(?: (\S+))? -->")
+MARK = re.compile(r"<!-- coevo:(config|csv|claims|verdicts)(?: (\S+))?(?: (\S+))? -->")
 
 
 def _cell(text: str) -> str:
@@ -57,9 +61,22 @@ def csv_table(path: str, columns: str | None) -> str:
     return _table(header, body)
 
 
+def claims(kind: str, path: str, where: str | None) -> str:
+    import pandas as pd
+
+    from coevo.campaigns import render
+
+    rows = render.select(pd.read_csv(DOCS / path), where)
+    if rows.empty:
+        raise ValueError(f"<!-- coevo:{kind} {path} {where} -->: no claim matches")
+    return render.markdown(rows) if kind == "claims" else render.sentences(rows)
+
+
 def on_page_markdown(markdown: str, **_) -> str:
     def replace(match: re.Match) -> str:
         kind, arg, columns = match.groups()
+        if kind in ("claims", "verdicts"):
+            return claims(kind, arg, columns)
         return config_reference() if kind == "config" else csv_table(arg, columns)
 
     return MARK.sub(replace, markdown)

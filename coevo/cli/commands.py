@@ -12,7 +12,7 @@ from typing import Annotated
 import typer
 from rich.markup import escape
 
-from coevo.cli import bench, cache, optimum, plot, run, sweep, tasks, verify
+from coevo.cli import bench, cache, campaign, optimum, plot, run, sweep, tasks, verify
 from coevo.cli.common import WithGroups, err, fail, out
 from coevo.errors import CoevoError
 from coevo.version import __version__
@@ -43,6 +43,8 @@ app.command("sweep", cls=WithGroups, help=sweep.HELP, epilog=sweep.EPILOG)(sweep
 app.command("plot", help=plot.PLOT_HELP, epilog=plot.PLOT_EPILOG)(plot.plot)
 app.command("report", help=plot.REPORT_HELP)(plot.report)
 app.command("optimum", help=optimum.HELP, epilog=optimum.EPILOG)(optimum.command)
+app.command("tune", help=campaign.TUNE_HELP, epilog=campaign.EPILOG)(campaign.tune)
+app.command("compare", help=campaign.COMPARE_HELP, epilog=campaign.EPILOG)(campaign.compare)
 app.command("verify", help=verify.HELP)(verify.command)
 app.command("tasks", help=tasks.HELP)(tasks.command)
 app.command("cache", help=cache.HELP)(cache.command)
