@@ -78,7 +78,8 @@ def paired_claim(
     estimate = float(d.mean())
     sd = float(d.std(ddof=1)) if n > 1 else math.nan
     ci = eq = (estimate, estimate)
-    if n > 1 and sd > 0:  # BCa needs spread: its jackknife is 0 / 0 for constant d
+    # BCa needs spread: its jackknife is 0 / 0 for constant d, also for d constant but for rounding
+    if n > 1 and np.ptp(d) > 1e-12 * max(1.0, float(np.abs(d).max())):
         boot = sp.bootstrap(
             (d,),
             np.mean,

@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from coevo.analysis import claims_stats
+from coevo.campaigns import figures
 from coevo.campaigns.scores import curves, run_scores
 from coevo.campaigns.spec import SETTINGS, CampaignConf, run_overrides
 from coevo.campaigns.tune import folder
@@ -23,11 +24,13 @@ CLAIMS = "claims.csv"
 CLAIMS_TEX = "claims.tex"
 SCORES = "scores.csv"  # one row a run: task, method, setting, seed and every statistic
 CURVES = "curves.csv"  # one row a run and generation, against robot-steps
+SUMMARY = "summary.csv"  # per task, setting, method and statistic: mean and IQM with its CI
 RUNS = "runs"  # the evaluation's run folders, below the campaign's folder
 CLAIM_COLUMNS = [
     "campaign", "task", "statistic", "setting", "family", "method_a", "method_b", "n", "mean_a",
     "mean_b", "estimate", "ci_low", "ci_high", "p", "p_holm", "equivalence_low",
-    "equivalence_high", "margin", "equivalent", "mde", "n_ties", "verdict", "seeds",
+    "equivalence_high", "margin", "equivalent", "mde", "n_ties", "p_improvement", "pi_low",
+    "pi_high", "verdict", "seeds",
     "overrides_a", "overrides_b",
 ]  # fmt: skip
 
@@ -90,8 +93,10 @@ def claims(c: CampaignConf, scores: pd.DataFrame) -> pd.DataFrame:
                     pair = table[[method, ref]].dropna()
                     if len(pair) < 2:
                         continue
-                    got = claims_stats.paired_claim(pair[method].to_numpy(), pair[ref].to_numpy(),
-                                                    margin=c.margin, alpha=c.alpha)  # fmt: skip
+                    a, b = pair[method].to_numpy(), pair[ref].to_numpy()
+                    got = claims_stats.paired_claim(a, b, margin=c.margin, alpha=c.alpha)
+                    pi = claims_stats.probability_of_improvement({task: a}, {task: b})
+                    got.update(zip(("p_improvement", "pi_low", "pi_high"), pi, strict=True))
                     rows.append({"campaign": c.name, "task": task, "statistic": statistic,
                                  "setting": setting, "family": family, "method_a": method,
                                  "method_b": ref, **got, "margin": c.margin,
@@ -128,8 +133,12 @@ def write(c: CampaignConf, out: Path | str, scores: pd.DataFrame, lines: pd.Data
     here.mkdir(parents=True, exist_ok=True)
     for name, frame in ((SCORES, scores), (CURVES, lines), (CLAIMS, table)):
         write_atomic(here / name, lambda f, frame=frame: frame.to_csv(f, index=False))
+    parts = [summary(scores, s).assign(statistic=s) for s in c.statistics]
+    means = pd.concat(parts, ignore_index=True)
+    write_atomic(here / SUMMARY, lambda f: means.to_csv(f, index=False))
     if len(table):
         write_text(here / CLAIMS_TEX, latex(table))
+    figures.draw_all(c, here, scores, lines)
     return here / CLAIMS
 
 

@@ -65,6 +65,10 @@ def test_compare_writes_the_claims_of_real_runs_and_resumes(tmp_path):
     scores = pd.read_csv(here / compare.SCORES)
     assert set(scores.seed) == set(range(200, 206))
     assert (here / compare.CLAIMS_TEX).read_text().startswith("\\begin{tabular}")
+    summary = pd.read_csv(here / compare.SUMMARY)
+    assert set(summary.statistic) == {"final_mean", "auc"} and set(summary.seeds) == {6}
+    figures = sorted(p.name for p in (here / "figures").glob("*.png"))
+    assert figures == ["default_curves_mean.png", "tuned_curves_mean.png"]  # no ceiling, no bsf
     manifests = sorted(p.stat().st_mtime_ns for p in (here / compare.RUNS).rglob("manifest.json"))
     assert len(manifests) == 3 * 6  # untuned: the tuned setting reuses the declared runs
     again = runner.invoke(app, args)
