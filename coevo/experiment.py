@@ -14,7 +14,7 @@ import numpy as np
 from coevo import tasks
 from coevo.agent.behaviours import greedy_activity, hand_q_tables, percept_masks, stack_activity
 from coevo.agent.structure import alpha_schedule, permutations, structure_index
-from coevo.assessment import assess
+from coevo.assessment import BestSoFar
 from coevo.config.schema import Config, Credit, Kind, Method, Mode, Prior, Search
 from coevo.evolution.fitness import (
     lifetime_credit,
@@ -105,8 +105,7 @@ def run(
     spool = None
     if structure_pool:
         spool = random_structures(stream(cfg.seed, "structures"), g.population, task.n)
-    chosen_by = best_so_far = -math.inf  # the incumbent's assessed mean, and its own value
-    best_set: dict | None = None
+    best_so_far = BestSoFar(cfg, task, alpha) if g.assess > 0 else None  # docs/method.md §9
     hand = hand_q_tables(task.hand_activity(sim), states)
     rates = [g.p_hard, g.p_soft]  # the adaptive rates p_hard, p_soft (eq 27)
     fbar: list[float] = []
@@ -198,26 +197,9 @@ def run(
                 own = share_fitness(trial_structures, fitness, g.population)
                 spool = breed_structures(spool, own, rng["structures"], operators, chosen=chosen)
         a0 = time.perf_counter()
-        if g.assess > 0:  # bookkeeping, not search: its own stream, its own count of steps
-            best = int(np.argmax(fitness))
-            one = stream(cfg.seed, "assess", m)  # every draw of its assessments
-            args = (cfg, task, masks[best], life.structures[best, -1], alpha, start_table, one)
-            if learned:  # the team's behaviours, frozen (§10)
-                args = (*args, q_tables[best])
-            assessed = assess(*args)  # chooses the incumbent
-            row["assessed"] = assessed
-            lifetimes = g.assess
-            if assessed > chosen_by:  # a new incumbent: its value from draws of its own
-                chosen_by, best_so_far = assessed, assess(*args)
-                lifetimes += g.assess
-                best_set = {"generation": m, "trial": best, "assessed": assessed,
-                            "best_so_far": best_so_far,
-                            "structures": life.structures[best, -1].tolist(),
-                            "individuals": members[best].tolist()}  # fmt: skip
-                if learned:
-                    best_set["q"] = q_tables[best].tolist()
-            row["best_so_far"] = best_so_far
-            row["assess_robot_steps"] = lifetimes * g.episodes * task.robots * sim.steps
+        if best_so_far is not None:  # bookkeeping, not search: its own stream, its own steps
+            row |= best_so_far.update(m, fitness, masks, final, start_table, members,
+                                      *((q_tables, values) if learned else ()))  # fmt: skip
         row["seconds"] = a0 - t0  # the search's time (the assessment's is not)
         row["robot_steps_per_s"] = steps_per_generation / row["seconds"]
         rows.append(row)
@@ -228,10 +210,8 @@ def run(
                                      q_tables)  # fmt: skip
     if trial_structures is not None:
         champion["structure_individual"] = int(trial_structures[int(np.argmax(fitness))])
-    if best_set is not None:
-        perm_rows = perms[np.asarray(best_set.pop("structures"))]
-        best_set["structures"] = [[task.behaviours[b] for b in row] for row in perm_rows]
-        champion["best_so_far"] = best_set
+    if best_so_far is not None and (incumbent := best_so_far.champion(perms)) is not None:
+        champion["best_so_far"] = incumbent
     timings = {
         "seconds": time.perf_counter() - started,
         "kernel_seconds": kernel_seconds,

@@ -52,7 +52,9 @@ CAPTIONS = {
         "Best so far (ga.assess, docs/method.md §9): each generation's best trial's set "
         "re-evaluated on fresh trials (dotted), and the best of those so far valued on trials of "
         "its own (solid), mean over "
-        "seeds; the re-evaluations are not part of the search."
+        "seeds; with ga.incumbent=best_trial the incumbent is the best trial so far, valued on "
+        "fresh trials when it changes (no dotted line); the re-evaluations are not part of the "
+        "search."
     ),
 }
 _BY = {

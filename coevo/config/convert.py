@@ -46,10 +46,29 @@ def _plain(value: Any) -> Any:
     return value
 
 
+# Keys added to the schema after runs were made, each with the value every earlier run had: at
+# that value a key is left out of a config's hash, and a config without it has that value, so
+# that a config made before keeps its identity, its hash and its folder (docs/results.md).
+LATER_KEYS: dict[str, Any] = {"ga.incumbent": "assessed_outside_budget"}
+_ABSENT = object()
+
+
 def config_hash(cfg: Config | dict) -> str:
-    """16 hex digits: a stable hash of the resolved config, the identity of a run's results."""
-    text = json.dumps(to_dict(cfg), sort_keys=True, separators=(",", ":"))
+    """16 hex digits: a stable hash of the resolved config, the identity of a run's results
+    (without the [`LATER_KEYS`][] at their earlier value)."""
+    text = json.dumps(_hashed(to_dict(cfg)), sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _hashed(node: Any, prefix: str = "") -> Any:
+    """A plain config without the later keys at their earlier value."""
+    if not isinstance(node, dict):
+        return node
+    return {
+        k: _hashed(v, f"{prefix}{k}.")
+        for k, v in node.items()
+        if LATER_KEYS.get(f"{prefix}{k}", _ABSENT) != v
+    }
 
 
 def group_hash(cfg: Config | dict) -> str:

@@ -114,6 +114,8 @@ def ignored(config: dict) -> dict[str, str]:
         out.setdefault("structure.prior_weight", "structure.prior is not inherited")
     if ga.get("credit", "shared") != "lifetime":
         out.setdefault("ga.credit_weight", "ga.credit is not lifetime")
+    if ga.get("assess", 0) == 0:  # the rule of a best-so-far that is not kept (docs/method.md §9)
+        out["ga.incumbent"] = "ga.assess=0: no best-so-far is kept"
     return out
 
 

@@ -53,6 +53,15 @@ class Method(StrEnum):
     random = "random"  # fresh random behaviour sets ~ N(0, init_sigma^2) every trial, no breeding
 
 
+class Incumbent(StrEnum):
+    """How the best-so-far incumbent is chosen (``ga.incumbent``, docs/method.md §9)."""
+
+    # the best set by its re-evaluation on ga.assess fresh trials, outside the run's budget
+    assessed_outside_budget = "assessed_outside_budget"
+    # the set of the best trial fitness (eq 13) the search saw in its budget
+    best_trial = "best_trial"
+
+
 class Prior(StrEnum):
     none = "none"  # every newborn robot starts with V = 0 (the paper)
     inherited = "inherited"  # newborns start from the previous generation's best learned V
@@ -113,6 +122,9 @@ class GAConf:
     credit_weight: float = 0.5  # lifetime: weight of the behaviour's own rewards in its credit
     # (docs/method.md §9: the re-evaluation's trials are not counted in the search's steps)
     assess: int = 0  # fresh trials re-evaluating each generation's best set (0: off): best_so_far
+    # ga.assess > 0: the incumbent is the best re-evaluated set (assessed_outside_budget: fresh
+    # trials choose it) or the set of the best trial so far (best_trial: fresh trials only value it)
+    incumbent: Incumbent = Incumbent.assessed_outside_budget  # what picks the best-so-far set (§9)
     adapt: AdaptConf = field(default_factory=AdaptConf)
 
 

@@ -8,7 +8,7 @@ import os
 import re
 from pathlib import Path
 
-from coevo.config.convert import flatten, format_value
+from coevo.config.convert import LATER_KEYS, flatten, format_value
 
 TABLES = ("generations", "trials", "trajectory")
 CONFIG = "config.yaml"
@@ -35,8 +35,9 @@ def run_dir(out: Path | str, case: str, seed: int, variant: str | None = None) -
 def variant(config: dict, reference: dict) -> str | None:
     """The folder segment of a resolved config: ``simulator=<task>`` for a task not the paper's,
     then its keys that differ from ``reference`` (its case's and task's defaults), sorted, as
-    ``key=value,...``; None when only case and seed differ; a long one ends in a hash."""
-    ours, theirs = flatten(config), flatten(reference)
+    ``key=value,...`` (a key of [`LATER_KEYS`][coevo.config.convert.LATER_KEYS] a config lacks
+    has its earlier value); None when only case and seed differ; a long one ends in a hash."""
+    ours, theirs = {**LATER_KEYS, **flatten(config)}, {**LATER_KEYS, **flatten(reference)}
     keys = (ours.keys() | theirs.keys()) - _OWN_KEYS
     diff = sorted(k for k in keys if ours.get(k) != theirs.get(k))
     task = config.get("simulator", {}).get("name", DEFAULT_TASK)

@@ -39,3 +39,19 @@ def test_plot_and_report_show_the_best_so_far(tmp_path):
     html = write_report(tmp_path).read_text()
     assert 'id="best_so_far"' in html or "best_so_far" in html
     assert "Best so far (ga.assess" in html  # its caption
+
+
+def test_the_in_budget_incumbent_draws_no_dotted_line(tmp_path):
+    """ga.incumbent=best_trial re-evaluates a set only when the incumbent changes (``assessed``
+    NaN elsewhere): its best-so-far is drawn, no dotted line of each generation's set."""
+    from synthetic_runs import build_figures
+
+    from coevo.analysis.plot import analyse
+
+    args = ["sweep", "case=hand_fixed", "seeds=0-1", "ga.assess=2", "ga.incumbent=best_trial"]
+    r = CliRunner().invoke(app, [*args, *TINY, "--out", str(tmp_path), "-q"])
+    assert r.exit_code == 0, r.output
+    assert coevo.load(tmp_path).generations.assessed.isna().any()
+    (fig,) = [f for stem, _, f in build_figures(analyse(tmp_path)) if stem == "best_so_far"]
+    gids = [str(line.get_gid()).split(":")[0] for line in fig.axes[0].get_lines()]
+    assert gids == ["best_so_far"] and len(fig.legends[0].get_texts()) == 1

@@ -5,6 +5,9 @@ And every such key does change the numbers where it is not folded, so the proof 
 
 from __future__ import annotations
 
+import copy
+import json
+
 import pandas as pd
 import pytest
 from conftest import SMALL
@@ -46,6 +49,7 @@ ALTERNATIVE = {  # a value for every foldable key that differs from BASE's
     "behaviours.alpha": 0.5,
     "behaviours.epsilon": 0.0,
     "behaviours.epsilon_decay": 0.5,
+    "ga.incumbent": "best_trial",
 }
 SETTINGS = [  # (case, extra overrides): every rule of coevo.config.effective.ignored is met once
     ("hand_fixed", []),
@@ -86,6 +90,7 @@ WHERE_IT_COUNTS = {
     "structure.alpha_decay": ["structure.search=exact"],
     "ga.credit_weight": ["ga.credit=lifetime"],
     "structure.prior_weight": ["structure.prior=inherited"],
+    "ga.incumbent": ["ga.assess=3"],
 }
 
 
@@ -217,3 +222,56 @@ def test_an_evolved_structure_folds_the_learning_keys_and_the_order():
     ]
     keys = ignored(to_dict(compose(["case=evolve_evolve"])))
     assert "structure.order" in keys and "structure.search" in keys and "ga.p_soft" not in keys
+
+
+# Run folders and config hashes made by the code before ga.incumbent existed (commit ccc4059).
+TINY = ["ga.generations=2", "ga.trials=6", "ga.population=4", "ga.episodes=3",
+        "ga.fitness_episodes=2", "simulator.steps=15"]  # fmt: skip
+BEFORE = {  # extra overrides: (the variant segment beyond TINY's keys, the config hash)
+    (): ("", "fe7d54a3b83b0d84"),
+    ("ga.assess=2",): ("ga.assess=2,", "8c8517812e37d0c5"),
+    ("case=learn_learn", "ga.assess=2"): ("ga.assess=2,", "00d3640d932775a0"),
+}
+
+
+@pytest.mark.parametrize("extra", sorted(BEFORE), ids=lambda e: ",".join(e) or "defaults")
+def test_todays_configs_keep_their_folder_and_hash(tmp_path, extra):
+    """ga.incumbent at its default (or folded, with ga.assess=0) leaves a run's identity as it
+    was: the same folder, the same config hash, also from a config.yaml written before the key."""
+    from coevo.config import config_hash
+    from coevo.job import make_job
+    from coevo.results import layout
+
+    segment, before = BEFORE[extra]
+    case = next((e.split("=")[1] for e in extra if e.startswith("case=")), "evolve_learn")
+    keys = "ga.episodes=3,ga.fitness_episodes=2,ga.generations=2,"
+    keys += "" if case.startswith("learn") else "ga.population=4,"  # folded there
+    folder = tmp_path / case / f"{segment}{keys}ga.trials=6,simulator.steps=15" / "seed=0"
+    job = make_job(compose([*TINY, *extra]), [*TINY, *extra], tmp_path)
+    assert (job.path, job.hash) == (folder, before)
+    assert job.config["ga"]["incumbent"] == "assessed_outside_budget"
+    old = copy.deepcopy(job.config)
+    del old["ga"]["incumbent"]  # the config.yaml written before
+    reference = to_dict(compose([f"case={case}"]))
+    assert config_hash(old) == before and layout.variant(old, reference) == job.variant
+    other = make_job(compose([*TINY, *extra, "ga.incumbent=best_trial"]), [], tmp_path)
+    if "ga.assess=2" not in extra:  # ga.assess=0: the rule folds into today's run
+        assert (other.path, other.hash) == (folder, before)
+        assert other.notes == ["ga.incumbent=best_trial is ignored: ga.assess=0: no best-so-far "
+                               "is kept"]  # fmt: skip
+    else:  # with ga.assess > 0 it is a run of its own
+        assert other.hash != before and other.path != folder
+        assert "ga.incumbent=" in str(other.variant)  # (a long segment: its head, then a hash)
+
+
+def test_a_default_run_lands_where_it_did(tmp_path):
+    """coevo run of today's config writes the folder and the config hash it wrote before."""
+    import coevo
+
+    results = coevo.run([*TINY, "ga.assess=2"], tmp_path)
+    folder = tmp_path / "evolve_learn" / (
+        "ga.assess=2,ga.episodes=3,ga.fitness_episodes=2,ga.generations=2,ga.population=4,"
+        "ga.trials=6,simulator.steps=15") / "seed=0"  # fmt: skip
+    manifest = json.loads((folder / "manifest.json").read_text())
+    assert manifest["config_hash"] == BEFORE[("ga.assess=2",)][1]
+    assert set(results.runs.config_hash) == {manifest["config_hash"]}
