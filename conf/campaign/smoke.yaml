@@ -4,8 +4,8 @@ name: smoke
 description: Three of the paper's cases on a tiny budget, to try the protocol.
 tasks: [lifting]
 budget: [ga.generations=3, ga.trials=6, ga.population=4, ga.episodes=4, ga.fitness_episodes=2,
-         simulator.steps=20]
-statistics: [final_mean, auc]
+         simulator.steps=20, ga.assess=3, ga.incumbent=best_trial]
+statistics: [final_mean, best_so_far, auc]
 margin: 0.05
 evaluation_seeds: 200-205
 tuning: {seeds: 100-101, trials: 2, statistic: final_mean}

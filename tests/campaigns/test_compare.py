@@ -24,7 +24,7 @@ def synthetic(c, shift: dict[str, float], seeds=range(200, 212)) -> pd.DataFrame
             for seed, b in zip(seeds, base, strict=True):
                 v = b + shift.get(method, 0.0)
                 rows.append({"task": "lifting", "setting": setting, "method": method,
-                             "seed": seed, "final_mean": v, "auc": v / 2,
+                             "seed": seed, "final_mean": v, "auc": v / 2, "best_so_far": v + 1,
                              "overrides": f"case={method}"})  # fmt: skip
     return pd.DataFrame(rows)
 
@@ -34,8 +34,8 @@ def test_claims_pair_by_seed_and_adjust_within_a_family():
     scores = synthetic(c, {"evolve_learn": -0.5, "hand_fixed": 0.3})
     table = compare.claims(c, scores)
     assert list(table.columns) == compare.CLAIM_COLUMNS
-    # 2 methods against 1 reference, 2 statistics, 2 settings
-    assert len(table) == 2 * 2 * 2
+    # 2 methods against 1 reference, 3 statistics, 2 settings
+    assert len(table) == 2 * 3 * 2
     row = table[(table.method_a == "evolve_learn") & (table.statistic == "final_mean")].iloc[0]
     assert row.estimate == pytest.approx(-0.5)  # the common draw cancels: paired by seed
     assert row.verdict == "a < b" and row.n == 12 and row.n_ties == 0
@@ -66,9 +66,12 @@ def test_compare_writes_the_claims_of_real_runs_and_resumes(tmp_path):
     assert set(scores.seed) == set(range(200, 206))
     assert (here / compare.CLAIMS_TEX).read_text().startswith("\\begin{tabular}")
     summary = pd.read_csv(here / compare.SUMMARY)
-    assert set(summary.statistic) == {"final_mean", "auc"} and set(summary.seeds) == {6}
+    assert set(summary.statistic) == {"final_mean", "best_so_far", "auc"}
+    assert set(summary.seeds) == {6}
     figures = sorted(p.name for p in (here / "figures").glob("*.png"))
-    assert figures == ["default_curves_mean.png", "tuned_curves_mean.png"]  # no ceiling, no bsf
+    assert figures == [
+        f"{s}_curves_{k}.png" for s in ("default", "tuned") for k in ("best", "mean")
+    ]
     manifests = sorted(p.stat().st_mtime_ns for p in (here / compare.RUNS).rglob("manifest.json"))
     assert len(manifests) == 3 * 6  # untuned: the tuned setting reuses the declared runs
     again = runner.invoke(app, args)
