@@ -222,6 +222,7 @@ def page(analysis: Analysis) -> Callable[[Sequence[tuple[str, str, bytes]]], str
         "families": families,
         "groups": [group_info(g, analysis) for g in analysis.groups],
         "commands": commands(analysis),
+        "claims": campaign_claims(Path(analysis.root)),
     }
 
     def with_figures(pngs: Sequence[tuple[str, str, bytes]]) -> str:
@@ -241,6 +242,34 @@ def page(analysis: Analysis) -> Callable[[Sequence[tuple[str, str, bytes]]], str
         )
 
     return with_figures
+
+
+CLAIMS_SHOWN = ["task", "statistic", "setting", "method_a", "method_b", "n", "estimate",
+                "ci_low", "ci_high", "p_holm", "mde", "verdict"]  # fmt: skip
+
+
+def campaign_claims(root: Path) -> list[dict]:
+    """The claims tables (``claims.csv`` of ``coevo compare``, docs/campaigns.md) below ``root``
+    (hidden folders pruned), each with its rows formatted as the docs print them."""
+    import os
+
+    import pandas as pd
+
+    found = []
+    for here, dirs, files in os.walk(root):
+        dirs[:] = sorted(d for d in dirs if not d.startswith("."))
+        if "claims.csv" in files:
+            frame = pd.read_csv(Path(here, "claims.csv"))
+            if frame.empty:
+                continue
+            for k in ("estimate", "ci_low", "ci_high"):
+                frame[k] = frame[k].map("{:+.3f}".format)
+            frame["mde"] = frame.mde.map("{:.3f}".format)
+            frame["p_holm"] = frame.p_holm.map("{:.2g}".format)
+            rows = frame[CLAIMS_SHOWN].astype(str).values.tolist()
+            found.append({"path": str(Path(here, "claims.csv")), "campaign": frame.campaign[0],
+                          "columns": CLAIMS_SHOWN, "rows": rows})  # fmt: skip
+    return found
 
 
 def _digests(tasks: list[str]) -> str:

@@ -3,6 +3,8 @@ adjusts within each family, and the command writes it from real runs on the eval
 
 from __future__ import annotations
 
+from html import escape
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -79,6 +81,11 @@ def test_compare_writes_the_claims_of_real_runs_and_resumes(tmp_path):
     assert sorted(p.stat().st_mtime_ns for p in (here / "runs").rglob("manifest.json")) == manifests
     pd.testing.assert_frame_equal(pd.read_csv(here / compare.CLAIMS), table)
     assert "claims" in again.output and "claims.csv" in again.output
+    report = runner.invoke(app, ["report", str(here)])
+    assert report.exit_code == 0, report.output
+    html = (here / "report.html").read_text()
+    assert 'id="claims"' in html
+    assert sum(html.count(f">{escape(v)}<") for v in set(table.verdict)) == len(table)
 
 
 def test_a_bad_campaign_is_one_line_and_exit_2(tmp_path):
