@@ -8,7 +8,8 @@
 - ``<!-- coevo:claims PATH [key=value,...] -->`` becomes the table of a campaign's claims
   (``claims.csv``, docs/campaigns.md), its rows filtered by column values, and
   ``<!-- coevo:verdicts PATH [key=value,...] -->`` the same rows as sentences
-  (`coevo.campaigns.render`): every number of a campaign page comes from its committed table.
+  (`coevo.campaigns.render`): every number of a campaign page comes from its committed table;
+- ``<!-- coevo:methods NAME -->`` becomes the table of campaign NAME's methods (its file).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import re
 from pathlib import Path
 
 DOCS = Path(__file__).resolve().parent
-MARK = re.compile(r"<!-- coevo:(config|csv|claims|verdicts)(?: (\S+))?(?: (\S+))? -->")
+MARK = re.compile(r"<!-- coevo:(config|csv|claims|verdicts|methods)(?: (\S+))?(?: (\S+))? -->")
 
 
 def _cell(text: str) -> str:
@@ -77,6 +78,10 @@ def on_page_markdown(markdown: str, **_) -> str:
         kind, arg, columns = match.groups()
         if kind in ("claims", "verdicts"):
             return claims(kind, arg, columns)
+        if kind == "methods":
+            from coevo.campaigns import render, spec
+
+            return render.methods(spec.load([f"campaign={arg}"]))
         return config_reference() if kind == "config" else csv_table(arg, columns)
 
     return MARK.sub(replace, markdown)

@@ -20,16 +20,31 @@ VERDICT_WORDS = {
 
 
 def select(table: pd.DataFrame, where: str | None) -> pd.DataFrame:
-    """The rows whose columns equal the ``key=value,key=value`` of ``where`` (all when None)."""
+    """The rows whose columns equal (``key=value``) or differ from (``key!=value``) each term of
+    ``where``, terms joined by commas, ``_`` in a value standing for a space (all when None)."""
     if not where:
         return table
     keep = pd.Series(True, index=table.index)
     for term in where.split(","):
         key, _, value = term.partition("=")
+        negate = key.endswith("!")
+        key = key.rstrip("!")
         if key not in table:
             raise ValueError(f"claims filter '{term}': no column '{key}'")
-        keep &= table[key].astype(str) == value
+        value = value.replace("_", " ") if key == "verdict" else value
+        same = table[key].astype(str) == value
+        keep &= ~same if negate else same
     return table[keep]
+
+
+def methods(c) -> str:
+    """A campaign's methods as a Markdown table: name, what it is, overrides, search space."""
+    lines = ["| method | what it is | overrides | tuned keys |", "|---|---|---|---|"]
+    for name, m in c.methods.items():
+        space = ", ".join(f"`{k}`" for k in m.space) or "(nothing to tune)"
+        words = " ".join(m.overrides)
+        lines.append(f"| `{name}` | {m.label} | `{words}` | {space} |")
+    return "\n".join(lines)
 
 
 def p_text(p: float) -> str:
