@@ -12,7 +12,7 @@ budget: [ga.assess=20, ga.incumbent=best_trial]
 statistics: [final_mean, best_so_far, auc]
 margin: 0.01
 evaluation_seeds: 400-429
-tuning: {seeds: 110-113, trials: 6, sampler_seed: 0, statistic: final_mean}
+tuning: {seeds: 110-112, trials: 4, sampler_seed: 0, statistic: final_mean}
 against: [paper, evolve_fixed, hand_fixed]
 methods:
   paper:
