@@ -9,7 +9,8 @@
   (``claims.csv``, docs/campaigns.md), its rows filtered by column values, and
   ``<!-- coevo:verdicts PATH [key=value,...] -->`` the same rows as sentences
   (`coevo.campaigns.render`): every number of a campaign page comes from its committed table;
-- ``<!-- coevo:methods NAME -->`` becomes the table of campaign NAME's methods (its file).
+- ``<!-- coevo:methods NAME -->`` becomes the table of campaign NAME's methods (its file), and
+  ``<!-- coevo:summary PATH [key=value,...] -->`` a campaign's ``summary.csv`` (mean and IQM).
 """
 
 from __future__ import annotations
@@ -19,7 +20,8 @@ import re
 from pathlib import Path
 
 DOCS = Path(__file__).resolve().parent
-MARK = re.compile(r"<!-- coevo:(config|csv|claims|verdicts|methods)(?: (\S+))?(?: (\S+))? -->")
+KINDS = "config|csv|claims|verdicts|methods|summary"
+MARK = re.compile(rf"<!-- coevo:({KINDS})(?: (\S+))?(?: (\S+))? -->")
 
 
 def _cell(text: str) -> str:
@@ -69,14 +71,16 @@ def claims(kind: str, path: str, where: str | None) -> str:
 
     rows = render.select(pd.read_csv(DOCS / path), where)
     if rows.empty:
-        raise ValueError(f"<!-- coevo:{kind} {path} {where} -->: no claim matches")
+        raise ValueError(f"<!-- coevo:{kind} {path} {where} -->: no row matches")
+    if kind == "summary":
+        return render.summary(rows)
     return render.markdown(rows) if kind == "claims" else render.sentences(rows)
 
 
 def on_page_markdown(markdown: str, **_) -> str:
     def replace(match: re.Match) -> str:
         kind, arg, columns = match.groups()
-        if kind in ("claims", "verdicts"):
+        if kind in ("claims", "verdicts", "summary"):
             return claims(kind, arg, columns)
         if kind == "methods":
             from coevo.campaigns import render, spec

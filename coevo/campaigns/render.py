@@ -82,3 +82,22 @@ def sentence(r) -> str:
 def sentences(table: pd.DataFrame) -> str:
     """Every claim of ``table`` as a Markdown list of sentences."""
     return "\n".join(f"- {sentence(r)}" for r in table.itertuples())
+
+
+def summary(frame: pd.DataFrame) -> str:
+    """``summary.csv`` rows as a Markdown table: a row a method, a column a statistic, each cell
+    the mean over seeds and the IQM with its 95 % stratified-bootstrap interval."""
+    stats = list(dict.fromkeys(frame.statistic))
+    head = ["method", "seeds", *(f"{s}: mean; IQM [95 % CI]" for s in stats)]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for method, g in frame.groupby("method", sort=False):
+        cells = [f"`{method}`", str(int(g.seeds.max()))]
+        for s in stats:
+            r = g[g.statistic == s]
+            if r.empty:
+                cells.append("")
+                continue
+            r = r.iloc[0]
+            cells.append(f"{r['mean']:.3f}; {r.iqm:.3f} [{r.iqm_low:.3f}, {r.iqm_high:.3f}]")
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)

@@ -69,3 +69,44 @@ def test_the_methods_table_lists_each_method_of_the_campaign():
     assert text.count("\n") == 1 + len(c.methods)
     assert "| `hand_fixed` |" in text and "(nothing to tune)" in text
     assert "`ga.p_crossover`" in text
+
+
+def test_the_summary_table_has_a_row_a_method_and_a_column_a_statistic():
+    frame = pd.DataFrame(
+        [
+            {
+                "method": "x",
+                "seeds": 30,
+                "statistic": "final_mean",
+                "mean": 1.0,
+                "iqm": 1.01,
+                "iqm_low": 0.99,
+                "iqm_high": 1.02,
+            },
+            {
+                "method": "x",
+                "seeds": 30,
+                "statistic": "auc",
+                "mean": 0.5,
+                "iqm": 0.51,
+                "iqm_low": 0.49,
+                "iqm_high": 0.52,
+            },
+            {
+                "method": "y",
+                "seeds": 30,
+                "statistic": "final_mean",
+                "mean": 0.9,
+                "iqm": 0.91,
+                "iqm_low": 0.89,
+                "iqm_high": 0.92,
+            },
+        ]
+    )
+    lines = render.summary(frame).splitlines()
+    assert (
+        lines[0]
+        == "| method | seeds | final_mean: mean; IQM [95 % CI] | auc: mean; IQM [95 % CI] |"
+    )
+    assert lines[2] == "| `x` | 30 | 1.000; 1.010 [0.990, 1.020] | 0.500; 0.510 [0.490, 0.520] |"
+    assert lines[3] == "| `y` | 30 | 0.900; 0.910 [0.890, 0.920] |  |"
