@@ -9,7 +9,7 @@ from coevo.agent.structure import permutations
 from coevo.config.schema import Mode, Search
 from coevo.evolution.fitness import trial_fitness
 from coevo.evolution.prior import inject_candidate, prior_structure
-from coevo.lifetime import draw_lifetimes, evaluate
+from coevo.lifetime import draw_lifetimes, evaluate, learning_rule
 
 
 def assess(cfg, task, mask, structures, alpha, prior_table, one: np.random.Generator,
@@ -30,7 +30,8 @@ def assess(cfg, task, mask, structures, alpha, prior_table, one: np.random.Gener
         if st.search == Search.stochastic:
             inject_candidate(draws.candidates, prior_structure(prior_table, permutations(task.n)))
     masks = np.repeat(np.asarray(mask)[None], g.assess, axis=0)
-    frozen = {} if q is None else {"q": np.repeat(np.asarray(q)[None], g.assess, axis=0)}
+    frozen = {} if q is None else {"q": np.repeat(np.asarray(q)[None], g.assess, axis=0),
+                                   "rule": learning_rule(task, sim, cfg.behaviours)}  # fmt: skip
     life = evaluate(task, sim, masks, draws, alpha, learn=learn, fixed=structures,
                     epsilon=st.epsilon, exact=exact, prior=start, **frozen)  # fmt: skip
     return float(trial_fitness(life.episode_reward, g.fitness_episodes).mean())

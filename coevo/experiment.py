@@ -15,7 +15,7 @@ from coevo import tasks
 from coevo.agent.behaviours import greedy_activity, hand_q_tables, percept_masks, stack_activity
 from coevo.agent.structure import alpha_schedule, permutations, structure_index
 from coevo.assessment import assess
-from coevo.config.schema import Config, Credit, Kind, Method, Mode, Prior, Search
+from coevo.config.schema import Config, Credit, Kind, Method, Mode, Prior, Search, Tables
 from coevo.evolution.fitness import (
     lifetime_credit,
     optimistic_fitness,
@@ -34,7 +34,7 @@ from coevo.evolution.structures import (
     selection,
     structure_rows,
 )
-from coevo.lifetime import draw_lifetimes, evaluate, prepare, set_threads
+from coevo.lifetime import draw_lifetimes, evaluate, learning_rule, prepare, set_threads
 from coevo.run_tables import Columns, champion_of, generation_stats, names_of, trials_table
 from coevo.streams import generation_streams, stream
 
@@ -115,8 +115,10 @@ def run(
     if evolved_structure:
         history["structure_ind"] = []
     kernel_seconds = 0.0
-    shape_q = (g.trials, task.robots, task.n, width, 2)
+    holders = 1 if cfg.behaviours.tables == Tables.team else task.robots  # a team's or a robot's
+    shape_q = (g.trials, holders, task.n, width, 2)
     q_tables = np.zeros(shape_q) if learned else None  # each robot's behaviours (§10)
+    rule = learning_rule(task, sim, cfg.behaviours) if learned else None  # bandit: None
     values = None  # the robots' V at the end of the last generation
     lifetime_alpha = alpha_schedule(st.alpha0, st.alpha_decay, g.generations * g.episodes)
 
@@ -147,7 +149,7 @@ def run(
                 inject_candidate(draws.candidates, prior_structure(prior_table, perms))
         living = {}  # learned behaviours: the team lives on from where it was (§10)
         if learned:
-            living = dict(q=q_tables, beta=beh.alpha, behaviour_epsilon=explore)
+            living = dict(q=q_tables, beta=beh.alpha, behaviour_epsilon=explore, rule=rule)
             if learn and values is not None:
                 prior = values
         k0 = time.perf_counter()
@@ -225,7 +227,7 @@ def run(
             on_generation({**row, "generations": g.generations})
 
     champion, trajectory = champion_of(cfg, task, names, tables, masks, members, fitness, life,
-                                     q_tables)  # fmt: skip
+                                     q_tables, rule)  # fmt: skip
     if trial_structures is not None:
         champion["structure_individual"] = int(trial_structures[int(np.argmax(fitness))])
     if best_set is not None:

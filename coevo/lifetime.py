@@ -52,7 +52,8 @@ class Lifetimes:
     values: np.ndarray  # (T, R, n, n) each robot's final Zero-Order table V[layer, behaviour]
     credit_sum: np.ndarray  # (T, n) rewards received while each behaviour controlled (window)
     credit_steps: np.ndarray  # (T, n) robot-steps each behaviour controlled (window)
-    q: np.ndarray | None = None  # (T, R, n, W, 2) learned behaviours' final tables (§10)
+    # (T, R, n, W, 2) learned behaviours' final tables (§10); (T, 1, n, W, 2): a team's shared
+    q: np.ndarray | None = None
     # evaluate(record=True): trial 0's first episode, the TRACE values (S+1, R, len(TRACE)), the
     # controlling layer (S+1, R; -1 for none and at step 0) and reward (S+1, R; 0 at step 0)
     trace: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
@@ -83,6 +84,10 @@ class Inputs(NamedTuple):
     qlearn: bool  # the behaviours are learned in the lifetime (docs/method.md §10): ``out.Q``
     beta: float  # their learning rate (behaviours.alpha)
     beh_epsilon: float  # their exploration rate (behaviours.epsilon)
+    q_rule: bool  # behaviours.rule=q_learning (else the bandit): the four below
+    gamma: float  # its discount (behaviours.discount)
+    own: np.ndarray  # (n, M) each behaviour's own reward as weights of the M reward terms
+    applicable: np.ndarray  # (n, W) uint8 where each behaviour applies (may act and learn)
 
 
 class Outputs(NamedTuple):
@@ -91,12 +96,39 @@ class Outputs(NamedTuple):
     ep_reward: np.ndarray  # (T, E) mean team reward per step of each episode
     structures: np.ndarray  # (T, E, R) int64
     V: np.ndarray  # (T, R, n, n) the robots' Zero-Order tables (their initial values on entry)
-    Q: np.ndarray  # (T, R, n, W, 2) learned behaviours' tables (initial on entry), or (0, ...)
+    Q: np.ndarray  # (T, R or 1, n, W, 2) learned behaviours' tables (initial on entry), or (0, ...)
     credit_sum: np.ndarray  # (T, n)
     credit_steps: np.ndarray  # (T, n) int64
     trace: np.ndarray  # (S+1, R, len(TRACE)) the replayed episode (empty when not replaying)
     trace_ctrl: np.ndarray  # (S+1, R) int64 the controlling layer, -1 for none
     trace_reward: np.ndarray  # (S+1, R)
+
+
+@dataclass(frozen=True)
+class QLearning:
+    """behaviours.rule=q_learning (docs/method.md §10): the discount, each behaviour's own reward
+    as weights of the task's reward terms, and where each behaviour applies."""
+
+    discount: float
+    own: np.ndarray  # (n, M) weights of the M terms of Task.reward_terms (M = 1: the reward)
+    applicable: np.ndarray  # (n, W) uint8: 1 where the behaviour may act and learn
+
+
+def q_learning(task: Task, params, discount: float) -> QLearning:
+    """The task's own rewards and applicability (``Task.own_reward``, ``Task.applicable``); a task
+    without them credits every behaviour with the robot's reward, everywhere (§10)."""
+    n, width = task.n, max(task.states(params))
+    own = np.ones((n, 1)) if task.own_reward is None else task.own_reward(params)
+    applies = np.ones((n, width)) if task.applicable is None else task.applicable(params)
+    return QLearning(float(discount), np.array(own, np.float64, order="C"),
+                     np.array(applies, np.uint8, order="C"))  # fmt: skip
+
+
+def learning_rule(task: Task, params, behaviours) -> QLearning | None:
+    """The rule of a config's ``behaviours`` (``rule``, ``discount``): None for the bandit."""
+    if behaviours.rule != "q_learning":
+        return None
+    return q_learning(task, params, behaviours.discount)
 
 
 def kernel_module(task: Task):
@@ -175,13 +207,15 @@ def evaluate(
     q: np.ndarray | None = None,
     beta: float = 0.0,
     behaviour_epsilon: float = 0.0,
+    rule: QLearning | None = None,
     record: bool = False,
 ) -> Lifetimes:
     """Every trial's lifetime; ``masks`` (T, P) one behaviour set a trial, ``fixed`` the structure
     (rows of ``permutations(n)``: one, one a robot, or (T, R)) when not ``learn``, ``prior`` the
     initial V, ``credit_window`` w: rewards summed over the last w episodes, ``record``: ``trace``
-    too. ``block`` and the threads change no number. ``q`` (T, R, n, W, 2): learned behaviours
-    (§10), not ``masks``."""
+    too. ``block`` and the threads change no number. ``q`` (T, R, n, W, 2), or (T, 1, n, W, 2)
+    for a team's shared tables: learned behaviours (§10), not ``masks``, learning at rate ``beta``
+    by the bandit or, with ``rule``, by Q-learning (acting only where they apply)."""
     from coevo.kernel import module_for
 
     T, E, R = draws.tie_u.shape
@@ -199,6 +233,10 @@ def evaluate(
         trace=trace if record else None,
     )
     sop = task.state_of_percept(params) if q is not None else np.zeros((n, 0))
+    if rule is not None and q is None:
+        raise ValueError("a learning rule needs the learned behaviours' tables q")
+    own = rule.own if rule is not None else np.zeros((n, 0))
+    applies = rule.applicable if rule is not None else np.zeros((n, 0), np.uint8)
     fixed = np.array(np.broadcast_to(np.asarray(fixed, np.int64), (T, R)), order="C")  # writable
     inp = Inputs(
         np.ascontiguousarray(masks, dtype=np.uint8), draws.candidates, draws.tie_u, draws.eps_u,
@@ -206,7 +244,8 @@ def evaluate(
         permutations(n), value_offsets(n), controller_codes(n), int(params.steps), bool(learn),
         float(epsilon), bool(exact), E - (credit_window or 0), credit_window is not None,
         np.ascontiguousarray(sop, np.int64), np.ascontiguousarray(draws.beh_u, np.float64),
-        q is not None, float(beta), float(behaviour_epsilon),
+        q is not None, float(beta), float(behaviour_epsilon), rule is not None,
+        0.0 if rule is None else rule.discount, own, applies,
     )  # fmt: skip
     tables = out.q if out.q is not None else np.zeros((0, R, n, 1, 2))
     written = Outputs(out.episode_reward, out.structures, out.values, tables, out.credit_sum,
@@ -217,18 +256,19 @@ def evaluate(
     return out
 
 
-def replay(task: Task, params, mask: np.ndarray, structures, world: tuple, q=None) -> dict:
-    """One recorded episode of a finished agent (``mask`` (P,) or frozen tables ``q`` (R, n, W, 2);
-    ``structures`` (R,); ``world``: one trial's draws, leading shape (1, 1)): ``trace``, ``ctrl``,
-    ``reward`` (those of [`Lifetimes`][]'s ``trace``) and ``episode_reward``."""
+def replay(task: Task, params, mask: np.ndarray, structures, world: tuple, q=None,
+           rule: QLearning | None = None) -> dict:  # fmt: skip
+    """One recorded episode of a finished agent (``mask`` (P,) or frozen tables ``q`` (R, n, W, 2)
+    or (1, n, W, 2), acting where they apply with ``rule``; ``structures`` (R,); ``world``: one
+    trial's draws, leading shape (1, 1)): ``trace``, ``ctrl``, ``reward`` (those of
+    [`Lifetimes`][]'s ``trace``) and ``episode_reward``."""
     shape = (1, 1, task.robots)
     draws = Draws(tuple(np.ascontiguousarray(a) for a in world), np.zeros((*shape, 1), np.int64),
                   np.zeros(shape), np.ones(shape), np.zeros(shape, np.int64))  # fmt: skip
     masks, alpha = np.asarray(mask)[None], np.zeros(1)
     frozen = None if q is None else np.asarray(q)[None]
-    life = evaluate(
-        task, params, masks, draws, alpha, learn=False, fixed=structures, q=frozen, record=True
-    )
+    kw = dict(learn=False, fixed=structures, q=frozen, rule=rule, record=True)
+    life = evaluate(task, params, masks, draws, alpha, **kw)
     trace, ctrl, reward = life.trace
     episode_reward = float(life.episode_reward[0, 0])
     return {"trace": trace, "ctrl": ctrl, "reward": reward, "episode_reward": episode_reward}

@@ -66,13 +66,15 @@ def trials_table(history: dict[str, list[np.ndarray]], trials: int, task, names)
     return data
 
 
-def champion_of(cfg, task, names, tables, masks, members, fitness, life, q=None):
+def champion_of(cfg, task, names, tables, masks, members, fitness, life, q=None, rule=None):
     """The best trial of the final generation, and one replayed episode of it (Fig. 4). With
-    learned behaviours ``q`` (T, R, n, W, 2), each robot's own tables (docs/method.md §10)."""
+    learned behaviours ``q`` (T, R, n, W, 2), each robot's own tables, or (T, 1, n, W, 2), the
+    team's; with ``rule`` (q_learning) they act only where they apply (docs/method.md §10)."""
     best = int(np.argmax(fitness))
     structures = life.structures[best, -1]
     perms = permutations(task.n)
     states = task.states(cfg.simulator)
+    applies = None if rule is None else rule.applicable
     champion = {
         "case": cfg.case,
         "seed": cfg.seed,
@@ -87,9 +89,9 @@ def champion_of(cfg, task, names, tables, masks, members, fitness, life, q=None)
                 "activity": greedy_activity(tables[b][best]).tolist(),
             }
             if q is None
-            else {  # one table a robot (§10)
+            else {  # one table a robot, or the team's one (§10)
                 "q": [robot[b, :s].tolist() for robot in q[best]],
-                "activity": [greedy_activity(robot[b, :s]).tolist() for robot in q[best]],
+                "activity": [_learned(robot[b, :s], applies, b).tolist() for robot in q[best]],
             }
             for (b, name), s in zip(enumerate(task.behaviours), states, strict=True)
         },
@@ -99,7 +101,7 @@ def champion_of(cfg, task, names, tables, masks, members, fitness, life, q=None)
     module = kernel_module(task)
     world = module.draw_world(stream(cfg.seed, "replay"), 1, 1, cfg.simulator)
     rec = replay(task, cfg.simulator, masks[best], structures, world,
-                 None if q is None else q[best])  # fmt: skip
+                 None if q is None else q[best], rule)  # fmt: skip
     layer = rec["ctrl"]  # (steps, R) controlling layer, -1 for none
     steps, robots = layer.shape
     behaviour = perms[structures][np.arange(robots), np.maximum(layer, 0)]
@@ -118,3 +120,9 @@ def champion_of(cfg, task, names, tables, masks, members, fitness, life, q=None)
     replayed = {name: np.asarray(a)[0, 0].tolist() for name, a in zip(labels, world, strict=False)}
     champion["replay"] = {**replayed, "episode_reward": rec["episode_reward"]}
     return champion, data
+
+
+def _learned(table: np.ndarray, applies: np.ndarray | None, b: int) -> np.ndarray:
+    """A learned behaviour's activity: eq (16), and 0 where it does not apply (q_learning, §10)."""
+    activity = greedy_activity(table)
+    return activity if applies is None else activity & applies[b, : len(activity)]

@@ -33,7 +33,10 @@ STRUCTURE_POOL_KEYS = (
     "ga.adapt.gamma", "ga.adapt.l1", "ga.adapt.l2",
 )  # fmt: skip
 # Keys of behaviour learning (docs/method.md §10): they only act when the behaviours are learned.
-BEHAVIOUR_LEARNING_KEYS = ("behaviours.alpha", "behaviours.epsilon", "behaviours.epsilon_decay")
+BEHAVIOUR_LEARNING_KEYS = (
+    "behaviours.alpha", "behaviours.epsilon", "behaviours.epsilon_decay", "behaviours.rule",
+    "behaviours.discount", "behaviours.tables",
+)  # fmt: skip
 # Keys of structure learning: they only act when the structure is learned.
 LEARNING_KEYS = (
     "structure.search", "structure.candidates", "structure.epsilon", "structure.alpha0",
@@ -80,6 +83,8 @@ def ignored(config: dict) -> dict[str, str]:
             out[key] = f"case {case}'s robots keep their own tables for the whole run"
         if config["behaviours"]["epsilon"] == 0.0:
             out["behaviours.epsilon_decay"] = "behaviours.epsilon=0: nothing is explored"
+        if config["behaviours"].get("rule", "bandit") == "bandit":
+            out["behaviours.discount"] = "behaviours.rule=bandit has no discount (gamma = 0)"
     elif ga.get("method", "esp") == "random":
         for key in EVOLUTION_KEYS:
             if key not in RANDOM_KEYS:

@@ -21,6 +21,20 @@ class Kind(StrEnum):
     learned = "learned"  # each robot learns its behaviours' tables in its lifetime (§10)
 
 
+class Rule(StrEnum):
+    """How learned behaviours learn (``behaviours.rule``, docs/method.md §10)."""
+
+    bandit = "bandit"  # each state's choice a two-armed bandit on the robot's reward, no discount
+    q_learning = "q_learning"  # Q-learning, each behaviour its own reward and applicability ([8])
+
+
+class Tables(StrEnum):
+    """Whose learned behaviours' tables (``behaviours.tables``, docs/method.md §10)."""
+
+    robot = "robot"  # each robot its own tables
+    team = "team"  # the robots of a team share one table a behaviour
+
+
 class Mode(StrEnum):
     """How a robot's structure is made (``structure.mode``)."""
 
@@ -61,9 +75,12 @@ class Prior(StrEnum):
 @dataclass
 class BehavioursConf:
     kind: Kind = Kind.evolved  # evolved Q-tables, the hand-designed Table 2, or learned (§10)
-    alpha: float = 0.1  # learned: each behaviour's learning rate, Q += alpha * (r - Q)
+    alpha: float = 0.1  # learned: each behaviour's learning rate, Q += alpha * (target - Q)
     epsilon: float = 0.1  # learned: a behaviour's chance to explore (acting or not at even odds)
     epsilon_decay: float = 1.0  # learned: generation m explores with epsilon * decay ** (m - 1)
+    rule: Rule = Rule.bandit  # learned: the bandit on the robot's reward, or q_learning (§10)
+    discount: float = 0.9  # learned, q_learning: gamma, the target r_b + gamma * max Q_b(s', .)
+    tables: Tables = Tables.robot  # learned: each robot its own tables, or one shared by a team
 
 
 @dataclass

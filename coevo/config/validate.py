@@ -24,6 +24,7 @@ RANGES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "behaviours.alpha": FRACTION,
     "behaviours.epsilon": PROBABILITY,
     "behaviours.epsilon_decay": UNIT,
+    "behaviours.discount": (lambda v: 0 <= v < 1, "must be in [0, 1)"),
     "structure.epsilon": FRACTION,
     "structure.alpha0": UNIT,
     "structure.alpha_decay": UNIT,

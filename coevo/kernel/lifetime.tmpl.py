@@ -14,6 +14,16 @@ DIRECT = 1024  # joint percepts up to which each robot's episode table maps perc
 
 
 @njit(cache=True, error_model="numpy")
+def _shared_terms(state, world, t0, e, k, p, behaviour, reward, terms) -> None:
+    """A task's step with one reward term, the robot's reward (a task without ``step_terms``)."""
+    task.step(state, world, t0, e, k, p, behaviour, reward)
+    terms[0, :, :] = reward
+
+
+step_terms = getattr(task, "step_terms", _shared_terms)  # the reward's terms (docs/method.md §10)
+
+
+@njit(cache=True, error_model="numpy")
 def lifetimes(lo, hi, inp, world, p, out, trace, trace_ctrl, trace_reward):
     """The lifetimes of trials ``lo .. hi-1`` (``world``, ``p``: the task's draws and constants).
     A non-empty ``trace`` (S+1, R, .) records trial ``lo``'s first episode step by step, with
@@ -23,6 +33,7 @@ def lifetimes(lo, hi, inp, world, p, out, trace, trace_ctrl, trace_reward):
     perms, offsets, codes, steps = inp.perms, inp.offsets, inp.codes, inp.steps
     window, tally = inp.window, inp.tally
     qlearn, sop, beh_u, beta, beh_eps = inp.qlearn, inp.sop, inp.beh_u, inp.beta, inp.beh_epsilon
+    q_rule, applies = inp.q_rule, inp.applicable  # behaviours.rule=q_learning (§10)
     ep_reward, structures, V, Q = out.ep_reward, out.structures, out.V, out.Q
     credit_sum, credit_steps = out.credit_sum, out.credit_steps
     B = hi - lo
@@ -34,6 +45,9 @@ def lifetimes(lo, hi, inp, world, p, out, trace, trace_ctrl, trace_reward):
     K = cand.shape[3]
     direct = P <= DIRECT and not qlearn  # learned behaviours: the activity changes every step
     explore = beh_u.shape[1] > 0  # behaviours.epsilon > 0: the exploration draws
+    team_q = Q.shape[1] == 1  # behaviours.tables=team: the robots share one table a behaviour
+    terms = np.empty((inp.own.shape[1], R, B))  # the reward's terms (q_learning)
+    after = np.empty((R, B), np.int64)  # the percepts after a step (q_learning)
     state = task.new_state(B)
     layer_behaviour = np.empty((R, B, n), np.int64)  # T_i(l) of every robot in this episode
     # percept (direct) or activity mask -> layer * 16 + behaviour of the controller, or -1
@@ -129,23 +143,30 @@ def lifetimes(lo, hi, inp, world, p, out, trace, trace_ctrl, trace_reward):
                     behaviour_flat[j] = (cd & 15) | (cd >> 63)
             else:
                 for i in range(R):
+                    qi = 0 if team_q else i
                     for b in range(B):
                         x = percept[i, b]
                         if qlearn:  # each behaviour's own choice, eq (16) or exploring (§10)
                             m = 0
                             for beh in range(n):
-                                q = Q[lo + b, i, beh, sop[beh, x]]
+                                s = sop[beh, x]
+                                q = Q[lo + b, qi, beh, s]
                                 act = q[0] >= q[1]
                                 if explore:
                                     u = beh_u[lo + b, e, k - 1, i, beh]
                                     act = (u < 0.5 * beh_eps) if u < beh_eps else act
+                                if q_rule:  # only where it applies
+                                    act = act and applies[beh, s] != 0
                                 m |= np.int64(act) << beh
                         else:
                             m = np.int64(masks[lo + b, x])
                         cd = np.int64(code[i, b, m])
                         ctrl[i, b] = cd >> 4
                         behaviour[i, b] = (cd & 15) | (cd >> 63)
-            task.step(state, world, lo, e, k, p, behaviour, reward)
+            if q_rule:
+                step_terms(state, world, lo, e, k, p, behaviour, reward, terms)
+            else:
+                task.step(state, world, lo, e, k, p, behaviour, reward)
             if R == 3:  # the team's reward: mean over robots, one loop over trials
                 r0, r1, r2 = reward[0], reward[1], reward[2]
                 for b in range(B):
@@ -182,13 +203,17 @@ def lifetimes(lo, hi, inp, world, p, out, trace, trace_ctrl, trace_reward):
                     for j in range(R * B):
                         hit = a * reward_flat[j] if ctrl_flat[j] == layer else 0.0
                         w_l[j] = keep * w_l[j] + hit
-            if qlearn and beta > 0.0:  # each behaviour's table, where its choice mattered (§10)
-                for i in range(R):
+            if qlearn and beta > 0.0 and q_rule:  # one-step Q-learning (§10)
+                task.perceive(state, world, lo, e, p, after)
+                _q_learning(Q[lo:hi], ctrl, percept, after, terms, layer_behaviour, sop, inp)
+            elif qlearn and beta > 0.0:  # each behaviour's table, where its choice mattered (§10)
+                for i in range(R):  # robot 0 first (team tables: each sees the updates before)
+                    qi = 0 if team_q else i
                     for b in range(B):
                         c, x, r = ctrl[i, b], percept[i, b], reward[i, b]
                         for layer in range(n if c < 0 else c + 1):
                             beh = layer_behaviour[i, b, layer]
-                            q = Q[lo + b, i, beh, sop[beh, x]]
+                            q = Q[lo + b, qi, beh, sop[beh, x]]
                             a_ = 0 if layer == c else 1  # acted and controlled, or passed
                             q[a_] += beta * (r - q[a_])
             if count:
@@ -209,6 +234,36 @@ def lifetimes(lo, hi, inp, world, p, out, trace, trace_ctrl, trace_reward):
             for i in range(R):
                 for layer in range(n):
                     V[t, i, layer, np.uint64(layer_behaviour[i, b, layer])] = w[layer, i * B + b]
+
+
+@njit(cache=True, error_model="numpy")
+def _q_learning(Q, ctrl, percept, after, terms, layer_behaviour, sop, inp) -> None:
+    """One step of behaviours.rule=q_learning (docs/method.md §10) on a block's tables ``Q``:
+    every layer from the top down to the controller whose behaviour applies at its state s moves
+    Q_b[s, a] toward r_b + gamma max Q_b[s', .] (0 where it does not apply at s'), r_b its own
+    reward (``inp.own`` weights of ``terms``); robot 0 first, then 1, ... on team tables."""
+    R, B = ctrl.shape
+    n = layer_behaviour.shape[2]
+    own, applies, beta, gamma = inp.own, inp.applicable, inp.beta, inp.gamma
+    team_q = Q.shape[1] == 1
+    for i in range(R):
+        qi = 0 if team_q else i
+        for b in range(B):
+            c, x, y = ctrl[i, b], percept[i, b], after[i, b]
+            for layer in range(n if c < 0 else c + 1):
+                beh = layer_behaviour[i, b, layer]
+                s = sop[beh, x]
+                if applies[beh, s] == 0:
+                    continue
+                r = 0.0
+                for j in range(own.shape[1]):
+                    r += own[beh, j] * terms[j, i, b]
+                s_next = sop[beh, y]
+                nq = Q[b, qi, beh, s_next]
+                best = (nq[0] if nq[0] >= nq[1] else nq[1]) if applies[beh, s_next] != 0 else 0.0
+                q = Q[b, qi, beh, s]
+                a_ = 0 if layer == c else 1  # acted and controlled, or passed
+                q[a_] += beta * (r + gamma * best - q[a_])
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -65,6 +65,10 @@ def check_task(task: Task, trials: int = 3, episodes: int = 3, seed: int = 0) ->
     problems += protocol_problems(kernel, KernelModule, "kernel")
     if reference_module is not None:
         problems += protocol_problems(reference_module, ReferenceModule, "reference")
+    if task.reward_terms:  # the optional pieces of behaviours.rule=q_learning
+        for module, name in ((kernel, "step_terms"), (reference_module, "advance_terms")):
+            if module is not None and not hasattr(module, name):
+                problems.append(f"{module.__name__} has no {name}(), which reward_terms needs")
     return problems or _run_checks(task, trials, episodes, seed)
 
 
@@ -108,8 +112,34 @@ def _run_checks(task: Task, trials: int, episodes: int, seed: int):
                     a, b = getattr(fast, name), getattr(slow, name)
                     if not np.array_equal(a, b):
                         problems.append(difference(name, a, b, case))
+    if task.reference:
+        problems += _learned_check(task, sim, draws, fixed, alpha)
     world = tuple(a[:1, :1] for a in draws.world)
     rec = replay(task, sim, percept_masks(hand, sop)[0], [fixed] * task.robots, world)
     if not np.isfinite(rec["trace"]).all():
         problems.append("record writes values that are not finite")
     return problems
+
+
+def _learned_check(task: Task, sim, draws, fixed, alpha) -> list[str]:
+    """Learned behaviours by Q-learning (docs/method.md §10), one table a robot: the kernel against
+    the reference, the task's own rewards and applicability included."""
+    from coevo import reference
+    from coevo.lifetime import evaluate, q_learning
+
+    trials = draws.tie_u.shape[0]
+    shape = (trials, task.robots, task.n, max(task.states(sim)), 2)
+    q = np.random.default_rng(0).normal(size=shape)
+    dummy = np.zeros((trials, np.asarray(task.state_of_percept(sim)).shape[1]), np.int64)
+    kw = dict(learn=True, fixed=fixed, q=q, beta=0.2, rule=q_learning(task, sim, 0.9))
+    case = "learned behaviours, behaviours.rule=q_learning"
+    try:
+        fast = evaluate(task, sim, dummy, draws, alpha, **kw)
+    except Exception as exc:
+        return [f"the kernel fails ({case}): {type(exc).__name__}: {exc}"]
+    slow = reference.evaluate(task, sim, None, draws, alpha, **kw)
+    return [
+        difference(name, getattr(fast, name), getattr(slow, name), case)
+        for name in (*COMPARED, "q")
+        if not np.array_equal(getattr(fast, name), getattr(slow, name))
+    ]

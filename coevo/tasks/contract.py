@@ -30,7 +30,10 @@ class SimulatorConf:
 class KernelModule(Protocol):
     """A task's kernel module, the functions of the table in docs/adding-a-task.md §1: ``state`` is
     what ``new_state`` returned, ``world`` what ``draw_world`` returned, ``p`` the named tuple of
-    constants, ``t0`` the block's first trial, ``e`` the episode, ``k`` the step, 1-based."""
+    constants, ``t0`` the block's first trial, ``e`` the episode, ``k`` the step, 1-based.
+    Optional, with ``Task.reward_terms`` (docs/method.md §10): ``step_terms(state, world, t0, e,
+    k, p, behaviour, reward, terms)``, ``step`` that also writes every robot's reward terms into
+    ``terms`` (terms, R, block), the reward being their sum, left to right."""
 
     def new_state(self, block: int) -> tuple: ...
     def reset(self, state, world, t0: int, e: int, p) -> None: ...
@@ -43,7 +46,9 @@ class KernelModule(Protocol):
 @runtime_checkable
 class ReferenceModule(Protocol):
     """The task written plainly, one trial at a time (the oracle of [`coevo.reference`][]);
-    ``state`` is any Python object, ``i`` a robot, ``b`` a behaviour."""
+    ``state`` is any Python object, ``i`` a robot, ``b`` a behaviour. Optional, with
+    ``Task.reward_terms``: ``advance_terms(state, k, sim)``, ``advance`` that returns the rewards
+    and every robot's terms, ``(rewards, [[term, ...] for each robot])``."""
 
     def reset(self, world, t: int, e: int, sim) -> Any:
         """The state at the start of episode ``e`` of trial ``t`` (``world`` as lists)."""
@@ -85,6 +90,13 @@ class Task:
     reference: str | None = None  # the module of the plain version (ReferenceModule)
     check: Callable[[Any], None] | None = None  # P -> raise ValueError(one line) if unusable
     presentation: Presentation = field(default_factory=Presentation)
+    # Optional, for behaviours.rule=q_learning (docs/method.md §10): the names of the reward's
+    # terms (the kernel's step_terms, the reference's advance_terms write them), each behaviour's
+    # own reward as weights of the terms, and where each behaviour applies (may act and learn).
+    # Without them every behaviour is credited with the robot's reward and applies everywhere.
+    reward_terms: tuple[str, ...] = ()
+    own_reward: Callable[[Any], np.ndarray] | None = None  # P -> (n, terms) weights
+    applicable: Callable[[Any], np.ndarray] | None = None  # P -> (n, max states) 0/1
 
     @property
     def n(self) -> int:
@@ -159,4 +171,23 @@ def conformance(task: Task) -> list[str]:
     hand = np.asarray(task.hand_activity(p))
     if hand.shape != (n, max(states)) or not np.isin(hand, (0, 1)).all():
         problems.append(f"hand_activity must be a 0/1 array of shape ({n}, {max(states)})")
+    return problems + _own_problems(task, p, n, max(states))
+
+
+def _own_problems(task: Task, p, n: int, width: int) -> list[str]:
+    """What is wrong with the optional pieces of behaviours.rule=q_learning (docs/method.md §10)."""
+    import numpy as np
+
+    problems = []
+    terms = len(task.reward_terms)
+    if (task.own_reward is None) != (terms == 0):
+        problems.append("reward_terms and own_reward go together: give both or neither")
+    elif task.own_reward is not None:
+        own = np.asarray(task.own_reward(p))
+        if own.shape != (n, terms) or not np.isfinite(own).all():
+            problems.append(f"own_reward must be a finite array of shape ({n}, {terms})")
+    if task.applicable is not None:
+        applies = np.asarray(task.applicable(p))
+        if applies.shape != (n, width) or not np.isin(applies, (0, 1)).all():
+            problems.append(f"applicable must be a 0/1 array of shape ({n}, {width})")
     return problems

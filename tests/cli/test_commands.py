@@ -143,6 +143,9 @@ def test_help_shows_examples_and_groups():
         (["structure.search=EXACT"], "expected one of [stochastic, exact]"),
         (["ga.sampling=foo"], "expected one of [random, balanced]"),
         (["simulator.z_init=[3,2]"], "must be [low, high] with low <= high"),
+        (["case=learn_fixed", "behaviours.discount=-0.5"], "behaviours.discount=-0.5 is out of"),
+        (["behaviours.rule=sarsa"], "expected one of [bandit, q_learning]"),
+        (["behaviours.tables=fleet"], "expected one of [robot, team]"),
     ],
 )
 def test_bad_input_exits_2_with_one_line_and_writes_nothing(out, args, message):

@@ -109,6 +109,9 @@ def test_groups_are_listed():
         ("hydra/launcher=basic", "hydra settings have no effect"),
         ("structure.order.0=Stop", "structure.order is not a list here"),
         ("structure.mode=fixed", "case=evolve_learn means"),
+        ("behaviours.discount=1", "behaviours.discount=1.0 is out of range: must be in [0, 1)"),
+        ("behaviours.rule=sarsa", "behaviours.rule"),
+        ("behaviours.tables=fleet", "behaviours.tables"),
     ],
 )
 def test_bad_input_is_one_clear_line(override, message):

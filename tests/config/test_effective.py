@@ -46,6 +46,9 @@ ALTERNATIVE = {  # a value for every foldable key that differs from BASE's
     "behaviours.alpha": 0.5,
     "behaviours.epsilon": 0.0,
     "behaviours.epsilon_decay": 0.5,
+    "behaviours.rule": "q_learning",
+    "behaviours.discount": 0.5,
+    "behaviours.tables": "team",
 }
 SETTINGS = [  # (case, extra overrides): every rule of coevo.config.effective.ignored is met once
     ("hand_fixed", []),
@@ -71,6 +74,7 @@ SETTINGS = [  # (case, extra overrides): every rule of coevo.config.effective.ig
     ("learn_fixed", []),
     ("learn_learn", []),
     ("learn_fixed", ["behaviours.epsilon=0.0"]),
+    ("learn_learn", ["behaviours.rule=q_learning"]),  # where behaviours.discount counts
 ]
 TIMING = ["seconds", "robot_steps_per_s"]
 # Where a rate-adaptation key acts at all (eq 27 takes a branch only past its thresholds): gamma
@@ -86,6 +90,7 @@ WHERE_IT_COUNTS = {
     "structure.alpha_decay": ["structure.search=exact"],
     "ga.credit_weight": ["ga.credit=lifetime"],
     "structure.prior_weight": ["structure.prior=inherited"],
+    "behaviours.discount": ["behaviours.rule=q_learning"],
 }
 
 
@@ -217,3 +222,24 @@ def test_an_evolved_structure_folds_the_learning_keys_and_the_order():
     ]
     keys = ignored(to_dict(compose(["case=evolve_evolve"])))
     assert "structure.order" in keys and "structure.search" in keys and "ga.p_soft" not in keys
+
+
+def test_the_learning_rule_keys_fold_where_they_cannot_matter():
+    """behaviours.rule, discount and tables only act on learned behaviours; the discount only
+    under q_learning (the bandit is gamma = 0) (docs/method.md §10)."""
+    new = {"behaviours.rule", "behaviours.discount", "behaviours.tables"}
+    for case in ("hand_fixed", "evolve_learn", "hand_evolve"):
+        assert new <= set(ignored(to_dict(compose([f"case={case}"]))))
+    bandit = ignored(to_dict(compose(["case=learn_fixed"])))
+    assert new & set(bandit) == {"behaviours.discount"}
+    assert not new & set(
+        ignored(to_dict(compose(["case=learn_learn", "behaviours.rule=q_learning"])))
+    )
+    reference = to_dict(compose(["case=learn_fixed"]))
+    folded, notes = fold(
+        to_dict(compose(["case=learn_fixed", "behaviours.discount=0.5"])), reference
+    )
+    assert folded == reference
+    assert notes == [
+        "behaviours.discount=0.5 is ignored: behaviours.rule=bandit has no discount (gamma = 0)"
+    ]

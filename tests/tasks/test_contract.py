@@ -70,6 +70,25 @@ def test_conformance_catches_a_broken_description():
         tasks.register(replace(lifting, name="broken", hand_order=()))
 
 
+def test_conformance_checks_the_pieces_of_q_learning():
+    """Own rewards one row a behaviour and one column a reward term, 0/1 applicability of the
+    activity tables' shape, the terms written by the kernel and the reference (§10)."""
+    from dataclasses import replace
+
+    lifting = tasks.get("lifting")
+    wide = replace(lifting, own_reward=lambda p: np.ones((5, 4)))
+    assert conformance(wide) == ["own_reward must be a finite array of shape (5, 5)"]
+    alone = replace(lifting, reward_terms=())
+    assert conformance(alone) == ["reward_terms and own_reward go together: give both or neither"]
+    bad = replace(lifting, applicable=lambda p: np.full((5, 6), 2))
+    assert conformance(bad) == ["applicable must be a 0/1 array of shape (5, 6)"]
+    assert conformance(replace(lifting, own_reward=None, reward_terms=(), applicable=None)) == []
+    nothing = replace(lifting, kernel="coevo.tasks.lifting.figure")
+    assert "coevo.tasks.lifting.figure has no step_terms(), which reward_terms needs" in (
+        check_task(nothing, trials=1, episodes=1)
+    )
+
+
 def test_an_unknown_task_is_one_line():
     with pytest.raises(ConfigError, match="unknown option 'nowhere' for simulator"):
         compose(["simulator=nowhere"])

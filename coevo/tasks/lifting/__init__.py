@@ -93,6 +93,42 @@ def hand_activity(p: LiftingConf) -> np.ndarray:
     return act
 
 
+# The terms of reward (20), as the kernel's step_terms writes them (docs/method.md §1.5, §10).
+REWARD_TERMS = ("drop", "level", "height", "overshoot", "speed")  # (21) .. (25)
+OWN_TERMS = {  # each behaviour's own reward under behaviours.rule=q_learning (docs/method.md §10)
+    PUSH_MORE: (2,),  # the height term: it raises the robot to the goal band
+    DONT_GO_FAST: (4,),  # the speed term: it keeps v <= v_max
+    STOP: (2, 3),  # the goal terms: it holds the robot at the goal, not above it
+    HURRY_UP: (0, 1),  # the tilt terms: it levels the object from below
+    SLOW_DOWN: (0, 1),  # the tilt terms: it levels the object from above
+}
+
+
+def own_reward(p: LiftingConf) -> np.ndarray:
+    """``(5, 5)``: the terms (21)..(25) making each behaviour's own reward (docs/method.md §10)."""
+    import numpy as np
+
+    own = np.zeros((5, len(REWARD_TERMS)))
+    for b, terms in OWN_TERMS.items():
+        own[b, list(terms)] = 1.0
+    return own
+
+
+def applicable(p: LiftingConf) -> np.ndarray:
+    """``(5, max states)`` 0/1: where each behaviour applies under behaviours.rule=q_learning
+    (docs/method.md §10): PushMore and Stop everywhere, DontGoFast at the speed limit (v >= v_max),
+    HurryUp and SlowDown where the object is tilted (tau > tau0), at every rank."""
+    import numpy as np
+
+    applies = np.zeros((5, max(states(p))), dtype=np.uint8)
+    applies[PUSH_MORE, 0] = 1
+    applies[DONT_GO_FAST, int(p.v_max)] = 1
+    applies[STOP, :2] = 1
+    applies[HURRY_UP, 1:6:2] = 1  # 2 * rank + 1
+    applies[SLOW_DOWN, 1:6:2] = 1
+    return applies
+
+
 TASK = Task(
     name="lifting",
     params=LiftingConf,
@@ -113,4 +149,7 @@ TASK = Task(
         colours=("#1f77b4", "#9467bd", "#d62728", "#2ca02c", "#ff7f0e"),
         figure="coevo.tasks.lifting.figure:trajectory_figure",
     ),
+    reward_terms=REWARD_TERMS,
+    own_reward=own_reward,
+    applicable=applicable,
 )

@@ -117,20 +117,34 @@ def percept(v: int, z: float, rank: int, tilted: int, z_goal: float, v_max: int)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def shared_reward(g_prev: float, g_now: float, k: int, tan_tau0: float, tan_drop: float) -> float:
-    """The team terms (21) + (22) at step k >= 1, from the slopes tan(tau(k-1)), tan(tau(k))."""
+def team_terms(g_prev: float, g_now: float, k: int, tan_tau0: float, tan_drop: float):
+    """The team terms (21), (22) at step k >= 1, from the slopes tan(tau(k-1)), tan(tau(k))."""
     drop = (g_prev > tan_drop) & (g_now < (g_prev - tan_drop) / (1.0 + g_prev * tan_drop))
     r21 = 1.0 if drop else -0.1
     r22 = 1.0 / math.sqrt(k) if g_now < tan_tau0 else -0.1 * math.sqrt(k)
+    return r21, r22
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def shared_reward(g_prev: float, g_now: float, k: int, tan_tau0: float, tan_drop: float) -> float:
+    """The team terms (21) + (22)."""
+    r21, r22 = team_terms(g_prev, g_now, k, tan_tau0, tan_drop)
     return r21 + r22
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def robot_terms(z: float, v: int, z_goal: float, v_max: int):
+    """A robot's own terms (23), (24), (25)."""
+    r23 = 1.0 if abs(z - z_goal) < 0.5 else -0.1
+    r24 = -1.0 if z > z_goal + 0.2 else 0.0
+    r25 = -0.1 if v > v_max else 0.0
+    return r23, r24, r25
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def robot_reward(shared: float, z: float, v: int, z_goal: float, v_max: int) -> float:
     """Reward (20) of one robot: the team terms plus its own (23), (24), (25)."""
-    r23 = 1.0 if abs(z - z_goal) < 0.5 else -0.1
-    r24 = -1.0 if z > z_goal + 0.2 else 0.0
-    r25 = -0.1 if v > v_max else 0.0
+    r23, r24, r25 = robot_terms(z, v, z_goal, v_max)
     return shared + r23 + r24 + r25
 
 
@@ -193,6 +207,21 @@ def _step(state, k, p, behaviour, reward, pow2) -> None:
         r0[b] = robot_reward(shared, z0[b], v0[b], p.z_goal, p.v_max)
         r1[b] = robot_reward(shared, z1[b], v1[b], p.z_goal, p.v_max)
         r2[b] = robot_reward(shared, z2[b], v2[b], p.z_goal, p.v_max)
+
+
+@njit(cache=True, error_model="numpy")
+def step_terms(state, world, t0, e, k, p, behaviour, reward, terms) -> None:
+    """[`step`][], and every robot's terms (21), (22), (23), (24), (25) of reward (20) into
+    ``terms`` (5, 3, B), in the order of ``Task.reward_terms`` (docs/method.md §10)."""
+    z, v, g = state
+    g_prev = g.copy()
+    step(state, world, t0, e, k, p, behaviour, reward)
+    for b in range(g.shape[0]):
+        r21, r22 = team_terms(g_prev[b], g[b], k, p.tan_tau0, p.tan_drop)
+        for i in range(R):
+            r23, r24, r25 = robot_terms(z[i, b], v[i, b], p.z_goal, p.v_max)
+            terms[0, i, b], terms[1, i, b], terms[2, i, b] = r21, r22, r23
+            terms[3, i, b], terms[4, i, b] = r24, r25
 
 
 @njit(cache=True, error_model="numpy")

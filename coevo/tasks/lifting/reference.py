@@ -50,10 +50,15 @@ def act(state: dict, i: int, b: int, sim) -> None:
 
 def advance(state: dict, k: int, sim) -> list[float]:
     """Move every robot by v dt; the reward (20) of each robot at step k >= 1."""
+    return advance_terms(state, k, sim)[0]
+
+
+def advance_terms(state: dict, k: int, sim) -> tuple[list[float], list[list[float]]]:
+    """[`advance`][], with every robot's terms (21)..(25) of its reward (docs/method.md §10)."""
     z = [zi + vi * sim.dt for zi, vi in zip(state["z"], state["v"], strict=True)]
     tau_prev, tau = state["tau"], tilt_degrees(z, sim.side)
     state["z"], state["tau"] = z, tau
-    rewards = []
+    rewards, terms = [], []
     for zi, vi in zip(z, state["v"], strict=True):
         r21 = 1.0 if tau - tau_prev < -0.5 else -0.1
         r22 = 1.0 / math.sqrt(k) if tau < sim.tau0 else -0.1 * math.sqrt(k)
@@ -61,4 +66,5 @@ def advance(state: dict, k: int, sim) -> list[float]:
         r24 = -1.0 if zi > sim.z_goal + 0.2 else 0.0
         r25 = -0.1 if vi > sim.v_max else 0.0
         rewards.append(r21 + r22 + r23 + r24 + r25)
-    return rewards
+        terms.append([r21, r22, r23, r24, r25])
+    return rewards, terms

@@ -99,6 +99,40 @@ def hand_activity(p: NavigationConf) -> np.ndarray:
     return act
 
 
+# The terms of the reward, as the kernel's step_terms writes them (docs/tasks/navigation.md §4).
+REWARD_TERMS = ("progress", "goal", "bump")
+OWN_TERMS = {  # each behaviour's own reward under behaviours.rule=q_learning (docs/method.md §10)
+    GO_FORWARD: (0, 2),  # progress and bump: it gains cells, and it is what bumps
+    AVOID_OBSTACLE: (2,),  # bump: it turns away from what is ahead
+    SEEK_GOAL: (0,),  # progress: it turns toward the goal so that the next moves gain cells
+    STOP: (1,),  # goal (or time): it holds the robot at the goal
+}
+
+
+def own_reward(p: NavigationConf) -> np.ndarray:
+    """``(4, 3)``: the terms that make each behaviour's own reward (docs/method.md §10)."""
+    import numpy as np
+
+    own = np.zeros((4, len(REWARD_TERMS)))
+    for b, terms in OWN_TERMS.items():
+        own[b, list(terms)] = 1.0
+    return own
+
+
+def applicable(p: NavigationConf) -> np.ndarray:
+    """``(4, 8)`` 0/1: where each behaviour applies under behaviours.rule=q_learning
+    (docs/method.md §10): GoForward and Stop everywhere, AvoidObstacle where the cell ahead is
+    blocked, SeekGoal where the goal is not ahead."""
+    import numpy as np
+
+    applies = np.zeros((4, 8), dtype=np.uint8)
+    applies[GO_FORWARD, :2] = 1
+    applies[AVOID_OBSTACLE, 2:4] = 1  # ahead * 2 + right, ahead blocked
+    applies[SEEK_GOAL, 2:8] = 1  # direction * 2 + side, direction LEFT, RIGHT or BEHIND
+    applies[STOP, :2] = 1
+    return applies
+
+
 TASK = Task(
     name="navigation",
     params=NavigationConf,
@@ -123,4 +157,7 @@ TASK = Task(
         colours=("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"),
         figure="coevo.tasks.navigation.figure:trajectory_figure",
     ),
+    reward_terms=REWARD_TERMS,
+    own_reward=own_reward,
+    applicable=applicable,
 )

@@ -154,6 +154,27 @@ def step(state, world, t0, e, k, p, behaviour, reward) -> None:
 
 
 @njit(cache=True)
+def step_terms(state, world, t0, e, k, p, behaviour, reward, terms) -> None:
+    """[`step`][], and every robot's terms of its reward into ``terms`` (3, 3, B): progress,
+    goal (or time), bump, in the order of ``Task.reward_terms`` (docs/method.md §10)."""
+    x, y, heading, distance = state
+    grid = world[0]
+    before = distance.copy()
+    for b in range(x.shape[1]):  # a bump: GoForward into a blocked cell, before the step
+        t = t0 + b
+        for i in range(R):
+            dx, dy = unit(heading[i, b])
+            blocked = grid[t, e, y[i, b] + dy, x[i, b] + dx] != 0
+            terms[2, i, b] = -p.bump if behaviour[i, b] == GO_FORWARD and blocked else 0.0
+    step(state, world, t0, e, k, p, behaviour, reward)
+    for b in range(x.shape[1]):
+        for i in range(R):
+            d = distance[i, b]
+            terms[0, i, b] = p.progress * (before[i, b] - d)
+            terms[1, i, b] = p.goal if d == 0 else -p.time
+
+
+@njit(cache=True)
 def record(state, b, out) -> None:
     """Trial ``b``'s trace values (x, y, heading, distance) of every robot, ``out`` (3, 4)."""
     for i in range(R):

@@ -80,11 +80,20 @@ def distance(state: dict, i: int) -> int:
 
 def advance(state: dict, k: int, sim) -> list[float]:
     """Rewards of step k: the acts have moved the robots already; score the move of each."""
-    rewards = []
+    return advance_terms(state, k, sim)[0]
+
+
+def advance_terms(state: dict, k: int, sim) -> tuple[list[float], list[list[float]]]:
+    """[`advance`][], with every robot's terms of its reward: progress, goal (or time), bump
+    (docs/tasks/navigation.md §4, docs/method.md §10)."""
+    rewards, terms = [], []
     for i in range(len(state["x"])):
         before, now = state["distance"][i], distance(state, i)
-        r = sim.progress * (before - now) + (sim.goal if now == 0 else -sim.time)
+        progress = sim.progress * (before - now)
+        goal = sim.goal if now == 0 else -sim.time
+        r = progress + goal
         rewards.append(r - sim.bump if state["bump"][i] else r)
+        terms.append([progress, goal, -sim.bump if state["bump"][i] else 0.0])
         state["distance"][i] = now
         state["bump"][i] = False
-    return rewards
+    return rewards, terms
