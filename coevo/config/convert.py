@@ -49,7 +49,12 @@ def _plain(value: Any) -> Any:
 # Keys added to the schema after runs were made, each with the value every earlier run had: at
 # that value a key is left out of a config's hash, and a config without it has that value, so
 # that a config made before keeps its identity, its hash and its folder (docs/results.md).
-LATER_KEYS: dict[str, Any] = {"ga.incumbent": "assessed_outside_budget"}
+LATER_KEYS: dict[str, Any] = {
+    "ga.incumbent": "assessed_outside_budget",
+    "behaviours.rule": "bandit",
+    "behaviours.discount": 0.9,
+    "behaviours.tables": "robot",
+}
 _ABSENT = object()
 
 
