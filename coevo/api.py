@@ -55,12 +55,18 @@ class SweepPlan:
     todo: list
 
 
-def plan_sweep(overrides: Sequence[str] = (), out: Path | str = "outputs", force: bool = False):
+def plan_sweep(
+    overrides: Sequence[str] = (),
+    out: Path | str = "outputs",
+    force: bool = False,
+    verify: bool = False,
+):
     """The plan of ``coevo sweep OVERRIDES --out OUT``: every run composed, validated, folded and
-    placed, its folder's state read, and the resume decision made; nothing is written."""
+    placed, its folder's state read (``verify``: a complete run's files checked by their SHA-256
+    too, as ``coevo verify`` does), and the resume decision made; nothing is written."""
     from coevo.sweeps import decide, plan, states_of
 
-    jobs = plan(list(overrides), out)
+    jobs = plan(list(overrides), out, hashes=verify)
     states = states_of(jobs)
     return SweepPlan(jobs, states, decide(jobs, states, force))
 
@@ -74,17 +80,19 @@ def sweep(
     scheduler: str | None = None,
     threads: int = 0,
     force: bool = False,
+    verify: bool = False,
     on_outcome: Callable | None = None,
     on_wait: Callable[[int], None] | None = None,
 ):
     """``coevo sweep``: run every run of the sweep that is not complete over ``jobs`` workers (0:
-    all cores, at most one a run) and return the results of all its runs. RunsFailed after the
-    others are done if some failed."""
+    all cores, at most one a run) and return the results of all its runs; ``verify``: a run whose
+    files do not match their SHA-256 is redone too. RunsFailed after the others are done if some
+    failed."""
     from coevo.analysis.load import load
     from coevo.results.durable import check_writable
     from coevo.sweeps import check_scheduler, execute
 
-    planned = plan_sweep(overrides, out, force)
+    planned = plan_sweep(overrides, out, force, verify)
     check_writable(out)
     if scheduler:
         check_scheduler(scheduler)

@@ -31,6 +31,7 @@ class Job:
     notes: list[str] = field(default_factory=list)  # keys folded out of the identity, and why
     planned: int = 1  # the planned runs of a sweep that fold into this one
     legacy: bool = True  # look for build folders older coevo may have left beside it
+    hashes: bool = False  # a complete folder's files are checked by their SHA-256 too (--verify)
 
     @cached_property
     def hash(self) -> str:
@@ -49,7 +50,7 @@ class Job:
 
     def status(self) -> str:
         """The state of the job's folder ([`coevo.results.state.status`][])."""
-        return state.status(self.path, self.hash, self.code)
+        return state.status(self.path, self.hash, self.code, self.hashes)
 
 
 @dataclass

@@ -37,7 +37,8 @@ def load(root: Path | str) -> Results:
         raise AnalysisError(f"{root} is not a folder")
     found = R.find_runs(root)
     skipped = [(p, skip_reason(p)) for p in found.other]
-    skipped += [(p, f"damaged ({why}); the next sweep redoes it") for p, why in found.damaged]
+    redo = "run the same sweep again to redo it"  # as verify and the resume say (docs/commands.md)
+    skipped += [(p, f"damaged ({why}): {redo}") for p, why in found.damaged]
     by_hash, configs, manifests = {}, {}, {}  # by config hash: its first run's row, config, ...
     for run in found.complete:
         try:

@@ -30,6 +30,10 @@ EPILOG = (
 OVERRIDES_HELP = "Hydra sweep overrides, e.g. seeds=0-29"
 JOBS_HELP = "Parallel workers (0: all cores; at most one a run)."
 SCHEDULER_HELP = "Dask scheduler address (with --backend dask)."
+VERIFY_HELP = (
+    "Check each complete run's files by their SHA-256 too, as coevo verify does, and redo those "
+    "that differ (a resume checks their sizes)."
+)
 
 
 def command(
@@ -49,6 +53,7 @@ def command(
     force: Annotated[
         bool, typer.Option("--force", help="Redo every run, complete or not.")
     ] = False,
+    verify: Annotated[bool, typer.Option("--verify", help=VERIFY_HELP)] = False,
     quiet: Quiet = False,
 ) -> None:
     from coevo import api
@@ -59,7 +64,7 @@ def command(
         fail(f"--backend {backend} is unknown; choose one of: loky, dask")
     if scheduler and backend != "dask":
         fail("--scheduler needs --backend dask")
-    planned = api.plan_sweep(overrides or [], out_dir, force)
+    planned = api.plan_sweep(overrides or [], out_dir, force, verify)
     if dry_run:
         print_folding(planned.jobs)
         print_plan(planned.jobs, planned.states)

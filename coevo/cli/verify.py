@@ -11,8 +11,9 @@ from coevo.cli.common import err, fail, out
 
 HELP = (
     "Check every run folder below DIR against its manifest: each file's size and SHA-256, and "
-    "that its tables name the run's variant. Lists the damaged runs (the next sweep redoes them; "
-    "plot skips them). Exit code 0: all complete runs intact; 1: damaged runs found; 2: bad input."
+    "that its tables name the run's variant. Lists the damaged runs (the same sweep run again "
+    "redoes them, with --verify those only a SHA-256 tells; plot skips them). Exit code 0: all "
+    "complete runs intact; 1: damaged runs found; 2: bad input."
 )
 
 
@@ -42,5 +43,16 @@ def command(root: Annotated[Path, typer.Argument(metavar="DIR", help="A results 
             markup=False,
         )
     if found.damaged:
-        err.print("damaged runs found: run the same sweep again to redo them")
+        err.print(f"damaged runs found: {advice(found.damaged)}")
         raise typer.Exit(1)
+
+
+def advice(damaged: list[tuple[Path, str]]) -> str:
+    """The one command that redoes every damaged run listed: the same sweep again, with
+    ``--verify`` when some differ only in a SHA-256 (a resume checks sizes; docs/commands.md)."""
+    from coevo.results import find_runs
+
+    cheap = {path for path, _ in damaged if any(p == path for p, _ in find_runs(path).damaged)}
+    if all(path in cheap for path, _ in damaged):
+        return "run the same sweep again to redo them"
+    return "run the same sweep again with --verify to redo them"

@@ -26,11 +26,13 @@ from coevo.results.layout import (
 from coevo.version import __version__
 
 REFUSE = frozenset({"mismatch", "unreadable"})  # stop, unless --force
+HASHED = frozenset({CONFIG})  # small, and says which run a folder holds: hashed in every check
 
 
 def damage(path: Path, manifest: dict, hashes: bool = False) -> str | None:
-    """Why a run folder's files do not match its manifest (sizes; with ``hashes`` also SHA-256),
-    or None when they match. A manifest that records no sizes (older coevo) cannot be checked."""
+    """Why a run folder's files do not match its manifest (sizes, and the SHA-256 of
+    [`HASHED`][]; with ``hashes`` of every file), or None when they match. A manifest that
+    records no sizes (older coevo) cannot be checked."""
     files = manifest.get("files")
     if not isinstance(files, dict):
         return None
@@ -42,9 +44,16 @@ def damage(path: Path, manifest: dict, hashes: bool = False) -> str | None:
         size = file.stat().st_size
         if record.get("size") not in (None, size):
             return f"{name} has {size} bytes, its manifest says {record['size']}"
-        if hashes and record.get("sha256") != durable.file_record(file)["sha256"]:
+        check = hashes or (name in HASHED and "sha256" in record)
+        if check and record.get("sha256") != durable.file_record(file)["sha256"]:
             return f"{name} does not match its SHA-256 in the manifest"
     return None
+
+
+def readable_manifest(path: Path) -> dict | None:
+    """A folder's manifest, or None when it cannot be read or is not a complete run's."""
+    manifest = read_json(path / MANIFEST)
+    return manifest if manifest is not None and manifest.get("status") == "complete" else None
 
 
 def folder_hash(path: Path) -> str | None:
@@ -58,20 +67,23 @@ def folder_hash(path: Path) -> str | None:
         return None
 
 
-def status(path: Path, config_hash: str, code_digest: str) -> str:
-    """The state of a run folder for a config made by code ``code_digest`` (docs/commands.md)."""
+def status(path: Path, config_hash: str, code_digest: str, hashes: bool = False) -> str:
+    """The state of a run folder for a config made by code ``code_digest`` (docs/commands.md);
+    ``hashes``: a complete run's files are checked by their SHA-256 too (``coevo verify``'s
+    check). A folder whose manifest cannot be read is damaged: coevo wrote a run there, at the
+    folder of this config, and no command can use it (verify, plot and load say so too)."""
     if not path.exists():
         return "absent"
     if (path / MANIFEST).exists():
-        manifest = read_json(path / MANIFEST)
-        if manifest is None or manifest.get("status") != "complete":
-            return "unreadable"
+        manifest = readable_manifest(path)
+        if manifest is None:
+            return "damaged"
         version = manifest.get("coevo_version", __version__)
         if manifest.get("code_digest") != code_digest or version != __version__:
             return "stale"  # made by other coevo code
         if manifest.get("config_hash") != config_hash:
             return "mismatch"
-        return "damaged" if damage(path, manifest) else "complete"
+        return "damaged" if damage(path, manifest, hashes) else "complete"
     if (path / CONFIG).exists():
         stored = folder_hash(path)
         if stored is None:
@@ -86,11 +98,16 @@ def explain(path: Path, state: str) -> str:
     if state == "mismatch":
         return f"{path} holds the results of another config; use --force to replace them"
     if state == "unreadable":
-        what = MANIFEST if (path / MANIFEST).exists() else CONFIG
-        return f"{path} is damaged: its {what} is unreadable; use --force to replace it"
+        return (
+            f"{path} is damaged: its {CONFIG} is unreadable and it holds no run ({MANIFEST}), so "
+            "coevo cannot tell whose folder it is; use --force to replace it"
+        )
     if state == "damaged":
-        manifest = read_json(path / MANIFEST) or {}
-        return f"{path} is damaged: {damage(path, manifest) or 'its files changed'}"
+        manifest = readable_manifest(path)
+        if manifest is None:
+            return f"{path} is damaged: its {MANIFEST} is unreadable"
+        why = damage(path, manifest) or damage(path, manifest, hashes=True) or "its files changed"
+        return f"{path} is damaged: {why}"
     return f"{path} is {state}"
 
 

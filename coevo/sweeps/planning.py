@@ -32,10 +32,11 @@ def _base(run: Sequence[str]) -> tuple[str, ...]:
     return tuple(o for o in run if seed is None or key_of(o) != "seed")
 
 
-def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
+def plan(overrides: Sequence[str], out: Path | str, hashes: bool = False) -> list[Job]:
     """Compose and validate every run of the sweep; ConfigError or SweepError before any work.
     Runs that differ only by seed share one composition (the seed is a plain value); runs whose
-    effective configs are the same (keys their case ignores) are one job."""
+    effective configs are the same (keys their case ignores) are one job. ``hashes``: the jobs
+    check a complete folder's files by their SHA-256 too (``coevo sweep --verify``)."""
     runs = expand(overrides)
     bases = {base: i for i, base in enumerate(dict.fromkeys(_base(run) for run in runs))}
     configs = compose_many(list(bases))  # one Hydra initialisation at most
@@ -47,6 +48,7 @@ def plan(overrides: Sequence[str], out: Path | str) -> list[Job]:
                 raise ConfigError(f"seed={seed} is out of range: {RANGES['seed'][1]}")
             config["seed"] = seed
         job = make_job(config, run, out)
+        job.hashes = hashes
         if job.path in seen:
             first = seen[job.path]
             if first.hash == job.hash:  # the same effective run: keep one

@@ -246,6 +246,24 @@ def test_a_truncated_table_is_damaged_verified_redone_and_skipped_by_plot(tmp_pa
     assert r.exit_code == 1 and "trials.parquet does not match its SHA-256" in r.stdout
 
 
+def test_a_config_changed_to_the_same_size_is_damaged_for_the_resume_too(tmp_path):
+    """plot and verify read config.yaml; the resume checks its SHA-256 (cheap), so the run they
+    call damaged is redone by the advised command, not skipped as complete."""
+    folder = one_run(tmp_path)
+    config = folder / "config.yaml"
+    text = config.read_text()
+    assert text.startswith("seed: 0\n")
+    config.write_text("seed: [" + text[len("seed: 0") :])  # unreadable, the same size
+    assert results.find_runs(tmp_path).damaged == [(folder, "config.yaml is unreadable")]
+    r = invoke("verify", str(tmp_path))
+    assert "damaged runs found: run the same sweep again to redo them" in r.stderr
+    own = json.loads((folder / "manifest.json").read_text())["config_hash"]
+    assert status(folder, own) == "damaged"
+    r = invoke("run", "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q")
+    assert r.exit_code == 0 and "config.yaml does not match its SHA-256" in r.stderr
+    assert invoke("verify", str(tmp_path)).exit_code == 0
+
+
 def test_verify_bad_input(tmp_path):
     for root in (tmp_path / "nope", tmp_path):
         r = invoke("verify", str(root))
@@ -256,19 +274,62 @@ def test_verify_bad_input(tmp_path):
 
 
 @pytest.mark.parametrize("command", ["run", "sweep"])
-def test_an_unreadable_manifest_is_refused_unless_forced(tmp_path, command):
+def test_an_unreadable_manifest_is_redone_by_swap(tmp_path, command, monkeypatch):
+    import coevo.experiment
+
     folder = one_run(tmp_path)
     (folder / "manifest.json").write_text('{"status": "compl')  # cut short
+    assert status(folder) == "damaged"
     before = snapshot(folder)
-    args = [command, "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q"]
-    r = invoke(*args, *(["seeds=0"] if command == "sweep" else []))
-    assert r.exit_code == 2, r.output
-    assert len(r.stderr.strip().splitlines()) == 1
-    assert f"{folder} is damaged: its manifest.json is unreadable" in r.stderr
-    assert snapshot(folder) == before
-    r = invoke(*args, *(["seeds=0"] if command == "sweep" else []), "--force")
+    args = [command, "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q", "-t", "1"]
+    args += ["seeds=0", "-j", "1"] if command == "sweep" else []
+    with monkeypatch.context() as m:  # a redo that fails keeps the damaged folder as it was
+        m.setattr(coevo.experiment, "run", lambda cfg, **kw: 1 / 0)
+        assert invoke(*args).exit_code == 1
+    assert snapshot(folder) == before and hidden_beside(folder) == []
+    r = invoke(*args)
     assert r.exit_code == 0, r.output
-    assert status(folder) == "complete"
+    said = {"run": f"{folder} is damaged: its manifest.json is unreadable: redoing it",
+            "sweep": "1 runs are damaged: redoing them"}  # fmt: skip
+    assert said[command] in r.stderr
+    assert status(folder) == "complete" and hidden_beside(folder) == []
+
+
+def test_the_advice_for_a_damaged_run_redoes_it_and_nothing_else(tmp_path):
+    """verify and plot say what to do (issue 26); exactly that redoes the damaged run alone."""
+    out = tmp_path / "o"
+    sweep = ["sweep", "case=hand_fixed,hand_learn", "seeds=0-1", *TINY, "--out", str(out), "-q"]
+    sweep += ["-j", "1", "-t", "1"]
+    assert invoke(*sweep).exit_code == 0
+    manifests = sorted(out.rglob("manifest.json"))
+    assert len(manifests) == 4
+    victim = manifests[1].parent
+    (victim / "manifest.json").write_text('{"status": "compl')  # cut short
+    others = {m: m.read_bytes() for m in manifests if m.parent != victim}  # finished, timings
+    r = invoke("verify", str(out))
+    assert r.exit_code == 1 and f"damaged: {victim}: manifest.json is unreadable" in r.stdout
+    assert "damaged runs found: run the same sweep again to redo them" in r.stderr
+    r = invoke("plot", str(out), "--out", str(tmp_path / "fig"))
+    assert r.exit_code == 0, r.output
+    said = "damaged (manifest.json is unreadable): run the same sweep again to redo it"
+    assert f"skipped {victim}: {said}" in r.stderr
+    r = invoke(*sweep)  # the same sweep again
+    assert r.exit_code == 0, r.output
+    assert "1 computed now, 3 complete already" in r.stdout
+    assert status(victim) == "complete" and invoke("verify", str(out)).exit_code == 0
+    assert {m: m.read_bytes() for m in others} == others  # not recomputed
+    # the same size, another byte: only a SHA-256 tells, and the advice says --verify
+    trials = victim / "trials.parquet"
+    data = bytearray(trials.read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    trials.write_bytes(bytes(data))
+    r = invoke("verify", str(out))
+    assert "damaged runs found: run the same sweep again with --verify to redo them" in r.stderr
+    assert "0 computed now" in invoke(*sweep).stdout  # a resume checks the sizes only
+    r = invoke(*sweep, "--verify")
+    assert r.exit_code == 0 and "1 computed now, 3 complete already" in r.stdout
+    assert invoke("verify", str(out)).exit_code == 0
+    assert {m: m.read_bytes() for m in others} == others
 
 
 def test_an_unreadable_config_is_not_overwritten_by_another_config(tmp_path):
