@@ -16,22 +16,23 @@ import pandas as pd
 from coevo.analysis import AnalysisError
 from coevo.analysis.cases import case_colour, case_label, case_rank
 from coevo.analysis.load import Results
+from coevo.analysis.names import (
+    group_key,
+    ignored_keys,
+    is_default,
+    label_order,
+    labels,
+    variant_keys,
+    varying_keys,
+)
 from coevo.analysis.parquet import run_columns
 from coevo.analysis.where import hashable, unknown_key
-from coevo.config import CASES
-from coevo.config.convert import flatten, format_value
+from coevo.config.convert import format_value
 
 # assessed and best_so_far: NaN for a run without ga.assess (docs/method.md §9)
 GEN_COLUMNS = (
     "generation", "fitness_mean", "fitness_best", "p_hard", "p_soft", "assessed", "best_so_far",
 )  # fmt: skip
-_NOT_VARIANT = {"seed", "case", "simulator.name"}  # identity, not variant keys
-_MISSING = object()
-
-
-def group_key(case: str, variant: str) -> str:
-    """A group's key, unique within a task: ``case`` or ``case [variant]``."""
-    return f"{case} [{variant}]" if variant else case
 
 
 @dataclass
@@ -109,8 +110,9 @@ class Group:
 
 def make_groups(results: Results, warnings: list[str]) -> list[Group]:
     """The groups of a tree, in order: task, case (paper order), variant ([`label_order`][]), with
-    their labels and ``same_as`` set. A run whose generations are not 1..G, or whose G differs
-    from its group's first run, is left out with a warning."""
+    their labels (the ``label`` of coevo.load's frame) and ``same_as`` set. A run whose
+    generations are not 1..G, or whose G differs from its group's first run, is left out with a
+    warning."""
     groups = []
     for (task, case, variant), runs in results.runs.groupby(
         ["task", "case", "variant"], sort=False
@@ -139,7 +141,7 @@ def make_groups(results: Results, warnings: list[str]) -> list[Group]:
         values = {c: np.vstack([r[c] for r in rows]) for c in GEN_COLUMNS[1:]}
         chosen = runs.loc[kept].reset_index(drop=True)
         config = results.config(chosen["config_hash"].iloc[0])
-        flat, skip = _variant_keys(config, str(case)), ignored_keys(config)
+        flat, skip = variant_keys(config, str(case)), ignored_keys(config)
         groups.append(
             Group(
                 task=str(task),
@@ -154,51 +156,17 @@ def make_groups(results: Results, warnings: list[str]) -> list[Group]:
                 relevant={k: v for k, v in flat.items() if k not in skip},
             )
         )
-    label_groups(groups)
+    if "label" in results.runs:  # coevo.load's name of the group: the same everywhere
+        for g in groups:
+            g.label = str(g.runs["label"].iloc[0])
+    else:
+        label_groups(groups)
     tasks = tasks_of(groups)
     groups.sort(
         key=lambda g: (tasks.index(g.task), case_rank(g.case), g.case, *label_order(g.label))
     )
     mark_identical(groups)
     return groups
-
-
-def label_order(label: str) -> tuple:
-    """Defaults first, then by the number of keys named, then alphabetically."""
-    return (label not in ("", "defaults"), label.count("="), label)
-
-
-def _variant_keys(config: dict, case: str) -> dict[str, Any]:
-    """The flattened config without identity keys, and without the keys the case sets itself
-    when they have the case's values."""
-    flat = {k: v for k, v in flatten(config).items() if k not in _NOT_VARIANT}
-    kind, mode = CASES.get(case, (None, None))
-    for key, own in (("behaviours.kind", kind), ("structure.mode", mode)):
-        if flat.get(key) == own:
-            flat.pop(key)
-    return flat
-
-
-def ignored_keys(config: dict) -> set[str]:
-    """The keys the run's case cannot use (``coevo.config.effective.ignored``)."""
-    from coevo.config.effective import ignored
-
-    try:
-        return set(ignored(config))
-    except (KeyError, TypeError):  # a config of another shape: every key counts
-        return set()
-
-
-def varying_keys(groups: Sequence[Group], exclude: Sequence[str] = ()) -> list[str]:
-    """The config keys that some ``groups`` use with different values, in config order (a key
-    only counts where the group's case uses it)."""
-    keys = dict.fromkeys(k for g in groups for k in g.relevant)
-    return [
-        k
-        for k in keys
-        if k not in exclude
-        and len({hashable(g.relevant[k]) for g in groups if k in g.relevant}) > 1
-    ]
 
 
 def consistent(a: Group, b: Group) -> bool:
@@ -225,30 +193,8 @@ def case_families(groups: Sequence[Group]) -> list[tuple[Group, list[Group]]]:
     return out
 
 
-def _is_default(group: Group, key: str) -> bool:
-    if group.defaults is None:
-        return False
-    return flatten(group.defaults).get(key, _MISSING) == group.flat.get(key)
-
-
-def labels(groups: Sequence[Group], exclude: Sequence[str] = ()) -> dict[str, str]:
-    """Group key -> label over the keys that vary among ``groups`` (except ``exclude``): each
-    such key not at the case's default, as ``key=value``; ``defaults`` if none is; ``""`` if no
-    key varies."""
-    keys = varying_keys(groups, exclude)
-    out = {}
-    for g in groups:
-        parts = [
-            f"{k}={format_value(g.relevant[k])}"
-            for k in keys
-            if k in g.relevant and not _is_default(g, k)
-        ]
-        out[g.key] = ", ".join(parts) if parts else ("defaults" if keys else "")
-    return out
-
-
 def label_groups(groups: Sequence[Group]) -> None:
-    """Set every group's label, among the groups of its task."""
+    """Set every group's label, among the groups of its task ([`labels`][])."""
     for task in tasks_of(groups):
         mine = [g for g in groups if g.task == task]
         named = labels(mine)
@@ -267,7 +213,7 @@ def common_changes(groups: Sequence[Group]) -> list[str]:
         f"{k}={format_value(mine[0].relevant[k])}"
         for k, mine in users.items()
         if k not in varying
-        and not any(_is_default(g, k) for g in mine)
+        and not any(is_default(g, k) for g in mine)
         and any(g.defaults is not None for g in mine)
     ]
 

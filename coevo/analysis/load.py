@@ -14,6 +14,7 @@ import pandas as pd
 
 from coevo import results as R
 from coevo.analysis.cases import case_rank
+from coevo.analysis.names import group_key, labels_by_task, member
 from coevo.analysis.parquet import final_structures, parquet_rows, read_present
 from coevo.analysis.where import hashable, parse_condition, plain, unknown_key, value_matches
 from coevo.config.case_defaults import defaults_or_none
@@ -71,7 +72,27 @@ def load(root: Path | str) -> Results:
                 path = Path(row["path"])
                 inside = path.parent.name != row["case"] and path.parent.parent.name == row["case"]
                 row["variant"] = path.parent.name if inside else ""
-    return Results(root, _runs_frame(rows, configs), configs, manifests, skipped, defaults)
+    return Results(
+        root, named(_runs_frame(rows, configs), configs, defaults), configs, manifests, skipped,
+        defaults,
+    )  # fmt: skip
+
+
+def named(runs: pd.DataFrame, configs: dict[str, dict], defaults: dict) -> pd.DataFrame:
+    """``runs`` with its ``label`` column (after the identity): each group's one name among the
+    groups of its task in ``runs`` ([`coevo.analysis.names.labels`][]; docs/figures.md, "How
+    runs are grouped")."""
+    runs = runs.drop(columns="label", errors="ignore")
+    first = runs.drop_duplicates(["task", "case", "variant"])
+    columns = ("task", "case", "variant", "config_hash")
+    members = [
+        (t, member(c, v, configs[h], defaults.get((t, c))))
+        for t, c, v, h in first[list(columns)].itertuples(index=False)
+    ]
+    names = labels_by_task(members)
+    keys = zip(runs["task"], runs["case"], runs["variant"], strict=True)
+    runs.insert(len(IDENTITY), "label", [names[(t, group_key(c, v))] for t, c, v in keys])
+    return runs
 
 
 @dataclass(eq=False)
@@ -140,10 +161,10 @@ class Results:
             raise AnalysisError(f"no table {name!r}; tables: {', '.join(R.TABLES)}")
         parts = [
             _read_run_table(Path(row.path) / f"{name}.parquet", row, columns)
-            for row in self.runs[["path", *IDENTITY]].itertuples(index=False)
+            for row in self.runs[["path", *IDENTITY, "label"]].itertuples(index=False)
         ]
         if not parts:
-            return pd.DataFrame(columns=list(IDENTITY))
+            return pd.DataFrame(columns=[*IDENTITY, "label"])
         return pa.concat_tables(parts, promote_options="permissive").to_pandas()
 
     def final_structures(self) -> pd.DataFrame:
@@ -193,7 +214,7 @@ class Results:
         hashes = set(runs["config_hash"])
         return Results(
             self.root,
-            runs,
+            named(runs, self._configs, self._defaults),
             {h: c for h, c in self._configs.items() if h in hashes},
             {h: m for h, m in self._manifests.items() if h in hashes},
             list(self.skipped),
@@ -265,12 +286,13 @@ def _read_run_table(path: Path, run: Any, columns: Sequence[str] | None):
     import pyarrow as pa
 
     table, n = read_present(path, [c for c in columns if c not in IDENTITY] if columns else None)
+    own = [*IDENTITY, "label"]  # the identity, then the group's name
     identity = [
         pa.array(np.full(n, getattr(run, key), np.int64 if key == "seed" else object))
-        for key in IDENTITY
+        for key in own
     ]
-    rest = [c for c in table.column_names if c not in IDENTITY]
-    return pa.table(identity + [table[c] for c in rest], names=[*IDENTITY, *rest])
+    rest = [c for c in table.column_names if c not in own]
+    return pa.table(identity + [table[c] for c in rest], names=[*own, *rest])
 
 
 def skip_reason(path: Path) -> str:

@@ -162,7 +162,7 @@ COMPARISON_COLUMNS = [  # docs/figures.md, comparisons.csv
     *("U", "p_mwu", "p_holm", "a12", "rank_biserial", "t_welch", "p_welch", "hedges_g"),
     *("task", "family", "within", "case_a", "variant_a", "case_b", "variant_b"),
     *("test", "paired", "n_pairs", "W", "p_wilcoxon", "rank_biserial_paired", "p", "note"),
-    "p_floor",
+    *("p_floor", "label_a", "label_b"),
 ]
 
 
@@ -247,6 +247,8 @@ def _pair(a: Group, b: Group) -> dict:
         "variant_a": a.variant,
         "case_b": b.case,
         "variant_b": b.variant,
+        "label_a": a.label,
+        "label_b": b.label,
         "paired": a.seeds == b.seeds,
         "test": "",
         "note": "",

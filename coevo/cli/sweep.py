@@ -160,9 +160,25 @@ def print_plan(planned, states) -> None:
     out.print(", ".join(f"{n} {s}" for s, n in sorted(Counter(states).items())))
 
 
+def group_names(planned) -> dict[tuple[str, str, str], str]:
+    """(task, case, variant) -> the group's name among the sweep's groups of its task: its label,
+    as coevo plot, coevo report and coevo.load name it (docs/figures.md, "How runs are
+    grouped")."""
+    from coevo.analysis.names import group_key, labels_by_task, member
+    from coevo.config.case_defaults import shared
+
+    first = {}
+    for job in planned:
+        first.setdefault((job.task, job.config["case"], job.variant or ""), job)
+    names = labels_by_task(
+        [(t, member(c, v, job.config, shared(c, t))) for (t, c, v), job in first.items()]
+    )
+    return {(t, c, v): names[(t, group_key(c, v))] for t, c, v in first}
+
+
 def print_summary(planned, outcomes, wall: float) -> None:
-    """Per case (and variant): complete runs, failed runs, mean +- std of the final fitness over
-    the complete runs, their summed run time."""
+    """Per task, case and variant (named by [`group_names`][]): complete runs, failed runs,
+    mean +- std of the final fitness over the complete runs, their summed run time."""
     import statistics
 
     from rich.table import Table
@@ -170,13 +186,16 @@ def print_summary(planned, outcomes, wall: float) -> None:
     from coevo.results import MANIFEST, read_json
 
     failed = {o.path for o in outcomes if not o.ok}
-    groups: dict[tuple[str, str], list] = {}
+    groups: dict[tuple[str, str, str], list] = {}
     for job in planned:
-        groups.setdefault((job.config["case"], job.variant or ""), []).append(job)
+        groups.setdefault((job.task, job.config["case"], job.variant or ""), []).append(job)
+    names = group_names(planned)
+    tasks = len({task for task, _, _ in groups}) > 1
     table = Table(title=f"sweep: {len(planned)} runs, {len(outcomes)} run now in {wall:.1f} s")
-    for col in ("case", "variant", "runs", "failed", "final fitness (mean +- std)", "run time"):
+    columns = ("task",) * tasks + ("case", "variant", "runs", "failed")
+    for col in (*columns, "final fitness (mean +- std)", "run time"):
         table.add_column(col, justify="right" if col in ("runs", "failed", "run time") else "left")
-    for (case, variant), members in groups.items():
+    for (task, case, variant), members in groups.items():
         kept = [read_json(j.path / MANIFEST) for j in members if str(j.path) not in failed]
         done = [m for m in kept if m is not None and m.get("status") == "complete"]
         finals = [m["final_fitness_mean"] for m in done]
@@ -185,5 +204,7 @@ def print_summary(planned, outcomes, wall: float) -> None:
         if len(finals) > 1:
             fitness += f" +- {statistics.stdev(finals):.4f}"
         n_failed = len(members) - len(kept)
-        table.add_row(case, variant, str(len(finals)), str(n_failed), fitness, f"{seconds:.1f} s")
+        name = names[(task, case, variant)]
+        row = (task,) * tasks + (case, name, str(len(finals)), str(n_failed))
+        table.add_row(*row, fitness, f"{seconds:.1f} s")
     out.print(table)

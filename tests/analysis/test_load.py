@@ -78,7 +78,7 @@ def test_config_hash_joins_tables_to_runs(results) -> None:
     traj = results.trajectory
     assert len(traj) == 9 * 15 and "controlling" in traj.columns
     small = results.table("trials", columns=["generation", "structure_r0"])
-    assert list(small.columns) == [*IDENTITY, "generation", "structure_r0"]
+    assert list(small.columns) == [*IDENTITY, "label", "generation", "structure_r0"]
 
 
 def test_the_runs_frame_names_every_tables_identity(tmp_path: Path) -> None:
