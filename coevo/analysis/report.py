@@ -36,8 +36,7 @@ CAPTIONS = {
     ),
     "fig4_trajectory": (
         "Fig. 4. One episode of a final champion (the best trial of the last generation), "
-        "replayed with its learned structures frozen: heights, tilt, and the behaviour in control "
-        "of each robot at each step."
+        "replayed with its learned structures frozen{drawn}"
     ),
     "structures": (
         "Learned structures: the share of the final generation's robots (all robots of all trials, "
@@ -165,6 +164,26 @@ def group_info(g: Group, analysis: Analysis) -> dict:
 # --------------------------------------------------------------------------- the page
 
 
+def figure_caption(task: str) -> str:
+    """What a task's trajectory figure shows: the first paragraph of its function's docstring
+    (``Presentation.figure``; docs/adding-a-task.md), read from the source without importing
+    it; ``""`` when there is none."""
+    import ast
+    import importlib.util
+
+    from coevo import tasks
+
+    try:
+        module, _, name = (tasks.get(task).presentation.figure or "").partition(":")
+        spec = importlib.util.find_spec(module) if module else None
+        tree = ast.parse(Path(spec.origin).read_text()) if spec and spec.origin else ast.parse("")
+    except Exception:  # a task not installed, a source that cannot be read
+        return ""
+    found = [n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef) and n.name == name]
+    doc = ast.get_docstring(found[0]) if found else None
+    return " ".join((doc or "").split("\n\n")[0].split())
+
+
 def page(analysis: Analysis) -> Callable[[Sequence[tuple[str, str, bytes]]], str]:
     """Everything of the page but its figures (Jinja2 imported, the template compiled, the
     tables made; what [`write_report`][] does while the figures are drawn), and the function
@@ -178,7 +197,7 @@ def page(analysis: Analysis) -> Callable[[Sequence[tuple[str, str, bytes]]], str
     )
     template = env.from_string((files("coevo.analysis") / "templates" / TEMPLATE).read_text())
     by = _BY.get(analysis.by, f"one panel per value of {analysis.by}")
-    captions = {kind: text.format(by=by) for kind, text in CAPTIONS.items()}
+    captions = {kind: text.replace("{by}", by) for kind, text in CAPTIONS.items()}
     tasks = [
         {
             "name": task,
@@ -222,12 +241,17 @@ def page(analysis: Analysis) -> Callable[[Sequence[tuple[str, str, bytes]]], str
         "commands": commands(analysis),
     }
 
+    def caption(stem: str, task: str) -> str:
+        text = next((c for k, c in captions.items() if stem.startswith(k)), "")
+        drawn = figure_caption(task)
+        return text.replace("{drawn}", f": {drawn[0].lower()}{drawn[1:]}" if drawn else ".")
+
     def with_figures(pngs: Sequence[tuple[str, str, bytes]]) -> str:
         images = [
             {
                 "id": stem,
                 "task": task,
-                "caption": next((c for k, c in captions.items() if stem.startswith(k)), ""),
+                "caption": caption(stem, task),
                 "src": "data:image/png;base64," + base64.b64encode(data).decode("ascii"),
             }
             for stem, task, data in pngs

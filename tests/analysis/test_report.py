@@ -262,3 +262,26 @@ def test_a_real_browser_lays_the_page_out(page: str, tmp_path: Path) -> None:
     assert image.shape[:2] == (3000, 1400)
     dark = (image[..., :3].mean(axis=2) < 0.5).mean()
     assert 0.005 < dark < 0.5  # text and figures on a white page
+
+
+def test_the_trajectory_caption_is_the_tasks_own(tmp_path: Path) -> None:
+    """Fig. 4's caption says what the task's figure draws (its docstring's first paragraph):
+    heights and tilt for lifting, paths and the distance to the goal for navigation."""
+    from conftest import TINY
+    from typer.testing import CliRunner
+
+    from coevo.cli import app
+
+    said = {}
+    for task in ("lifting", "navigation"):
+        out, html = tmp_path / task, tmp_path / f"{task}.html"
+        args = ["run", f"simulator={task}", "case=hand_learn", *TINY, "--out", str(out), "-q"]
+        assert CliRunner().invoke(app, [*args, "-t", "1"]).exit_code == 0
+        assert CliRunner().invoke(app, ["report", str(out), "-o", str(html)]).exit_code == 0
+        found = re.findall(
+            r"<strong>fig4_trajectory</strong>\. ([^<]*)</figcaption>", html.read_text()
+        )
+        (said[task],) = found
+    assert "tilt" in said["lifting"] and "distance to the goal" not in said["lifting"]
+    assert "distance to the goal" in said["navigation"] and "tilt" not in said["navigation"]
+    assert said["navigation"].startswith("Fig. 4. One episode of a final champion")

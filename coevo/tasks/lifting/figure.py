@@ -31,10 +31,14 @@ def trajectory_arrays(frame: pd.DataFrame) -> tuple[np.ndarray, ...]:
 def trajectory_figure(
     frame: pd.DataFrame, config: dict, structures: list[list[str]] | None, title: str
 ) -> Figure:
-    """Fig. 4: one episode of a champion (``frame``: its ``trajectory.parquet``): each robot's
+    """Each robot's height with the goal height, the object's tilt with tau0, and the behaviour
+    in control of each robot at each step, its learned structure at its right.
+
+    Fig. 4: one episode of a champion (``frame``: its ``trajectory.parquet``): each robot's
     height with ``simulator.z_goal`` (gids ``z:<robot>``, ``z_goal``), the tilt with ``tau0``
     (``tilt``, ``tau0``), a strip a robot coloured by its controlling behaviour (``controlling``,
-    codes in hand order, ``n``: none) and each robot's ``structures`` at its right (same gid)."""
+    codes in hand order, ``n``: none) and each robot's ``structures`` at its right (same gid).
+    The first paragraph is the figure's caption in ``coevo report``."""
     from matplotlib.colors import BoundaryNorm, ListedColormap
     from matplotlib.patches import Patch
 

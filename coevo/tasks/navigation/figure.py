@@ -36,7 +36,12 @@ def layout(config: dict):
 def trajectory_figure(
     frame: pd.DataFrame, config: dict, structures: list[list[str]] | None, title: str
 ) -> Figure:
-    """The figure of one episode (``frame``: the run's trajectory.parquet)."""
+    """One panel per robot: the arena, the goal (star), the start (a triangle along the heading)
+    and the path, each move coloured by the behaviour in control; below, each robot's distance
+    to the goal over the steps.
+
+    The figure of one episode (``frame``: the run's trajectory.parquet); the first paragraph is
+    its caption in ``coevo report``."""
     robots = sorted(frame["robot"].unique())
     fig = Figure(figsize=(4.0 * len(robots), 6.2), layout="constrained")
     grid_spec = fig.add_gridspec(2, len(robots), height_ratios=[3.2, 1.0])
