@@ -173,14 +173,22 @@ def family_lines(summary: pd.DataFrame, comparisons: pd.DataFrame, task: str) ->
             r = pairs[(prev, k)]
             if r.note and not r.test:
                 relation, p = "?", " (1 run: no test)" if "one run" in r.note else ""
+                p = " (equal at every seed: no test)" if r.note.startswith("equal") else p
             else:
                 relation = ">" if r.p_holm < ALPHA else "~"
                 floor = getattr(r, "p_floor", math.nan)
                 low = f", floor {_p(floor)}" if floor >= ALPHA else ""
-                p = f" (p {_p(r.p_holm)}{low})"
+                p = f" (p {_p(r.p_holm)}{low}{_pairs_used(r)})"
             text += f" {relation} {name(k)} {rows[k].final_mean:.3f}{p}"
         lines.append(f"{_head(summary, task, family, within)}: {text}")
     return lines
+
+
+def _pairs_used(r) -> str:
+    """``, 7 of 10 pairs``: a paired test that dropped tied seeds says how many pairs it used."""
+    if r.test != "wilcoxon" or int(r.n_pairs) >= int(r.n_a):
+        return ""
+    return f", {int(r.n_pairs)} of {int(r.n_a)} pairs"
 
 
 def _head(summary: pd.DataFrame, task: str, family: str, within: str) -> str:
@@ -200,8 +208,19 @@ def legend(summary: pd.DataFrame, comparisons: pd.DataFrame, task: str) -> list[
     lines = []
     if c["note"].str.startswith("one run").any():
         lines.append("'?': a group of a single run: no spread, so no test (run two seeds or more)")
+    if c["note"].str.startswith("equal").any():
+        lines.append(
+            "'?': equal at every seed: the paired test drops equal seeds and has none left, so no "
+            "test (and no difference)"
+        )
     if c["note"].str.startswith("same numbers").any():
         lines.append("'=': the same numbers seed by seed (one experiment twice): no test")
+    tied = (c["test"] == "wilcoxon") & (c["n_pairs"] < c["n_a"])
+    if tied.any():
+        lines.append(
+            "'k of n pairs': the paired Wilcoxon test drops the seeds at which both groups end "
+            "equal (ties) and ranks the other k"
+        )
     stuck = c[c["p_floor"] >= ALPHA] if "p_floor" in c else c.iloc[:0]
     if stuck.empty:
         return lines

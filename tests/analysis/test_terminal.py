@@ -110,3 +110,32 @@ def test_warnings_one_line_each_at_most_ten(report) -> None:
     assert lines[:10] == [f"warning: skipped /r/{i}: failed" for i in range(10)]
     assert lines[10:] == ["warning: ... and 2 more"]
     assert "warning" not in out.export_text()
+
+
+def test_a_paired_test_says_how_many_pairs_it_used(tmp_path: Path) -> None:
+    """Seeds at which both groups end equal are dropped by the Wilcoxon test: the line says
+    ``2 of 3 pairs`` and the legend says why (comparisons.csv has ``n_pairs`` too)."""
+    root = tmp_path / "results"
+    for seed in (0, 1, 2):
+        make_run(root, "hand_fixed", seed)
+        make_run(root, "hand_fixed", seed, {"simulator.dt": 0.01}, shift=0.1 if seed < 2 else 0)
+    report = make_figures(root, out=tmp_path / "figures", dpi=30)
+    summary, comparisons = report.analysis.summary, report.analysis.comparisons
+    assert family_lines(summary, comparisons, "lifting") == [
+        "variants of 4) hand_fixed: (b) 1.067 ~ (a) 1.000 (p 0.500, floor 0.500, 2 of 3 pairs)"
+    ]
+    assert comparisons["n_pairs"].tolist() == [2]
+    assert (
+        "'k of n pairs': the paired Wilcoxon test drops the seeds at which both groups end equal "
+        "(ties) and ranks the other k"
+    ) in legend(summary, comparisons, "lifting")
+
+
+def test_every_question_mark_has_its_legend(report) -> None:
+    """'?' stands for a pair with no test: one run, or equal at every seed; each gets a line."""
+    summary, comparisons = report.analysis.summary, report.analysis.comparisons.copy()
+    row = comparisons.index[comparisons["family"] == "variants"][0]
+    comparisons.loc[row, ["test", "note"]] = ["", "equal at every seed: no test"]
+    lines = family_lines(summary, comparisons, "lifting")
+    assert any(" ? " in line and "(equal at every seed: no test)" in line for line in lines)
+    assert legend(summary, comparisons, "lifting")[0].startswith("'?': equal at every seed")
