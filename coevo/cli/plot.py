@@ -40,9 +40,9 @@ REPORT_HELP = (
 )
 OUT_HELP = "Figures folder (default DIR/figures; beside a single run folder: <DIR>-figures)."
 DIGEST_HELP = "Only runs made by this code digest (--where code_digest=)."
-Root = Annotated[
-    Path, typer.Argument(metavar="DIR", help="A results folder (any tree of run folders).")
-]
+ROOT_HELP = "A results folder (any tree of run folders); run and sweep write to outputs/."
+Root = Annotated[Path, typer.Argument(metavar="DIR", help=ROOT_HELP)]
+OUTPUTS = Path("outputs")  # where coevo run and coevo sweep write by default
 Where = Annotated[
     list[str] | None, typer.Option("--where", "-w", metavar="KEY=VALUE", help=WHERE_HELP)
 ]
@@ -53,7 +53,7 @@ Run = Annotated[
 
 
 def plot(
-    root: Root,
+    root: Root = OUTPUTS,
     where: Where = None,
     by: By = "variant",
     out_dir: Annotated[Path | None, typer.Option("--out", "-o", help=OUT_HELP)] = None,
@@ -76,7 +76,7 @@ def plot(
 
 
 def report(
-    root: Root,
+    root: Root = OUTPUTS,
     out_file: Annotated[
         Path | None, typer.Option("--out", "-o", help="The HTML file (default DIR/report.html).")
     ] = None,

@@ -17,7 +17,12 @@ HELP = (
 )
 
 
-def command(root: Annotated[Path, typer.Argument(metavar="DIR", help="A results folder.")]) -> None:
+ROOT_HELP = "A results folder; run and sweep write to outputs/."
+
+
+def command(
+    root: Annotated[Path, typer.Argument(metavar="DIR", help=ROOT_HELP)] = Path("outputs"),
+) -> None:
     from coevo.results import find_runs
     from coevo.results.check import mislabelled
 

@@ -11,6 +11,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
+from conftest import TINY
 from typer.testing import CliRunner
 
 from coevo.cli import app
@@ -169,7 +170,7 @@ def test_unwritable_out_is_refused(tmp_path):
         (["run", "--bogus"], "No such option: --bogus"),
         (["sweep", "--jobs", "x"], "Invalid value for '--jobs'"),
         (["nocommand"], "No such command 'nocommand'"),
-        (["plot"], "Missing argument 'DIR'"),
+        (["plot"], "outputs does not exist"),  # DIR defaults to outputs/, as run's --out
         (["sweep", "seeds=range(0,3,0)"], "range() arg 3 must not be zero"),
         (["sweep", "seeds=0", "--backend", "dask", "--scheduler", "garbage"], "cannot reach"),
     ],
@@ -182,11 +183,24 @@ def test_real_process_bad_input_is_one_line_without_traceback(tmp_path, args, me
         else [sys.executable, "-m", "coevo.cli", *args],
         capture_output=True,
         text=True,
+        cwd=tmp_path,
     )
     assert done.returncode == 2, done.stderr
     assert "Traceback" not in done.stderr and message in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1, done.stderr
     assert not out.exists()
+
+
+def test_plot_report_and_verify_read_outputs_by_default(tmp_path, monkeypatch):
+    """run and sweep write to outputs/ by default; plot, report and verify read it by default."""
+    monkeypatch.chdir(tmp_path)
+    assert invoke("run", "case=hand_fixed", *TINY, "-q").exit_code == 0
+    r = invoke("plot")
+    assert r.exit_code == 0, r.output
+    assert "1 runs used" in r.stdout and (tmp_path / "outputs" / "figures").is_dir()
+    assert invoke("verify").exit_code == 0
+    r = invoke("report")
+    assert r.exit_code == 0 and (tmp_path / "outputs" / "report.html").is_file()
 
 
 def test_plot_after_a_real_sweep_writes_every_figure(tmp_path, small_overrides):
