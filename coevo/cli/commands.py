@@ -82,7 +82,8 @@ def main(args: list[str] | None = None) -> int:
             return 0
         ctx = getattr(exc, "ctx", None)
         hint = f" (see {ctx.command_path} --help)" if ctx is not None else ""
-        err.print(f"[bold red]error:[/] {escape(exc.format_message())}{hint}")
+        message = override_hint(exc, sys.argv[1:] if args is None else args)
+        err.print(f"[bold red]error:[/] {escape(message or exc.format_message())}{hint}")
         return getattr(exc, "exit_code", 2)
     except (KeyboardInterrupt, typer.Abort):
         err.print("[bold red]interrupted[/]")
@@ -92,6 +93,27 @@ def main(args: list[str] | None = None) -> int:
             print(f"error: cannot go on: {exc.strerror or exc}", file=sys.stderr, flush=True)
         return 1
     return code if isinstance(code, int) else 0
+
+
+def override_hint(exc: Exception, argv: list[str]) -> str | None:
+    """``--seeds 0-4``, an override typed as an option: the override to type instead
+    (``seeds=0-4``), rather than click's nearest option; None for any other error."""
+    name = str(getattr(exc, "option_name", "") or "")
+    if type(exc).__name__ != "NoSuchOption" or not name.startswith("--"):
+        return None
+    from coevo.config.convert import to_dict
+    from coevo.config.schema import Config
+
+    key = name[2:]
+    if key.split(".")[0] not in {*to_dict(Config()), "seeds"}:
+        return None
+    value = "VALUE"
+    for i, word in enumerate(argv):
+        if word == name and i + 1 < len(argv) and not argv[i + 1].startswith("--"):
+            value = argv[i + 1]
+        elif word.startswith(f"{name}="):
+            value = word[len(name) + 1 :]
+    return f"{name} is not an option; a config key is set as an override: {key}={value}"
 
 
 def entry() -> None:

@@ -171,6 +171,8 @@ def test_unwritable_out_is_refused(tmp_path):
         (["sweep", "--jobs", "x"], "Invalid value for '--jobs'"),
         (["nocommand"], "No such command 'nocommand'"),
         (["plot"], "outputs does not exist"),  # DIR defaults to outputs/, as run's --out
+        (["sweep", "--seeds", "0-4"], "set as an override: seeds=0-4 (see "),
+        (["run", "--ga.generations=3"], "set as an override: ga.generations=3"),
         (["sweep", "seeds=range(0,3,0)"], "range() arg 3 must not be zero"),
         (["sweep", "seeds=0", "--backend", "dask", "--scheduler", "garbage"], "cannot reach"),
     ],
@@ -189,6 +191,17 @@ def test_real_process_bad_input_is_one_line_without_traceback(tmp_path, args, me
     assert "Traceback" not in done.stderr and message in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1, done.stderr
     assert not out.exists()
+
+
+def test_an_override_typed_as_an_option_is_told_how_to_type_it(capsys):
+    """Not click's nearest option (--threads for --seeds): the override itself."""
+    from coevo.cli import main
+
+    assert main(["sweep", "--seeds", "0-4", "--dry-run"]) == 2
+    said = capsys.readouterr().err
+    assert "seeds=0-4" in said and "--threads" not in said
+    assert main(["run", "--bogus"]) == 2  # not a config key: click's message
+    assert "No such option: --bogus" in capsys.readouterr().err
 
 
 def test_plot_report_and_verify_read_outputs_by_default(tmp_path, monkeypatch):
