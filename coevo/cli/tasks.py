@@ -45,9 +45,14 @@ def command(
         row = [task.name, str(task.robots), ", ".join(task.behaviours),
                str(math.factorial(task.n)), task.params.__module__, task.description]  # fmt: skip
         if check:
+            from coevo.cli.common import note
             from coevo.tasks.check import check_task
 
-            problems[task.name] = check_task(task)
+            note(
+                f"checking {task.name}: its description and modules, then its kernel against its "
+                "plain reference in the four cases (the kernel is compiled first if it is not yet)"
+            )
+            problems[task.name] = check_task(task, announce=note)
             row.append("[red]failed[/]" if problems[task.name] else "[green]ok[/]")
         table.add_row(*row)
     out.print(table)

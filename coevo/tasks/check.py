@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import importlib
 import inspect
+from collections.abc import Callable
 
 import numpy as np
 
@@ -52,8 +53,15 @@ def difference(name: str, fast: np.ndarray, slow: np.ndarray, case: str) -> str:
     )
 
 
-def check_task(task: Task, trials: int = 3, episodes: int = 3, seed: int = 0) -> list[str]:
-    """Everything wrong with ``task`` (an empty list when nothing)."""
+def check_task(
+    task: Task,
+    trials: int = 3,
+    episodes: int = 3,
+    seed: int = 0,
+    announce: Callable[[str], None] | None = None,
+) -> list[str]:
+    """Everything wrong with ``task`` (an empty list when nothing); ``announce(line)`` when its
+    kernel is compiled ([`coevo.lifetime.prepare`][], as a run does)."""
     problems = conformance(task)
     if problems:
         return problems
@@ -65,15 +73,20 @@ def check_task(task: Task, trials: int = 3, episodes: int = 3, seed: int = 0) ->
     problems += protocol_problems(kernel, KernelModule, "kernel")
     if reference_module is not None:
         problems += protocol_problems(reference_module, ReferenceModule, "reference")
-    return problems or _run_checks(task, trials, episodes, seed)
+    return problems or _run_checks(task, trials, episodes, seed, announce)
 
 
-def _run_checks(task: Task, trials: int, episodes: int, seed: int):
+def _run_checks(task: Task, trials: int, episodes: int, seed: int, announce=None):
     from coevo import reference
     from coevo.agent.behaviours import greedy_activity, percept_masks, stack_activity
     from coevo.agent.structure import alpha_schedule, permutations, structure_index
-    from coevo.lifetime import draw_lifetimes, evaluate, replay
+    from coevo.lifetime import draw_lifetimes, evaluate, prepare, replay
     from coevo.streams import generation_streams
+
+    try:  # compiled (or loaded) once, as a run does, and said so
+        prepare(task, announce)
+    except Exception as exc:
+        return [f"the kernel fails to compile: {type(exc).__name__}: {exc}"]
 
     sim = task.params()
     rng = generation_streams(seed, 1)

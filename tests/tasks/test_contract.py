@@ -50,6 +50,18 @@ def test_builtin_tasks_conform(name):
     assert check_task(tasks.get(name)) == []
 
 
+def test_tasks_check_says_what_it_is_doing():
+    """``coevo tasks NAME --check`` may compile a kernel: it says what it checks first."""
+    from typer.testing import CliRunner
+
+    from coevo.cli import app
+
+    r = CliRunner().invoke(app, ["tasks", "navigation", "--check"])
+    assert r.exit_code == 0, r.output
+    first = r.stderr.splitlines()[0]
+    assert first.startswith("checking navigation: its description and modules, then its kernel")
+
+
 def test_the_entry_point_task_is_found_and_conforms(corridor):
     assert "corridor" in tasks.names()
     task = tasks.get("corridor")
