@@ -258,15 +258,17 @@ def prepare(task: Task, announce: Callable[[str], None] | None = None) -> float:
         return 0.0
     compiled = kernel.is_compiled(task)
     if announce is not None and not compiled:
+        last = kernel.last_compile(task)  # measured, not promised (docs/commands.md)
+        took = "" if last is None else f"; it took {last:.{1 if last < 10 else 0}f} s last time"
         announce(
-            f"compiling the {task.name} kernel (first use, about a minute; later runs load it "
-            "from coevo's cache)"
+            f"compiling the {task.name} kernel once (first use of this code here{took}; later "
+            "runs load it from coevo's cache)"
         )
     with _compile_lock(kernel.folder() / f"{name}.lock"):
         kernel.module_for(task)
         _warm(task)
         if not compiled:
-            kernel.mark_compiled(task)
+            kernel.mark_compiled(task, time.perf_counter() - started)
     _prepared.add(name)
     return time.perf_counter() - started
 

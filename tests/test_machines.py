@@ -65,7 +65,7 @@ def sweep(env: dict[str, str], out: Path, seeds: str) -> tuple[subprocess.Comple
 @x86_64
 def test_a_first_sweep_compiles_once_says_so_and_times_runs_without_it(fresh, tmp_path):
     first, first_wall = sweep(fresh, tmp_path, "0-1")
-    said = (first.stdout + first.stderr).count("compiling the lifting kernel (first use")
+    said = (first.stdout + first.stderr).count("compiling the lifting kernel once (first use")
     assert said == 1, first.stdout + first.stderr
     seconds = [
         json.loads(m.read_text())["timings"]["seconds"] for m in tmp_path.rglob("manifest.json")

@@ -102,9 +102,19 @@ def is_compiled(task) -> bool:
     return cache.read(folder() / f"{name_of(task)}.ready") == _stamp()
 
 
-def mark_compiled(task) -> None:
-    """Record that ``task``'s kernel is compiled (after a first use)."""
+def mark_compiled(task, seconds: float | None = None) -> None:
+    """Record that ``task``'s kernel is compiled (after a first use), and the ``seconds`` that
+    took ([`last_compile`][])."""
     cache.write(folder() / f"{name_of(task)}.ready", _stamp())
+    if seconds is not None:
+        cache.write(folder() / f"{task.name}.compile-seconds.json", round(seconds, 3))
+
+
+def last_compile(task) -> float | None:
+    """The seconds the last first use of a kernel of ``task`` took here (any version of its
+    sources), or None when none was recorded."""
+    value = cache.read(folder() / f"{task.name}.compile-seconds.json")
+    return float(value) if isinstance(value, int | float) else None
 
 
 def _write_once(path: Path, source: str) -> None:

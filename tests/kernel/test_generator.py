@@ -101,3 +101,29 @@ def test_the_same_sources_give_the_same_kernel_written_once(sandbox, monkeypatch
     monkeypatch.setattr(generator, "_modules", {})
     assert generator.module_for(lifting).__file__ == str(path)
     assert path.stat().st_mtime_ns == stamp  # never rewritten: numba keys its cache on the stamp
+
+
+def test_the_compile_line_promises_no_time_and_says_the_last_one(tmp_path, monkeypatch):
+    """First use: the line says the kernel compiles once, with the measured time of the last
+    compile here when one was recorded, never a guess (issue 26)."""
+    from coevo import kernel, lifetime, tasks
+
+    task = tasks.get("lifting")
+    lifetime.prepare(task)  # loaded in this process: what follows compiles nothing
+    monkeypatch.setenv("COEVO_CACHE_DIR", str(tmp_path))  # a cache with no record
+    monkeypatch.setattr(kernel, "is_compiled", lambda task: False)
+    lines: list[str] = []
+    for _ in range(2):
+        monkeypatch.setattr(lifetime, "_prepared", set())
+        lifetime.prepare(task, lines.append)
+    assert lines[0] == (
+        "compiling the lifting kernel once (first use of this code here; later runs load it "
+        "from coevo's cache)"
+    )
+    took = kernel.last_compile(task)
+    assert took is not None and f"; it took {took:.1f} s last time;" in lines[1]
+    kernel.mark_compiled(task, 48.25)
+    assert kernel.last_compile(task) == 48.25
+    monkeypatch.setattr(lifetime, "_prepared", set())
+    lifetime.prepare(task, lines.append)
+    assert "; it took 48 s last time;" in lines[2]
