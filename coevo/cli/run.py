@@ -84,6 +84,24 @@ def command(
     summary(job, done.manifest)
 
 
+class Throughput:
+    """The progress bar's robot-steps/s: the robot-steps so far over the wall time since the
+    run's clock started, the quantity of the summary (docs/commands.md). That clock starts after
+    the kernel is compiled or loaded: here at the first generation less its own ``seconds``, so
+    neither a compile nor the kernel's load counts (they made the bar 4x slower than the
+    summary for a short run)."""
+
+    def __init__(self) -> None:
+        self.steps, self.started = 0.0, None
+
+    def add(self, row: dict, now: float) -> float:
+        """The rate, in M robot-steps/s, once the generation ``row`` is done at time ``now``."""
+        if self.started is None:
+            self.started = now - row["seconds"]
+        self.steps += row["robot_steps_per_s"] * row["seconds"]  # this generation's robot-steps
+        return self.steps / max(now - self.started, 1e-9) / 1e6
+
+
 def work(job, force: bool, threads: int, quiet: bool):
     """[`coevo.job.execute`][] under the progress bar; Ctrl-C stops it, even in numba's compiler."""
     from coevo.job import execute
@@ -91,21 +109,18 @@ def work(job, force: bool, threads: int, quiet: bool):
     with interruptible() as hit, progress(quiet, "mean {task.fields[mean]:+.3f}  best "
                                           "{task.fields[best]:+.3f}  {task.fields[sps]:.1f} M "
                                           "robot-steps/s") as bar:  # fmt: skip
-        task, started, steps = None, 0.0, 0.0
+        task, rate = None, Throughput()
 
         def on_state(state: str) -> None:
-            nonlocal task, started
+            nonlocal task
             announce(job, state)
             name = f"{job.config['case']} seed={job.config['seed']}"
             task = bar.add_task(name, total=job.config["ga"]["generations"], mean=0, best=0, sps=0)
-            started = time.perf_counter()
 
         def on_generation(row: dict) -> None:
-            nonlocal steps
             if hit:  # an interrupt numba's compiler swallowed: stop here
                 raise KeyboardInterrupt
-            steps += row["robot_steps_per_s"] * row["seconds"]  # this generation's robot-steps
-            sps = steps / max(time.perf_counter() - started, 1e-9) / 1e6
+            sps = rate.add(row, time.perf_counter())
             bar.update(task, advance=1, mean=row["fitness_mean"], best=row["fitness_best"], sps=sps)
 
         return execute(job, force=force, threads=threads or None, on_generation=on_generation,

@@ -240,3 +240,14 @@ def test_plot_bad_folder_exits_2(tmp_path, make):
     r = invoke("plot", str(root))
     assert r.exit_code == 2 and len(r.stderr.strip().splitlines()) == 1
     assert not (root / "figures").exists()
+
+
+def test_the_progress_bar_counts_the_summary_s_throughput():
+    """robot-steps so far over the wall time since the run's clock started: the kernel's compile
+    (30 s here) before the first generation does not count, the time between generations does."""
+    from coevo.cli.run import Throughput
+
+    rate = Throughput()
+    row = {"seconds": 1.0, "robot_steps_per_s": 10e6}
+    assert rate.add(row, now=31.0) == 10.0  # started at 30: compiled from 0 to 30
+    assert rate.add(row, now=32.5) == 20e6 / 2.5 / 1e6  # 0.5 s between the two generations
