@@ -9,6 +9,7 @@ import json
 import os
 import shutil
 import tempfile
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -52,21 +53,23 @@ def write(path: Path, value: Any) -> None:
         os.replace(tmp, path)
 
 
-def size() -> tuple[int, int]:
-    """(files, bytes) in the cache folder."""
+def size(places: Sequence[Path] | None = None) -> tuple[int, int]:
+    """(files, bytes) in the cache folder, or in ``places``."""
     files = total = 0
-    for dirpath, _, names in os.walk(root()):
-        for name in names:
-            with contextlib.suppress(OSError):  # gone meanwhile
-                total += os.path.getsize(os.path.join(dirpath, name))
-                files += 1
+    for place in [root()] if places is None else places:
+        for dirpath, _, names in os.walk(place):
+            for name in names:
+                with contextlib.suppress(OSError):  # gone meanwhile
+                    total += os.path.getsize(os.path.join(dirpath, name))
+                    files += 1
     return files, total
 
 
-def clear() -> Path:
-    """Remove everything in the cache folder; returns it."""
+def clear(places: Sequence[Path] = ()) -> Path:
+    """Remove everything in the cache folder, and the folders ``places``; returns the cache
+    folder."""
     folder = root()
-    for entry in folder.iterdir():
+    for entry in [*folder.iterdir(), *places]:
         if entry.is_dir() and not entry.is_symlink():
             shutil.rmtree(entry, ignore_errors=True)
         else:

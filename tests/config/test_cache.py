@@ -87,3 +87,32 @@ def test_a_task_package_is_part_of_the_key(tmp_path, monkeypatch):
     identity.installation_digest.cache_clear()
     assert identity.installation_digest() != before
     identity.installation_digest.cache_clear()
+
+
+def test_coevo_cache_counts_and_clears_coevo_s_code_in_numba_cache_dir(tmp_path, monkeypatch):
+    """NUMBA_CACHE_DIR elsewhere: coevo cache counts, and clear removes, the folders numba keeps
+    for coevo's sources there, and nothing else of that folder."""
+    from numba.core.caching import UserProvidedCacheLocator
+    from typer.testing import CliRunner
+
+    import coevo.evolution.pools
+    from coevo.cli import app
+
+    numba_dir = tmp_path / "numba"
+    monkeypatch.setenv("COEVO_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(numba_dir))
+    ours = numba_dir / UserProvidedCacheLocator.get_suitable_cache_subpath(
+        coevo.evolution.pools.__file__
+    )
+    theirs = numba_dir / "theirs_0123"
+    for folder in (ours, theirs):
+        folder.mkdir(parents=True)
+        (folder / "pools.breed-10.py311.1.nbc").write_bytes(bytes(2**20))
+    r = CliRunner().invoke(app, ["cache"])
+    assert r.exit_code == 0, r.output
+    assert (
+        f"(of which 1 files, 1.0 MiB of compiled code in NUMBA_CACHE_DIR={numba_dir})" in r.stdout
+    )
+    r = CliRunner().invoke(app, ["cache", "clear"])
+    assert r.exit_code == 0 and "1.0 MiB" in r.stdout
+    assert not ours.exists() and theirs.is_dir()
