@@ -8,6 +8,8 @@ exclude_docs: |
   figures/**/*.svg
 hooks:
   - docs/hooks.py
+extra_css:
+  - stylesheets/extra.css
 theme:
   name: material
   features:

@@ -92,3 +92,20 @@ def test_the_headline_numbers_are_the_held_out_table():
                 f"{float(row['mean_b']):.3f}, p = {float(row['p_wilcoxon']):.2f}")  # fmt: skip
         assert text in readme, text
         assert float(row["p_wilcoxon"]) > 0.05  # "no difference shown" is what the row says
+
+
+def test_the_site_lets_wide_tables_and_code_blocks_scroll():
+    """docs/stylesheets/extra.css, listed in mkdocs.yml, gives tables and code blocks their own
+    horizontal scroll (mkdocs-material otherwise squeezes or cuts wide ones)."""
+    import yaml
+
+    config = yaml.safe_load((ROOT / "mkdocs.yml").read_text())
+    (css,) = config["extra_css"]
+    text = (ROOT / "docs" / css).read_text()
+    rules = dict(
+        re.findall(r"([^{}/]+?)\s*\{([^{}]*)\}", re.sub(r"/\*.*?\*/", "", text, flags=re.S))
+    )
+    rules = {" ".join(k.split()): v for k, v in rules.items()}
+    assert "overflow-x: auto" in rules[".md-typeset__scrollwrap, .md-typeset table:not([class])"]
+    assert "overflow-x: auto" in rules[".md-typeset pre > code"]
+    assert "word-break: normal" in rules[".md-typeset table:not([class]) code"]
