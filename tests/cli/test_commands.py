@@ -11,6 +11,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
+from conftest import TINY
 from typer.testing import CliRunner
 
 from coevo.cli import app
@@ -172,7 +173,9 @@ def test_unwritable_out_is_refused(tmp_path):
         (["run", "--bogus"], "No such option: --bogus"),
         (["sweep", "--jobs", "x"], "Invalid value for '--jobs'"),
         (["nocommand"], "No such command 'nocommand'"),
-        (["plot"], "Missing argument 'DIR'"),
+        (["plot"], "outputs does not exist"),  # DIR defaults to outputs/, as run's --out
+        (["sweep", "--seeds", "0-4"], "set as an override: seeds=0-4 (see "),
+        (["run", "--ga.generations=3"], "set as an override: ga.generations=3"),
         (["sweep", "seeds=range(0,3,0)"], "range() arg 3 must not be zero"),
         (["sweep", "seeds=0", "--backend", "dask", "--scheduler", "garbage"], "cannot reach"),
     ],
@@ -185,11 +188,35 @@ def test_real_process_bad_input_is_one_line_without_traceback(tmp_path, args, me
         else [sys.executable, "-m", "coevo.cli", *args],
         capture_output=True,
         text=True,
+        cwd=tmp_path,
     )
     assert done.returncode == 2, done.stderr
     assert "Traceback" not in done.stderr and message in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1, done.stderr
     assert not out.exists()
+
+
+def test_an_override_typed_as_an_option_is_told_how_to_type_it(capsys):
+    """Not click's nearest option (--threads for --seeds): the override itself."""
+    from coevo.cli import main
+
+    assert main(["sweep", "--seeds", "0-4", "--dry-run"]) == 2
+    said = capsys.readouterr().err
+    assert "seeds=0-4" in said and "--threads" not in said
+    assert main(["run", "--bogus"]) == 2  # not a config key: click's message
+    assert "No such option: --bogus" in capsys.readouterr().err
+
+
+def test_plot_report_and_verify_read_outputs_by_default(tmp_path, monkeypatch):
+    """run and sweep write to outputs/ by default; plot, report and verify read it by default."""
+    monkeypatch.chdir(tmp_path)
+    assert invoke("run", "case=hand_fixed", *TINY, "-q").exit_code == 0
+    r = invoke("plot")
+    assert r.exit_code == 0, r.output
+    assert "1 runs used" in r.stdout and (tmp_path / "outputs" / "figures").is_dir()
+    assert invoke("verify").exit_code == 0
+    r = invoke("report")
+    assert r.exit_code == 0 and (tmp_path / "outputs" / "report.html").is_file()
 
 
 def test_plot_after_a_real_sweep_writes_every_figure(tmp_path, small_overrides):
@@ -216,3 +243,14 @@ def test_plot_bad_folder_exits_2(tmp_path, make):
     r = invoke("plot", str(root))
     assert r.exit_code == 2 and len(r.stderr.strip().splitlines()) == 1
     assert not (root / "figures").exists()
+
+
+def test_the_progress_bar_counts_the_summary_s_throughput():
+    """robot-steps so far over the wall time since the run's clock started: the kernel's compile
+    (30 s here) before the first generation does not count, the time between generations does."""
+    from coevo.cli.run import Throughput
+
+    rate = Throughput()
+    row = {"seconds": 1.0, "robot_steps_per_s": 10e6}
+    assert rate.add(row, now=31.0) == 10.0  # started at 30: compiled from 0 to 30
+    assert rate.add(row, now=32.5) == 20e6 / 2.5 / 1e6  # 0.5 s between the two generations
