@@ -37,8 +37,9 @@ def _tile(draws: Draws, copies: int) -> Draws:
     return draws.subset(np.tile(np.arange(draws.tie_u.shape[0]), copies))
 
 
-def _run(ctx: Context, masks: np.ndarray, draws: Draws) -> np.ndarray:
-    """Trial fitness of every trial (one mask row a trial)."""
+def _run(ctx: Context, masks: np.ndarray, draws: Draws, fixed=None) -> np.ndarray:
+    """Trial fitness of every trial (one mask row a trial; ``fixed``: the structure of each
+    trial ``(T, 1)``, else the config's)."""
     t0 = time.perf_counter()
     life = evaluate(
         ctx.task,
@@ -47,7 +48,7 @@ def _run(ctx: Context, masks: np.ndarray, draws: Draws) -> np.ndarray:
         draws,
         ctx.alpha,
         learn=ctx.learned,
-        fixed=ctx.fixed,
+        fixed=ctx.fixed if fixed is None else fixed,
         epsilon=ctx.cfg.structure.epsilon if ctx.learned else 0.0,
         exact=ctx.cfg.structure.search == Search.exact,
     )
@@ -57,10 +58,22 @@ def _run(ctx: Context, masks: np.ndarray, draws: Draws) -> np.ndarray:
     return trial_fitness(life.episode_reward, ctx.cfg.ga.fitness_episodes)
 
 
-def _common(ctx, packed, seed: int, stage: str, S: int, progress, keep_trials: bool = False):
-    """Every set on the same S lifetimes of the stage's streams: the mean fitness of each set
-    ``(C,)`` and, with ``keep_trials``, every trial's ``(C, S)``."""
-    draws, C = _draws(ctx, stage_streams(seed, stage), S), packed.shape[0]
+def _common(
+    ctx,
+    packed,
+    seed: int,
+    stage: str,
+    S: int,
+    progress,
+    keep_trials: bool = False,
+    structures: np.ndarray | None = None,
+    draws: Draws | None = None,
+):
+    """Every set on the same S lifetimes of the stage's streams (or ``draws``): the mean fitness
+    of each set ``(C,)`` and, with ``keep_trials``, every trial's ``(C, S)``; ``structures``:
+    each set's own ``(C,)``, else the config's."""
+    draws = _draws(ctx, stage_streams(seed, stage), S) if draws is None else draws
+    C = packed.shape[0]
     per_call = max(1, DRAW_BYTES // (_bytes_per_trial(draws) * S))  # sets a kernel call
     tiled = _tile(draws, min(per_call, C))
     means = np.empty(C)
@@ -68,7 +81,8 @@ def _common(ctx, packed, seed: int, stage: str, S: int, progress, keep_trials: b
     for lo in range(0, C, per_call):
         hi = min(C, lo + per_call)
         masks = np.repeat(set_masks(ctx, packed[lo:hi]).astype(np.int64), S, axis=0)
-        fit = _run(ctx, masks, tiled.subset(slice(0, (hi - lo) * S))).reshape(hi - lo, S)
+        fixed = None if structures is None else np.repeat(structures[lo:hi], S)[:, None]
+        fit = _run(ctx, masks, tiled.subset(slice(0, (hi - lo) * S)), fixed).reshape(hi - lo, S)
         means[lo:hi] = fit.mean(axis=1)
         if trials is not None:
             trials[lo:hi] = fit
@@ -82,9 +96,18 @@ def _se(trials: np.ndarray) -> float:
     return float(trials.std(ddof=1) / math.sqrt(trials.size))
 
 
-def _confirm(ctx, packed: np.ndarray, proc: Procedure, seed: int, progress, pilot_sd: float):
-    """The winner (row 0) and the hand set (row 1) on the same fresh lifetimes, in batches, until
-    the winner's standard error is at most the target. Returns the trials ``(2, N)``."""
+def _confirm(
+    ctx,
+    packed: np.ndarray,
+    proc: Procedure,
+    seed: int,
+    progress,
+    pilot_sd: float,
+    structures: np.ndarray | None = None,
+):
+    """The winner (row 0) and the hand set (row 1; any further rows beside them) on the same
+    fresh lifetimes, in batches, until the winner's standard error is at most the target
+    (``structures``: each row's, else the config's). Returns the trials ``(rows, N)``."""
 
     def aim(sd: float) -> int:  # the trials for the target standard error, at a spread of sd
         return min(proc.max_trials, math.ceil(1.2 * (sd / proc.target_se) ** 2))
@@ -98,8 +121,10 @@ def _confirm(ctx, packed: np.ndarray, proc: Procedure, seed: int, progress, pilo
     done = 0
     while True:
         size = min(batch, proc.max_trials - done)
-        both = _tile(_draws(ctx, rngs, size), 2)
-        chunks.append(_run(ctx, np.repeat(masks, size, axis=0), both).reshape(2, size))
+        rows = packed.shape[0]  # the winner, the hand set (and others beside them, same draws)
+        both = _tile(_draws(ctx, rngs, size), rows)
+        fixed = None if structures is None else np.repeat(structures, size)[:, None]
+        chunks.append(_run(ctx, np.repeat(masks, size, axis=0), both, fixed).reshape(rows, size))
         done += size
         trials = np.concatenate(chunks, axis=1)
         if progress:
