@@ -10,6 +10,8 @@ tasks: [lifting, navigation]
 # every run: the paper's budget (Table 5), and the best-so-far chosen inside it (docs/method.md §9)
 budget: [ga.assess=20, ga.incumbent=best_trial]
 statistics: [final_mean, best_so_far, auc]
+# the yardstick of the figures: each task's settled ceiling (docs/optimum.md, docs/data/ceiling_*.csv)
+ceiling: {lifting: 1.146609, navigation: 0.913045}
 margin: 0.01
 evaluation_seeds: 300-329
 tuning: {seeds: 100-103, trials: 6, sampler_seed: 0, statistic: final_mean}

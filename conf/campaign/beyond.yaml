@@ -10,6 +10,8 @@ description: >-
 tasks: [lifting, navigation]
 budget: [ga.assess=20, ga.incumbent=best_trial]
 statistics: [final_mean, best_so_far, auc]
+# the yardstick of the figures: each task's settled ceiling (docs/optimum.md, docs/data/ceiling_*.csv)
+ceiling: {lifting: 1.146609, navigation: 0.913045}
 margin: 0.01
 evaluation_seeds: 400-429
 tuning: {seeds: 110-112, trials: 4, sampler_seed: 0, statistic: final_mean}

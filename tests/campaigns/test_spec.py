@@ -79,3 +79,16 @@ def test_a_methods_overrides_come_after_the_task_and_the_budget():
     assert words[0] == "simulator=lifting"
     assert words[1 : 1 + len(c.budget)] == c.budget
     assert words[-2:] == ["case=evolve_learn", "ga.p_crossover=0.6"]
+
+
+@pytest.mark.parametrize("name", ["alternatives", "beyond"])
+def test_a_campaigns_ceiling_is_the_settled_one(name):
+    """docs/optimum.md: one ceiling a task, used by every page; the campaign's is the table's."""
+    import csv
+    from pathlib import Path
+
+    data = Path(__file__).resolve().parents[2] / "docs" / "data"
+    c = spec.load([f"campaign={name}"])
+    for task in c.tasks:
+        (row,) = csv.DictReader((data / f"ceiling_{task}.csv").open())
+        assert c.ceiling[task] == float(row["value"])
