@@ -3,18 +3,40 @@ PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+LOCK   := requirements.lock
 
-.PHONY: install test docs demo lint format bench mutation clean
+.PHONY: install lock lock-check check typecheck test docs demo lint format bench mutation clean
 
 install: $(STAMP)
 
-$(STAMP): pyproject.toml
-	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
+# The venv from nothing, with exactly the versions of the lock (hashes checked), then coevo itself
+# without dependencies and with the locked build backend (docs/development.md, Dependencies).
+$(STAMP): pyproject.toml $(LOCK)
+	$(PYTHON) -m venv --clear $(VENV)
+	$(BIN)/python -m pip install --quiet --require-hashes --no-deps -r $(LOCK)
+	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
 	touch $(STAMP)
 
-test: docs
+# Compile the lock again from pyproject.toml (uv, from PyPI), after changing a dependency there;
+# commit both files. The next make target installs what it locked.
+lock: | $(BIN)/uv
+	$(BIN)/python tools/lock.py
+
+$(BIN)/uv:
+	$(MAKE) --no-print-directory install
+
+# One line and exit 1 when pyproject.toml's dependency lists are not the ones the lock was compiled
+# from (no network: a hash in the lock's first line).
+lock-check:
+	@$(PYTHON) tools/lock.py --check
+
+# What make test checks before the tests: the lock, ruff (lint and format) and mypy over coevo/.
+check: lock-check lint typecheck
+
+typecheck: $(STAMP)
+	$(BIN)/mypy
+
+test: check docs
 	$(BIN)/python -m pytest -q
 
 # The docs site into site/, strictly: every link, anchor and cross-reference must resolve.

@@ -35,6 +35,22 @@ TINY = [
 ]
 
 
+def numeric_versions() -> dict[str, str]:
+    """What a manifest's ``versions`` must be here, read from the modules themselves (not from the
+    package metadata that coevo reads): Python and the packages that shape a run's numbers."""
+    import platform
+
+    import llvmlite
+    import numba
+    import pandas
+    import pyarrow
+    import scipy
+
+    modules = {"numpy": np, "numba": numba, "llvmlite": llvmlite, "scipy": scipy,
+               "pandas": pandas, "pyarrow": pyarrow}  # fmt: skip
+    return {"python": platform.python_version(), **{k: m.__version__ for k, m in modules.items()}}
+
+
 @pytest.fixture(scope="session")
 def small_overrides() -> list[str]:
     return list(SMALL)

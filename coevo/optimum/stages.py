@@ -18,7 +18,7 @@ from coevo.lifetime import Draws, draw_lifetimes, evaluate
 from coevo.optimum.procedure import STAGES, STREAM_ROOT, Procedure, ProgressFn, stage_streams
 from coevo.optimum.sets import Context, context, enumerate_sets, pack, set_masks, set_tables
 from coevo.optimum.store import Optimum, identity
-from coevo.version import __version__
+from coevo.version import __version__, environment
 
 DRAW_BYTES = 32 * 2**20  # memory for the tiled draws of one kernel call
 
@@ -203,6 +203,7 @@ def search(cfg: Config | dict, proc: Procedure | None = None, progress: Progress
         "kernel_seconds": ctx.kernel_seconds,
         "stage_seconds": timings,
         "coevo_version": __version__,
+        "versions": environment(),
         "code_digest": code_digest(ctx.task.name),
         "config": to_dict(cfg),
     }

@@ -15,7 +15,7 @@ from coevo.config.convert import config_hash, group_hash
 from coevo.results import durable
 from coevo.results.durable import file_record, fsync, write_json
 from coevo.results.layout import CHAMPION, MANIFEST, PART, TABLES, table_file
-from coevo.version import __version__
+from coevo.version import __version__, environment
 
 
 class Identity(NamedTuple):
@@ -127,6 +127,7 @@ def write_run(
     manifest = {
         "status": "complete",
         "coevo_version": __version__,
+        "versions": environment(),
         "code_digest": code,
         **who._asdict(),
         "overrides": list(overrides),

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import numeric_versions
 from typer.testing import CliRunner
 
 from coevo import optimum, tasks
@@ -180,6 +181,7 @@ def test_optimum_from_the_command_line(tmp_path, overrides):
                 "exhaustive", "seed", "stage_trials", "runner_ups", "procedure"):  # fmt: skip
         assert key in s
     assert s["config"] == to_dict(compose(overrides))
+    assert s["versions"] == numeric_versions()
     assert math.isfinite(s["best_fitness"]) and s["best_se"] <= 0.01
     assert f"{s['best_fitness']:+.4f}" in r.stdout
     assert pd.read_parquet(tmp_path / "optimum.parquet")["sets"].sum() == s["sets_searched"]

@@ -3,12 +3,15 @@ that does not apply null, and the run's identity first in every table, one type 
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pyarrow.parquet as pq
+from conftest import TINY, numeric_versions
 
+from coevo.cli import main
 from coevo.config import compose, config_hash, group_hash
 from coevo.results import dump_yaml, tables
 
@@ -67,3 +70,11 @@ def test_yaml_is_the_text_pyyaml_writes() -> None:
     configs = [compose(["case=evolve_learn"]), compose(["case=hand_fixed", "simulator=navigation"])]
     for data in [*configs, ["ga.trials=7", "x='a: b'"], {"é": [1.5, None]}]:
         assert dump_yaml(data) == yaml.safe_dump(data, sort_keys=False)
+
+
+def test_the_manifest_records_the_versions_that_shape_the_numbers(tmp_path: Path) -> None:
+    assert main(["run", "case=hand_fixed", *TINY, "--out", str(tmp_path), "-q"]) == 0
+    (path,) = tmp_path.rglob("manifest.json")
+    versions = json.loads(path.read_text())["versions"]
+    assert versions == numeric_versions()
+    assert list(versions) == ["python", "numpy", "numba", "llvmlite", "scipy", "pandas", "pyarrow"]
