@@ -24,7 +24,6 @@ markdown_extensions:
       permalink: true
   - pymdownx.superfences
   - pymdownx.highlight
-  - mkdocs-click
 plugins:
   - search
   - autorefs

@@ -3,6 +3,9 @@
 - ``<!-- coevo:config -->`` becomes the configuration reference, read from the config schema
   (`coevo.config.describe`): every key, its type, default and meaning, the method's keys and
   then each task's ``simulator.*`` keys;
+- ``<!-- coevo:commands -->`` becomes the command reference, read from the command line itself
+  (`coevo.cli.reference`): what ``coevo COMMAND --help`` prints, every option with its help and
+  default, and the examples;
 - ``<!-- coevo:csv PATH -->`` becomes a Markdown table of the CSV file at ``PATH`` (relative to
   ``docs/``), optionally ``<!-- coevo:csv PATH col1,col2 -->`` for some columns only.
 """
@@ -14,7 +17,7 @@ import re
 from pathlib import Path
 
 DOCS = Path(__file__).resolve().parent
-MARK = re.compile(r"<!-- coevo:(config|csv)(?: (\S+))?(?: (\S+))? -->")
+MARK = re.compile(r"<!-- coevo:(config|commands|csv)(?: (\S+))?(?: (\S+))? -->")
 
 
 def _cell(text: str) -> str:
@@ -60,6 +63,10 @@ def csv_table(path: str, columns: str | None) -> str:
 def on_page_markdown(markdown: str, **_) -> str:
     def replace(match: re.Match) -> str:
         kind, arg, columns = match.groups()
+        if kind == "commands":
+            from coevo.cli.reference import markdown as commands_reference
+
+            return commands_reference()
         return config_reference() if kind == "config" else csv_table(arg, columns)
 
     return MARK.sub(replace, markdown)

@@ -16,7 +16,7 @@ HELP = (
 
 
 def command(
-    action: Annotated[str, typer.Argument(metavar="[clear]", help="clear: empty the folder.")] = "",
+    action: Annotated[str, typer.Argument(metavar="clear", help="Empty the folder.")] = "",
 ) -> None:
     from coevo import cache
     from coevo.errors import CoevoError

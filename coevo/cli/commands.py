@@ -13,7 +13,7 @@ import typer
 from rich.markup import escape
 
 from coevo.cli import bench, cache, optimum, plot, run, sweep, tasks, verify
-from coevo.cli.common import WithGroups, err, fail, out
+from coevo.cli.common import Command, WithGroups, err, fail, out
 from coevo.errors import CoevoError
 from coevo.version import __version__
 
@@ -40,13 +40,13 @@ app = typer.Typer(
 )
 app.command("run", cls=WithGroups, help=run.HELP, epilog=run.EPILOG)(run.command)
 app.command("sweep", cls=WithGroups, help=sweep.HELP, epilog=sweep.EPILOG)(sweep.command)
-app.command("plot", help=plot.PLOT_HELP, epilog=plot.PLOT_EPILOG)(plot.plot)
-app.command("report", help=plot.REPORT_HELP)(plot.report)
-app.command("optimum", help=optimum.HELP, epilog=optimum.EPILOG)(optimum.command)
-app.command("verify", help=verify.HELP)(verify.command)
-app.command("tasks", help=tasks.HELP)(tasks.command)
-app.command("cache", help=cache.HELP)(cache.command)
-app.command("bench", help=bench.HELP)(bench.command)
+app.command("plot", cls=Command, help=plot.PLOT_HELP, epilog=plot.PLOT_EPILOG)(plot.plot)
+app.command("report", cls=Command, help=plot.REPORT_HELP)(plot.report)
+app.command("optimum", cls=Command, help=optimum.HELP, epilog=optimum.EPILOG)(optimum.command)
+app.command("verify", cls=Command, help=verify.HELP)(verify.command)
+app.command("tasks", cls=Command, help=tasks.HELP)(tasks.command)
+app.command("cache", cls=Command, help=cache.HELP)(cache.command)
+app.command("bench", cls=Command, help=bench.HELP)(bench.command)
 
 
 def _version(value: bool) -> None:

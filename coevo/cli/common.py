@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import contextlib
 import inspect
+import re
 import signal
 import sys
 import threading
@@ -44,7 +45,16 @@ def groups_help() -> str:
     return "\n\n\b\nConfig groups (group=option):\n" + "\n".join(lines)
 
 
-class WithGroups(typer.core.TyperCommand):
+class Command(typer.core.TyperCommand):
+    """A coevo command: its usage line names a required argument as its help does
+    (``coevo plot [OPTIONS] DIR``, not typer's ``{DIR}``)."""
+
+    def collect_usage_pieces(self, ctx) -> list[str]:
+        pieces = super().collect_usage_pieces(ctx)
+        return [re.sub(r"^\{(.+)\}(\.\.\.)?$", r"\1\2", piece) for piece in pieces]
+
+
+class WithGroups(Command):
     """A command whose help ends with [`groups_help`][]: the groups are found (the task registry,
     the files of ``conf/``) only when that help is shown, not on every start of coevo."""
 
