@@ -16,7 +16,7 @@ from typing import Any
 from coevo import cache, identity
 from coevo.config.convert import flatten, to_config, to_dict
 from coevo.config.options import conf_dir
-from coevo.config.overrides import check_keys, key_of, value_of
+from coevo.config.overrides import check_groups, check_keys, key_of, value_of
 from coevo.config.schema import CASES, Config
 from coevo.config.validate import validate
 from coevo.errors import ConfigError, TaskError
@@ -61,6 +61,7 @@ def compose_many(override_lists: Iterable[Sequence[str]]) -> list[dict]:
     lists = [list(o) for o in override_lists]
     for overrides in lists:
         check_keys(overrides)
+        check_groups(overrides)
     found = [cache_get(["#compose", *o]) for o in lists]
     missing = [o for o, f in zip(lists, found, strict=True) if not isinstance(f, dict)]
     if missing:

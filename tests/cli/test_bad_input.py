@@ -190,6 +190,28 @@ def overrides(draw, sweep: bool = False, hostile: bool = True) -> str:
     return f"{prefix}{key}={value}"
 
 
+# A config group given anything of the grammar: an option (of any group), a number, a bool or
+# null, a list or dict (nested), an interpolation, a quoted word, a sweep; with a prefix (+, ++, ~)
+# or a package (@x) now and then.
+group_values = st.one_of(
+    st.sampled_from([o for opts in GROUPS.values() for o in opts]),
+    numbers,
+    st.sampled_from(["true", "False", "null", "NaN", "-inf", "1e3", "int(3)", "[]", "{}"]),
+    elements,
+    resolvers,
+    quoted,
+    sweeps,
+)
+
+
+@st.composite
+def group_overrides(draw) -> str:
+    """One override of a config group (case, simulator, behaviours, structure, ga)."""
+    prefix = draw(st.sampled_from(["", "", "", "", "+", "++", "~"]))
+    package = draw(st.sampled_from(["", "", "", "", "@x", "@_global_"]))
+    return f"{prefix}{draw(st.sampled_from(list(GROUPS)))}{package}={draw(group_values)}"
+
+
 def call(argv: list[str]) -> tuple[int, str, str]:
     """Run ``coevo ARGV`` in this process, as the console script does."""
     out, err = io.StringIO(), io.StringIO()
@@ -237,6 +259,63 @@ def test_sweep_dry_run_answers_every_override_list(items, case):
         out = Path(tmp) / "o"
         check(["sweep", *case, *items, "--out", str(out), "--dry-run", "-q"])
         assert not out.exists()
+
+
+@settings(max_examples=60 * SCALE)
+@given(st.lists(group_overrides(), min_size=1, max_size=2), st.lists(overrides(), max_size=1))
+def test_run_cfg_answers_every_group_override(groups_, others):
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "o"
+        check(["run", "--cfg", *groups_, *others, "--out", str(out)])
+        assert not out.exists()
+
+
+@settings(max_examples=30 * SCALE)
+@given(st.lists(group_overrides(), min_size=1, max_size=2))
+def test_sweep_dry_run_answers_every_group_override(groups_):
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "o"
+        check(["sweep", "--dry-run", "-q", "seed=0", *groups_, "--out", str(out)])
+        assert not out.exists()
+
+
+@settings(max_examples=30 * SCALE)
+@given(st.lists(group_overrides(), min_size=1, max_size=2))
+def test_optimum_answers_every_group_override(groups_):
+    with tempfile.TemporaryDirectory() as tmp:
+        blocker = Path(tmp) / "file"
+        blocker.write_text("x")  # a config that composes stops at the folder: nothing searched
+        check(["optimum", *groups_, "--out", str(blocker / "o"), "-q"], allowed=(2,))
+
+
+@pytest.mark.parametrize("command", ["run", "sweep", "optimum"])
+@pytest.mark.parametrize(
+    "override, what",
+    [
+        ("ga=[1,2]", "a list"),
+        ("ga=3", "a number"),
+        ("simulator=1.5", "a number"),
+        ("structure=true", "true/false"),
+        ("behaviours=null", "null"),
+        ("case=[hand_fixed]", "a list"),
+        ("case={a: 1}", "a dict"),
+        ("ga=${seed}", "an interpolation"),
+        ("+simulator=[1]", "a list"),
+        ("ga@x=int(3)", "a number"),
+    ],
+)
+def test_a_config_group_takes_one_option_name(command, override, what, tmp_path):
+    argv = [command, "seed=0", override, "--out", str(tmp_path / "o")]
+    code, _, err = check([*argv, *(["--dry-run"] if command == "sweep" else [])])
+    group = override.lstrip("+").split("=")[0].split("@")[0]
+    assert code == 2 and f"{group} takes the name of one of its options, not {what}" in err, err
+    assert ", ".join(GROUPS[group]) in err  # what is allowed
+
+
+def test_a_group_override_that_names_an_option_or_sets_keys_still_composes():
+    assert compose(["ga=paper", "simulator='navigation'"])["simulator"]["name"] == "navigation"
+    assert compose(["ga={generations: 3}"])["ga"]["generations"] == 3  # the node's keys
+    assert compose(["~ga", "case=hand_fixed"])["ga"]["generations"] == 40
 
 
 def _size(value: str) -> int | None:
