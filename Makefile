@@ -3,17 +3,22 @@ PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+LOCKED := $(VENV)/.locked
 LOCK   := requirements.lock
 
 .PHONY: install lock lock-check check typecheck test docs demo lint format bench mutation clean
 
 install: $(STAMP)
 
-# The venv from nothing, with exactly the versions of the lock (hashes checked), then coevo itself
-# without dependencies and with the locked build backend (docs/development.md, Dependencies).
-$(STAMP): pyproject.toml $(LOCK)
+# The venv from nothing, with exactly the versions of the lock (hashes checked), again whenever the
+# lock changes; then coevo itself, without dependencies and built by the locked hatchling, again
+# whenever pyproject.toml changes (docs/development.md, Dependencies).
+$(LOCKED): $(LOCK)
 	$(PYTHON) -m venv --clear $(VENV)
 	$(BIN)/python -m pip install --quiet --require-hashes --no-deps -r $(LOCK)
+	touch $(LOCKED)
+
+$(STAMP): $(LOCKED) pyproject.toml
 	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
 	touch $(STAMP)
 

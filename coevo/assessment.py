@@ -32,5 +32,5 @@ def assess(cfg, task, mask, structures, alpha, prior_table, one: np.random.Gener
     masks = np.repeat(np.asarray(mask)[None], g.assess, axis=0)
     frozen = {} if q is None else {"q": np.repeat(np.asarray(q)[None], g.assess, axis=0)}
     life = evaluate(task, sim, masks, draws, alpha, learn=learn, fixed=structures,
-                    epsilon=st.epsilon, exact=exact, prior=start, **frozen)  # fmt: skip
+                    epsilon=st.epsilon, exact=exact, prior=start, **frozen)  # type: ignore[arg-type]  # fmt: skip
     return float(trial_fitness(life.episode_reward, g.fitness_episodes).mean())

@@ -240,7 +240,7 @@ def main(
     (measure, value, unit, target, ok: the docs' performance table is made from that file)."""
     console = console or Console()
     cores = os.cpu_count() or 1
-    threads = numba.config.NUMBA_NUM_THREADS
+    threads = numba.config.NUMBA_NUM_THREADS  # type: ignore[attr-defined]
     rows: list[tuple] = []
 
     def add(name, value, unit, target: str | None = None, scale: float = 1.0):

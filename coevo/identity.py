@@ -60,7 +60,7 @@ def _module_level(tree: ast.Module):
         if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.Lambda):
             continue
         yield node
-        todo.extend(ast.iter_child_nodes(node))
+        todo.extend(ast.iter_child_nodes(node))  # type: ignore[arg-type]
 
 
 def module_file(name: str) -> Path | None:

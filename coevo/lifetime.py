@@ -229,7 +229,7 @@ def replay(task: Task, params, mask: np.ndarray, structures, world: tuple, q=Non
     life = evaluate(
         task, params, masks, draws, alpha, learn=False, fixed=structures, q=frozen, record=True
     )
-    trace, ctrl, reward = life.trace
+    trace, ctrl, reward = life.trace  # type: ignore[misc]
     episode_reward = float(life.episode_reward[0, 0])
     return {"trace": trace, "ctrl": ctrl, "reward": reward, "episode_reward": episode_reward}
 
@@ -238,7 +238,7 @@ def set_threads(n: int | None) -> int:
     """Use ``n`` numba threads (None or 0: all available); returns the number in use."""
     import numba
 
-    limit = numba.config.NUMBA_NUM_THREADS
+    limit = numba.config.NUMBA_NUM_THREADS  # type: ignore[attr-defined]
     numba.set_num_threads(max(1, min(limit, n or limit)))
     return numba.get_num_threads()
 

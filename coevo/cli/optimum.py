@@ -31,7 +31,7 @@ def command(
     overrides: Annotated[list[str] | None, typer.Argument(help=OVERRIDES_HELP)] = None,
     out_dir: Annotated[
         Path, typer.Option("--out", "-o", help="Folder for optimum.json/.parquet.")
-    ] = ...,
+    ] = ...,  # type: ignore[assignment]  # typer's "required"
     screen_trials: Annotated[
         int | None, typer.Option(help="Lifetimes per set in the screen [fixed 8, learned 1].")
     ] = None,

@@ -5,9 +5,10 @@ from __future__ import annotations
 
 import copy
 from functools import cache
+from typing import cast
 
 from coevo.config.convert import to_dict
-from coevo.config.schema import CASES, BehavioursConf, Config, StructureConf
+from coevo.config.schema import CASES, BehavioursConf, Config, Kind, Mode, StructureConf
 from coevo.errors import ConfigError, TaskError
 
 
@@ -24,8 +25,8 @@ def shared(case: str, task_name: str) -> dict:
     config = Config(
         case=case,
         simulator=task.params(),
-        behaviours=BehavioursConf(kind=behaviours),
-        structure=StructureConf(mode=structure, order=list(task.hand_order)),
+        behaviours=BehavioursConf(kind=cast(Kind, behaviours)),
+        structure=StructureConf(mode=cast(Mode, structure), order=list(task.hand_order)),
     )
     return to_dict(config)
 

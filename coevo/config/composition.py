@@ -106,6 +106,7 @@ def _checked(data: Any, overrides: Sequence[str]) -> dict:
     if not isinstance(data, dict):
         raise ConfigError("the composed config is not a mapping")
     config = to_config(data, check=False)  # types and keys; the order filled in
+    assert config.structure.order is not None
     data["structure"]["order"] = list(config.structure.order)
     validate(config, given={key_of(o) for o in overrides}, data=data)
     return to_dict(data)

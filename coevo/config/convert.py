@@ -104,7 +104,7 @@ def _convert(kind: Any, value: Any, key: str) -> Any:
     if kind is SimulatorConf:  # the task's own parameters, by its name
         name = value.get("name", "lifting") if isinstance(value, dict) else None
         kind = task_of(str(name)).params if name is not None else kind
-    if is_dataclass(kind):
+    if isinstance(kind, type) and is_dataclass(kind):
         return _build(kind, value, f"{key}.")
     if type(None) in get_args(kind):  # an optional key: None, or a value of the other type
         if value is None:

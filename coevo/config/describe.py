@@ -63,6 +63,6 @@ def keys(cls: type, prefix: str = "", instance: Any = None) -> list[Key]:
 def _type_name(kind: Any) -> str:
     if isinstance(kind, type):
         if hasattr(kind, "__members__"):  # an enum: its values
-            return " | ".join(str(m) for m in kind)
+            return " | ".join(str(m) for m in kind)  # type: ignore[attr-defined]
         return kind.__name__
     return str(kind).replace("typing.", "")

@@ -8,7 +8,6 @@ from pathlib import Path
 from coevo.errors import ConfigError, TaskError
 
 FILE_GROUPS = ("behaviours", "structure", "ga")  # the groups that are folders of conf/
-GROUPS = ("case", "simulator", *FILE_GROUPS)  # every config group (docs/configuration.md)
 
 
 def conf_dir() -> Path:

@@ -6,10 +6,11 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 
-from coevo.config.options import GROUPS
+from coevo.config.options import FILE_GROUPS
 from coevo.errors import ConfigError
 
 _PLAIN = re.compile(r"[A-Za-z_][\w.]*=[\w.+-]*")  # key=value with nothing to parse in it
+GROUPS = ("case", "simulator", *FILE_GROUPS)  # every config group (docs/configuration.md)
 _OPTION = re.compile(r"[A-Za-z_][\w-]*")  # an option name that Hydra reads as a string
 _KEYWORDS = {"true", "false", "null", "nan", "inf"}  # words Hydra reads as a bool, null or float
 

@@ -30,8 +30,8 @@ def draw_structures(
     if method == "joint":
         index = members[:, 0]
     else:
-        index = draw_trials(rng, trials, pool.shape[0], 1, sampling)[:, 0]
-    return index, pool[index]
+        index = draw_trials(rng, trials, pool.shape[0], 1, sampling)[:, 0]  # type: ignore[union-attr]
+    return index, pool[index]  # type: ignore[index]
 
 
 def order_crossover(p1: np.ndarray, p2: np.ndarray, lo: int, hi: int) -> np.ndarray:

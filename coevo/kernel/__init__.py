@@ -53,9 +53,9 @@ def module_for(task) -> ModuleType:
     with contextlib.suppress(OSError):  # a read-only cache still runs; no use is recorded
         (folder() / f"{name}.used").touch()
     spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
+    module = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
     sys.modules[name] = module
-    spec.loader.exec_module(module)
+    spec.loader.exec_module(module)  # type: ignore[union-attr]
     _modules[task.kernel] = module
     return module
 

@@ -18,7 +18,8 @@ from coevo.lifetime import Draws, draw_lifetimes, evaluate
 from coevo.optimum.procedure import STAGES, STREAM_ROOT, Procedure, ProgressFn, stage_streams
 from coevo.optimum.sets import Context, context, enumerate_sets, pack, set_masks, set_tables
 from coevo.optimum.store import Optimum, identity
-from coevo.version import __version__, environment
+from coevo.results.versions import environment
+from coevo.version import __version__
 
 DRAW_BYTES = 32 * 2**20  # memory for the tiled draws of one kernel call
 
@@ -123,6 +124,7 @@ def search(cfg: Config | dict, proc: Procedure | None = None, progress: Progress
     ctx = context(cfg)
     proc = (proc or Procedure()).resolved(ctx.learned)
     proc.check()
+    assert proc.screen_trials and proc.refine_trials and proc.select_trials  # resolved
     started = time.perf_counter()
     timings: dict[str, float] = {}
     seed = cfg.seed
@@ -180,7 +182,7 @@ def search(cfg: Config | dict, proc: Procedure | None = None, progress: Progress
         "best_minus_hand_se": _se(diff),
         "task": ctx.task.name,
         "structure_mode": cfg.structure.mode.value,
-        "structure": list(cfg.structure.order) if not ctx.learned else None,
+        "structure": list(cfg.structure.order or ()) if not ctx.learned else None,
         "identity": identity(to_dict(cfg)),
         "exhaustive": bool(exhaustive),
         "sets_searched": int(n_sets),

@@ -15,7 +15,7 @@ from coevo.results.layout import lock_path
 try:
     import fcntl
 except ImportError:  # not POSIX: no folder locks
-    fcntl = None
+    fcntl = None  # type: ignore[assignment]
 
 
 @contextlib.contextmanager

@@ -15,7 +15,8 @@ from coevo.config.convert import config_hash, group_hash
 from coevo.results import durable
 from coevo.results.durable import file_record, fsync, write_json
 from coevo.results.layout import CHAMPION, MANIFEST, PART, TABLES, table_file
-from coevo.version import __version__, environment
+from coevo.results.versions import environment
+from coevo.version import __version__
 
 
 class Identity(NamedTuple):

@@ -42,6 +42,7 @@ def find_runs(root: Path | str, hashes: bool = False) -> Found:
             found.other.append(folder)
             continue
         manifest, config = read_json(folder / MANIFEST), load_config(folder)
+        reason: str | None
         if manifest is None or manifest.get("status") != "complete":
             reason = f"{MANIFEST} is unreadable"
         elif config is None:
@@ -51,7 +52,7 @@ def find_runs(root: Path | str, hashes: bool = False) -> Found:
         if reason:
             found.damaged.append((folder, reason))
         else:
-            found.complete.append(Run(folder, manifest, config))
+            found.complete.append(Run(folder, manifest or {}, config or {}))
     return found
 
 

@@ -95,7 +95,7 @@ def _run_checks(task: Task, trials: int, episodes: int, seed: int):
     for label, activity in (("evolved", evolved), ("hand", hand)):
         for learn in (True, False):
             case = f"{label} behaviours, {'learned' if learn else 'fixed'} structure"
-            kw = dict(learn=learn, fixed=fixed, credit_window=1)
+            kw: dict = dict(learn=learn, fixed=fixed, credit_window=1)
             try:
                 fast = evaluate(task, sim, percept_masks(activity, sop), draws, alpha, **kw)
             except Exception as exc:

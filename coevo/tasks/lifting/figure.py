@@ -40,8 +40,8 @@ def trajectory_figure(
 
     simulator = config.get("simulator") if isinstance(config.get("simulator"), dict) else {}
     defaults = LiftingConf()
-    z_goal = float(simulator.get("z_goal", defaults.z_goal))
-    tau0 = float(simulator.get("tau0", defaults.tau0))
+    z_goal = float(simulator.get("z_goal", defaults.z_goal))  # type: ignore[union-attr]
+    tau0 = float(simulator.get("tau0", defaults.tau0))  # type: ignore[union-attr]
     steps, z, tilt, ctrl = trajectory_arrays(frame)
     names = [*TASK.hand_order, NONE]
     code = {name: i for i, name in enumerate(names)}

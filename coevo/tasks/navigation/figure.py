@@ -76,7 +76,7 @@ def trajectory_figure(
     ax.set(xlabel="step", ylabel="distance to goal", ylim=(0, None))
     handles = [Patch(color=TASK.colour(n), label=TASK.label(n)) for n in TASK.hand_order]
     handles.append(Patch(color=NONE_COLOUR, label="none"))
-    handles.append(Line2D([], [], marker="^", ls="", color="black", label="start"))
+    handles.append(Line2D([], [], marker="^", ls="", color="black", label="start"))  # type: ignore[arg-type]
     fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), fontsize=8)
     ax.legend(fontsize=8, loc="upper right")
     fig.suptitle(title, fontsize=10)
