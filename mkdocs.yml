@@ -60,6 +60,7 @@ nav:
       - Figures and statistics: figures.md
       - The report: report.md
       - The yardstick (coevo optimum): optimum.md
+      - Sweeps on a cluster: cluster.md
   - The method:
       - The method, settled: method.md
       - Beyond the paper: beyond.md
