@@ -26,7 +26,6 @@ markdown_extensions:
       permalink: true
   - pymdownx.superfences
   - pymdownx.highlight
-  - mkdocs-click
 plugins:
   - search
   - autorefs
@@ -63,6 +62,7 @@ nav:
       - Figures and statistics: figures.md
       - The report: report.md
       - The yardstick (coevo optimum): optimum.md
+      - Sweeps on a cluster: cluster.md
   - The method:
       - The method, settled: method.md
       - Beyond the paper: beyond.md

@@ -3,6 +3,9 @@
 - ``<!-- coevo:config -->`` becomes the configuration reference, read from the config schema
   (`coevo.config.describe`): every key, its type, default and meaning, the method's keys and
   then each task's ``simulator.*`` keys;
+- ``<!-- coevo:commands -->`` becomes the command reference, read from the command line itself
+  (`coevo.cli.reference`): what ``coevo COMMAND --help`` prints, every option with its help and
+  default, and the examples;
 - ``<!-- coevo:csv PATH -->`` becomes a Markdown table of the CSV file at ``PATH`` (relative to
   ``docs/``), optionally ``<!-- coevo:csv PATH col1,col2 -->`` for some columns only;
 - ``<!-- coevo:claims PATH [key=value,...] -->`` becomes the table of a campaign's claims
@@ -20,7 +23,7 @@ import re
 from pathlib import Path
 
 DOCS = Path(__file__).resolve().parent
-KINDS = "config|csv|claims|verdicts|methods|summary"
+KINDS = "config|commands|csv|claims|verdicts|methods|summary"
 MARK = re.compile(rf"<!-- coevo:({KINDS})(?: (\S+))?(?: (\S+))? -->")
 
 
@@ -86,6 +89,10 @@ def on_page_markdown(markdown: str, **_) -> str:
             from coevo.campaigns import render, spec
 
             return render.methods(spec.load([f"campaign={arg}"]))
+        if kind == "commands":
+            from coevo.cli.reference import markdown as commands_reference
+
+            return commands_reference()
         return config_reference() if kind == "config" else csv_table(arg, columns)
 
     return MARK.sub(replace, markdown)

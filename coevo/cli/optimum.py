@@ -36,7 +36,7 @@ def command(
     out_dir: Annotated[
         Path,
         typer.Option("--out", "-o", help="Folder for optimum.json/.parquet (ceiling.json/.csv)."),
-    ] = ...,
+    ] = ...,  # type: ignore[assignment]  # typer's "required"
     screen_trials: Annotated[
         int | None, typer.Option(help="Lifetimes per set in the screen [fixed 8, learned 1].")
     ] = None,
