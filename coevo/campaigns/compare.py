@@ -79,7 +79,7 @@ def evaluate(
 def claims(c: CampaignConf, scores: pd.DataFrame) -> pd.DataFrame:
     """The claims table: every method against each reference, per task, statistic and setting,
     paired by seed; Holm within each family."""
-    rows = []
+    rows: list[dict] = []
     for (task, setting), block in scores.groupby(["task", "setting"], sort=False):
         for statistic in c.statistics:
             table = block.pivot_table(index="seed", columns="method", values=statistic)

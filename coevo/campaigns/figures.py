@@ -19,6 +19,7 @@ def draw_all(c: CampaignConf, here: Path, scores: pd.DataFrame, lines: pd.DataFr
     into = here / FIGURES
     into.mkdir(parents=True, exist_ok=True)
     made = []
+    ceiling: dict = dict(c.ceiling)
     for setting in SETTINGS:
         frame = lines[lines.setting == setting]
         if frame.empty:
@@ -26,11 +27,11 @@ def draw_all(c: CampaignConf, here: Path, scores: pd.DataFrame, lines: pd.DataFr
         made.append(draw.curves(frame, into / f"{setting}_curves_mean.png", "fitness_mean"))
         if frame.best_so_far.notna().any():
             made.append(draw.curves(frame, into / f"{setting}_curves_best.png", "best_so_far"))
-        if c.ceiling:
-            made.append(draw.fixed_target(frame, c.ceiling, into / f"{setting}_fixed_target.png"))
+        if ceiling:
+            made.append(draw.fixed_target(frame, ceiling, into / f"{setting}_fixed_target.png"))
             final = scores[scores.setting == setting]
             final = final[["task", "method", "seed", "final_mean"]].rename(
                 columns={"final_mean": "score"}
             )
-            made.append(draw.profiles(final, c.ceiling, into / f"{setting}_profiles.png"))
+            made.append(draw.profiles(final, ceiling, into / f"{setting}_profiles.png"))
     return made

@@ -113,7 +113,7 @@ def load(words: Sequence[str]) -> CampaignConf:
             composed = compose(
                 config_name="campaign_schema", overrides=[f"+campaign={name}", *rest]
             )
-        data = OmegaConf.to_container(composed, resolve=True)
+        raw = OmegaConf.to_container(composed, resolve=True)
     except (HydraException, OmegaConfBaseException, ValueError, TypeError) as exc:
         cause: BaseException = exc
         while cause.__cause__ is not None:
@@ -125,7 +125,8 @@ def load(words: Sequence[str]) -> CampaignConf:
         raise ConfigError(f"campaign {name}: {first}") from None
     finally:
         GlobalHydra.instance().clear()
-    assert isinstance(data, dict)
+    assert isinstance(raw, dict)
+    data: dict[str, Any] = {str(k): v for k, v in raw.items()}
     data["name"] = data.get("name") or name
     methods = {k: MethodConf(**v) for k, v in data.pop("methods").items()}
     campaign = CampaignConf(tuning=TuningConf(**data.pop("tuning")), methods=methods, **data)

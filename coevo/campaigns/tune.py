@@ -164,8 +164,8 @@ class Study:
         first = min(complete, key=lambda t: t.number)
         return {
             "overrides": as_overrides(best.params),
-            "value": float(best.value),  # type: ignore[arg-type]
-            "default_value": float(first.value),  # type: ignore[arg-type]
+            "value": float(best.value),
+            "default_value": float(first.value),
             "trials": len(complete),
         }
 

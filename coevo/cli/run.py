@@ -92,14 +92,16 @@ class Throughput:
     summary for a short run)."""
 
     def __init__(self) -> None:
-        self.steps, self.started = 0.0, None
+        self.steps: float = 0.0
+        self.started: float | None = None
 
     def add(self, row: dict, now: float) -> float:
         """The rate, in M robot-steps/s, once the generation ``row`` is done at time ``now``."""
         if self.started is None:
             self.started = now - row["seconds"]
+        started = self.started
         self.steps += row["robot_steps_per_s"] * row["seconds"]  # this generation's robot-steps
-        return self.steps / max(now - self.started, 1e-9) / 1e6
+        return self.steps / max(now - started, 1e-9) / 1e6
 
 
 def work(job, force: bool, threads: int, quiet: bool):

@@ -6,7 +6,7 @@ import os
 import time
 from collections import Counter
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 from rich.markup import escape
@@ -167,7 +167,7 @@ def group_names(planned) -> dict[tuple[str, str, str], str]:
     from coevo.analysis.names import group_key, labels_by_task, member
     from coevo.config.case_defaults import shared
 
-    first = {}
+    first: dict[tuple, Any] = {}
     for job in planned:
         first.setdefault((job.task, job.config["case"], job.variant or ""), job)
     names = labels_by_task(

@@ -66,8 +66,9 @@ def every_structure(
     ctx = context(cfg)
     proc, rule = (proc or Procedure()).resolved(False), rule or Race()
     proc.check()
+    assert proc.screen_trials and proc.refine_trials and proc.select_trials  # resolved
     rule.check(proc.screen_trials)
-    started, timings = time.perf_counter(), {}
+    started, timings = time.perf_counter(), dict[str, float]()
     with _timed(timings, "controllers"):
         if progress:
             progress("controllers", 0, 1)
@@ -98,6 +99,7 @@ class Pool:
 def _stages(ctx, proc: Procedure, rule: Race, pool: Pool, timings: dict, progress) -> dict:
     """The four stages over the pool, the screen raced (docs/optimum.md)."""
     seed, S, st, packed = ctx.cfg.seed, proc.screen_trials, pool.structures, pool.packed
+    assert S is not None and proc.refine_trials is not None and proc.select_trials is not None
     screen_draws = _draws(ctx, stage_streams(seed, "screen"), S)
 
     def evaluate(rows: np.ndarray, lo: int, hi: int, label: str) -> np.ndarray:
