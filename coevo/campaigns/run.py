@@ -8,12 +8,16 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 from coevo import api
+from coevo.analysis.load import load
 from coevo.campaigns import compare, spec, tune
 from coevo.campaigns.scores import curves, run_scores
+from coevo.results.durable import write_text
 
 TUNING = "tuning"  # the tuning's run folders, below the campaign's folder
+COST = "cost.csv"  # what the campaign's runs cost, written by coevo compare
 
 
 def sweeper(out: Path, jobs: int, backend: str, scheduler: str | None, threads: int):
@@ -74,4 +78,25 @@ def compare_campaign(
     scores, lines = compare.evaluate(c, entries, run)
     table = compare.claims(c, scores)
     compare.write(c, out, scores, lines, table)
+    here = tune.folder(out, c)
+    write_text(here / COST, cost(here).to_csv(index=False))
     return table
+
+
+def cost(here: Path) -> pd.DataFrame:
+    """What the campaign's runs cost (``cost.csv``): per part (tuning, evaluation) the runs, the
+    search's robot-steps, the best-so-far's valuation robot-steps and the runs' seconds."""
+    rows = []
+    for part, name in (("tuning", TUNING), ("evaluation", compare.RUNS)):
+        if not (here / name).is_dir():
+            continue
+        results = load(here / name)
+        g = results.generations
+        manifests = [results.manifest(h) for h in results.runs.config_hash]
+        rows.append({
+            "part": part, "runs": len(manifests),
+            "robot_steps": sum(m["timings"]["robot_steps"] for m in manifests),
+            "assess_robot_steps": int(g.get("assess_robot_steps", pd.Series(dtype=float)).sum()),
+            "run_seconds": round(sum(m["timings"]["seconds"] for m in manifests), 1),
+        })  # fmt: skip
+    return pd.DataFrame(rows)

@@ -98,3 +98,19 @@ methods:
     label: the same bandits with the structure learned too (case=learn_learn)
     overrides: [case=learn_learn]
     space: *bandit
+  qlearn_fixed:
+    label: >-
+      Q-learning of each behaviour with a discount, each behaviour's own reward and applicability,
+      as Mahadevan and Connell [8], in the hand structure (behaviours.rule=q_learning; §10)
+    overrides: [case=learn_fixed, behaviours.rule=q_learning]
+    space:
+      behaviours.alpha: {low: 0.02, high: 0.5, log: true}
+      behaviours.epsilon: {low: 0.01, high: 0.3, log: true}
+      behaviours.epsilon_decay: {low: 0.8, high: 1.0}
+      behaviours.discount: {low: 0.5, high: 0.99}
+  team_bandit_fixed:
+    label: >-
+      the bandits with one table a behaviour shared by the team's robots (the class of shared sets
+      the ceiling is taken over), in the hand structure (behaviours.tables=team)
+    overrides: [case=learn_fixed, behaviours.tables=team]
+    space: *bandit

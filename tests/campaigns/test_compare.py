@@ -76,6 +76,9 @@ def test_compare_writes_the_claims_of_real_runs_and_resumes(tmp_path):
     ]
     manifests = sorted(p.stat().st_mtime_ns for p in (here / compare.RUNS).rglob("manifest.json"))
     assert len(manifests) == 3 * 6  # untuned: the tuned setting reuses the declared runs
+    cost = pd.read_csv(here / "cost.csv")
+    assert list(cost.part) == ["evaluation"] and list(cost.runs) == [18]
+    assert list(cost.robot_steps) == [18 * 3 * 6 * 4 * 3 * 20]  # runs x generations x budget
     again = runner.invoke(app, args)
     assert again.exit_code == 0
     assert sorted(p.stat().st_mtime_ns for p in (here / "runs").rglob("manifest.json")) == manifests
