@@ -6,7 +6,7 @@ STAMP  := $(VENV)/.installed
 LOCKED := $(VENV)/.locked
 LOCK   := requirements.lock
 
-.PHONY: install lock lock-check check typecheck test docs demo lint format bench mutation clean
+.PHONY: install lock lock-check check typecheck test docs demo lint format bench mutation campaigns clean
 
 install: $(STAMP)
 
@@ -71,6 +71,20 @@ mutation: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/coevo bench
+
+# The docs' comparisons (docs/campaigns.md): both campaigns tuned and compared on their held-out
+# seeds in CAMPAIGNS (resumable; about an hour on 2 cores), then their tables and figures copied
+# into docs/, where the pages print them. Not part of make test or CI.
+CAMPAIGNS ?= outputs/campaigns
+campaigns: $(STAMP)
+	for c in alternatives beyond; do \
+	  $(BIN)/coevo tune campaign=$$c --out $(CAMPAIGNS) -q && \
+	  $(BIN)/coevo compare campaign=$$c --out $(CAMPAIGNS) -q && \
+	  mkdir -p docs/data/campaigns/$$c docs/figures/campaigns/$$c && \
+	  cp $(CAMPAIGNS)/$$c/claims.csv $(CAMPAIGNS)/$$c/claims.tex $(CAMPAIGNS)/$$c/summary.csv \
+	     $(CAMPAIGNS)/$$c/cost.csv $(CAMPAIGNS)/$$c/tuned.yaml docs/data/campaigns/$$c/ && \
+	  cp $(CAMPAIGNS)/$$c/figures/tuned_*.png docs/figures/campaigns/$$c/ || exit 1; \
+	done
 
 clean:
 	rm -rf $(VENV) dist build site .pytest_cache .ruff_cache mutants

@@ -5,6 +5,8 @@ strict: true
 exclude_docs: |
   hooks.py
   *.csv
+  *.tex
+  data/campaigns/**/*.yaml
   figures/**/*.svg
 hooks:
   - docs/hooks.py
