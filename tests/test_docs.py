@@ -109,3 +109,53 @@ def test_the_site_lets_wide_tables_and_code_blocks_scroll():
     assert "overflow-x: auto" in rules[".md-typeset__scrollwrap, .md-typeset table:not([class])"]
     assert "overflow-x: auto" in rules[".md-typeset pre > code"]
     assert "word-break: normal" in rules[".md-typeset table:not([class]) code"]
+
+
+def prose(path: Path) -> list[str]:
+    """The hand-written lines of a docs page: no code block, table row, heading or docs mark."""
+    lines, fenced = [], False
+    for line in path.read_text().splitlines():
+        if line.startswith("```"):
+            fenced = not fenced
+            continue
+        if fenced or line.lstrip().startswith(("|", "<!--", "#", "![")):
+            continue
+        lines.append(line)
+    return lines
+
+
+def test_the_campaign_pages_type_no_number_by_hand():
+    """docs/campaigns.md, "Claims written from data": the comparison pages print their numbers
+    through the docs marks, from the committed claims tables; the prose says what they mean."""
+    # a decimal, a p-value, or a share (the levels of intervals and tests aside)
+    number = re.compile(
+        r"(?<![\w.-])[-+]?\d+\.\d+|\bp = |(?<![\d.])(?!(?:99|98|95|90|80|5) ?%)\d+ ?%"
+    )
+    for page in ("alternatives.md", "beyond.md"):
+        typed = [line for line in prose(ROOT / "docs" / page) if number.search(line)]
+        assert not typed, f"{page}: {typed[:3]}"
+
+
+# The README's campaign claims: (campaign, task, statistic, method a, method b), tuned.
+README_CLAIMS = [
+    ("beyond", "lifting", "final_mean", "prior_exact", "paper"),
+    ("beyond", "lifting", "final_mean", "prior_exact", "evolve_fixed"),
+    ("beyond", "navigation", "final_mean", "prior_exact", "evolve_fixed"),
+    ("beyond", "lifting", "auc", "prior_exact", "evolve_fixed"),
+]
+
+
+def test_the_readmes_claims_are_rows_of_the_claims_tables():
+    """Each campaign claim of the README is its row's sentence (coevo.campaigns.render), so a
+    number cannot be mistyped and a sentence cannot say more than its row."""
+    import pandas as pd
+
+    from coevo.campaigns import render
+
+    readme = " ".join((ROOT / "README.md").read_text().replace("- ", " ").split())
+    for campaign, task, statistic, a, b in README_CLAIMS:
+        t = pd.read_csv(ROOT / "docs" / "data" / "campaigns" / campaign / "claims.csv")
+        row = t[(t.task == task) & (t.statistic == statistic) & (t.setting == "tuned")
+                & (t.method_a == a) & (t.method_b == b)]  # fmt: skip
+        assert len(row) == 1
+        assert render.sentence(next(row.itertuples())) in readme
