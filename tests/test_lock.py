@@ -64,3 +64,28 @@ def test_a_changed_dependency_list_is_one_line(tmp_path):
         assert message is not None and "\n" not in message and "make lock" in message
     missing = lock.check(ROOT / "pyproject.toml", tmp_path / "requirements.lock")
     assert missing is not None and "missing" in missing and "make lock" in missing
+
+
+def test_the_locked_pip_is_a_requirements_file_of_its_own(tmp_path):
+    entry = lock.only("pip")
+    (requirement,) = [line for line in entry.splitlines() if not line.startswith(" ")]
+    assert re.fullmatch(r"pip==[\d.]+ \\", requirement)
+    assert entry.count("--hash=sha256:") == len(pinned(lock.LOCK.read_text())["pip"]) >= 1
+    assert "#" not in entry and lock.only("no-such-package") == ""
+    assert "python_full_version" in lock.only("scipy")  # a package pinned per Python range
+
+
+def test_the_installed_check_names_what_is_not_as_locked(tmp_path):
+    from importlib.metadata import version
+
+    here = tmp_path / "requirements.lock"
+    other = "scipy==0.1 ; python_full_version < '3.0' \\\n    --hash=sha256:0\n"
+    here.write_text(f"pytest=={version('pytest')} \\\n    --hash=sha256:0\n{other}")
+    assert lock.pins(here) == {"pytest": version("pytest")}  # the other is for another Python
+    assert lock.installed_problem(here) is None
+    here.write_text(here.read_text() + "packaging==0.0.1 \\\n    --hash=sha256:0\n"
+                    "no-such-package==1.0 \\\n    --hash=sha256:0\n")  # fmt: skip
+    problem = lock.installed_problem(here)
+    assert problem is not None and "\n" not in problem and problem.startswith("2 packages")
+    assert "packaging " in problem and "(locked: 0.0.1)" in problem
+    assert "no-such-package missing (locked: 1.0)" in problem

@@ -8,6 +8,8 @@ network, that pyproject.toml has changed since:
 
     python tools/lock.py           # compile the lock again (make lock; needs uv and PyPI)
     python tools/lock.py --check   # exit 1 with one line when pyproject.toml and the lock disagree
+    python tools/lock.py --only pip  # pip's pin with its hashes (make install puts it in first)
+    .venv/bin/python tools/lock.py --installed   # exit 1 unless this Python has every pin
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -69,6 +72,46 @@ def check(pyproject: Path = PYPROJECT, lock: Path = LOCK) -> str | None:
     return None
 
 
+def only(name: str, lock: Path = LOCK) -> str:
+    """The lock's entries of package ``name`` (its ``name==version`` lines, markers and hashes,
+    without the comments), as a requirements file of their own; empty when it has none."""
+    wanted = re.sub(r"[-_.]+", "-", name).lower()
+    kept = []
+    for block in re.split(r"\n(?=\S)", lock.read_text()):
+        m = re.match(r"([A-Za-z0-9._-]+)==", block)
+        if m and re.sub(r"[-_.]+", "-", m[1]).lower() == wanted:
+            kept += [line for line in block.splitlines() if not line.strip().startswith("#")]
+    return "\n".join(kept) + "\n" if kept else ""
+
+
+def pins(lock: Path = LOCK) -> dict[str, str]:
+    """The lock's ``{name: version}`` for this interpreter (markers evaluated here)."""
+    from packaging.markers import Marker
+    from packaging.utils import canonicalize_name
+
+    found = {}
+    for block in re.split(r"\n(?=\S)", lock.read_text()):
+        m = re.match(r"([A-Za-z0-9._-]+)==([^\s;]+)(?:\s*;\s*([^\\]+))?", block)
+        if m and (m[3] is None or Marker(m[3].strip()).evaluate()):
+            found[canonicalize_name(m[1])] = m[2]
+    return found
+
+
+def installed_problem(lock: Path = LOCK) -> str | None:
+    """None when this interpreter has every package of the lock at its locked version, else one
+    line naming the first few that are missing or at another version."""
+    from importlib.metadata import distributions
+
+    from packaging.utils import canonicalize_name
+
+    have = {canonicalize_name(d.metadata["Name"]): d.version for d in distributions()}
+    wrong = [f"{name} {have.get(name, 'missing')} (locked: {version})"
+             for name, version in pins(lock).items() if have.get(name) != version]  # fmt: skip
+    if not wrong:
+        return None
+    return f"{len(wrong)} packages are not as {lock.name} pins them: {', '.join(wrong[:5])}"
+
+
 def compile_lock(uv: str) -> None:
     """Compile the lock with uv (universal, hashed) and write the digest line at its top."""
     command = [
@@ -84,7 +127,22 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="compare, do not compile")
     parser.add_argument("--uv", default=None, help="the uv program (default: beside python)")
+    parser.add_argument("--only", metavar="NAME", help="print the lock's entry of package NAME")
+    parser.add_argument("--installed", action="store_true", help="check this Python's packages")
     args = parser.parse_args(argv)
+    if args.installed:
+        problem = installed_problem()
+        if problem:
+            print(f"error: {problem}", file=sys.stderr)
+            return 1
+        return 0
+    if args.only:
+        entry = only(args.only)
+        if not entry:
+            print(f"error: {LOCK.name} has no package {args.only}", file=sys.stderr)
+            return 1
+        print(entry, end="")
+        return 0
     if args.check:
         problem = check()
         if problem:
