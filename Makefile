@@ -11,14 +11,15 @@ LOCK   := requirements.lock
 install: $(STAMP)
 
 # The venv from nothing, with exactly the versions of the lock (hashes checked; the locked pip
-# first, which installs faster than the system's), again whenever the lock changes; then coevo itself, without dependencies and built by the locked hatchling, again
+# first, which installs faster than the system's; less the setuptools venv brings, which nothing
+# needs), again whenever the lock changes; then coevo itself, without dependencies and built by the locked hatchling, again
 # whenever pyproject.toml changes (docs/development.md, Dependencies).
 $(LOCKED): $(LOCK)
 	$(PYTHON) -m venv --clear $(VENV)
 	$(PYTHON) tools/lock.py --only pip > $(VENV)/pip.lock
 	$(BIN)/python -m pip install --quiet --require-hashes --no-deps -r $(VENV)/pip.lock
 	$(BIN)/python -m pip install --quiet --require-hashes --no-deps -r $(LOCK)
-	$(BIN)/python -m pip uninstall --quiet --yes setuptools  # brought by venv, locked by none
+	$(BIN)/python -m pip uninstall --quiet --yes setuptools
 	touch $(LOCKED)
 
 $(STAMP): $(LOCKED) pyproject.toml
