@@ -12,8 +12,8 @@ install: $(STAMP)
 
 # The venv from nothing, with exactly the versions of the lock (hashes checked; the locked pip
 # first, which installs faster than the system's; less the setuptools venv brings, which nothing
-# needs), again whenever the lock changes; then coevo itself, without dependencies and built by the locked hatchling, again
-# whenever pyproject.toml changes (docs/development.md, Dependencies).
+# needs), again whenever the lock changes; then coevo itself, without dependencies and built by
+# the locked hatchling, again whenever pyproject.toml changes (docs/development.md, Dependencies).
 $(LOCKED): $(LOCK)
 	$(PYTHON) -m venv --clear $(VENV)
 	$(PYTHON) tools/lock.py --only pip > $(VENV)/pip.lock
