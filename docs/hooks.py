@@ -24,7 +24,7 @@ from pathlib import Path
 
 DOCS = Path(__file__).resolve().parent
 KINDS = "config|commands|csv|claims|verdicts|methods|summary"
-MARK = re.compile(rf"<!-- coevo:({KINDS})(?: (\S+))?(?: (\S+))? -->")
+MARK = re.compile(rf"^<!-- coevo:({KINDS})(?: (\S+))?(?: (\S+))? -->$", re.MULTILINE)  # a line of its own
 
 
 def _cell(text: str) -> str:
