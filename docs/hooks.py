@@ -24,7 +24,8 @@ from pathlib import Path
 
 DOCS = Path(__file__).resolve().parent
 KINDS = "config|commands|csv|claims|verdicts|methods|summary"
-MARK = re.compile(rf"^<!-- coevo:({KINDS})(?: (\S+))?(?: (\S+))? -->$", re.MULTILINE)  # a line of its own
+# a mark is a line of its own (one quoted in a sentence stays text)
+MARK = re.compile(rf"^<!-- coevo:({KINDS})(?: (\S+))?(?: (\S+))? -->$", re.MULTILINE)
 
 
 def _cell(text: str) -> str:
