@@ -13,7 +13,8 @@ from typer.testing import CliRunner
 from coevo.cli import app
 from coevo.cli.reference import command, markdown
 
-COMMANDS = ["", "run", "sweep", "plot", "report", "optimum", "verify", "tasks", "cache", "bench"]
+COMMANDS = ["", "run", "sweep", "plot", "report", "optimum", "tune", "compare", "verify", "tasks",
+            "cache", "bench"]  # fmt: skip
 
 
 def plain(text: str) -> str:
@@ -90,7 +91,8 @@ def test_coevo_lists_every_command_with_its_link():
 
 
 def test_required_and_optional_arguments_read_as_typed():
-    assert help_of("plot").startswith("Usage: coevo plot [OPTIONS] DIR\n")
+    assert help_of("plot").startswith("Usage: coevo plot [OPTIONS] [DIR]\n")  # outputs/ if none
+    assert help_of("compare").startswith("Usage: coevo compare [OPTIONS] [words]...\n")
     assert help_of("cache").startswith("Usage: coevo cache [OPTIONS] [clear]\n")
     assert help_of("run").startswith("Usage: coevo run [OPTIONS] [overrides]...\n")
 
