@@ -3,7 +3,10 @@ on disk, so later processes and CLI subprocesses load it instead of compiling)."
 
 from __future__ import annotations
 
+import importlib
 import os
+import sys
+from pathlib import Path
 
 # The suite composes thousands of configs (the property tests): none goes into the user's
 # composition cache. tests/config/test_cache.py turns it on where it tests it.
@@ -12,6 +15,7 @@ os.environ["COEVO_COMPOSE_CACHE"] = "0"
 import numpy as np
 import pytest
 
+from coevo import tasks
 from coevo.config import compose, to_config
 
 SMALL = [
@@ -64,3 +68,18 @@ def small_config(case: str = "evolve_learn", *extra: str):
 @pytest.fixture
 def rng() -> np.random.Generator:
     return np.random.default_rng(12345)
+
+
+CORRIDOR = Path(__file__).resolve().parents[1] / "examples" / "corridor"
+
+
+@pytest.fixture(scope="module")
+def corridor():
+    """The worked example task of docs/adding-a-task.md, registered for the module's tests
+    (tests/tasks/test_contract.py has its own, installed through an entry point)."""
+    sys.path.insert(0, str(CORRIDOR))
+    importlib.invalidate_caches()
+    task = tasks.register(importlib.import_module("coevo_corridor").TASK)
+    yield task
+    tasks._registered.pop("corridor", None)
+    sys.path.remove(str(CORRIDOR))

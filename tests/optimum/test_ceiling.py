@@ -6,34 +6,20 @@ single-structure optimum of all 24 structures), and the command line."""
 from __future__ import annotations
 
 import csv
-import importlib
 import json
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from coevo import optimum, tasks
+from coevo import optimum
 from coevo.agent.structure import permutations
 from coevo.agent.subsumption import controller_codes
 from coevo.cli import app
 from coevo.config import compose, to_config
 from coevo.optimum import ceiling, controllers, race, sets
 
-CORRIDOR = Path(__file__).resolve().parents[2] / "examples" / "corridor"
 SMALL = optimum.Procedure(refine=8, refine_trials=16, top=4, select_trials=64, target_se=0.003)
-
-
-@pytest.fixture(scope="module")
-def corridor():
-    sys.path.insert(0, str(CORRIDOR))
-    importlib.invalidate_caches()
-    task = tasks.register(importlib.import_module("coevo_corridor").TASK)
-    yield task
-    tasks._registered.pop("corridor", None)
-    sys.path.remove(str(CORRIDOR))
 
 
 def fixed_config(task: str, *extra):

@@ -4,10 +4,8 @@ both built-in tasks, and :func:`coevo.optimum.find_optimum`."""
 
 from __future__ import annotations
 
-import importlib
 import json
 import math
-import sys
 from itertools import product
 from pathlib import Path
 
@@ -27,18 +25,7 @@ from coevo.lifetime import draw_lifetimes, evaluate, set_threads
 from coevo.optimum import sets
 from coevo.streams import generation_streams
 
-CORRIDOR = Path(__file__).resolve().parents[2] / "examples" / "corridor"
 QUICK = optimum.Procedure(refine=16, refine_trials=32, top=8, select_trials=64, target_se=0.003)
-
-
-@pytest.fixture(scope="module")
-def corridor():
-    sys.path.insert(0, str(CORRIDOR))
-    importlib.invalidate_caches()
-    task = tasks.register(importlib.import_module("coevo_corridor").TASK)
-    yield task
-    tasks._registered.pop("corridor", None)
-    sys.path.remove(str(CORRIDOR))
 
 
 def corridor_config(*extra):
